@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(bipedgen VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Symbolic balance equations, singularity-free kernels and sway optimization for a 12-DOF biped")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(BIPEDGEN_BUILD_TESTS "Build the test suite" ON)
+option(BIPEDGEN_BUILD_BENCH "Build the benchmarks" ON)
+
+include(cmake/BipedgenWarnings.cmake)
+include(cmake/BipedgenDependencies.cmake)
+
+# Data flows one way (docs/architecture.md): model -> symbolic -> derive -> generated
+# (kernels) -> runtime -> optimize -> app. Each folder defines its own target.
+add_subdirectory(model)
+add_subdirectory(derive)
+add_subdirectory(generated)
+add_subdirectory(runtime)
+add_subdirectory(optimize)
+add_subdirectory(app)
+
+if(BIPEDGEN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BIPEDGEN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

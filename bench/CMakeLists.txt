@@ -1,0 +1,1 @@
+# Google Benchmark programs; each records its figures in docs/benchmarks.md.

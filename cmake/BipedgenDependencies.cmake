@@ -1,0 +1,17 @@
+# Every dependency comes from Debian's packages (scripts/bootstrap installs them),
+# found through its own CMake config or its pkg-config file. Nothing is downloaded.
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(urdfdom REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+find_package(fmt REQUIRED CONFIG)
+find_package(NLopt REQUIRED CONFIG)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+if(BIPEDGEN_BUILD_TESTS)
+  find_package(GTest REQUIRED CONFIG)
+endif()
+if(BIPEDGEN_BUILD_BENCH)
+  find_package(benchmark REQUIRED CONFIG)
+endif()
+

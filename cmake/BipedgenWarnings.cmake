@@ -1,0 +1,8 @@
+# Project code builds warning-free; third-party headers come in as SYSTEM.
+add_library(bipedgen_warnings INTERFACE)
+target_compile_options(bipedgen_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
+
+# bipedgen_target(<name>): apply the project's warning policy to a target.
+function(bipedgen_target name)
+  target_link_libraries(${name} PRIVATE bipedgen_warnings)
+endfunction()

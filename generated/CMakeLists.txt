@@ -1,0 +1,1 @@
+# The emitted kernels (bipedgen::kernels) land here with the derivation (issue 4).

@@ -1,0 +1,11 @@
+add_library(bipedgen_model
+  input_error.cc
+  robot_model.cc
+  robot_loader.cc)
+add_library(bipedgen::model ALIAS bipedgen_model)
+target_include_directories(bipedgen_model PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(bipedgen_model
+  PUBLIC Eigen3::Eigen
+  PRIVATE urdfdom::urdfdom_model nlohmann_json::nlohmann_json fmt::fmt)
+bipedgen_target(bipedgen_model)

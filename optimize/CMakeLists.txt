@@ -1,0 +1,1 @@
+# The sway optimization (bipedgen::optimize) lands here with issue 6.

@@ -1,0 +1,9 @@
+add_library(bipedgen_runtime
+  gait_io.cc)
+add_library(bipedgen::runtime ALIAS bipedgen_runtime)
+target_include_directories(bipedgen_runtime PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(bipedgen_runtime
+  PUBLIC bipedgen::model Eigen3::Eigen
+  PRIVATE fmt::fmt)
+bipedgen_target(bipedgen_runtime)

@@ -1,0 +1,57 @@
+// Reading recorded gaits: OpenSim coordinate files (.mot/.sto) and CSV.
+// Angles are converted to radians at this edge; everything inside is SI.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace bipedgen::runtime {
+
+enum class AngleUnit { kDegrees, kRadians };
+
+// The columns the retargeting (eq. 1) needs, by name in the file. OpenSim's
+// Gait2392 names by default: phi3 = hip_flexion, th4 = -knee_angle (MODEL.md).
+struct GaitColumns {
+  std::string hip_flexion_left = "hip_flexion_l";
+  std::string hip_flexion_right = "hip_flexion_r";
+  std::string knee_angle_left = "knee_angle_l";
+  std::string knee_angle_right = "knee_angle_r";
+};
+
+struct GaitReadOptions {
+  GaitColumns columns;
+  // For CSV only (a .mot/.sto file says it with inDegrees=yes|no): the unit of
+  // the angle columns.
+  AngleUnit csv_angle_unit = AngleUnit::kDegrees;
+  // Shortest recording accepted: one gait cycle of human walking needs about a
+  // second; below this many samples no full step can be detected.
+  int min_samples = 30;
+  double min_duration_s = 0.8;
+};
+
+// A recording: strictly increasing times and the four angles the retargeting
+// needs, in radians, one entry per sample.
+struct GaitRecording {
+  std::string source;           // the path it was read from
+  std::string format;           // "opensim" or "csv"
+  double sample_rate_hz = 0.0;  // mean rate: (n - 1) / (t_last - t_first)
+  std::vector<double> time;     // [s]
+  std::vector<double> hip_flexion_left, hip_flexion_right;  // [rad]
+  std::vector<double> knee_angle_left, knee_angle_right;    // [rad]
+
+  int size() const noexcept { return static_cast<int>(time.size()); }
+  double duration() const noexcept { return time.empty() ? 0.0 : time.back() - time.front(); }
+};
+
+// Reads a recording, the format chosen by the extension (.mot/.sto: OpenSim,
+// .csv: CSV with a header row whose first column is "time"). Throws
+// bipedgen::InputError with file, line and column for: an unreadable or empty
+// file, a missing "endheader", a missing column, a non-numeric field, NaN or
+// inf, a truncated row (fewer fields than the header), time not strictly
+// increasing, fewer samples or a shorter duration than the options require, an
+// angle outside +-180 degrees, an unknown extension.
+GaitRecording ReadGait(const std::string& path, const GaitReadOptions& options = {});
+
+}  // namespace bipedgen::runtime

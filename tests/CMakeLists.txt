@@ -1,0 +1,21 @@
+include(GoogleTest)
+
+# bipedgen_add_test(<name> SOURCES <files...> LIBS <targets...>): one GoogleTest
+# binary, its tests registered with ctest one by one. Tests find the shipped
+# robot and gait through BIPEDGEN_SOURCE_DIR.
+function(bipedgen_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BIPEDGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  bipedgen_target(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "BIPEDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+add_subdirectory(model)
+add_subdirectory(runtime)
+add_subdirectory(symbolic)
+add_subdirectory(app)
