@@ -11,11 +11,13 @@ function(bipedgen_add_test name)
     BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BIPEDGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   bipedgen_target(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${name}."
     PROPERTIES ENVIRONMENT "BIPEDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
 add_subdirectory(model)
 add_subdirectory(runtime)
+add_subdirectory(motion)
 add_subdirectory(symbolic)
+add_subdirectory(derive)
 add_subdirectory(app)

@@ -1,0 +1,567 @@
+#include "runtime/gait_io.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+#include "model/input_error.h"
+
+namespace bipedgen::runtime {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kMaxAngleDeg = 180.0;
+constexpr double kMaxAngleRad = std::numbers::pi;
+// Offending text is quoted in messages; a whole corrupt line would drown them.
+constexpr std::size_t kMaxGotChars = 40;
+constexpr std::size_t kMaxColumnListChars = 80;
+// A rate needs two samples, whatever the options ask for.
+constexpr int kMinSamplesForRate = 2;
+
+enum class Format { kOpenSim, kCsv };
+
+std::string_view Trim(std::string_view s) {
+  constexpr std::string_view kBlank = " \t\r\f\v";
+  const auto first = s.find_first_not_of(kBlank);
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(kBlank);
+  return s.substr(first, last - first + 1);
+}
+
+bool IsBlank(std::string_view s) { return Trim(s).empty(); }
+
+std::string ToLower(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+bool EqualsIgnoringCase(std::string_view a, std::string_view b) { return ToLower(a) == ToLower(b); }
+
+std::string Shorten(std::string_view s, std::size_t max_chars = kMaxGotChars) {
+  if (s.size() <= max_chars) return std::string(s);
+  return std::string(s.substr(0, max_chars - 3)) + "...";
+}
+
+// Built by appending: GCC 12's -Wrestrict misfires on "\"" + std::string at -O2.
+std::string Quote(std::string_view s) {
+  std::string out = "\"";
+  out += Shorten(s);
+  out += '"';
+  return out;
+}
+
+// Lines without their terminators; "\r\n" and "\n" both end a line, and a final
+// terminator does not start another (empty) line.
+std::vector<std::string_view> SplitLines(std::string_view text) {
+  std::vector<std::string_view> lines;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    auto end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    auto line = text.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    lines.push_back(line);
+    start = end + 1;
+  }
+  return lines;
+}
+
+// OpenSim writes tabs, often padded with spaces; hand-made files use spaces.
+// Any run of either separates two fields.
+std::vector<std::string_view> SplitWhitespace(std::string_view line) {
+  std::vector<std::string_view> fields;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    if (i == line.size()) break;
+    const std::size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+    fields.push_back(line.substr(start, i - start));
+  }
+  return fields;
+}
+
+// Every comma separates, so an empty field stays a field (and is reported).
+std::vector<std::string_view> SplitCommas(std::string_view line) {
+  std::vector<std::string_view> fields;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    if (comma == std::string_view::npos) {
+      fields.push_back(Trim(line.substr(start)));
+      return fields;
+    }
+    fields.push_back(Trim(line.substr(start, comma - start)));
+    start = comma + 1;
+  }
+}
+
+enum class NumberStatus { kOk, kNotNumber, kNotFinite, kOutOfRange };
+
+// Strict: the whole field is one decimal number. from_chars takes "nan" and
+// "inf" as numbers, so they are caught afterwards with their own status.
+NumberStatus ParseNumber(std::string_view field, double& value) {
+  const char* begin = field.data();
+  const char* end = field.data() + field.size();
+  // from_chars refuses a leading '+', which some exporters write.
+  if (field.size() > 1 && field[0] == '+' && field[1] != '-' && field[1] != '+') ++begin;
+  if (begin == end) return NumberStatus::kNotNumber;
+  const auto [ptr, ec] = std::from_chars(begin, end, value, std::chars_format::general);
+  if (ec == std::errc::result_out_of_range) return NumberStatus::kOutOfRange;
+  if (ec != std::errc() || ptr != end) return NumberStatus::kNotNumber;
+  if (!std::isfinite(value)) return NumberStatus::kNotFinite;
+  return NumberStatus::kOk;
+}
+
+std::string FormatName(Format f) { return f == Format::kOpenSim ? "opensim" : "csv"; }
+
+// The four angle columns, with the option that names each (for hints).
+struct AngleColumn {
+  const std::string* name;
+  const char* option;
+  std::vector<double> GaitRecording::*out;
+};
+
+std::array<AngleColumn, 4> AngleColumns(const GaitColumns& c) {
+  return {{
+      {&c.hip_flexion_left, "hip_flexion_left", &GaitRecording::hip_flexion_left},
+      {&c.hip_flexion_right, "hip_flexion_right", &GaitRecording::hip_flexion_right},
+      {&c.knee_angle_left, "knee_angle_left", &GaitRecording::knee_angle_left},
+      {&c.knee_angle_right, "knee_angle_right", &GaitRecording::knee_angle_right},
+  }};
+}
+
+// The column-name line and where the rows begin, however the format got there.
+struct Header {
+  AngleUnit unit = AngleUnit::kDegrees;
+  std::string unit_source;      // for hints: who said what the unit is
+  std::size_t names_index = 0;  // 0-based index into the lines
+  std::vector<std::string_view> names;
+};
+
+class Reader {
+ public:
+  Reader(std::string path, Format format, const GaitReadOptions& options)
+      : path_(std::move(path)), format_(format), options_(options) {}
+
+  GaitRecording Read() {
+    LoadText();
+    lines_ = SplitLines(text_);
+    if (std::all_of(lines_.begin(), lines_.end(), IsBlank)) {
+      Fail({.what = "empty file",
+            .where = path_,
+            .expected = format_ == Format::kOpenSim ? "an OpenSim header, column names and rows"
+                                                    : "a header line and rows",
+            .got = text_.empty() ? "0 bytes" : fmt::format("{} blank lines", lines_.size()),
+            .hint = "the recording was not written, or was written elsewhere"});
+    }
+    Header header = format_ == Format::kOpenSim ? ReadOpenSimHeader() : ReadCsvHeader();
+    FindColumns(header);
+    GaitRecording rec = ReadRows(header);
+    CheckLength(rec);
+    rec.source = path_;
+    rec.format = FormatName(format_);
+    rec.sample_rate_hz = (rec.size() - 1) / rec.duration();
+    return rec;
+  }
+
+ private:
+  [[noreturn]] void Fail(InputError::Parts parts) const { throw InputError(std::move(parts)); }
+
+  std::string Where(std::size_t index) const { return fmt::format("{}:{}", path_, index + 1); }
+  std::string Where(std::size_t index, std::size_t column) const {
+    return fmt::format("{}:{}:{}", path_, index + 1, column + 1);
+  }
+  // "column 8 (hip_flexion_r)", 1-based like the location.
+  std::string ColumnLabel(const Header& h, std::size_t column) const {
+    return fmt::format("column {} ({})", column + 1, h.names[column]);
+  }
+
+  std::vector<std::string_view> Split(std::string_view line) const {
+    return format_ == Format::kOpenSim ? SplitWhitespace(line) : SplitCommas(line);
+  }
+
+  void LoadText() {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const auto status = fs::status(path_, ec);
+    if (!fs::exists(status)) {
+      Fail({.what = "file not found",
+            .where = path_,
+            .expected = "an existing gait recording",
+            .got = "no such file",
+            .hint = "check the path; relative paths start from the working directory"});
+    }
+    if (!fs::is_regular_file(status)) {
+      Fail({.what = "not a regular file",
+            .where = path_,
+            .expected = "a gait recording file",
+            .got = fs::is_directory(status) ? "a directory" : "a special file",
+            .hint = "give the path of the .mot, .sto or .csv file itself"});
+    }
+    std::ifstream in(path_, std::ios::binary);
+    std::ostringstream buffer;
+    if (in) buffer << in.rdbuf();
+    if (!in || in.bad()) {
+      Fail({.what = "cannot read file",
+            .where = path_,
+            .expected = "a readable file",
+            .got = "open or read failed",
+            .hint = "check the file's permissions"});
+    }
+    text_ = std::move(buffer).str();
+    // Spreadsheet programs start CSV files with a UTF-8 byte-order mark.
+    constexpr std::string_view kBom = "\xEF\xBB\xBF";
+    if (std::string_view(text_).starts_with(kBom)) text_.erase(0, kBom.size());
+  }
+
+  std::size_t FirstNonBlank(std::size_t from) const {
+    while (from < lines_.size() && IsBlank(lines_[from])) ++from;
+    return from;
+  }
+
+  Header ReadOpenSimHeader() const {
+    std::optional<std::size_t> end_index;
+    for (std::size_t i = 0; i < lines_.size(); ++i) {
+      if (Trim(lines_[i]) == "endheader") {
+        end_index = i;
+        break;
+      }
+    }
+    if (!end_index) FailMissingEndheader();
+
+    Header h;
+    std::optional<std::size_t> unit_line;
+    for (std::size_t i = 0; i < *end_index; ++i) {
+      const auto line = Trim(lines_[i]);
+      const auto eq = line.find('=');
+      if (eq == std::string_view::npos || Trim(line.substr(0, eq)) != "inDegrees") continue;
+      const auto value = Trim(line.substr(eq + 1));
+      if (value == "yes") {
+        h.unit = AngleUnit::kDegrees;
+      } else if (value == "no") {
+        h.unit = AngleUnit::kRadians;
+      } else {
+        Fail({.what = "unknown inDegrees value",
+              .where = Where(i),
+              .expected = "inDegrees=yes or inDegrees=no",
+              .got = Quote(value),
+              .hint = "OpenSim writes yes (degrees) or no (radians), in lower case"});
+      }
+      unit_line = i;
+    }
+    if (!unit_line) {
+      // Guessing would scale every angle by 57 without a trace; refuse instead.
+      Fail({.what = "the header does not give the angle unit",
+            .where = Where(*end_index),
+            .expected = "a line inDegrees=yes or inDegrees=no before endheader",
+            .got = fmt::format("no inDegrees line in the {} header lines", *end_index),
+            .hint = "add inDegrees=yes if the angles are in degrees (OpenSim IK output), "
+                    "inDegrees=no if in radians"});
+    }
+    h.unit_source = fmt::format("inDegrees={} on line {}",
+                                h.unit == AngleUnit::kDegrees ? "yes" : "no", *unit_line + 1);
+
+    h.names_index = FirstNonBlank(*end_index + 1);
+    if (h.names_index == lines_.size()) {
+      Fail({.what = "no column names after endheader",
+            .where = Where(*end_index),
+            .expected = "a line of column names starting with time",
+            .got = "end of file",
+            .hint = "the file stops after its header; it may have been cut off"});
+    }
+    h.names = SplitWhitespace(lines_[h.names_index]);
+    return h;
+  }
+
+  [[noreturn]] void FailMissingEndheader() const {
+    std::string hint =
+        "an OpenSim .mot/.sto header ends with a line 'endheader'; a CSV file needs the .csv "
+        "extension";
+    for (std::size_t i = 0; i < lines_.size(); ++i) {
+      const auto line = Trim(lines_[i]);
+      if (EqualsIgnoringCase(line, "endheader")) {
+        hint = fmt::format("line {} says {}: the marker is case-sensitive, write endheader", i + 1,
+                           Quote(line));
+        break;
+      }
+      const auto fields = SplitWhitespace(line);
+      if (!fields.empty() && fields[0] == "time") {
+        hint = fmt::format("line {} looks like the column names: put a line endheader before it",
+                           i + 1);
+        break;
+      }
+    }
+    Fail({.what = "missing endheader",
+          .where = Where(lines_.size() - 1),
+          .expected = "a line endheader closing the OpenSim header",
+          .got = fmt::format("end of file after {} lines", lines_.size()),
+          .hint = hint});
+  }
+
+  Header ReadCsvHeader() const {
+    Header h;
+    h.unit = options_.csv_angle_unit;
+    h.unit_source = fmt::format("GaitReadOptions::csv_angle_unit = {}",
+                                h.unit == AngleUnit::kDegrees ? "kDegrees" : "kRadians");
+    h.names_index = FirstNonBlank(0);
+    h.names = SplitCommas(lines_[h.names_index]);
+    return h;
+  }
+
+  // Which field holds each angle (time is always field 0); fills angle_field_, angle_order_.
+  void FindColumns(const Header& h) {
+    const std::size_t line = h.names_index;
+    if (h.names.empty() || h.names[0] != "time") {
+      const std::string_view first = h.names.empty() ? std::string_view() : h.names[0];
+      std::string hint = "the first column holds the sample times in seconds and is named time";
+      if (EqualsIgnoringCase(first, "time")) hint += "; names are case-sensitive";
+      if (first.starts_with('"')) hint += "; quoted names are not supported, remove the quotes";
+      double number = 0.0;
+      if (ParseNumber(first, number) == NumberStatus::kOk)
+        hint = fmt::format("line {} holds numbers: the column-name line is missing", line + 1);
+      if (format_ == Format::kCsv && h.names.size() == 1 &&
+          first.find('\t') != std::string_view::npos)
+        hint += "; this line has tabs but no commas: is it a .mot/.sto file?";
+      Fail({.what = "first column is not time",
+            .where = Where(line, 0),
+            .expected = "a column named time",
+            .got = Quote(first),
+            .hint = hint});
+    }
+    const auto angles = AngleColumns(options_.columns);
+    for (std::size_t a = 0; a < angles.size(); ++a) {
+      const std::string& name = *angles[a].name;
+      std::optional<std::size_t> found;
+      for (std::size_t c = 1; c < h.names.size(); ++c) {
+        if (h.names[c] != name) continue;
+        if (found) {
+          Fail({.what = fmt::format("column {} appears twice", name),
+                .where = Where(line, c),
+                .expected = "each column name once",
+                .got = fmt::format("columns {} and {}", *found + 1, c + 1),
+                .hint = "remove or rename one of them so the reader knows which to use"});
+        }
+        found = c;
+      }
+      if (!found) FailMissingColumn(h, name, angles[a].option);
+      angle_field_[a] = *found;
+    }
+    // Check a row left to right, so the first bad field is the one reported.
+    for (std::size_t a = 0; a < angle_order_.size(); ++a) angle_order_[a] = a;
+    std::sort(angle_order_.begin(), angle_order_.end(),
+              [&](std::size_t x, std::size_t y) { return angle_field_[x] < angle_field_[y]; });
+  }
+
+  [[noreturn]] void FailMissingColumn(const Header& h, const std::string& name,
+                                      const char* option) const {
+    std::string got;
+    std::size_t listed = 0;
+    for (; listed < h.names.size(); ++listed) {
+      const std::size_t extra = (listed ? 2 : 0) + h.names[listed].size();
+      if (got.size() + extra > kMaxColumnListChars) break;
+      if (listed) got += ", ";
+      got += h.names[listed];
+    }
+    if (listed < h.names.size()) got += fmt::format(", ... ({} columns)", h.names.size());
+    std::string hint =
+        fmt::format("set GaitReadOptions::columns.{} to the file's name for it", option);
+    for (const auto n : h.names) {
+      if (EqualsIgnoringCase(n, name)) {
+        hint = fmt::format("the file has {}; names are case-sensitive, or {}", Quote(n), hint);
+        break;
+      }
+    }
+    Fail({.what = fmt::format("missing column {}", name),
+          .where = Where(h.names_index),
+          .expected = fmt::format("a column named {}", name),
+          .got = got,
+          .hint = hint});
+  }
+
+  double ParseField(const Header& h, std::string_view field, std::size_t index,
+                    std::size_t column) const {
+    double value = 0.0;
+    switch (ParseNumber(field, value)) {
+      case NumberStatus::kOk:
+        return value;
+      case NumberStatus::kNotNumber: {
+        std::string hint = "the whole field must be one decimal number, without units or text";
+        if (field.empty()) hint = "a value is missing; fill the gap before reading";
+        if (field.find(',') != std::string_view::npos) hint = "write a decimal point, not a comma";
+        Fail({.what = fmt::format("non-numeric field in {}", ColumnLabel(h, column)),
+              .where = Where(index, column),
+              .expected = "a decimal number such as -12.5 or 1.25e-3",
+              .got = Quote(field),
+              .hint = hint});
+      }
+      case NumberStatus::kNotFinite:
+        Fail({.what = fmt::format("not a finite number in {}", ColumnLabel(h, column)),
+              .where = Where(index, column),
+              .expected = "a finite decimal number",
+              .got = Quote(field),
+              .hint = "gaps (marker dropouts) must be filled, e.g. interpolated, before reading; "
+                      "no sample is skipped"});
+      case NumberStatus::kOutOfRange:
+        Fail({.what = fmt::format("number out of range in {}", ColumnLabel(h, column)),
+              .where = Where(index, column),
+              .expected = "a number a double can hold",
+              .got = Quote(field),
+              .hint = "the value is corrupt or in the wrong unit"});
+    }
+    return value;  // unreachable: every status is handled above
+  }
+
+  void CheckAngle(const Header& h, std::string_view field, double value, std::size_t index,
+                  std::size_t column) const {
+    const bool degrees = h.unit == AngleUnit::kDegrees;
+    if (std::abs(value) <= (degrees ? kMaxAngleDeg : kMaxAngleRad)) return;
+    std::string hint;
+    if (degrees) {
+      hint = fmt::format(
+          "angles are read as degrees ({}); one beyond +-180 is wrapped or corrupt: "
+          "unwrap or repair it",
+          h.unit_source);
+    } else {
+      hint =
+          fmt::format("angles are read as radians ({}); if they are in degrees, {}", h.unit_source,
+                      format_ == Format::kOpenSim ? "the header must say inDegrees=yes"
+                                                  : "set csv_angle_unit = AngleUnit::kDegrees");
+    }
+    Fail({.what = fmt::format("angle out of range in {}", ColumnLabel(h, column)),
+          .where = Where(index, column),
+          .expected = degrees ? "an angle within +-180 degrees" : "an angle within +-pi radians",
+          .got = Quote(field),
+          .hint = hint});
+  }
+
+  GaitRecording ReadRows(const Header& h) const {
+    const std::size_t width = h.names.size();
+    const double to_rad = h.unit == AngleUnit::kDegrees ? kDegToRad : 1.0;
+    const auto angles = AngleColumns(options_.columns);
+    // Blank lines at the end are harmless; one inside the data is a row with no fields.
+    std::size_t end = lines_.size();
+    while (end > h.names_index + 1 && IsBlank(lines_[end - 1])) --end;
+
+    GaitRecording rec;
+    rec.time.reserve(end - h.names_index);
+    for (const auto& a : angles) (rec.*a.out).reserve(end - h.names_index);
+    std::string_view previous_time;
+    std::size_t previous_index = 0;
+    for (std::size_t i = h.names_index + 1; i < end; ++i) {
+      const auto fields = Split(lines_[i]);
+      const std::size_t count = IsBlank(lines_[i]) ? 0 : fields.size();
+      if (count < width) {
+        Fail({.what = "truncated row",
+              .where = Where(i, count),
+              .expected = fmt::format("{} fields, as in the column names on line {}", width,
+                                      h.names_index + 1),
+              .got = count == 0
+                         ? "a blank line"
+                         : fmt::format("{} fields, the last {}", count, Quote(fields[count - 1])),
+              .hint = fmt::format("{} onward is missing; the file may have been cut off",
+                                  ColumnLabel(h, count))});
+      }
+      if (count > width) {
+        Fail({.what = "extra fields",
+              .where = Where(i, width),
+              .expected = fmt::format("{} fields, as in the column names on line {}", width,
+                                      h.names_index + 1),
+              .got = fmt::format("{} fields, the first extra {}", count, Quote(fields[width])),
+              .hint =
+                  format_ == Format::kCsv
+                      ? "a trailing comma, a decimal comma or an unnamed column adds a field"
+                      : "a column name is missing from the column-name line, or rows were joined"});
+      }
+
+      const double t = ParseField(h, fields[0], i, 0);
+      if (!rec.time.empty() && !(t > rec.time.back())) {
+        const bool repeated = t == rec.time.back();
+        Fail({.what = repeated ? "time repeated" : "time goes backwards",
+              .where = Where(i, 0),
+              .expected =
+                  fmt::format("a time after {} (line {})", previous_time, previous_index + 1),
+              .got = Quote(fields[0]),
+              .hint = "samples must be in time order without duplicates; joined trials or a "
+                      "repeated row cause this"});
+      }
+      rec.time.push_back(t);
+      previous_time = fields[0];
+      previous_index = i;
+
+      for (const std::size_t a : angle_order_) {
+        const std::size_t c = angle_field_[a];
+        const double v = ParseField(h, fields[c], i, c);
+        CheckAngle(h, fields[c], v, i, c);
+        (rec.*angles[a].out).push_back(v * to_rad);
+      }
+    }
+    return rec;
+  }
+
+  void CheckLength(const GaitRecording& rec) const {
+    const int min_samples = std::max(options_.min_samples, kMinSamplesForRate);
+    if (rec.size() < min_samples) {
+      Fail({.what = "too few samples",
+            .where = path_,
+            .expected =
+                fmt::format("at least {} samples (GaitReadOptions::min_samples)", min_samples),
+            .got = fmt::format("{} sample{}", rec.size(), rec.size() == 1 ? "" : "s"),
+            .hint = "a gait cycle of human walking takes about a second; record a longer trial"});
+    }
+    if (rec.duration() < options_.min_duration_s) {
+      Fail({.what = "recording too short",
+            .where = path_,
+            .expected = fmt::format("at least {} s (GaitReadOptions::min_duration_s)",
+                                    options_.min_duration_s),
+            .got = fmt::format("{} s, from t = {} to {} s", rec.duration(), rec.time.front(),
+                               rec.time.back()),
+            .hint = "a gait cycle of human walking takes about a second; record a longer trial"});
+    }
+  }
+
+  std::string path_;
+  Format format_;
+  const GaitReadOptions& options_;
+  std::string text_;
+  std::vector<std::string_view> lines_;       // views into text_
+  std::array<std::size_t, 4> angle_field_{};  // field index of each AngleColumns() entry
+  std::array<std::size_t, 4> angle_order_{};  // AngleColumns() entries by field index
+};
+
+}  // namespace
+
+GaitRecording ReadGait(const std::string& path, const GaitReadOptions& options) {
+  const std::string ext = ToLower(std::filesystem::path(path).extension().string());
+  Format format;
+  if (ext == ".mot" || ext == ".sto") {
+    format = Format::kOpenSim;
+  } else if (ext == ".csv") {
+    format = Format::kCsv;
+  } else {
+    throw InputError({.what = "unknown gait file type",
+                      .where = path,
+                      .expected = "a .mot, .sto (OpenSim) or .csv file",
+                      .got = ext.empty() ? "no extension" : Quote(ext),
+                      .hint = "the extension picks the reader: .mot or .sto for OpenSim coordinate "
+                              "files, .csv for comma-separated values"});
+  }
+  return Reader(path, format, options).Read();
+}
+
+}  // namespace bipedgen::runtime

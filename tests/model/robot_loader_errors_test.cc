@@ -1,0 +1,342 @@
+// Malformed robots: each case copies the shipped URDF and role map into a temporary
+// folder with one defect written in, and requires an InputError that names the file,
+// the element and the offending value, with nothing printed.
+#include <console_bridge/console.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "model/input_error.h"
+#include "model/robot_loader.h"
+
+namespace bipedgen::model {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::HasSubstr;
+using testing::StartsWith;
+
+const std::string kSourceDir = BIPEDGEN_SOURCE_DIR;
+const std::string kDataDir = BIPEDGEN_TEST_DATA_DIR;
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void WriteText(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+enum class File { kUrdf, kRoles };
+
+// Replace the first `from` inside the element that starts with `element` (the whole
+// file when element is empty): `<joint name="L_knee"` ends at `</joint>`.
+struct Edit {
+  File file;
+  std::string element;
+  std::string from;
+  std::string to;
+};
+
+struct ErrorCase {
+  std::string name;
+  std::vector<Edit> edits;
+  File in;            // the file the error must name
+  std::string where;  // what `where` says after the file
+  std::string what;
+  std::string got;
+};
+
+void PrintTo(const ErrorCase& c, std::ostream* os) { *os << c.name; }
+
+// One folder per test and process, so parallel ctest runs do not meet.
+fs::path TestDir() {
+  const testing::TestInfo& t = *testing::UnitTest::GetInstance()->current_test_info();
+  std::string name =
+      "bipedgen_model_" + std::to_string(getpid()) + "_" + t.test_suite_name() + "_" + t.name();
+  for (char& c : name)
+    if (c == '/') c = '_';
+  return fs::path(testing::TempDir()) / name;
+}
+
+// A temporary folder per test with robot.urdf and robot.roles.json in it.
+class TempRobot {
+ public:
+  TempRobot()
+      : dir_(TestDir()),
+        urdf_(ReadText(kSourceDir + "/robots/trojnacki2011.urdf")),
+        roles_(ReadText(kSourceDir + "/robots/trojnacki2011.roles.json")) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  ~TempRobot() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  std::string UrdfPath() const { return (dir_ / "robot.urdf").string(); }
+  std::string RolesPath() const { return (dir_ / "robot.roles.json").string(); }
+  std::string Path(File f) const { return f == File::kUrdf ? UrdfPath() : RolesPath(); }
+
+  // False when `from` is not in the element: the fixture drifted from the case.
+  bool Apply(const Edit& e) {
+    std::string& text = e.file == File::kUrdf ? urdf_ : roles_;
+    std::size_t begin = 0, end = text.size();
+    if (!e.element.empty()) {
+      begin = text.find(e.element);
+      if (begin == std::string::npos) return false;
+      const std::string tag = e.element.substr(1, e.element.find(' ') - 1);
+      end = text.find("</" + tag + ">", begin);
+      if (end == std::string::npos) end = text.size();
+    }
+    const std::size_t at = text.find(e.from, begin);
+    if (at == std::string::npos || at + e.from.size() > end) return false;
+    text.replace(at, e.from.size(), e.to);
+    return true;
+  }
+
+  void Write() const {
+    WriteText(UrdfPath(), urdf_);
+    WriteText(RolesPath(), roles_);
+  }
+  void WriteUrdfOnly() const { WriteText(UrdfPath(), urdf_); }
+  const fs::path& dir() const { return dir_; }
+
+ private:
+  fs::path dir_;
+  std::string urdf_, roles_;
+};
+
+// Runs LoadRobot expecting an InputError; checks that nothing was printed and that
+// console_bridge got its handler and level back.
+InputError::Parts LoadExpectingError(const std::string& urdf, const std::string& roles = "") {
+  console_bridge::OutputHandler* const handler = console_bridge::getOutputHandler();
+  const console_bridge::LogLevel level = console_bridge::getLogLevel();
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  InputError::Parts parts;
+  bool threw = false;
+  try {
+    LoadRobot(urdf, roles);
+  } catch (const InputError& e) {
+    threw = true;
+    parts = e.parts();
+    EXPECT_THAT(std::string(e.what()), HasSubstr(parts.where));
+  }
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(console_bridge::getOutputHandler(), handler);
+  EXPECT_EQ(console_bridge::getLogLevel(), level);
+  EXPECT_TRUE(threw) << "LoadRobot(" << urdf << ") did not throw InputError";
+  return parts;
+}
+
+class LoadRobotRejects : public testing::TestWithParam<ErrorCase> {};
+
+TEST_P(LoadRobotRejects, Case) {
+  const ErrorCase& c = GetParam();
+  TempRobot robot;
+  for (const Edit& e : c.edits) ASSERT_TRUE(robot.Apply(e)) << "edit not applicable: " << e.from;
+  robot.Write();
+  const InputError::Parts p = LoadExpectingError(robot.UrdfPath());
+  EXPECT_THAT(p.where, StartsWith(robot.Path(c.in)));
+  EXPECT_THAT(p.where, HasSubstr(c.where));
+  EXPECT_THAT(p.what, HasSubstr(c.what));
+  EXPECT_THAT(p.got, HasSubstr(c.got));
+  EXPECT_FALSE(p.expected.empty());
+}
+
+Edit Urdf(std::string element, std::string from, std::string to) {
+  return {File::kUrdf, std::move(element), std::move(from), std::move(to)};
+}
+Edit Roles(std::string from, std::string to) {
+  return {File::kRoles, "", std::move(from), std::move(to)};
+}
+const std::string kLKnee = "<joint name=\"L_knee\"";
+const std::string kLFoot = "<link name=\"L_foot\">";
+
+// Each case: its name and edits, then the file, where, what and got the error must name.
+// clang-format off
+const ErrorCase kCases[] = {
+    // The role map.
+    {"MissingRoleKey", {Roles("\"knee\": \"L_knee\",", "")},
+     File::kRoles, ": key legs.left.knee", "missing key", "no such key"},
+    {"RoleNamesMissingJoint", {Roles("\"knee\": \"L_knee\"", "\"knee\": \"L_kne\"")},
+     File::kRoles, ": key legs.left.knee", "no such joint", "'L_kne'"},
+    {"JointUsedTwice", {Roles("\"hip_yaw\": \"R_hip_yaw\"", "\"hip_yaw\": \"L_hip_yaw\"")},
+     File::kRoles, ": key legs.right.hip_yaw", "two roles", "'L_hip_yaw'"},
+    {"UnknownRoleKey", {Roles("\"hip_pitch\":", "\"hip_pich\":")},
+     File::kRoles, ": key legs.left.hip_pich", "unknown key", "'hip_pich'"},
+    {"BodyLinkMissing", {Roles("\"body_link\": \"body\"", "\"body_link\": \"torso\"")},
+     File::kRoles, ": key body_link", "no such link", "'torso'"},
+    {"FootLinkNotChildOfAnkleRoll",
+     {Roles("\"foot_link\": \"L_foot\"", "\"foot_link\": \"L_ankle\"")},
+     File::kRoles, ": key legs.left.foot_link", "not the child", "'L_ankle'"},
+    {"SpringRangeEmpty", {Roles("\"h_max\": 0.049", "\"h_max\": 0.039")},
+     File::kRoles, ": key spring.h_max", "empty spring range", "0.039"},
+    {"NegativeSpringConstant", {Roles("\"k_S\": 300.0", "\"k_S\": -300.0")},
+     File::kRoles, ": key spring.k_S", "non-positive spring constant", "-300"},
+    {"SpringConstantNotANumber", {Roles("\"k_S\": 300.0", "\"k_S\": \"300\"")},
+     File::kRoles, ": key spring.k_S", "not a number", "\"300\""},
+    {"ZeroHmin", {Roles("\"h_min\": 0.039", "\"h_min\": 0")},
+     File::kRoles, ": key spring.h_min", "non-positive", "0"},
+    {"ZeroSpeedLimit",
+     {Roles("\"drive_speed_limit_deg_s\": 200.0", "\"drive_speed_limit_deg_s\": 0")},
+     File::kRoles, ": key drive_speed_limit_deg_s", "non-positive speed", "0"},
+    {"WrongFormatTag", {Roles("bipedgen-roles/1", "bipedgen-roles/2")},
+     File::kRoles, ": key format", "wrong format tag", "\"bipedgen-roles/2\""},
+    // The missing comma after line 3 is found at the key on line 4.
+    {"InvalidJson", {Roles("\"body_link\": \"body\",", "\"body_link\": \"body\"")},
+     File::kRoles, ":4:", "invalid JSON", "syntax error"},
+    {"NumberBeyondDouble",
+     {Roles("\"drive_speed_limit_deg_s\": 200.0", "\"drive_speed_limit_deg_s\": 1e999")},
+     File::kRoles, "", "invalid JSON", "1e999"},
+    {"RolesNotAnObject", {Roles("{", "[{"), Roles("\"drive_speed_limit_deg_s\": 200.0\n}",
+                                                  "\"drive_speed_limit_deg_s\": 200.0\n}]")},
+     File::kRoles, "", "not a role map", "array"},
+
+    // Joints.
+    {"PrismaticJoint", {Urdf(kLKnee, "type=\"revolute\"", "type=\"prismatic\"")},
+     File::kUrdf, ": joint 'L_knee'", "not revolute", "type=\"prismatic\""},
+    {"ContinuousJoint", {Urdf(kLKnee, "type=\"revolute\"", "type=\"continuous\"")},
+     File::kUrdf, ": joint 'L_knee'", "not revolute", "type=\"continuous\""},
+    {"PitchAxisReversed", {Urdf(kLKnee, "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 -1 0\"/>")},
+     File::kUrdf, ": joint 'L_knee'", "wrong axis", "xyz=\"0 -1 0\""},
+    {"PitchAxisIsX",
+     {Urdf("<joint name=\"L_hip_pitch\"", "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"1 0 0\"/>")},
+     File::kUrdf, ": joint 'L_hip_pitch'", "wrong axis", "xyz=\"1 0 0\""},
+    {"AxisNotUnit",
+     {Urdf("<joint name=\"R_ankle_pitch\"", "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 2 0\"/>")},
+     File::kUrdf, ": joint 'R_ankle_pitch'", "wrong axis", "xyz=\"0 2 0\""},
+    {"NonZeroRpy", {Urdf("<joint name=\"L_hip_pitch\"", "rpy=\"0 0 0\"", "rpy=\"0 0.25 0\"")},
+     File::kUrdf, ": joint 'L_hip_pitch'", "non-zero origin rpy", "rpy=\"0 0.25 0\""},
+    {"BrokenChain", {Urdf(kLKnee, "<parent link=\"L_thigh\"/>", "<parent link=\"L_hip_lower\"/>")},
+     File::kUrdf, ": joint 'L_knee'", "chain order", "parent link 'L_hip_lower'"},
+    {"RolesOutOfChainOrder", {Roles("\"hip_pitch\": \"L_hip_pitch\"", "\"hip_pitch\": \"L_knee\""),
+                              Roles("\"knee\": \"L_knee\"", "\"knee\": \"L_hip_pitch\"")},
+     File::kUrdf, ": joint 'L_knee'", "chain order", "parent link 'L_thigh'"},
+    {"ZeroLengthSegment", {Urdf(kLKnee, "xyz=\"0 0 -0.105\"", "xyz=\"0 0 0\"")},
+     File::kUrdf, ": joint 'L_knee'", "zero-length segment", "xyz=\"0 0 0\""},
+    {"InvertedLimits",
+     {Urdf(kLKnee, "lower=\"-0.1\" upper=\"2.2\"", "lower=\"2.2\" upper=\"-0.1\"")},
+     File::kUrdf, ": joint 'L_knee'", "inverted limits", "lower=\"2.2\" upper=\"-0.1\""},
+    {"ZeroVelocityLimit",
+     {Urdf("<joint name=\"R_hip_roll\"", "velocity=\"3.490658503988659\"", "velocity=\"0\"")},
+     File::kUrdf, ": joint 'R_hip_roll'", "velocity limit", "velocity=\"0\""},
+    {"ExtraMovableJoint",
+     {Urdf("", "</robot>",
+           "<link name=\"head\"/><joint name=\"neck\" type=\"revolute\"><parent link=\"body\"/>"
+           "<child link=\"head\"/><axis xyz=\"0 0 1\"/>"
+           "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>")},
+     File::kUrdf, ": joint 'neck'", "outside the two legs", "'neck'"},
+
+    // Links and masses.
+    {"LinkWithoutInertial", {Urdf("<link name=\"L_shin\">", "<inertial>", "<!--"),
+                             Urdf("<link name=\"L_shin\">", "</inertial>", "-->")},
+     File::kUrdf, ": link 'L_shin'", "no inertial", "no <inertial>"},
+    {"BodyWithoutInertial", {Urdf("<link name=\"body\">", "<inertial>", "<!--"),
+                             Urdf("<link name=\"body\">", "</inertial>", "-->")},
+     File::kUrdf, ": link 'body'", "no inertial", "no <inertial>"},
+    {"ZeroMass",
+     {Urdf("<link name=\"L_thigh\">", "<mass value=\"0.171\"/>", "<mass value=\"0\"/>")},
+     File::kUrdf, ": link 'L_thigh'", "zero mass", "0"},
+    {"NegativeMass",
+     {Urdf("<link name=\"R_shin\">", "<mass value=\"0.103\"/>", "<mass value=\"-0.103\"/>")},
+     File::kUrdf, ": link 'R_shin'", "negative mass", "-0.103"},
+    // urdfdom logs "not a float" and would go on with a mass of 0.
+    {"MassNotANumber",
+     {Urdf("<link name=\"L_ankle\">", "<mass value=\"0.092\"/>", "<mass value=\"nan\"/>")},
+     File::kUrdf, "", "urdfdom reported errors", "mass [nan] is not a float"},
+    {"MassOutsideTheModel",
+     {Urdf("", "</robot>",
+           "<link name=\"battery\"><inertial><mass value=\"0.2\"/>"
+           "<inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>"
+           "</inertial></link>"
+           "<joint name=\"battery_mount\" type=\"fixed\"><parent link=\"body\"/>"
+           "<child link=\"battery\"/></joint></robot>")},
+     File::kUrdf, ": link 'battery'", "mass outside the model", "0.2"},
+
+    // Feet.
+    {"FootBoxZeroWidth", {Urdf(kLFoot, "size=\"0.1 0.06 0.004\"", "size=\"0.1 0 0.004\"")},
+     File::kUrdf, ": link 'L_foot'", "no area", "size=\"0.1 0 0.004\""},
+    {"FootWithoutCollision", {Urdf("<link name=\"R_foot\">", "<collision>", "<!--"),
+                              Urdf("<link name=\"R_foot\">", "</collision>", "-->")},
+     File::kUrdf, ": link 'R_foot'", "no collision", "no <collision>"},
+    {"FootBoxRotated",
+     {Urdf(kLFoot, "xyz=\"0 0 -0.037\" rpy=\"0 0 0\"", "xyz=\"0 0 -0.037\" rpy=\"0 0 0.3\"")},
+     File::kUrdf, ": link 'L_foot'", "rotated", "rpy=\"0 0 0.3\""},
+    {"SoleAboveF", {Urdf(kLFoot, "xyz=\"0 0 -0.037\"", "xyz=\"0 0 0.01\"")},
+     File::kUrdf, ": link 'L_foot'", "sole not below F", "z=0.008"},
+
+    // urdfdom's own checks.
+    {"JointNamesMissingLink",
+     {Urdf(kLKnee, "<parent link=\"L_thigh\"/>", "<parent link=\"L_thigh_typo\"/>")},
+     File::kUrdf, "", "urdfdom rejected", "L_thigh_typo"},
+};
+// clang-format on
+
+INSTANTIATE_TEST_SUITE_P(Malformed, LoadRobotRejects, testing::ValuesIn(kCases),
+                         [](const testing::TestParamInfo<ErrorCase>& info) {
+                           return info.param.name;
+                         });
+
+TEST(LoadRobotFiles, MissingUrdf) {
+  const std::string path = "/nonexistent/bipedgen/robot.urdf";
+  const InputError::Parts p = LoadExpectingError(path);
+  EXPECT_EQ(p.where, path);
+  EXPECT_THAT(p.what, HasSubstr("URDF"));
+  EXPECT_EQ(p.got, "no such file");
+}
+
+TEST(LoadRobotFiles, MissingDefaultRoleMap) {
+  TempRobot robot;
+  robot.WriteUrdfOnly();
+  const InputError::Parts p = LoadExpectingError(robot.UrdfPath());
+  EXPECT_EQ(p.where, robot.RolesPath());
+  EXPECT_THAT(p.what, HasSubstr("role map"));
+  EXPECT_EQ(p.got, "no such file");
+}
+
+TEST(LoadRobotFiles, MissingExplicitRoleMap) {
+  TempRobot robot;
+  robot.Write();
+  const std::string roles = (robot.dir() / "other.roles.json").string();
+  const InputError::Parts p = LoadExpectingError(robot.UrdfPath(), roles);
+  EXPECT_EQ(p.where, roles);
+  EXPECT_EQ(p.got, "no such file");
+}
+
+TEST(LoadRobotFiles, DirectoryInsteadOfUrdf) {
+  TempRobot robot;
+  const InputError::Parts p = LoadExpectingError(robot.dir().string());
+  EXPECT_EQ(p.where, robot.dir().string());
+  EXPECT_EQ(p.got, "a directory");
+}
+
+TEST(LoadRobotFiles, UrdfThatIsNotXml) {
+  const std::string path = kDataDir + "/not_xml.urdf";
+  const InputError::Parts p = LoadExpectingError(path);
+  EXPECT_EQ(p.where, path);
+  EXPECT_THAT(p.what, HasSubstr("urdfdom rejected"));
+  EXPECT_FALSE(p.got.empty());
+}
+
+TEST(LoadRobotFiles, EmptyUrdf) {
+  TempRobot robot;
+  WriteText(robot.UrdfPath(), "");
+  const InputError::Parts p = LoadExpectingError(robot.UrdfPath());
+  EXPECT_EQ(p.where, robot.UrdfPath());
+  EXPECT_THAT(p.what, HasSubstr("urdfdom rejected"));
+}
+
+}  // namespace
+}  // namespace bipedgen::model
