@@ -1,7 +1,8 @@
 add_library(bipedgen_model
   input_error.cc
   robot_model.cc
-  robot_loader.cc)
+  robot_loader.cc
+  paper_parameters.cc)
 add_library(bipedgen::model ALIAS bipedgen_model)
 target_include_directories(bipedgen_model PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

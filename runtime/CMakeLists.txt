@@ -1,9 +1,14 @@
 add_library(bipedgen_runtime
-  gait_io.cc)
+  gait_io.cc
+  motion.cc
+  smoothing_spline.cc
+  phases.cc
+  sway.cc
+  analysis.cc)
 add_library(bipedgen::runtime ALIAS bipedgen_runtime)
 target_include_directories(bipedgen_runtime PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(bipedgen_runtime
-  PUBLIC bipedgen::model Eigen3::Eigen
+  PUBLIC bipedgen::model bipedgen::kernels Eigen3::Eigen
   PRIVATE fmt::fmt)
 bipedgen_target(bipedgen_runtime)

@@ -1,0 +1,60 @@
+#include <fmt/format.h>
+
+#include <cstdio>
+
+#include "app/commands.h"
+#include "app/output_files.h"
+#include "derive/biped/paper.h"
+#include "derive/generate.h"
+#include "model/robot_loader.h"
+
+namespace bipedgen::app {
+
+ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
+  const model::RobotModel robot = model::LoadRobot(common.robot, common.roles);
+  const biped::BipedDerivation derivation = biped::DeriveBiped(robot);
+  const derive::Generated gen = derive::EmitKernels(robot, derivation);
+
+  if (options.check) {
+    const derive::Staleness s = derive::CompareWithFolder(gen, common.out);
+    if (!s.stale()) {
+      if (!common.quiet) std::printf("generated/ is up to date: %zu files in %s\n", gen.files.size(), common.out.c_str());
+      return ExitCode::kOk;
+    }
+    std::fprintf(stderr, "bipedgen: %s is stale against the derivation for %s\n", common.out.c_str(),
+                 common.robot.c_str());
+    for (const auto& f : s.missing) std::fprintf(stderr, "  missing:   %s\n", f.c_str());
+    for (const auto& f : s.differing) std::fprintf(stderr, "  differs:   %s\n", f.c_str());
+    for (const auto& f : s.extra) std::fprintf(stderr, "  not made by the derivation: %s\n", f.c_str());
+    std::fprintf(stderr, "  hint: run 'bipedgen derive --out %s' and commit the result\n", common.out.c_str());
+    return ExitCode::kStale;
+  }
+
+  OutputSet out(common.out, {robot.urdf_path, robot.roles_path});
+  for (const derive::GeneratedFile& f : gen.files) out.Add(f.path, f.content);
+  out.Commit();
+  if (!options.compare_paper.empty()) {
+    const biped::PaperComparison cmp = biped::ComparePaper(derivation, robot, {});
+    const std::filesystem::path target(options.compare_paper);
+    OutputSet doc(target.parent_path().empty() ? "." : target.parent_path(), {robot.urdf_path, robot.roles_path});
+    doc.Add(target.filename().string(), cmp.markdown);
+    doc.Commit();
+    if (!common.quiet) {
+      int disagreements = 0;
+      for (const auto& r : cmp.rows) disagreements += r.agrees ? 0 : 1;
+      std::printf("compared %zu printed equations with the derivation: %d disagree; wrote %s\n", cmp.rows.size(),
+                  disagreements, options.compare_paper.c_str());
+    }
+  }
+  if (!common.quiet) {
+    std::printf("derived and emitted %zu kernels for %s (emission %.1f ms)\n", gen.kernels.size(), robot.name.c_str(),
+                gen.emit_seconds * 1e3);
+    for (const derive::KernelSummary& k : gen.kernels)
+      std::printf("  %-22s %3d outputs %5d arithmetic ops %3d divisions %4d temporaries\n", k.name.c_str(), k.outputs,
+                  k.ops.total_arithmetic(), k.divisions, k.temporaries);
+    std::printf("wrote  %zu files to %s\n", gen.files.size(), common.out.c_str());
+  }
+  return ExitCode::kOk;
+}
+
+}  // namespace bipedgen::app

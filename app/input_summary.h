@@ -1,0 +1,20 @@
+// A summary of the validated inputs: what was loaded, in numbers a person can
+// check against the robot file and the recording.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "model/robot_model.h"
+#include "runtime/gait_io.h"
+
+namespace bipedgen::app {
+
+nlohmann::ordered_json SummariseRobot(const model::RobotModel& robot);
+nlohmann::ordered_json SummariseGait(const runtime::GaitRecording& gait);
+
+// A few lines for the terminal.
+std::string FormatInputSummary(const model::RobotModel& robot, const runtime::GaitRecording& gait);
+
+}  // namespace bipedgen::app

@@ -1,0 +1,140 @@
+#include "derive/biped/derivation.h"
+
+#include <string>
+
+#include "derive/biped/dynamics.h"
+#include "derive/symbolic/differentiate.h"
+#include "derive/symbolic/substitute.h"
+
+namespace bipedgen::biped {
+namespace {
+
+using model::Side;
+
+// Applies one shared-memo time derivative to a list of points.
+template <std::size_t N>
+std::array<Vec3<Expr>, N> Rates(const std::array<Vec3<Expr>, N>& points, const symbolic::RateMap& rates) {
+  std::vector<Expr> flat;
+  for (const Vec3<Expr>& p : points) flat.insert(flat.end(), {p.x, p.y, p.z});
+  const std::vector<Expr> d = symbolic::TimeDerivative(flat, rates);
+  std::array<Vec3<Expr>, N> out;
+  for (std::size_t i = 0; i < N; ++i) out[i] = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
+  return out;
+}
+
+}  // namespace
+
+BipedSymbols BipedSymbols::Make() {
+  BipedSymbols s;
+  const char* legs = "LR";
+  for (int j = 0; j < 2; ++j)
+    for (int k = 0; k < kJoints; ++k) {
+      const std::string suffix = std::string(1, legs[j]) + std::to_string(k + 1);
+      const int i = j * kJoints + k;
+      s.q[i] = Expr::Symbol("th" + suffix);
+      s.qd[i] = Expr::Symbol("thd" + suffix);
+      s.qdd[i] = Expr::Symbol("thdd" + suffix);
+      s.dq[i] = Expr::Symbol("dth" + suffix);
+      s.dqd[i] = Expr::Symbol("dthd" + suffix);
+      s.dqdd[i] = Expr::Symbol("dthdd" + suffix);
+      s.rates[s.q[i]] = s.qd[i];
+      s.rates[s.qd[i]] = s.qdd[i];
+    }
+  for (int p = 0; p < kNumParams; ++p) s.params[p] = Expr::Symbol(ParameterTable()[p].name);
+  return s;
+}
+
+BipedDerivation DeriveBiped(const model::RobotModel& robot) {
+  BipedDerivation d;
+  d.symbols = BipedSymbols::Make();
+  d.parameters = ReadParameters(robot);
+  const BipedSymbols& s = d.symbols;
+  d.geometry = MakeGeometry<Expr>(d.parameters.map, std::span<const Expr>(s.params));
+  const BipedGeometry<Expr>& g = d.geometry;
+
+  // Kinematics (eq. 2) and its chain-rule rates: velocities and accelerations
+  // are total time derivatives with q -> qd -> qdd, i.e. J qd and J qdd + dJ/dt qd.
+  for (int j = 0; j < 2; ++j) {
+    std::array<Expr, kJoints> th;
+    for (int k = 0; k < kJoints; ++k) th[k] = s.q[j * kJoints + k];
+    d.points[j] = LegForwardKinematics(g.legs[j], th);
+    std::array<Vec3<Expr>, kJoints + 1> pts;
+    for (int k = 0; k < kJoints; ++k) pts[k] = d.points[j].com[k];
+    pts[kJoints] = d.points[j].F();
+    const auto vel = Rates(pts, s.rates);
+    const auto acc = Rates(vel, s.rates);
+    for (int k = 0; k < kJoints; ++k) {
+      d.com_velocity[j][k] = vel[k];
+      d.com_acceleration[j][k] = acc[k];
+    }
+    d.F_velocity[j] = vel[kJoints];
+    d.F_acceleration[j] = acc[kJoints];
+  }
+
+  // CG (eq. 4), and its velocity and acceleration relative to R.
+  Vec3<Expr> mr = g.body_mass * g.body_com, mv, ma;
+  for (int j = 0; j < 2; ++j)
+    for (int k = 0; k < kJoints; ++k) {
+      const Expr& m = g.legs[j].mass[k];
+      mr += m * d.points[j].com[k];
+      mv += m * d.com_velocity[j][k];
+      ma += m * d.com_acceleration[j][k];
+    }
+  const Expr inv_m = Expr(1.0) / g.total_mass;
+  d.r_cg = inv_m * mr;
+  d.v_cg_rel = inv_m * mv;
+  d.a_cg_rel = inv_m * ma;
+
+  d.double_support = DeriveDoubleSupport();
+  const DoubleSupportStage& stage = d.double_support.stage;
+
+  for (int s1 = 0; s1 < 2; ++s1) {
+    const int s2 = 1 - s1;
+    SupportQuantities& sq = d.support[s1];
+    sq.s1 = static_cast<Side>(s1);
+    // Section 4.5: F_s1 does not move in O and R does not rotate, so R moves
+    // opposite to F_s1's motion relative to R.
+    const Vec3<Expr> zero{};
+    sq.a_R = zero - d.F_acceleration[s1];
+    const Vec3<Expr> v_R = zero - d.F_velocity[s1];
+    sq.v_cg = v_R + d.v_cg_rel;
+    sq.a_cg = sq.a_R + d.a_cg_rel;
+    sq.Oz_R = g.h6 - d.points[s1].F().z;
+    sq.zdd_cg_minus_gZ = sq.a_cg.z - g.gZ;
+    sq.vertical_load = g.total_mass * sq.zdd_cg_minus_gZ;
+
+    // (eq. 5): the body at R and every segment, with absolute accelerations.
+    std::vector<PointMassState<Expr>> masses;
+    masses.push_back({g.body_mass, g.body_com, sq.a_R});
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < kJoints; ++k)
+        masses.push_back({g.legs[j].mass[k], d.points[j].com[k], sq.a_R + d.com_acceleration[j][k]});
+    sq.zmp5 = ZmpFromPointMasses(masses, sq.Oz_R, g.gZ, sq.vertical_load);
+    sq.zmp6 = ZmpFromCg(d.r_cg, sq.a_cg, sq.Oz_R + d.r_cg.z, sq.zdd_cg_minus_gZ);
+    sq.single_support_reaction = SingleSupportReaction(g.total_mass, sq.a_cg, g.gZ);
+
+    // The staged double support, its stage symbols bound to this support's values.
+    symbolic::SubstitutionMap bind;
+    bind[stage.x_zmp] = sq.zmp5[0];
+    bind[stage.y_zmp] = sq.zmp5[1];
+    bind[stage.xdd] = sq.a_cg.x;
+    bind[stage.ydd] = sq.a_cg.y;
+    bind[stage.zdd] = sq.a_cg.z;
+    bind[stage.x_cg] = d.r_cg.x;
+    bind[stage.y_cg] = d.r_cg.y;
+    const std::array<int, 2> legs = {s1, s2};
+    for (int k = 0; k < 2; ++k) {
+      bind[stage.xF[k]] = d.points[legs[k]].F().x;
+      bind[stage.yF[k]] = d.points[legs[k]].F().y;
+      bind[stage.zF[k]] = d.points[legs[k]].F().z;
+    }
+    bind[stage.m] = g.total_mass;
+    bind[stage.gZ] = g.gZ;
+    bind[stage.h6] = g.h6;
+    // The stage's divisors must be the very nodes the kernels audit.
+    sq.double_support = Compose(d.double_support, bind);
+  }
+  return d;
+}
+
+}  // namespace bipedgen::biped

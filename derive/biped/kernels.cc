@@ -1,0 +1,284 @@
+#include "derive/biped/kernels.h"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+#include <unordered_set>
+
+#include "derive/symbolic/differentiate.h"
+#include "derive/biped/dynamics.h"
+#include "derive/symbolic/zero_test.h"
+
+namespace bipedgen::biped {
+namespace {
+
+using model::Side;
+using symbolic::DivisionReason;
+using symbolic::KernelArgument;
+using symbolic::KernelOutput;
+using symbolic::KernelSpec;
+
+constexpr const char* kGenerator = "bipedgen derive";
+
+const char* LegName(int j) { return j == 0 ? "L" : "R"; }
+const char* SupportName(Side s1) { return s1 == Side::kLeft ? "Left" : "Right"; }
+
+KernelArgument Argument(const std::string& name, const std::array<Expr, kQ>& symbols, const std::string& doc) {
+  KernelArgument a{name, {symbols.begin(), symbols.end()}, {}, doc};
+  for (const Expr& e : symbols) a.element_names.emplace_back(e.symbol_name());
+  return a;
+}
+
+KernelArgument ParamsArgument(const BipedSymbols& s) {
+  KernelArgument a{"params", {s.params.begin(), s.params.end()}, {}, ""};
+  std::string doc = "robot parameters:";
+  for (const ParameterInfo& p : ParameterTable()) {
+    a.element_names.push_back(p.name);
+    doc += fmt::format(" {} [{}]", p.name, p.unit);
+  }
+  a.doc = doc + " (layout and defaults: bipedgen::kernels::kParameterNames / kDefaultParameters)";
+  return a;
+}
+
+std::vector<KernelArgument> StateArguments(const BipedSymbols& s) {
+  return {Argument("q", s.q, "joint angles thL1..thL6, thR1..thR6 [rad]"),
+          Argument("qd", s.qd, "joint speeds [rad/s]"),
+          Argument("qdd", s.qdd, "joint accelerations [rad/s^2]"),
+          ParamsArgument(s)};
+}
+
+void AddVec(std::vector<KernelOutput>& out, const std::string& name, const Vec3<Expr>& v, const std::string& doc) {
+  out.push_back({name + "_x", v.x, doc + ", x"});
+  out.push_back({name + "_y", v.y, doc + ", y"});
+  out.push_back({name + "_z", v.z, doc + ", z"});
+}
+
+// The 25 outputs of the benchmark's core kernel.
+std::vector<KernelOutput> CoreOutputs(const BipedDerivation& d, const SupportQuantities& sq) {
+  std::vector<KernelOutput> out;
+  for (int j = 0; j < 2; ++j)
+    AddVec(out, fmt::format("F_{}", LegName(j)), d.points[j].F(), fmt::format("F_{} in R [m] (eq. 2)", LegName(j)));
+  for (int j = 0; j < 2; ++j)
+    AddVec(out, fmt::format("S_{}", LegName(j)), d.points[j].S, fmt::format("sole point S_{} in R [m]", LegName(j)));
+  AddVec(out, "CG", d.r_cg, "CG in R [m] (eq. 4)");
+  AddVec(out, "vCG", sq.v_cg, "CG absolute velocity [m/s]");
+  AddVec(out, "aCG", sq.a_cg, "CG absolute acceleration [m/s^2]");
+  out.push_back({"ZMP6_x", sq.zmp6[0], "ZMP from the CG in R, x [m] (eq. 6)"});
+  out.push_back({"ZMP6_y", sq.zmp6[1], "ZMP from the CG in R, y [m] (eq. 6)"});
+  out.push_back({"ZMP5_x", sq.zmp5[0], "ZMP from all point masses in R, x [m] (eq. 5)"});
+  out.push_back({"ZMP5_y", sq.zmp5[1], "ZMP from all point masses in R, y [m] (eq. 5)"});
+  return out;
+}
+
+// The 12 double-support outputs of the full kernel, per leg L, R.
+std::vector<KernelOutput> DoubleSupportOutputs(const SupportQuantities& sq) {
+  const DoubleSupportSolution& ds = sq.double_support;
+  const int s1 = static_cast<int>(sq.s1);
+  const auto leg = [s1](int j) { return j == s1 ? 0 : 1; };  // L/R -> s1/s2 index
+  std::vector<KernelOutput> out;
+  for (int j = 0; j < 2; ++j)
+    out.push_back({fmt::format("RZ_{}", LegName(j)), ds.RZ[leg(j)], "double support: vertical reaction [N] (eq. 16)"});
+  for (int j = 0; j < 2; ++j)
+    out.push_back({fmt::format("RX_{}", LegName(j)), ds.RX[leg(j)], "double support: reaction along x [N] (eq. 17)"});
+  for (int j = 0; j < 2; ++j)
+    out.push_back({fmt::format("RY_{}", LegName(j)), ds.RY[leg(j)], "double support: reaction along y [N] (eq. 17)"});
+  for (int j = 0; j < 2; ++j)
+    out.push_back({fmt::format("dx_{}", LegName(j)), ds.dx[leg(j)],
+                   "double support: contact point x - x_F [m] (eq. 20a); 0 where the load is below threshold"});
+  for (int j = 0; j < 2; ++j)
+    out.push_back({fmt::format("dy_{}", LegName(j)), ds.dy[leg(j)],
+                   "double support: contact point y - y_F [m] (eq. 20b, derived); 0 where the load is below threshold"});
+  for (int j = 0; j < 2; ++j)
+    out.push_back({fmt::format("mu_{}", LegName(j)), ds.mu, "least friction coefficient (eq. 22)"});
+  return out;
+}
+
+// Finds every divisor in the outputs and states why it cannot vanish: each is
+// proved to be one of the audited quantities, or the kernel is not emitted.
+void AuditDivisions(const BipedDerivation& d, const SupportQuantities& sq, KernelSpec& spec) {
+  std::vector<Expr> stack;
+  std::unordered_set<Expr> seen;
+  for (const KernelOutput& o : spec.outputs) stack.push_back(o.value);
+  std::vector<Expr> divisors;
+  while (!stack.empty()) {
+    const Expr e = stack.back();
+    stack.pop_back();
+    if (!seen.insert(e).second) continue;
+    if (e.kind() == symbolic::Kind::kPow && e.exponent() < 0 && !e.args()[0].is_constant())
+      divisors.push_back(e.args()[0]);
+    for (const Expr& a : e.args()) stack.push_back(a);
+  }
+  const Expr separation = d.points[0].F().y - d.points[1].F().y;
+  const std::string domain = fmt::format(
+      "valid domain: zdd_CG - g_Z >= {} |g_Z|, |y_FL - y_FR| >= {} m; masses > 0 (checked when the robot is loaded)",
+      kMinVerticalLoadFraction, kMinFootSeparation);
+  for (const Expr& x : divisors) {
+    DivisionReason r;
+    if (x == d.geometry.total_mass) {
+      r = {DivisionReason::Kind::kBounded, "total mass m = m0 + 2 (m1 + ... + m6) > 0: every mass is positive"};
+    } else if (x == sq.vertical_load) {
+      r = {DivisionReason::Kind::kBounded,
+           fmt::format("m (zdd_CG - g_Z) >= {} m |g_Z| on the valid domain (the robot is not falling)",
+                       kMinVerticalLoadFraction)};
+    } else if (x == sq.zdd_cg_minus_gZ) {
+      r = {DivisionReason::Kind::kBounded,
+           fmt::format("zdd_CG - g_Z >= {} |g_Z| on the valid domain", kMinVerticalLoadFraction)};
+    } else if (x.kind() == symbolic::Kind::kSelect && x.args()[2].is_constant() && !x.args()[2].IsZero()) {
+      r = {DivisionReason::Kind::kGuarded,
+           fmt::format("select(R_Zk > {} N, R_Zk, 1): a foot's load below threshold divides by 1 and the "
+                       "contact offset is reported as 0 with its flag cleared",
+                       kContactLoadThreshold)};
+    } else if (symbolic::TestZero(x - separation).identically_zero ||
+               symbolic::TestZero(x + separation).identically_zero) {
+      r = {DivisionReason::Kind::kBounded,
+           fmt::format("lateral separation of the feet |y_Fs1 - y_Fs2| >= {} m on the valid domain (eq. 16)",
+                       kMinFootSeparation)};
+    } else {
+      throw std::logic_error("kernel " + spec.name + ": division by an unaudited quantity " + x.ToString());
+    }
+    r.text += "; " + domain;
+    spec.denominators[x] = r;
+  }
+}
+
+KernelSpec Spec(const BipedDerivation& d, const std::string& name, const std::string& doc,
+                std::vector<KernelArgument> args, std::vector<KernelOutput> outputs, const SupportQuantities& sq) {
+  KernelSpec spec;
+  spec.name = name;
+  spec.doc = doc;
+  spec.arguments = std::move(args);
+  spec.outputs = std::move(outputs);
+  spec.generator = kGenerator;
+  AuditDivisions(d, sq, spec);
+  return spec;
+}
+
+std::string SupportDoc(Side s1) {
+  return fmt::format("The {} foot stands still in O (s1 = {}); R moves opposite to F_{}'s motion relative to R.",
+                     s1 == Side::kLeft ? "left" : "right", s1 == Side::kLeft ? "L" : "R",
+                     s1 == Side::kLeft ? "L" : "R");
+}
+
+KernelSpec BalanceKernelSpec(const BipedDerivation& d, Side s1) {
+  const SupportQuantities& sq = d.support[static_cast<int>(s1)];
+  std::vector<KernelOutput> out = CoreOutputs(d, sq);
+  for (KernelOutput& o : DoubleSupportOutputs(sq)) out.push_back(std::move(o));
+  AddVec(out, "RSS", sq.single_support_reaction, "single support: reaction on the standing leg, at the ZMP [N] (eq. 10-11)");
+  const DoubleSupportSolution& ds = sq.double_support;
+  const int i1 = static_cast<int>(s1);
+  const auto leg = [i1](int j) { return j == i1 ? 0 : 1; };
+  for (int j = 0; j < 2; ++j)
+    out.push_back({fmt::format("RZdx_{}", LegName(j)), ds.x_moment[leg(j)],
+                   "double support: moment form R_Z dx [N m] (eq. 18-20a), exact at zero load"});
+  for (int j = 0; j < 2; ++j)
+    out.push_back({fmt::format("RZdy_{}", LegName(j)), ds.y_moment[leg(j)],
+                   "double support: moment form R_Z dy [N m] (eq. 20b derived), exact at zero load"});
+  for (int j = 0; j < 2; ++j)
+    out.push_back({fmt::format("contact_ok_{}", LegName(j)), ds.contact_ok[leg(j)],
+                   fmt::format("1 where RZ > {} N (dx, dy valid), else 0", kContactLoadThreshold)});
+  out.push_back({"Oz_R", sq.Oz_R, "height of R above the ground, h6 - z_Fs1 [m]"});
+  return Spec(d, fmt::format("Balance{}", SupportName(s1)),
+              "Everything the runtime needs per sample: the core and full outputs, the single-support reaction, "
+              "the moment forms and contact flags of double support, the height of R. " + SupportDoc(s1),
+              StateArguments(d.symbols), std::move(out), sq);
+}
+
+KernelSpec NewtonEulerKernelSpec(const BipedDerivation& d, Side s1) {
+  const SupportQuantities& sq = d.support[static_cast<int>(s1)];
+  const BipedSymbols& s = d.symbols;
+  std::array<Expr, 6> reaction, contact;
+  std::array<std::string, 6> rnames, cnames;
+  for (int j = 0; j < 2; ++j)
+    for (int c = 0; c < 3; ++c) {
+      rnames[3 * j + c] = fmt::format("R{}_{}", "XYZ"[c], LegName(j));
+      cnames[3 * j + c] = fmt::format("c{}_{}", "xyz"[c], LegName(j));
+      reaction[3 * j + c] = Expr::Symbol(rnames[3 * j + c]);
+      contact[3 * j + c] = Expr::Symbol(cnames[3 * j + c]);
+    }
+  std::vector<KernelArgument> args = StateArguments(s);
+  args.push_back({"reactions", {reaction.begin(), reaction.end()}, {rnames.begin(), rnames.end()},
+                  "reactions on the legs R_L, R_R (positive up) [N]"});
+  args.push_back({"contacts", {contact.begin(), contact.end()}, {cnames.begin(), cnames.end()},
+                  "contact points of R_L, R_R in R [m]"});
+  const Vec3<Expr> rl{reaction[0], reaction[1], reaction[2]}, rr{reaction[3], reaction[4], reaction[5]};
+  const Vec3<Expr> cl{contact[0], contact[1], contact[2]}, cr{contact[3], contact[4], contact[5]};
+  const BipedGeometry<Expr>& g = d.geometry;
+  std::vector<KernelOutput> out;
+  AddVec(out, "force", ForceResidual(g.total_mass, sq.a_cg, g.gZ, rl, rr),
+         "(eq. 7) m a_CG - (R_L + R_R) - m g [N]: zero when the forces balance");
+  AddVec(out, "moment", MomentResidual(g.total_mass, d.r_cg, g.gZ, cl, rl, cr, rr),
+         "(eq. 9) sum r_k x R_k + r_CG x m g about R [N m]: zero when the static moments balance");
+  return Spec(d, fmt::format("NewtonEuler{}", SupportName(s1)),
+              "Newton-Euler residuals (eq. 7, 9) of given reactions and contact points. " + SupportDoc(s1),
+              std::move(args), std::move(out), sq);
+}
+
+// Along the sway (eq. 3: th2L = th2R = th2, th6j = -th2j), a change of a sway
+// parameter moves (th2, th2d, th2dd) by dsway; the roll joints move by
+// +dsway (hip) and -dsway (ankle) on both legs.
+KernelSpec SensitivityKernelSpec(const BipedDerivation& d, Side s1) {
+  const SupportQuantities& sq = d.support[static_cast<int>(s1)];
+  const BipedSymbols& s = d.symbols;
+  std::vector<KernelArgument> args = StateArguments(s);
+  const std::array<Expr, 3> dsway = {Expr::Symbol("dth2"), Expr::Symbol("dth2d"), Expr::Symbol("dth2dd")};
+  args.push_back({"dsway", {dsway.begin(), dsway.end()}, {"dth2", "dth2d", "dth2dd"},
+                  "change of the sway angle th2 and its rates per unit of a sway parameter"});
+  const std::vector<std::pair<std::string, Expr>> values = {
+      {"ZMP5_x", sq.zmp5[0]},        {"ZMP5_y", sq.zmp5[1]},        {"ZMP6_x", sq.zmp6[0]},
+      {"ZMP6_y", sq.zmp6[1]},        {"S_L_x", d.points[0].S.x},    {"S_L_y", d.points[0].S.y},
+      {"S_R_x", d.points[1].S.x},    {"S_R_y", d.points[1].S.y}};
+  std::vector<Expr> vars, dirs, fs;
+  for (int leg = 0; leg < 2; ++leg) {
+    const int hip = leg * kJoints + 1, ankle = leg * kJoints + 5;
+    const std::array<const std::array<Expr, kQ>*, 3> levels = {&s.q, &s.qd, &s.qdd};
+    for (int level = 0; level < 3; ++level) {
+      vars.insert(vars.end(), {(*levels[level])[hip], (*levels[level])[ankle]});
+      dirs.insert(dirs.end(), {dsway[level], -dsway[level]});
+    }
+  }
+  for (const auto& [n, e] : values) fs.push_back(e);
+  const std::vector<Expr> dfs = symbolic::DirectionalDerivative(fs, vars, dirs);
+  std::vector<KernelOutput> out;
+  for (const auto& [n, e] : values) out.push_back({n, e, n + " in R [m]"});
+  for (std::size_t i = 0; i < values.size(); ++i)
+    out.push_back({"d" + values[i].first, dfs[i], "derivative of " + values[i].first + " along dsway [m per unit]"});
+  return Spec(d, fmt::format("ZmpSensitivity{}", SupportName(s1)),
+              "ZMP (eq. 5, 6) and sole points with their exact derivatives along the sway (eq. 3): with dsway = "
+              "d(th2, th2d, th2dd)/dp of a sway parameter p it gives dZMP/dp and dS/dp. " +
+                  SupportDoc(s1),
+              std::move(args), std::move(out), sq);
+}
+
+}  // namespace
+
+KernelSpec CoreKernelSpec(const BipedDerivation& d, Side s1) {
+  const SupportQuantities& sq = d.support[static_cast<int>(s1)];
+  return Spec(d, fmt::format("Core{}", SupportName(s1)),
+              "The benchmark's core kernel (../shared/BENCHMARK.md): F and S points, CG position, absolute "
+              "velocity and acceleration, ZMP by eq. (6) and (5). " + SupportDoc(s1),
+              StateArguments(d.symbols), CoreOutputs(d, sq), sq);
+}
+
+KernelSpec FullKernelSpec(const BipedDerivation& d, Side s1) {
+  const SupportQuantities& sq = d.support[static_cast<int>(s1)];
+  std::vector<KernelOutput> out = CoreOutputs(d, sq);
+  for (KernelOutput& o : DoubleSupportOutputs(sq)) out.push_back(std::move(o));
+  return Spec(d, fmt::format("Full{}", SupportName(s1)),
+              "The benchmark's full kernel: core plus the double-support distribution (eq. 16, 17, 20a, 20b "
+              "derived, 22), reactions positive up. " + SupportDoc(s1),
+              StateArguments(d.symbols), std::move(out), sq);
+}
+
+std::vector<KernelSpec> BuildKernelSpecs(const BipedDerivation& d) {
+  std::vector<KernelSpec> specs;
+  for (Side s1 : {Side::kLeft, Side::kRight}) {
+    specs.push_back(CoreKernelSpec(d, s1));
+    specs.push_back(FullKernelSpec(d, s1));
+    specs.push_back(BalanceKernelSpec(d, s1));
+    specs.push_back(NewtonEulerKernelSpec(d, s1));
+    specs.push_back(SensitivityKernelSpec(d, s1));
+  }
+  return specs;
+}
+
+}  // namespace bipedgen::biped

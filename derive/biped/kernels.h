@@ -1,0 +1,28 @@
+// The kernels bipedgen emits into generated/, as specifications for the
+// engine's emitter: inputs, outputs and the audit of every division.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "derive/biped/derivation.h"
+#include "derive/symbolic/kernel.h"
+
+namespace bipedgen::biped {
+
+// The valid domain the bounded denominators rely on (stated in each manifest;
+// the runtime checks every sample against it and flags those outside).
+inline constexpr double kMinFootSeparation = 0.02;    // |y_Fs1 - y_Fs2| [m]
+inline constexpr double kMinVerticalLoadFraction = 0.2;  // (zdd_CG - g_Z) / |g_Z|
+
+// Every kernel, in emission order: core and full (the benchmark kernels of
+// ../shared/BENCHMARK.md), balance (what the runtime evaluates per sample),
+// Newton-Euler residuals, ZMP sensitivities for the optimizer, the spring.
+// For each support leg where it matters (suffix Left / Right: s1).
+std::vector<symbolic::KernelSpec> BuildKernelSpecs(const BipedDerivation& d);
+
+// Only the two kernels of one support leg that BENCHMARK.md defines.
+symbolic::KernelSpec CoreKernelSpec(const BipedDerivation& d, model::Side s1);
+symbolic::KernelSpec FullKernelSpec(const BipedDerivation& d, model::Side s1);
+
+}  // namespace bipedgen::biped

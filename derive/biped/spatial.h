@@ -1,0 +1,74 @@
+// Small 3-vectors and rotations over any scalar: double evaluates, Expr derives.
+// Written once (Eigen/CppAD style) so every derivation has a numeric twin.
+#pragma once
+
+#include <array>
+#include <cmath>
+
+namespace bipedgen::biped {
+
+template <typename T>
+struct Vec3 {
+  T x{}, y{}, z{};
+
+  friend Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+  friend Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+  friend Vec3 operator*(const T& s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
+  Vec3& operator+=(const Vec3& b) {
+    x += b.x;
+    y += b.y;
+    z += b.z;
+    return *this;
+  }
+};
+
+template <typename T>
+Vec3<T> Cross(const Vec3<T>& a, const Vec3<T>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+// Row-major 3x3 rotation; columns are the rotated frame's axes.
+template <typename T>
+struct Rot3 {
+  std::array<std::array<T, 3>, 3> m{};
+
+  static Rot3 Identity() {
+    Rot3 r;
+    r.m[0][0] = T(1.0);
+    r.m[1][1] = T(1.0);
+    r.m[2][2] = T(1.0);
+    r.m[0][1] = r.m[0][2] = r.m[1][0] = r.m[1][2] = r.m[2][0] = r.m[2][1] = T(0.0);
+    return r;
+  }
+
+  Vec3<T> operator*(const Vec3<T>& v) const {
+    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+            m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+  }
+};
+
+enum class Axis3 { kX, kY, kZ };
+
+// R * Rot_axis(angle), touching only the two columns the rotation mixes, so a
+// symbolic chain stays as small as the hand-written eq. (2).
+template <typename T>
+Rot3<T> RotateAbout(const Rot3<T>& r, Axis3 axis, const T& angle) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(angle);
+  const T s = sin(angle);
+  // Columns (a, b) rotate as a' = c a + s b, b' = -s a + c b for the pairs
+  // x: (y, z), y: (z, x), z: (x, y) — right-handed elementary rotations.
+  int a = 1, b = 2;
+  if (axis == Axis3::kY) a = 2, b = 0;
+  if (axis == Axis3::kZ) a = 0, b = 1;
+  Rot3<T> out = r;
+  for (int i = 0; i < 3; ++i) {
+    out.m[i][a] = c * r.m[i][a] + s * r.m[i][b];
+    out.m[i][b] = c * r.m[i][b] - s * r.m[i][a];
+  }
+  return out;
+}
+
+}  // namespace bipedgen::biped

@@ -1,0 +1,51 @@
+// The derive tool: from a robot description to the files of generated/, and
+// the check that a generated/ folder is what the derivation gives.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "derive/biped/derivation.h"
+#include "derive/symbolic/kernel.h"
+#include "model/robot_model.h"
+
+namespace bipedgen::derive {
+
+struct GeneratedFile {
+  std::string path;  // relative to the generated folder
+  std::string content;
+};
+
+struct KernelSummary {
+  std::string name;
+  int outputs = 0;
+  int temporaries = 0;
+  symbolic::OpCounts ops;
+  int divisions = 0;
+};
+
+struct Generated {
+  std::vector<GeneratedFile> files;  // sorted by path
+  std::vector<KernelSummary> kernels;
+  double derive_seconds = 0.0;  // derivation of every expression
+  double emit_seconds = 0.0;    // scheduling, CSE and printing of every kernel
+};
+
+// Derives every kernel for the robot and renders generated/'s files:
+// per kernel a header, a source and a manifest; an umbrella header with the
+// parameter layout and the robot's defaults; the folder's CMakeLists.txt.
+// Deterministic: the same robot gives the same bytes.
+Generated GenerateKernels(const model::RobotModel& robot);
+// The same from a derivation already made (derive_seconds is then 0).
+Generated EmitKernels(const model::RobotModel& robot, const biped::BipedDerivation& derivation);
+
+struct Staleness {
+  std::vector<std::string> missing;    // in the derivation, not on disk
+  std::vector<std::string> differing;  // on disk with other content
+  std::vector<std::string> extra;      // on disk, not in the derivation
+  bool stale() const { return !missing.empty() || !differing.empty() || !extra.empty(); }
+};
+Staleness CompareWithFolder(const Generated& generated, const std::filesystem::path& folder);
+
+}  // namespace bipedgen::derive

@@ -1,0 +1,15 @@
+# bipedgen::symbolic: the expression engine (docs/symbolic.md). Standard
+# library and fmt only.
+add_library(bipedgen_symbolic
+  expr.cc
+  differentiate.cc
+  substitute.cc
+  evaluate.cc
+  kernel.cc
+  zero_test.cc
+  solve.cc)
+add_library(bipedgen::symbolic ALIAS bipedgen_symbolic)
+target_include_directories(bipedgen_symbolic PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(bipedgen_symbolic PRIVATE fmt::fmt)
+bipedgen_target(bipedgen_symbolic)

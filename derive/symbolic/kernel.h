@@ -1,0 +1,163 @@
+// Scheduling, common-subexpression elimination and C++ emission of kernels
+// (in the manner of CasADi's code generator): the outputs' DAG is flattened
+// into an ordered instruction list, and the code is printed from that list.
+//
+// Schedule:
+//   * every node is lowered once (CSE through interning), and the instruction
+//     list is value-numbered, so an operation on the same operands is computed
+//     once (e.g. sin(x) and cos(x) each once, x*x shared by x^2 and x^3);
+//   * integer powers become multiplications by repeated squaring (x^3 -> t*x
+//     with t = x*x), x^-n becomes 1/(x^n); a product with negative powers is one
+//     division a*b/(c*d); a sum's negative terms are subtractions; -x is a
+//     negation; a negative coefficient c*m is printed as a multiplication by c;
+//     terms of one sum sharing a coefficient magnitude are summed before one
+//     multiplication (0.4*a - 0.4*b -> 0.4*(a - b));
+//   * dead instructions are removed, temporaries numbered in program order.
+// Determinism: the order never depends on node ids (i.e. on construction
+// order). Each node gets a structural rank (by height, kind, constant value,
+// symbol name, exponent and its children's ranks); operands of + and * and the
+// traversal of children follow ranks, outputs are visited in spec order. The
+// same spec therefore gives byte-identical text in every process.
+//
+// Division audit: every division's denominator is a product of bases b^k (the
+// bases of the negative powers). Emit requires an entry in
+// KernelSpec::denominators either for the whole denominator expression or for
+// every base, and throws std::invalid_argument naming the first unaudited one.
+//
+// Errors: malformed specs (non-identifier names, a symbol used by an output
+// but not an element of any argument, a symbol in two arguments, element_names
+// of the wrong size) throw std::invalid_argument.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "derive/symbolic/expr.h"
+
+namespace bipedgen::symbolic {
+
+// Becomes the parameter `const Scalar* name`; element i is symbols[i].
+// element_names is empty (elements then named by their symbols) or one per symbol.
+struct KernelArgument {
+  std::string name;
+  std::vector<Expr> symbols;
+  std::vector<std::string> element_names;
+  std::string doc;
+};
+
+// All outputs go into one `Scalar* out` array, in order.
+struct KernelOutput {
+  std::string name;
+  Expr value;
+  std::string doc;
+};
+
+// Why a denominator cannot vanish.
+struct DivisionReason {
+  enum class Kind {
+    kBounded,   // bounded away from zero on the documented domain
+    kGuarded,   // a select guards the quotient where it vanishes
+    kConstant,  // constant by construction
+  } kind;
+  std::string text;
+};
+
+std::string_view DivisionReasonName(DivisionReason::Kind kind);  // "bounded", ...
+
+struct KernelSpec {
+  std::string name;  // C++ identifier, e.g. "ZmpLeftSupport"
+  std::string ns = "bipedgen::kernels";
+  std::string doc;  // one paragraph, goes into the header comment
+  std::vector<KernelArgument> arguments;
+  std::vector<KernelOutput> outputs;
+  // denominator expression (or base) -> reason; see "Division audit" above.
+  std::unordered_map<Expr, DivisionReason> denominators;
+  std::string generator;   // e.g. "bipedgen derive", for the banner
+  std::string regenerate;  // command for the banner; defaults to generator
+};
+
+enum class OpCode : std::uint8_t { kAdd, kSub, kMul, kDiv, kNeg, kSin, kCos, kSqrt, kAbs, kLess, kSelect };
+
+std::string_view OpCodeName(OpCode op);
+int OperandCount(OpCode op);
+
+struct Operand {
+  enum class Kind : std::uint8_t { kTemporary, kInput, kConstant } kind = Kind::kConstant;
+  int index = 0;    // temporary number, or argument index for inputs
+  int element = 0;  // element within the argument (inputs)
+  double value = 0.0;  // constants
+  bool operator==(const Operand&) const = default;
+};
+
+// result = op(operands[0..OperandCount(op))). kLess gives 1 or 0; kSelect is
+// operands[0] != 0 ? operands[1] : operands[2].
+struct Instruction {
+  OpCode op;
+  std::array<Operand, 3> operands;
+  int result;  // temporary number (== position in the program)
+};
+
+// A scheduled division: instruction `instruction` divides by `denominator`,
+// the product of factors[i]^powers[i].
+struct Division {
+  int instruction;
+  Expr denominator;
+  std::vector<Expr> factors;
+  std::vector<int> powers;
+};
+
+struct OpCounts {
+  int add = 0, sub = 0, mul = 0, div = 0, neg = 0, sin = 0, cos = 0, sqrt = 0, abs = 0, select = 0,
+      compare = 0;
+  int total_arithmetic() const { return add + sub + mul + div + neg; }  // + - * / neg
+  bool operator==(const OpCounts&) const = default;
+};
+
+struct Program {
+  std::vector<Instruction> instructions;
+  std::vector<Operand> outputs;  // one per KernelSpec output
+  std::vector<int> argument_sizes;
+  std::vector<Division> divisions;
+  OpCounts ops;
+  int temporaries = 0;
+};
+
+// Flattens the outputs' DAG into an ordered instruction list: each shared node
+// once, dead code removed, deterministic structural topological order.
+Program Schedule(const KernelSpec& spec);
+
+// Runs a program on argument values (arguments[i].size() must equal
+// argument_sizes[i], else std::invalid_argument). Returns the outputs.
+std::vector<double> Interpret(const Program& program, std::span<const std::vector<double>> arguments);
+
+struct EmittedKernel {
+  std::string header;
+  std::string source;  // empty for header_only_template
+  std::string manifest_json;
+  OpCounts ops;
+  int temporaries = 0;
+  std::string header_name;  // snake_case file names, e.g. "zmp_left_support.h"
+  std::string source_name;
+};
+
+struct EmitOptions {
+  bool header_only_template = false;  // template <typename Scalar> in the header instead of double in .h/.cc
+  std::string include_prefix = "generated/";  // how the .cc includes its header
+};
+
+// Schedules and prints the kernel. Throws std::invalid_argument for an
+// unaudited division (naming the denominator) or a malformed spec.
+EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options = {});
+
+// "ZmpLeftSupport" -> "zmp_left_support".
+std::string SnakeCase(std::string_view name);
+// Shortest round-trip text of v, always with '.' or an exponent ("2.0").
+std::string FormatDouble(double v);
+// FNV-1a 64-bit hash of text.
+std::uint64_t Fnv1a64(std::string_view text);
+
+}  // namespace bipedgen::symbolic

@@ -1,0 +1,230 @@
+#include "runtime/analysis.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "generated/biped_kernels.h"
+#include "model/input_error.h"
+#include "model/paper_parameters.h"
+
+namespace bipedgen::runtime {
+namespace {
+
+namespace k = bipedgen::kernels;
+using model::JointRole;
+using model::Side;
+
+constexpr int kHipRoll = static_cast<int>(JointRole::kHipRoll);
+constexpr int kAnkleRoll = static_cast<int>(JointRole::kAnkleRoll);
+
+// th2L = th2R = th2 and th6j = -th2j (eq. 3), added to the recorded joints.
+void AddSway(const SwayValue& s, double* q, double* qd, double* qdd) noexcept {
+  for (int leg = 0; leg < 2; ++leg) {
+    const int roll = leg * model::kJointsPerLeg + kHipRoll, ankle = leg * model::kJointsPerLeg + kAnkleRoll;
+    q[roll] += s.q;
+    qd[roll] += s.qd;
+    qdd[roll] += s.qdd;
+    q[ankle] -= s.q;
+    qd[ankle] -= s.qd;
+    qdd[ankle] -= s.qdd;
+  }
+}
+
+Point3 At(const double* out, int i) { return {out[i], out[i + 1], out[i + 2]}; }
+
+double Cross(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+}  // namespace
+
+GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options) {
+  if (options.oversample < 1)
+    throw InputError({.what = "invalid oversampling",
+                      .where = "analysis options",
+                      .expected = "at least 1 analysis sample per recorded sample",
+                      .got = fmt::format("{}", options.oversample),
+                      .hint = "use 1 for the recorded sample times"});
+  GaitPlan plan;
+  const model::LegModel& left = robot.leg(Side::kLeft);
+  plan.params = model::PaperParameters(robot);
+  plan.total_mass = robot.TotalMass();
+  plan.foot_length = left.foot.length_x;
+  plan.foot_width = left.foot.width_y;
+  plan.spring = robot.spring;
+  plan.drive_speed_limit = robot.drive_speed_limit;
+  plan.hip_roll_lower = std::max(robot.joint(Side::kLeft, JointRole::kHipRoll).lower,
+                                 robot.joint(Side::kRight, JointRole::kHipRoll).lower);
+  plan.hip_roll_upper = std::min(robot.joint(Side::kLeft, JointRole::kHipRoll).upper,
+                                 robot.joint(Side::kRight, JointRole::kHipRoll).upper);
+  plan.ankle_roll_lower = std::max(robot.joint(Side::kLeft, JointRole::kAnkleRoll).lower,
+                                   robot.joint(Side::kRight, JointRole::kAnkleRoll).lower);
+  plan.ankle_roll_upper = std::min(robot.joint(Side::kLeft, JointRole::kAnkleRoll).upper,
+                                   robot.joint(Side::kRight, JointRole::kAnkleRoll).upper);
+
+  TimeScaleOptions ts = options.time_scale;
+  if (ts.speed_limit <= 0.0) ts.speed_limit = robot.drive_speed_limit;
+  plan.joints = BuildJointTrajectories(Retarget(gait), ts);
+
+  const double dt = plan.joints.scale.seconds_per_sample / options.oversample;
+  const int n = (gait.size() - 1) * options.oversample + 1;
+  plan.t.resize(n);
+  for (int i = 0; i < n; ++i) plan.t[i] = std::min(plan.joints.t_end, i * dt);
+
+  // Phases of the recorded motion, from the F points' heights in R.
+  std::vector<double> zL(n), zR(n);
+  double q[kJointCount], qd[kJointCount], qdd[kJointCount], out[k::BalanceOut::kCount];
+  for (int i = 0; i < n; ++i) {
+    plan.joints.Evaluate(plan.t[i], q, qd, qdd);
+    k::BalanceLeft(q, qd, qdd, plan.params.data(), out);
+    zL[i] = out[k::BalanceOut::kF_L_z];
+    zR[i] = out[k::BalanceOut::kF_R_z];
+  }
+  plan.phases = DetectPhases(plan.t, zL, zR, robot.spring.h_max - robot.spring.h_min);
+  const std::vector<SwayEvent> events = plan.phases.SwayEvents();
+  plan.sway = Sway::Build(events);
+  return plan;
+}
+
+PolygonMargin SupportMargin(const Vec2& p, const std::array<Point3, 2>& soles, bool left, bool right, double length,
+                            double width) noexcept {
+  std::array<Vec2, 8> pts;
+  int n = 0;
+  for (int j = 0; j < 2; ++j) {
+    if (!(j == 0 ? left : right)) continue;
+    for (const double sx : {-0.5, 0.5})
+      for (const double sy : {-0.5, 0.5}) pts[n++] = {soles[j].x + sx * length, soles[j].y + sy * width};
+  }
+  PolygonMargin m;
+  if (n == 0) return {-1.0, -1.0, -1.0};
+  // Convex hull, counter-clockwise (Andrew's monotone chain).
+  // Insertion sort by (x, y): at most 8 points.
+  for (int i = 1; i < n; ++i)
+    for (int j = i; j > 0 && (pts[j].x < pts[j - 1].x || (pts[j].x == pts[j - 1].x && pts[j].y < pts[j - 1].y)); --j)
+      std::swap(pts[j], pts[j - 1]);
+  std::array<Vec2, 16> hull;
+  int h = 0;
+  for (int i = 0; i < n; ++i) {
+    while (h >= 2 && Cross(hull[h - 2], hull[h - 1], pts[i]) <= 0) --h;
+    hull[h++] = pts[i];
+  }
+  for (int i = n - 2, lower = h + 1; i >= 0; --i) {
+    while (h >= lower && Cross(hull[h - 2], hull[h - 1], pts[i]) <= 0) --h;
+    hull[h++] = pts[i];
+  }
+  --h;  // the last point repeats the first
+  double max_out = -1e300, min_seg = 1e300;
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (int i = 0; i < h; ++i) {
+    const Vec2 a = hull[i], b = hull[(i + 1) % h];
+    xmin = std::min(xmin, a.x), xmax = std::max(xmax, a.x), ymin = std::min(ymin, a.y), ymax = std::max(ymax, a.y);
+    const double ex = b.x - a.x, ey = b.y - a.y, len = std::hypot(ex, ey);
+    const double outward = (ex * (p.y - a.y) - ey * (p.x - a.x)) / len;  // > 0 right of a->b: outside a CCW hull
+    max_out = std::max(max_out, -outward);
+    const double u = std::clamp(((p.x - a.x) * ex + (p.y - a.y) * ey) / (len * len), 0.0, 1.0);
+    min_seg = std::min(min_seg, std::hypot(p.x - (a.x + u * ex), p.y - (a.y + u * ey)));
+  }
+  m.signed_distance = max_out <= 0.0 ? -max_out : -min_seg;
+  m.lateral = std::min(p.y - ymin, ymax - p.y);
+  m.sagittal = std::min(p.x - xmin, xmax - p.x);
+  return m;
+}
+
+void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Workspace& ws) noexcept {
+  using Out = k::BalanceOut;
+  const double* params = plan.params.data();
+  const double h6 = params[model::kH6], gZ = params[model::kGZ], m = plan.total_mass;
+  double out[Out::kCount];
+  Point3 O_Fs1{};
+  int prev_support = -1;
+  for (std::size_t i = 0; i < plan.t.size(); ++i) {
+    SampleResult& r = ws.samples[i];
+    const PhaseSample& ph = plan.phases.samples[i];
+    r.t = plan.t[i];
+    plan.joints.Evaluate(r.t, r.q.data(), r.qd.data(), r.qdd.data());
+    AddSway(plan.sway.Evaluate(r.t, sway), r.q.data(), r.qd.data(), r.qdd.data());
+    r.support = static_cast<int>(ph.support);
+    r.contact = {ph.contact_left, ph.contact_right};
+    r.double_support = ph.double_support();
+    (r.support == 0 ? k::BalanceLeft : k::BalanceRight)(r.q.data(), r.qd.data(), r.qdd.data(), params, out);
+
+    r.F = {At(out, Out::kF_L_x), At(out, Out::kF_R_x)};
+    r.S = {At(out, Out::kS_L_x), At(out, Out::kS_R_x)};
+    r.cg = At(out, Out::kCG_x);
+    r.v_cg = At(out, Out::kvCG_x);
+    r.a_cg = At(out, Out::kaCG_x);
+    r.zmp5 = {out[Out::kZMP5_x], out[Out::kZMP5_y]};
+    r.zmp6 = {out[Out::kZMP6_x], out[Out::kZMP6_y]};
+    const double Oz_R = out[Out::kOz_R];
+
+    // World frame (section 4.5): the standing foot keeps its place in O; at a
+    // change of support the new standing foot keeps the place it has then.
+    const Point3& Fs1 = r.F[r.support];
+    if (prev_support < 0) {
+      O_Fs1 = {Fs1.x, Fs1.y, h6};
+    } else if (r.support != prev_support) {
+      const Point3& Fold = r.F[prev_support];
+      const Point3 O_R{O_Fs1.x - Fold.x, O_Fs1.y - Fold.y, O_Fs1.z - Fold.z};
+      O_Fs1 = {O_R.x + Fs1.x, O_R.y + Fs1.y, O_R.z + Fs1.z};
+    }
+    prev_support = r.support;
+    r.O_R = {O_Fs1.x - Fs1.x, O_Fs1.y - Fs1.y, O_Fs1.z - Fs1.z};
+    for (int j = 0; j < 2; ++j) r.O_F[j] = {r.O_R.x + r.F[j].x, r.O_R.y + r.F[j].y, r.O_R.z + r.F[j].z};
+    r.O_cg = {r.O_R.x + r.cg.x, r.O_R.y + r.cg.y, r.O_R.z + r.cg.z};
+    r.O_zmp5 = {r.O_R.x + r.zmp5.x, r.O_R.y + r.zmp5.y, r.O_R.z - Oz_R};
+    r.O_zmp6 = {r.O_R.x + r.zmp6.x, r.O_R.y + r.zmp6.y, r.O_R.z - Oz_R};
+
+    const Vec2& zmp = form == ZmpForm::kPointMasses ? r.zmp5 : r.zmp6;
+    const PolygonMargin pm = SupportMargin(zmp, r.S, r.double_support || r.support == 0,
+                                           r.double_support || r.support == 1, plan.foot_length, plan.foot_width);
+    r.margin = pm.signed_distance;
+    r.margin_lateral = pm.lateral;
+    r.margin_sagittal = pm.sagittal;
+
+    // Reactions: (10-11) in single support, at the ZMP of (5); (16-20) in double support.
+    for (int j = 0; j < 2; ++j) {
+      r.reaction[j] = {};
+      r.contact_point[j] = {r.S[j].x, r.S[j].y, r.F[j].z - h6};
+      r.reaction_moment_x[j] = r.reaction_moment_y[j] = 0.0;
+      r.contact_point_valid[j] = false;
+      r.mu[j] = 0.0;
+    }
+    if (r.double_support) {
+      for (int j = 0; j < 2; ++j) {
+        r.reaction[j] = {out[Out::kRX_L + j], out[Out::kRY_L + j], out[Out::kRZ_L + j]};
+        r.reaction_moment_x[j] = out[Out::kRZdx_L + j];
+        r.reaction_moment_y[j] = out[Out::kRZdy_L + j];
+        r.contact_point_valid[j] = out[Out::kcontact_ok_L + j] != 0.0;
+        r.contact_point[j] = {r.F[j].x + out[Out::kdx_L + j], r.F[j].y + out[Out::kdy_L + j], r.F[j].z - h6};
+        r.mu[j] = out[Out::kmu_L + j];
+      }
+    } else {
+      const int s1 = r.support;
+      r.reaction[s1] = At(out, Out::kRSS_x);
+      r.contact_point[s1] = {r.zmp5.x, r.zmp5.y, -Oz_R};
+      r.contact_point_valid[s1] = true;
+      r.mu[s1] = out[Out::kmu_L + s1];
+    }
+
+    // The foot spring (eq. 21): the standing foot fully compressed at h_min,
+    // the other at h_min plus its F point's height above the standing one.
+    const model::SpringModel& sp = plan.spring;
+    for (int j = 0; j < 2; ++j) {
+      const double h = std::min(sp.h_max, sp.h_min + (r.F[j].z - Fs1.z));
+      if (j == r.support) r.spring[j] = r.reaction[j].z - params[model::kM6] * gZ;
+      else if (h >= sp.h_max) r.spring[j] = 0.0;
+      else r.spring[j] = sp.k_S * (sp.h_max - h);
+    }
+
+    const double fx = m * r.a_cg.x - r.reaction[0].x - r.reaction[1].x;
+    const double fy = m * r.a_cg.y - r.reaction[0].y - r.reaction[1].y;
+    const double fz = m * (r.a_cg.z - gZ) - r.reaction[0].z - r.reaction[1].z;
+    r.force_residual = std::sqrt(fx * fx + fy * fy + fz * fz);
+    r.in_domain = r.a_cg.z - gZ >= k::kMinVerticalLoadFraction * std::abs(gZ) &&
+                  std::abs(r.F[0].y - r.F[1].y) >= k::kMinFootSeparation;
+  }
+}
+
+}  // namespace bipedgen::runtime

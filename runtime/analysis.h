@@ -1,0 +1,96 @@
+// The paper's pipeline (sections 4 and 5) on the generated kernels: from a
+// recorded gait to the robot's balanced motion, ZMP and ground forces, sample
+// by sample. Pinocchio style: a GaitPlan (fixed once: trajectories, phases,
+// sway timing) and a Workspace that holds every buffer, so Analyze allocates
+// nothing.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "model/paper_parameters.h"
+#include "model/robot_model.h"
+#include "runtime/gait_io.h"
+#include "runtime/motion.h"
+#include "runtime/phases.h"
+#include "runtime/sway.h"
+
+namespace bipedgen::runtime {
+
+enum class ZmpForm { kPointMasses /* eq. 5 */, kCgOnly /* eq. 6 */ };
+
+struct PlanOptions {
+  TimeScaleOptions time_scale;  // speed_limit 0: the robot file's drive limit
+  int oversample = 1;           // analysis samples per recorded sample interval
+};
+
+// What stays fixed while the sway is tuned.
+struct GaitPlan {
+  model::ParameterVector params{};  // the kernels' parameters: the robot's values
+  double total_mass = 0.0;
+  double foot_length = 0.0, foot_width = 0.0;  // sole rectangle [m]
+  model::SpringModel spring;
+  double drive_speed_limit = 0.0;                  // [rad/s]
+  double hip_roll_lower = 0, hip_roll_upper = 0;   // th2 limits [rad] (both legs)
+  double ankle_roll_lower = 0, ankle_roll_upper = 0;  // th6 limits
+  JointTrajectories joints;  // recorded joints in robot time (th2 = th6 = 0)
+  std::vector<double> t;     // analysis sample times [s]
+  Phases phases;             // from the recorded motion; the sway keeps z_FL - z_FR's sign (th2L = th2R)
+  Sway sway;
+};
+
+// Throws InputError for a robot or recording the method cannot balance (no
+// double support, no step, too short).
+GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options);
+
+struct Vec2 {
+  double x = 0, y = 0;
+};
+struct Point3 {
+  double x = 0, y = 0, z = 0;
+};
+
+// One sample: positions in R unless named O; reactions on the legs, positive up.
+struct SampleResult {
+  double t = 0;
+  int support = 0;  // s1: 0 left, 1 right
+  bool double_support = false;
+  std::array<bool, 2> contact{};
+  std::array<double, kJointCount> q{}, qd{}, qdd{};
+  std::array<Point3, 2> F, S;  // F and sole points of L, R
+  Point3 cg, v_cg, a_cg;       // CG in R; absolute velocity and acceleration
+  Vec2 zmp5, zmp6;             // in R
+  Point3 O_R, O_cg, O_zmp5, O_zmp6;
+  std::array<Point3, 2> O_F;
+  // ZMP (the chosen form) against the support polygon: signed distance to its
+  // edge (positive inside), and the lateral and sagittal parts.
+  double margin = 0, margin_lateral = 0, margin_sagittal = 0;
+  std::array<Point3, 2> reaction;  // on L, R [N]
+  std::array<Point3, 2> contact_point;  // in R; for a foot off the ground: its sole point
+  std::array<double, 2> reaction_moment_x{}, reaction_moment_y{};  // R_Z dx, R_Z dy (double support)
+  std::array<bool, 2> contact_point_valid{};  // false where the load is below the kernels' threshold
+  std::array<double, 2> spring{};             // (eq. 21) [N]
+  std::array<double, 2> mu{};                 // (eq. 22), 0 for a foot off the ground
+  bool in_domain = true;  // zdd_CG - g_Z and the feet's separation within the kernels' bounds
+  double force_residual = 0;   // |(eq. 7)| of the reported reactions [N]
+};
+
+struct Workspace {
+  std::vector<SampleResult> samples;
+  explicit Workspace(const GaitPlan& plan) : samples(plan.t.size()) {}
+};
+
+// Runs every sample for the given sway. No allocation: every buffer is in ws.
+void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Workspace& ws) noexcept;
+
+// Support polygon: the standing foot, or in double support the convex hull of
+// both soles; the signed distance of p to its edge and the lateral and
+// sagittal parts (distances to its y and x extent).
+struct PolygonMargin {
+  double signed_distance = 0, lateral = 0, sagittal = 0;
+};
+PolygonMargin SupportMargin(const Vec2& p, const std::array<Point3, 2>& soles, bool left, bool right,
+                            double length, double width) noexcept;
+
+}  // namespace bipedgen::runtime

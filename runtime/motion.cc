@@ -1,0 +1,141 @@
+#include "runtime/motion.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <string>
+
+#include "model/input_error.h"
+
+namespace bipedgen::runtime {
+namespace {
+
+using model::JointRole;
+using model::Side;
+
+void CheckSeriesLength(std::size_t expected, std::size_t got, const std::string& where,
+                       const char* hint) {
+  if (expected == got) return;
+  throw InputError({.what = "angle series length differs from the time series",
+                    .where = where,
+                    .expected = fmt::format("{} samples, one per time", expected),
+                    .got = fmt::format("{} samples", got),
+                    .hint = hint});
+}
+
+void CheckPositive(double value, const char* name, const char* hint) {
+  if (std::isfinite(value) && value > 0.0) return;
+  throw InputError({.what = fmt::format("invalid {}", name),
+                    .where = "BuildJointTrajectories",
+                    .expected = fmt::format("{} > 0 and finite", name),
+                    .got = fmt::format("{} = {}", name, value),
+                    .hint = hint});
+}
+
+}  // namespace
+
+RecordedJoints Retarget(const GaitRecording& gait) {
+  const std::size_t n = gait.time.size();
+  const char* hint = "ReadGait returns consistent recordings; check a recording built by hand";
+  CheckSeriesLength(n, gait.hip_flexion_left.size(), "Retarget, hip_flexion_left", hint);
+  CheckSeriesLength(n, gait.hip_flexion_right.size(), "Retarget, hip_flexion_right", hint);
+  CheckSeriesLength(n, gait.knee_angle_left.size(), "Retarget, knee_angle_left", hint);
+  CheckSeriesLength(n, gait.knee_angle_right.size(), "Retarget, knee_angle_right", hint);
+
+  RecordedJoints out;
+  out.time = gait.time;
+  for (auto& q : out.q) q.assign(n, 0.0);
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    const auto& hip = side == Side::kLeft ? gait.hip_flexion_left : gait.hip_flexion_right;
+    const auto& knee = side == Side::kLeft ? gait.knee_angle_left : gait.knee_angle_right;
+    auto& th3 = out.q[JointIndex(side, JointRole::kHipPitch)];
+    auto& th4 = out.q[JointIndex(side, JointRole::kKnee)];
+    auto& th5 = out.q[JointIndex(side, JointRole::kAnklePitch)];
+    for (std::size_t i = 0; i < n; ++i) {
+      const double phi3 = hip[i];
+      const double phi4 = hip[i] + knee[i];  // OpenSim's knee_angle is relative to the thigh
+      th3[i] = -phi3;
+      th4[i] = phi3 - phi4;
+      th5[i] = -th3[i] - th4[i];
+    }
+  }
+  return out;
+}
+
+void JointTrajectories::Evaluate(double t, double* q, double* qd, double* qdd) const noexcept {
+  for (int j = 0; j < kJointCount; ++j) {
+    const SmoothingSpline::Value v = joint[j].Evaluate(t);
+    q[j] = v.q;
+    qd[j] = v.qd;
+    qdd[j] = v.qdd;
+  }
+}
+
+JointTrajectories BuildJointTrajectories(const RecordedJoints& joints,
+                                         const TimeScaleOptions& options) {
+  const std::size_t n = joints.time.size();
+  for (int j = 0; j < kJointCount; ++j) {
+    CheckSeriesLength(n, joints.q[j].size(), fmt::format("BuildJointTrajectories, joint {}", j),
+                      "Retarget fills every joint, the zero joints too");
+  }
+  if (!std::isfinite(options.smoothing_rms) || options.smoothing_rms < 0.0) {
+    throw InputError(
+        {.what = "invalid smoothing target",
+         .where = "BuildJointTrajectories",
+         .expected = "smoothing_rms >= 0 and finite [rad]",
+         .got = fmt::format("smoothing_rms = {}", options.smoothing_rms),
+         .hint = "0 interpolates the recorded angles; kDefaultSmoothingRms is 0.1 deg"});
+  }
+  if (options.mode == TimeScaleMode::kFixedPerSample) {
+    CheckPositive(options.seconds_per_sample, "seconds_per_sample",
+                  "the paper uses 0.08 s per recorded sample");
+  } else {
+    CheckPositive(options.speed_limit, "speed_limit",
+                  "set it to the robot's drive_speed_limit [rad/s] (drive_speed_limit_deg_s in "
+                  "the robot's role file)");
+  }
+
+  // Smoothing in recorded time: the residual target does not depend on the time
+  // axis, and the scale is only known once the smoothed peak speed is.
+  const std::span<const double> t(joints.time);
+  std::array<SmoothingSpline, kJointCount> recorded;
+  for (int j = 0; j < kJointCount; ++j) {
+    recorded[j] = SmoothingSpline::FitToResidual(t, joints.q[j], options.smoothing_rms);
+  }
+
+  const double duration = recorded[0].t_last() - recorded[0].t_first();
+  const double rate = static_cast<double>(n - 1) / duration;
+  double factor = 1.0;
+  if (options.mode == TimeScaleMode::kFixedPerSample) {
+    factor = options.seconds_per_sample * rate;
+  } else {
+    double peak = 0.0;
+    for (const auto& s : recorded) peak = std::max(peak, s.MaxAbsSpeed().speed);
+    factor = std::max(1.0, peak / options.speed_limit);
+  }
+
+  JointTrajectories out;
+  out.scale.mode = options.mode;
+  out.scale.factor = factor;
+  out.scale.seconds_per_sample = factor / rate;
+  out.t_begin = 0.0;
+  out.t_end = factor * duration;
+  for (int j = 0; j < kJointCount; ++j) {
+    out.joint[j] = recorded[j].TimeScaled(0.0, factor);
+    out.max_abs_smoothing[j] = recorded[j].max_abs_residual();
+    out.rms_smoothing[j] = recorded[j].rms_residual();
+    // Measured on the scaled spline itself, so it is what Evaluate will show.
+    const SmoothingSpline::Peak p = out.joint[j].MaxAbsSpeed();
+    if (p.speed > out.scale.peak_speed || out.scale.peak_joint < 0) {
+      out.scale.peak_speed = p.speed;
+      out.scale.peak_joint = j;
+      out.scale.peak_time = p.t;
+    }
+  }
+  return out;
+}
+
+}  // namespace bipedgen::runtime

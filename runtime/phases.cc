@@ -1,0 +1,64 @@
+#include "runtime/phases.h"
+
+#include <fmt/format.h>
+
+#include "model/input_error.h"
+
+namespace bipedgen::runtime {
+
+using model::Side;
+
+std::vector<SwayEvent> Phases::SwayEvents() const {
+  std::vector<SwayEvent> events;
+  for (const DoubleSupportWindow& w : windows) events.push_back({w.middle(), w.next});
+  return events;
+}
+
+Phases DetectPhases(std::span<const double> t, std::span<const double> z_FL, std::span<const double> z_FR,
+                    double contact_travel) {
+  Phases p;
+  const std::size_t n = t.size();
+  p.samples.resize(n);
+  bool support_changed = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    PhaseSample& s = p.samples[i];
+    s.support = z_FL[i] <= z_FR[i] ? Side::kLeft : Side::kRight;
+    const double ground = std::min(z_FL[i], z_FR[i]);
+    s.contact_left = z_FL[i] - ground <= contact_travel;
+    s.contact_right = z_FR[i] - ground <= contact_travel;
+    if (i > 0 && s.support != p.samples[i - 1].support) support_changed = true;
+  }
+  if (!support_changed)
+    throw InputError({.what = "the support never changes between the legs",
+                      .where = "gait phases",
+                      .expected = "at least one step (z_FL <= z_FR on some samples, z_FL > z_FR on others)",
+                      .got = fmt::format("the {} leg supports on all {} samples",
+                                         p.samples.front().support == Side::kLeft ? "left" : "right", n),
+                      .hint = "a recording of standing or of one leg only cannot be balanced by stepping"});
+  // Complete windows: both feet in contact, single support before and after.
+  for (std::size_t i = 1; i < n; ++i) {
+    if (!p.samples[i].double_support() || p.samples[i - 1].double_support()) continue;
+    std::size_t j = i;
+    while (j + 1 < n && p.samples[j + 1].double_support()) ++j;
+    if (j + 1 >= n) break;  // runs to the end of the recording: incomplete
+    DoubleSupportWindow w;
+    w.first = static_cast<int>(i);
+    w.last = static_cast<int>(j);
+    // The edges lie between samples: take the midpoints so the window's middle is unbiased.
+    w.t_begin = 0.5 * (t[i - 1] + t[i]);
+    w.t_end = 0.5 * (t[j] + t[j + 1]);
+    w.next = p.samples[j + 1].support;
+    p.windows.push_back(w);
+    i = j;
+  }
+  if (p.windows.empty())
+    throw InputError({.what = "no double support in the recording",
+                      .where = "gait phases",
+                      .expected = fmt::format("samples where both F points are within {} m of the ground",
+                                              contact_travel),
+                      .got = "never both feet in contact (running, or a foot never lands)",
+                      .hint = "the paper's method balances walking: it needs double-support phases"});
+  return p;
+}
+
+}  // namespace bipedgen::runtime

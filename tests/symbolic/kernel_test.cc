@@ -1,0 +1,336 @@
+// Scheduling, CSE and emission: the instruction list against the DAG, the
+// compiled emitted code against the instruction list, determinism across
+// construction orders and processes, the printed forms, and the division audit.
+#include "derive/symbolic/kernel.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+#include "derive/symbolic/differentiate.h"
+#include "derive/symbolic/evaluate.h"
+#include "gen/sym_test_mech.h"
+#include "gen/sym_test_trig.h"
+#include "random_expr.h"
+#include "template_instances.h"
+#include "test_kernels.h"
+
+namespace bipedgen::symbolic {
+namespace {
+
+// s followed by i (a helper: "s" + std::to_string(i) trips GCC 12's -Wrestrict).
+inline std::string Numbered(const char* s, std::size_t i) {
+  std::string out = s;
+  out += std::to_string(i);
+  return out;
+}
+
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in) << "cannot read " << path;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Random argument values: angles in [-1.2, 1.2], except ka2/gamma in [0.5, 2].
+std::vector<std::vector<double>> RandomArguments(const KernelSpec& spec, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.2, 1.2), pos(0.5, 2.0);
+  std::vector<std::vector<double>> args;
+  for (const auto& arg : spec.arguments) {
+    std::vector<double> v;
+    for (const Expr& s : arg.symbols) v.push_back(s.symbol_name() == "ka2" ? pos(rng) : u(rng));
+    args.push_back(v);
+  }
+  return args;
+}
+
+Environment<double> EnvironmentOf(const KernelSpec& spec, const std::vector<std::vector<double>>& args) {
+  Environment<double> env;
+  for (std::size_t a = 0; a < spec.arguments.size(); ++a) {
+    for (std::size_t i = 0; i < spec.arguments[a].symbols.size(); ++i) env[spec.arguments[a].symbols[i]] = args[a][i];
+  }
+  return env;
+}
+
+void ExpectRelativeNear(double got, double want, double rel, const std::string& what) {
+  EXPECT_LE(std::abs(got - want), rel * std::max(1.0, std::abs(want))) << what << ": got " << got << ", want " << want;
+}
+
+TEST(symbolic_kernel, ScheduleOfRandomExpressionsAgreesWithEvaluate) {
+  testing::RandomExprGenerator gen(23);
+  const auto& s = gen.symbols();
+  KernelSpec spec;
+  spec.name = "RandomKernel";
+  spec.arguments = {{"x", {s[0], s[1], s[2], s[3]}, {}, ""}};
+  for (int i = 0; i < 40; ++i) spec.outputs.push_back({Numbered("r", i), gen.Make(5).expr, ""});
+  // Shared sub-expressions across outputs.
+  spec.outputs.push_back({"sum", spec.outputs[0].value + spec.outputs[1].value * spec.outputs[2].value, ""});
+  Program program = Schedule(spec);
+  EXPECT_EQ(program.temporaries, static_cast<int>(program.instructions.size()));
+  for (int k = 0; k < 20; ++k) {
+    auto p = gen.Point();
+    std::vector<std::vector<double>> args = {{p[0], p[1], p[2], p[3]}};
+    auto interpreted = Interpret(program, args);
+    std::vector<Expr> fs;
+    for (const auto& o : spec.outputs) fs.push_back(o.value);
+    auto evaluated = Evaluate(fs, EnvironmentOf(spec, args));
+    for (std::size_t i = 0; i < fs.size(); ++i) {
+      ExpectRelativeNear(interpreted[i], evaluated[i], 1e-9, spec.outputs[i].value.ToString());
+    }
+  }
+  // Every instruction's operands are earlier temporaries (topological order).
+  for (const auto& in : program.instructions) {
+    for (int k = 0; k < OperandCount(in.op); ++k) {
+      const Operand& o = in.operands[static_cast<std::size_t>(k)];
+      if (o.kind == Operand::Kind::kTemporary) {
+        EXPECT_LT(o.index, in.result);
+      }
+    }
+  }
+  std::vector<std::vector<double>> wrong = {{1.0}};
+  EXPECT_THROW(Interpret(program, wrong), std::invalid_argument);
+}
+
+TEST(symbolic_kernel, SharedNodesAndPowersAreComputedOnce) {
+  Expr x = Expr::Symbol("cse_x"), y = Expr::Symbol("cse_y");
+  KernelSpec spec;
+  spec.name = "Cse";
+  spec.arguments = {{"v", {x, y}, {}, ""}};
+  spec.outputs = {{"a", sin(x) * cos(x) + sin(x), ""}, {"b", cos(x) * pow(x, 3), ""}, {"c", pow(x, 2) - y, ""}};
+  Program p = Schedule(spec);
+  EXPECT_EQ(p.ops.sin, 1);
+  EXPECT_EQ(p.ops.cos, 1);
+  // x*x once, t*x once for x^3, sin*cos, +sin, cos*x^3, x^2 - y.
+  EXPECT_EQ(p.ops.mul, 4);
+  EXPECT_EQ(p.ops.add, 1);
+  EXPECT_EQ(p.ops.sub, 1);
+  EXPECT_EQ(p.ops.total_arithmetic(), 6);
+}
+
+TEST(symbolic_kernel, CompiledKernelsAgreeWithInterpreter) {
+  std::mt19937_64 rng(3);
+  KernelSpec trig = testing::MakeTrigKernel(false);
+  KernelSpec mech = testing::MakeMechKernel(false);
+  Program trig_program = Schedule(trig), mech_program = Schedule(mech);
+  static_assert(symbolic_test::SymTestTrigDims::kQ == 3);
+  static_assert(symbolic_test::SymTestTrigDims::kP == 1);
+  static_assert(symbolic_test::SymTestMechDims::kOut == 4);
+  ASSERT_EQ(symbolic_test::SymTestTrigDims::kOut, static_cast<int>(trig.outputs.size()));
+  EXPECT_STREQ(symbolic_test::kSymTestTrigOutputNames[3], "o3");
+  EXPECT_STREQ(symbolic_test::kSymTestMechOutputNames[0], "zmp_x");
+  for (int k = 0; k < 200; ++k) {
+    auto args = RandomArguments(trig, rng);
+    auto want = Interpret(trig_program, args);
+    double out[symbolic_test::SymTestTrigDims::kOut];
+    symbolic_test::SymTestTrig(args[0].data(), args[1].data(), out);
+    auto dag = Evaluate(std::vector<Expr>{trig.outputs[3].value}, EnvironmentOf(trig, args));
+    ExpectRelativeNear(want[3], dag[0], 1e-12, "trig o3 interpreter vs DAG");
+    for (std::size_t i = 0; i < want.size(); ++i) ExpectRelativeNear(out[i], want[i], 1e-14, "trig " + trig.outputs[i].name);
+
+    auto margs = RandomArguments(mech, rng);
+    auto mwant = Interpret(mech_program, margs);
+    double mout[symbolic_test::SymTestMechDims::kOut], tout[4];
+    float fout[4];
+    symbolic_test::SymTestMech(margs[0].data(), margs[1].data(), margs[2].data(), mout);
+    testing::MechTemplateDouble(margs[0].data(), margs[1].data(), margs[2].data(), tout);
+    float fq[2], fqd[2], fqdd[2];
+    for (int i = 0; i < 2; ++i) {
+      fq[i] = static_cast<float>(margs[0][static_cast<std::size_t>(i)]);
+      fqd[i] = static_cast<float>(margs[1][static_cast<std::size_t>(i)]);
+      fqdd[i] = static_cast<float>(margs[2][static_cast<std::size_t>(i)]);
+    }
+    testing::MechTemplateFloat(fq, fqd, fqdd, fout);
+    for (std::size_t i = 0; i < mwant.size(); ++i) {
+      ExpectRelativeNear(mout[i], mwant[i], 1e-14, "mech " + mech.outputs[i].name);
+      ExpectRelativeNear(tout[i], mwant[i], 1e-14, "mech template " + mech.outputs[i].name);
+      // float: inputs rounded to float too, so only a loose check.
+      ExpectRelativeNear(fout[i], mwant[i], 1e-2, "mech float " + mech.outputs[i].name);
+    }
+  }
+}
+
+TEST(symbolic_kernel, EmissionIsDeterministicAcrossRunsAndConstructionOrders) {
+  EmitOptions options;
+  options.include_prefix = "gen/";
+  EmittedKernel a = Emit(testing::MakeTrigKernel(false), options);
+  EmittedKernel b = Emit(testing::MakeTrigKernel(false), options);
+  EXPECT_EQ(a.header, b.header);
+  EXPECT_EQ(a.source, b.source);
+  EXPECT_EQ(a.manifest_json, b.manifest_json);
+  // In this process, the shuffled construction reuses nodes created above, so
+  // the real check is against the generator's fresh --shuffled process.
+  EmittedKernel c = Emit(testing::MakeTrigKernel(true), options);
+  EXPECT_EQ(a.source, c.source);
+  const std::string gen = SYMBOLIC_GEN_DIR, shuffled = SYMBOLIC_GEN_SHUFFLED_DIR;
+  for (const char* f : {"sym_test_trig.h", "sym_test_trig.cc", "sym_test_trig.json", "sym_test_mech.h",
+                        "sym_test_mech.cc", "sym_test_mech.json", "sym_test_mech_t.h", "sym_test_mech_t.json"}) {
+    std::string normal = ReadFile(gen + "/" + f);
+    EXPECT_FALSE(normal.empty()) << f;
+    EXPECT_EQ(normal, ReadFile(shuffled + "/" + f)) << f << " differs between construction orders";
+  }
+  // The generator's output equals this process's (different ids again).
+  EXPECT_EQ(ReadFile(gen + "/sym_test_trig.cc"), a.source);
+  EXPECT_EQ(ReadFile(gen + "/sym_test_trig.h"), a.header);
+  EXPECT_EQ(ReadFile(gen + "/sym_test_trig.json"), a.manifest_json);
+}
+
+int CountOf(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (std::size_t pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + 1)) ++n;
+  return n;
+}
+
+TEST(symbolic_kernel, PrintedFormsAndOpCounts) {
+  EmitOptions options;
+  options.include_prefix = "gen/";
+  KernelSpec spec = testing::MakeTrigKernel(false);
+  EmittedKernel k = Emit(spec, options);
+  const std::string& src = k.source;
+  EXPECT_EQ(src.rfind("// Generated by symbolic_kernel_gen. Do not edit. Regenerate: ", 0), 0u);
+  EXPECT_NE(src.find("// Digest: fnv1a64:"), std::string::npos);
+  EXPECT_NE(k.header.find("struct SymTestTrigDims {"), std::string::npos);
+  EXPECT_NE(k.header.find("inline constexpr const char* kSymTestTrigOutputNames[] = {"), std::string::npos);
+  EXPECT_NE(k.header.find("void SymTestTrig(const double* q, const double* p, double* out) noexcept;"),
+            std::string::npos);
+  EXPECT_NE(k.header.find("namespace bipedgen {\nnamespace symbolic_test {"), std::string::npos);
+  EXPECT_NE(src.find("#include \"gen/sym_test_trig.h\""), std::string::npos);
+  EXPECT_EQ(src.find("pow("), std::string::npos);
+  EXPECT_EQ(src.find("iostream"), std::string::npos);
+  EXPECT_EQ(CountOf(src, "std::sin(q[0])"), 1);
+  EXPECT_EQ(CountOf(src, "std::cos(q[0])"), 1);
+  EXPECT_EQ(CountOf(src, "q[0] * q[0]"), 1);  // x^2 once, shared by x^3, x^4, x^5
+  EXPECT_NE(src.find("0.1 * "), std::string::npos);
+  EXPECT_NE(src.find("out[6] = 2.5;"), std::string::npos);
+  EXPECT_NE(src.find("out[7] = p[0];"), std::string::npos);
+  EXPECT_NE(src.find("= 1.0 / t"), std::string::npos);  // x^-2 -> 1/(x*x)
+  EXPECT_NE(src.find("= -t"), std::string::npos);       // negation
+  for (std::size_t i = 0; i < spec.outputs.size(); ++i) EXPECT_EQ(CountOf(src, Numbered("out[", i) + "] ="), 1);
+  // Count the operators actually printed, one per instruction line.
+  OpCounts printed;
+  std::regex line(R"(const double t\d+ = (.*);)");
+  for (auto it = std::sregex_iterator(src.begin(), src.end(), line); it != std::sregex_iterator(); ++it) {
+    std::string rhs = (*it)[1];
+    if (rhs.find(" != ") != std::string::npos) ++printed.select;
+    else if (rhs.find(" < ") != std::string::npos) ++printed.compare;
+    else if (rhs.find("std::sin(") == 0) ++printed.sin;
+    else if (rhs.find("std::cos(") == 0) ++printed.cos;
+    else if (rhs.find("std::sqrt(") == 0) ++printed.sqrt;
+    else if (rhs.find("std::abs(") == 0) ++printed.abs;
+    else if (rhs.find(" + ") != std::string::npos) ++printed.add;
+    else if (rhs.find(" - ") != std::string::npos) ++printed.sub;
+    else if (rhs.find(" * ") != std::string::npos) ++printed.mul;
+    else if (rhs.find(" / ") != std::string::npos) ++printed.div;
+    else if (rhs[0] == '-') ++printed.neg;
+    else ADD_FAILURE() << "unclassified: " << rhs;
+  }
+  EXPECT_EQ(printed, k.ops);
+  EXPECT_EQ(k.temporaries, CountOf(src, "const double t"));
+  EXPECT_GT(k.ops.div, 0);
+  EXPECT_GT(k.ops.select, 0);
+  // Manifest lists each division with its temporary and reason.
+  EXPECT_NE(k.manifest_json.find("\"kind\": \"bounded\", \"text\": \"2 + cos >= 1\""), std::string::npos);
+  EXPECT_NE(k.manifest_json.find("\"kind\": \"guarded\", \"text\": \"product audited as a whole\""),
+            std::string::npos);
+  EXPECT_NE(k.manifest_json.find("\"elements\": [\"alpha\", \"beta\", \"gamma\"]"), std::string::npos);
+  EXPECT_EQ(CountOf(k.manifest_json, "\"temporary\": \"t"), k.ops.div);
+}
+
+TEST(symbolic_kernel, TemplateFormUsesScalarConstants) {
+  EmitOptions options;
+  options.header_only_template = true;
+  EmittedKernel k = Emit(testing::MakeMechTemplateKernel(false), options);
+  EXPECT_TRUE(k.source.empty());
+  EXPECT_NE(k.header.find("template <typename Scalar>\ninline void SymTestMechT(const Scalar* q"), std::string::npos);
+  EXPECT_NE(k.header.find("Scalar(9.81)"), std::string::npos);
+  EXPECT_NE(k.header.find("#include <cmath>"), std::string::npos);
+  EXPECT_EQ(k.header.find("double"), std::string::npos);
+}
+
+TEST(symbolic_kernel, UnauditedDivisionThrowsNamingTheDenominator) {
+  Expr x = Expr::Symbol("audit_x"), y = Expr::Symbol("audit_y");
+  KernelSpec spec;
+  spec.name = "Unaudited";
+  spec.arguments = {{"v", {x, y}, {}, ""}};
+  spec.outputs = {{"q", x / (y + 2), ""}};
+  try {
+    Emit(spec);
+    ADD_FAILURE() << "expected a throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'audit_y + 2'"), std::string::npos) << e.what();
+  }
+  spec.denominators.emplace(y + 2, DivisionReason{DivisionReason::Kind::kBounded, "y >= 0"});
+  EXPECT_NO_THROW(Emit(spec));
+  // Division by a constant needs no audit (it is a multiplication).
+  spec.outputs = {{"q", x / 4, ""}};
+  spec.denominators.clear();
+  EmittedKernel k = Emit(spec);
+  EXPECT_EQ(k.ops.div, 0);
+  EXPECT_NE(k.source.find("0.25 * v[0]"), std::string::npos);
+}
+
+TEST(symbolic_kernel, MalformedSpecsThrow) {
+  Expr x = Expr::Symbol("spec_x"), y = Expr::Symbol("spec_y");
+  KernelSpec spec;
+  spec.name = "Bad";
+  spec.arguments = {{"v", {x}, {}, ""}};
+  spec.outputs = {{"q", x + y, ""}};
+  EXPECT_THROW(Schedule(spec), std::invalid_argument);  // y is not an argument
+  spec.outputs = {{"q", x, ""}};
+  spec.name = "not an identifier";
+  EXPECT_THROW(Schedule(spec), std::invalid_argument);
+  spec.name = "Bad";
+  spec.arguments = {{"v", {x}, {}, ""}, {"w", {x}, {}, ""}};
+  EXPECT_THROW(Schedule(spec), std::invalid_argument);  // x twice
+  spec.arguments = {{"v", {x}, {"a", "b"}, ""}};
+  EXPECT_THROW(Schedule(spec), std::invalid_argument);  // element names size
+}
+
+TEST(symbolic_kernel, LongChainDifferentiatesAndEmits) {
+  auto start = std::chrono::steady_clock::now();
+  Expr x = Expr::Symbol("chain_x");
+  Expr f = x;
+  for (int i = 0; i < 1000; ++i) f = (i % 2 ? sin(f) : cos(f)) * (x + Expr(i % 5 + 1));
+  Expr d = Differentiate(f, x);
+  auto built = std::chrono::steady_clock::now();
+  KernelSpec spec;
+  spec.name = "Chain";
+  spec.arguments = {{"x", {x}, {}, ""}};
+  spec.outputs = {{"f", f, ""}, {"df", d, ""}};
+  EmittedKernel k = Emit(spec);
+  auto emitted = std::chrono::steady_clock::now();
+  EXPECT_GT(k.temporaries, 2000);
+  EXPECT_LT(k.temporaries, 20000);
+  Program p = Schedule(spec);
+  std::vector<std::vector<double>> args = {{0.3}};
+  auto v = Interpret(p, args);
+  auto e = Evaluate(std::vector<Expr>{f, d}, Environment<double>{{x, 0.3}});
+  ExpectRelativeNear(v[0], e[0], 1e-9, "chain f");
+  ExpectRelativeNear(v[1], e[1], 1e-9, "chain df");
+  using ms = std::chrono::duration<double, std::milli>;
+  std::printf("[ timing   ] 1000-link chain: build+differentiate %.2f ms, emit %.2f ms, %d temporaries, %d ops\n",
+              ms(built - start).count(), ms(emitted - built).count(), k.temporaries, k.ops.total_arithmetic());
+}
+
+TEST(symbolic_kernel, HelpersFormatting) {
+  EXPECT_EQ(FormatDouble(2.0), "2.0");
+  EXPECT_EQ(FormatDouble(0.1), "0.1");
+  EXPECT_EQ(FormatDouble(-0.25), "-0.25");
+  EXPECT_EQ(FormatDouble(1e-20), "1e-20");
+  EXPECT_EQ(std::stod(FormatDouble(1.0 / 3.0)), 1.0 / 3.0);
+  EXPECT_EQ(SnakeCase("ZmpLeftSupport"), "zmp_left_support");
+  EXPECT_EQ(SnakeCase("SymTestMechT"), "sym_test_mech_t");
+  EXPECT_EQ(SnakeCase("CoMJacobian"), "co_m_jacobian");
+  EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ULL);
+}
+
+}  // namespace
+}  // namespace bipedgen::symbolic
