@@ -3,7 +3,8 @@ add_executable(bipedgen
   analyze_command.cc
   derive_command.cc
   input_summary.cc
-  output_files.cc)
+  output_files.cc
+  pipeline.cc)
 target_include_directories(bipedgen PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(bipedgen PRIVATE
   BIPEDGEN_VERSION="${PROJECT_VERSION}"

@@ -5,24 +5,28 @@
 #include "app/commands.h"
 #include "app/input_summary.h"
 #include "app/output_files.h"
-#include "model/robot_loader.h"
-#include "runtime/gait_io.h"
+#include "app/pipeline.h"
+#include "runtime/analysis_output.h"
 
 namespace bipedgen::app {
 
-ExitCode RunAnalyze(const CommonOptions& common) {
-  const model::RobotModel robot = model::LoadRobot(common.robot, common.roles);
-  runtime::GaitReadOptions read;
-  read.csv_angle_unit =
-      common.csv_angle_unit == "rad" ? runtime::AngleUnit::kRadians : runtime::AngleUnit::kDegrees;
-  const runtime::GaitRecording gait = runtime::ReadGait(common.gait, read);
+ExitCode RunAnalyze(const CommonOptions& common, const PipelineOptions& pipeline, const AnalyzeOptions& options) {
+  const Inputs in = LoadInputs(common, pipeline);
+  const runtime::SwayParameters sway{options.amplitude, options.phase};
+  CheckSway(in, sway);
+  runtime::Workspace ws(in.plan);
+  runtime::Analyze(in.plan, sway, in.form, ws);
 
-  nlohmann::ordered_json summary = {{"robot", SummariseRobot(robot)}, {"gait", SummariseGait(gait)}};
-  OutputSet out(common.out, {robot.urdf_path, robot.roles_path, gait.source});
-  out.Add("inputs.json", summary.dump(2) + "\n");
+  nlohmann::ordered_json inputs = {{"robot", SummariseRobot(in.robot)}, {"gait", SummariseGait(in.gait)}};
+  const std::string summary = runtime::AnalysisSummaryJson({in.plan, ws, sway, in.form});
+  OutputSet out(common.out, {in.robot.urdf_path, in.robot.roles_path, in.gait.source});
+  out.Add("inputs.json", inputs.dump(2) + "\n");
+  out.Add("analysis.csv", runtime::AnalysisCsv(in.plan, ws));
+  out.Add("analysis.json", summary);
   const auto written = out.Commit();
   if (!common.quiet) {
-    std::fputs(FormatInputSummary(robot, gait).c_str(), stdout);
+    std::fputs(FormatInputSummary(in.robot, in.gait).c_str(), stdout);
+    std::fputs(FormatAnalysisSummary(in, ws).c_str(), stdout);
     for (const auto& p : written) std::printf("wrote  %s\n", p.string().c_str());
   }
   return ExitCode::kOk;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "app/exit_codes.h"
 
@@ -27,7 +28,20 @@ struct DeriveOptions {
   std::string compare_paper;  // if set: write the paper comparison (docs/derivation.md) here
 };
 
-ExitCode RunAnalyze(const CommonOptions& common);
+// The pipeline's own options, shared by analyze and optimize.
+struct PipelineOptions {
+  std::string time_scale = "drive-limit";  // or "fixed"
+  double seconds_per_sample = 0.08;        // for "fixed"
+  std::string zmp = "eq5";                 // or "eq6"
+  int oversample = 1;
+};
+
+struct AnalyzeOptions {
+  std::vector<double> amplitude{0.0};  // sway amplitude(s) [rad]: one, or one per double-support window
+  double phase = 0.0;                   // sway phase offset [rad]
+};
+
+ExitCode RunAnalyze(const CommonOptions& common, const PipelineOptions& pipeline, const AnalyzeOptions& options);
 ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options);
 
 }  // namespace bipedgen::app

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <numbers>
 
+#include "app/pipeline.h"
+
 namespace bipedgen::app {
 namespace {
 
@@ -94,6 +96,35 @@ std::string FormatInputSummary(const model::RobotModel& robot, const runtime::Ga
   };
   s += fmt::format("       hip flexion L {}, R {}; knee L {}, R {}\n", range(gait.hip_flexion_left),
                    range(gait.hip_flexion_right), range(gait.knee_angle_left), range(gait.knee_angle_right));
+  return s;
+}
+
+std::string FormatAnalysisSummary(const Inputs& in, const runtime::Workspace& ws) {
+  const runtime::GaitPlan& p = in.plan;
+  const auto& S = ws.samples;
+  std::string s;
+  s += fmt::format("time   x{:.3f} slow-down ({}), {:.3f} s per recorded sample, peak joint speed {:.1f} deg/s\n",
+                   p.joints.scale.factor,
+                   p.joints.scale.mode == runtime::TimeScaleMode::kDriveLimit ? "drive limit" : "fixed",
+                   p.joints.scale.seconds_per_sample, p.joints.scale.peak_speed * kDeg);
+  s += fmt::format("phases {} double-support windows, {} samples\n", p.phases.windows.size(), S.size());
+  std::size_t lat = 0, sag = 0, all = 0;
+  for (std::size_t i = 1; i < S.size(); ++i) {
+    if (S[i].margin_lateral < S[lat].margin_lateral) lat = i;
+    if (S[i].margin_sagittal < S[sag].margin_sagittal) sag = i;
+    if (S[i].margin < S[all].margin) all = i;
+  }
+  s += fmt::format("ZMP    lateral margin min {:+.1f} mm at t = {:.3f} s; sagittal min {:+.1f} mm at {:.3f} s; "
+                   "2-D min {:+.1f} mm at {:.3f} s\n",
+                   S[lat].margin_lateral * 1e3, S[lat].t, S[sag].margin_sagittal * 1e3, S[sag].t, S[all].margin * 1e3,
+                   S[all].t);
+  double peak = 0, mu = 0, res = 0;
+  for (const auto& r : S) {
+    for (int k = 0; k < 2; ++k) peak = std::max(peak, r.reaction[k].z), mu = std::max(mu, r.mu[k]);
+    res = std::max(res, r.force_residual);
+  }
+  s += fmt::format("forces peak vertical {:.2f} N, max friction coefficient {:.3f}, max |eq. 7 residual| {:.1e} N\n",
+                   peak, mu, res);
   return s;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "model/robot_model.h"
+#include "runtime/analysis.h"
 #include "runtime/gait_io.h"
 
 namespace bipedgen::app {
@@ -16,5 +17,9 @@ nlohmann::ordered_json SummariseGait(const runtime::GaitRecording& gait);
 
 // A few lines for the terminal.
 std::string FormatInputSummary(const model::RobotModel& robot, const runtime::GaitRecording& gait);
+
+struct Inputs;
+// The walk in a few lines: time scale, steps, margins, forces.
+std::string FormatAnalysisSummary(const Inputs& in, const runtime::Workspace& ws);
 
 }  // namespace bipedgen::app

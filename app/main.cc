@@ -44,6 +44,23 @@ void AddCommonOptions(CLI::App& cmd, CommonOptions& o, const std::string& defaul
   cmd.add_flag("-q,--quiet", o.quiet, "print nothing but errors");
 }
 
+void AddPipelineOptions(CLI::App& cmd, PipelineOptions& o) {
+  cmd.add_option("--time-scale", o.time_scale,
+                 "drive-limit: the smallest slow-down that keeps every joint within the drive speed limit; fixed: "
+                 "--seconds-per-sample per recorded sample (the paper's 0.08 s)")
+      ->check(CLI::IsMember({"drive-limit", "fixed"}))
+      ->capture_default_str();
+  cmd.add_option("--seconds-per-sample", o.seconds_per_sample, "robot time per recorded sample for --time-scale fixed")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd.add_option("--zmp", o.zmp, "ZMP for the margins: eq5 (all point masses) or eq6 (CG only)")
+      ->check(CLI::IsMember({"eq5", "eq6"}))
+      ->capture_default_str();
+  cmd.add_option("--oversample", o.oversample, "analysis samples per recorded sample")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+}
+
 int Fail(ExitCode code, const std::string& message) {
   std::fprintf(stderr, "bipedgen: error: %s\n", message.c_str());
   return ToInt(code);
@@ -63,9 +80,19 @@ int Main(int argc, char** argv) {
   app.require_subcommand(1);
 
   CommonOptions analyze_opts;
+  PipelineOptions analyze_pipeline;
+  AnalyzeOptions analyze_flags;
   CLI::App* analyze = app.add_subcommand(
-      "analyze", "load and validate the robot and the gait, run the paper's pipeline, write out/");
+      "analyze", "run the paper's pipeline on the robot and the gait with a given sway; write out/");
   AddCommonOptions(*analyze, analyze_opts, "out");
+  AddPipelineOptions(*analyze, analyze_pipeline);
+  analyze->add_option("--amplitude", analyze_flags.amplitude,
+                      "sway amplitude th2 [rad]: one, or one per double-support window")
+      ->capture_default_str();
+  analyze->add_option("--phase", analyze_flags.phase,
+                      "sway phase offset [rad]: 0 puts the largest inclination in mid double support (the "
+                      "paper's choice), pi/2 = 1.5708 in mid single support")
+      ->capture_default_str();
 
   CommonOptions derive_opts;
   DeriveOptions derive_flags;
@@ -86,7 +113,7 @@ int Main(int argc, char** argv) {
   }
 
   try {
-    if (*analyze) return ToInt(RunAnalyze(analyze_opts));
+    if (*analyze) return ToInt(RunAnalyze(analyze_opts, analyze_pipeline, analyze_flags));
     if (*derive) return ToInt(RunDerive(derive_opts, derive_flags));
   } catch (const InputError& e) {
     return Fail(ExitCode::kBadInput, e.what());

@@ -4,11 +4,12 @@ add_library(bipedgen_runtime
   smoothing_spline.cc
   phases.cc
   sway.cc
-  analysis.cc)
+  analysis.cc
+  analysis_output.cc)
 add_library(bipedgen::runtime ALIAS bipedgen_runtime)
 target_include_directories(bipedgen_runtime PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(bipedgen_runtime
   PUBLIC bipedgen::model bipedgen::kernels Eigen3::Eigen
-  PRIVATE fmt::fmt)
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 bipedgen_target(bipedgen_runtime)

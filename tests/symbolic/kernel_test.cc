@@ -114,6 +114,14 @@ TEST(symbolic_kernel, SharedNodesAndPowersAreComputedOnce) {
   EXPECT_EQ(p.ops.add, 1);
   EXPECT_EQ(p.ops.sub, 1);
   EXPECT_EQ(p.ops.total_arithmetic(), 6);
+  // A shared coefficient magnitude is multiplied once: 0.4*(x - y) + 3.
+  spec.outputs = {{"d", 0.4 * x - 0.4 * y + 3, ""}};
+  Program q = Schedule(spec);
+  EXPECT_EQ(q.ops.mul, 1);
+  EXPECT_EQ(q.ops.sub, 1);
+  EXPECT_EQ(q.ops.add, 1);
+  std::vector<std::vector<double>> args = {{0.3, -1.1}};
+  EXPECT_NEAR(Interpret(q, args)[0], 0.4 * 0.3 + 0.4 * 1.1 + 3, 1e-15);
 }
 
 TEST(symbolic_kernel, CompiledKernelsAgreeWithInterpreter) {

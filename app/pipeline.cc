@@ -1,0 +1,56 @@
+#include "app/pipeline.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/input_error.h"
+#include "model/robot_loader.h"
+
+namespace bipedgen::app {
+
+Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) {
+  Inputs in;
+  in.robot = model::LoadRobot(common.robot, common.roles);
+  runtime::GaitReadOptions read;
+  read.csv_angle_unit = common.csv_angle_unit == "rad" ? runtime::AngleUnit::kRadians : runtime::AngleUnit::kDegrees;
+  in.gait = runtime::ReadGait(common.gait, read);
+  runtime::PlanOptions plan;
+  plan.time_scale.mode =
+      pipeline.time_scale == "fixed" ? runtime::TimeScaleMode::kFixedPerSample : runtime::TimeScaleMode::kDriveLimit;
+  plan.time_scale.seconds_per_sample = pipeline.seconds_per_sample;
+  plan.time_scale.speed_limit = in.robot.drive_speed_limit;
+  plan.oversample = pipeline.oversample;
+  in.plan = runtime::PlanGait(in.robot, in.gait, plan);
+  in.form = pipeline.zmp == "eq6" ? runtime::ZmpForm::kCgOnly : runtime::ZmpForm::kPointMasses;
+  return in;
+}
+
+void CheckSway(const Inputs& in, const runtime::SwayParameters& sway) {
+  const int events = in.plan.sway.num_events();
+  if (!in.plan.sway.ValidAmplitudeCount(sway.amplitude.size()))
+    throw InputError({.what = "wrong number of sway amplitudes",
+                      .where = "--amplitude",
+                      .expected = fmt::format("1 or {} (one per double-support window)", events),
+                      .got = fmt::format("{}", sway.amplitude.size()),
+                      .hint = "give one amplitude for the whole gait"});
+  // The largest |th2| over the walk against both roll joints' limits (th6 = -th2).
+  double lo = 0.0, hi = 0.0;
+  for (double t : in.plan.t) {
+    const double q = in.plan.sway.Evaluate(t, sway).q;
+    lo = std::min(lo, q);
+    hi = std::max(hi, q);
+  }
+  const runtime::GaitPlan& p = in.plan;
+  if (lo < p.hip_roll_lower || hi > p.hip_roll_upper || -hi < p.ankle_roll_lower || -lo > p.ankle_roll_upper)
+    throw InputError(
+        {.what = "the sway exceeds the roll joints' limits",
+         .where = "--amplitude",
+         .expected = fmt::format("th2 within [{:.3f}, {:.3f}] rad and th6 = -th2 within [{:.3f}, {:.3f}] rad",
+                                 p.hip_roll_lower, p.hip_roll_upper, p.ankle_roll_lower, p.ankle_roll_upper),
+         .got = fmt::format("th2 from {:.3f} to {:.3f} rad", lo, hi),
+         .hint = "choose a smaller amplitude, or widen the limits in the URDF if the robot allows it"});
+}
+
+}  // namespace bipedgen::app

@@ -1,0 +1,25 @@
+// Loading the inputs and planning the gait, shared by analyze and optimize.
+#pragma once
+
+#include <string>
+
+#include "app/commands.h"
+#include "model/robot_model.h"
+#include "runtime/analysis.h"
+#include "runtime/gait_io.h"
+
+namespace bipedgen::app {
+
+struct Inputs {
+  model::RobotModel robot;
+  runtime::GaitRecording gait;
+  runtime::GaitPlan plan;
+  runtime::ZmpForm form = runtime::ZmpForm::kPointMasses;
+};
+
+Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline);
+
+// Validates a sway against the plan: amplitude count, roll joint limits.
+void CheckSway(const Inputs& in, const runtime::SwayParameters& sway);
+
+}  // namespace bipedgen::app

@@ -1,0 +1,124 @@
+#include "tests/kernels/kernel_harness.h"
+
+#include <stdexcept>
+
+#include "derive/biped/kernels.h"
+#include "model/robot_loader.h"
+
+namespace bipedgen::kernels_test {
+
+using model::Side;
+namespace k = bipedgen::kernels;
+
+std::span<const double> KernelInputs::Argument(const std::string& name) const {
+  if (name == "q") return q;
+  if (name == "qd") return qd;
+  if (name == "qdd") return qdd;
+  if (name == "params") return params;
+  if (name == "reactions") return reactions;
+  if (name == "contacts") return contacts;
+  if (name == "dsway") return dsway;
+  throw std::invalid_argument("kernel argument '" + name + "' has no input in the test harness");
+}
+
+namespace {
+
+#define BIPEDGEN_STATE_KERNEL(Name, Fam, Side_)                                                        \
+  CompiledKernel {                                                                                     \
+    #Name, Family::Fam, Side::Side_, k::Name##Dims::kOut, k::k##Name##OutputNames,                     \
+        [](const KernelInputs& in, double* out) {                                                      \
+          k::Name(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), out);                    \
+        }                                                                                              \
+  }
+
+const CompiledKernel kKernels[] = {
+    BIPEDGEN_STATE_KERNEL(CoreLeft, kCore, kLeft),
+    BIPEDGEN_STATE_KERNEL(FullLeft, kFull, kLeft),
+    BIPEDGEN_STATE_KERNEL(BalanceLeft, kBalance, kLeft),
+    {"NewtonEulerLeft", Family::kNewtonEuler, Side::kLeft, k::NewtonEulerLeftDims::kOut,
+     k::kNewtonEulerLeftOutputNames,
+     [](const KernelInputs& in, double* out) {
+       k::NewtonEulerLeft(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), in.reactions.data(),
+                          in.contacts.data(), out);
+     }},
+    {"ZmpSensitivityLeft", Family::kZmpSensitivity, Side::kLeft, k::ZmpSensitivityLeftDims::kOut,
+     k::kZmpSensitivityLeftOutputNames,
+     [](const KernelInputs& in, double* out) {
+       k::ZmpSensitivityLeft(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), in.dsway.data(), out);
+     }},
+    BIPEDGEN_STATE_KERNEL(CoreRight, kCore, kRight),
+    BIPEDGEN_STATE_KERNEL(FullRight, kFull, kRight),
+    BIPEDGEN_STATE_KERNEL(BalanceRight, kBalance, kRight),
+    {"NewtonEulerRight", Family::kNewtonEuler, Side::kRight, k::NewtonEulerRightDims::kOut,
+     k::kNewtonEulerRightOutputNames,
+     [](const KernelInputs& in, double* out) {
+       k::NewtonEulerRight(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), in.reactions.data(),
+                           in.contacts.data(), out);
+     }},
+    {"ZmpSensitivityRight", Family::kZmpSensitivity, Side::kRight, k::ZmpSensitivityRightDims::kOut,
+     k::kZmpSensitivityRightOutputNames,
+     [](const KernelInputs& in, double* out) {
+       k::ZmpSensitivityRight(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), in.dsway.data(), out);
+     }},
+};
+
+#undef BIPEDGEN_STATE_KERNEL
+
+}  // namespace
+
+std::span<const CompiledKernel> CompiledKernels() { return kKernels; }
+
+const CompiledKernel& Kernel(Family family, Side s1) {
+  for (const CompiledKernel& kernel : kKernels)
+    if (kernel.family == family && kernel.s1 == s1) return kernel;
+  throw std::logic_error("no such kernel");
+}
+
+std::string SourcePath(const std::string& relative) { return std::string(BIPEDGEN_SOURCE_DIR) + "/" + relative; }
+
+const Derived& DefaultDerived() {
+  static const Derived d = [] {
+    Derived out;
+    out.robot = model::LoadRobot(SourcePath("robots/trojnacki2011.urdf"));
+    out.derivation = biped::DeriveBiped(out.robot);
+    out.specs = biped::BuildKernelSpecs(out.derivation);
+    return out;
+  }();
+  return d;
+}
+
+KernelInputs RandomInputs(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  KernelInputs in;
+  for (int i = 0; i < k::kNumJoints; ++i) {
+    in.q[i] = 0.4 * u(rng);
+    in.qd[i] = 2.0 * u(rng);
+    in.qdd[i] = 10.0 * u(rng);
+  }
+  for (int p = 0; p < k::kNumParameters; ++p) in.params[p] = k::kDefaultParameters[p];
+  for (double& r : in.reactions) r = 20.0 * u(rng);
+  for (double& c : in.contacts) c = 0.2 * u(rng);
+  for (double& s : in.dsway) s = u(rng);
+  return in;
+}
+
+void SetSway(KernelInputs& in, double th2, double th2d, double th2dd) {
+  for (int leg = 0; leg < 2; ++leg) {
+    const int hip = leg * 6 + 1, ankle = leg * 6 + 5;
+    in.q[hip] = th2;
+    in.qd[hip] = th2d;
+    in.qdd[hip] = th2dd;
+    in.q[ankle] = -th2;
+    in.qd[ankle] = -th2d;
+    in.qdd[ankle] = -th2dd;
+  }
+}
+
+bool InValidDomain(const KernelInputs& in, Side s1) {
+  const std::vector<double> core = Kernel(Family::kCore, s1)(in);
+  const double gZ = in.params[kParamGZ];
+  return core[k::CoreOut::kaCG_z] - gZ >= k::kMinVerticalLoadFraction * std::abs(gZ) &&
+         std::abs(core[k::CoreOut::kF_L_y] - core[k::CoreOut::kF_R_y]) >= k::kMinFootSeparation;
+}
+
+}  // namespace bipedgen::kernels_test

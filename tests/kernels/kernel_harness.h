@@ -1,0 +1,88 @@
+// Shared by the kernel tests: the ten compiled kernels behind one calling
+// convention, the symbolic derivation they were emitted from, random states
+// and the kernels' valid domain (kernels.h, the manifests' "bounded" reasons).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "derive/biped/derivation.h"
+#include "derive/symbolic/kernel.h"
+#include "generated/biped_kernels.h"
+#include "model/robot_model.h"
+
+namespace bipedgen::kernels_test {
+
+// Indices into params, checked against the emitted layout.
+inline constexpr int kParamH6 = 6;
+inline constexpr int kParamGZ = 14;
+static_assert(std::string_view(kernels::kParameterNames[kParamH6]) == "h6");
+static_assert(std::string_view(kernels::kParameterNames[kParamGZ]) == "gZ");
+
+// Every input a kernel can take; each kernel reads the ones it declares.
+struct KernelInputs {
+  std::array<double, kernels::kNumJoints> q{}, qd{}, qdd{};
+  std::array<double, kernels::kNumParameters> params{};
+  std::array<double, 6> reactions{}, contacts{};  // NewtonEuler only
+  std::array<double, 3> dsway{};                  // ZmpSensitivity only
+
+  // The values of a kernel argument, by its name in the KernelSpec.
+  std::span<const double> Argument(const std::string& name) const;
+};
+
+enum class Family { kCore, kFull, kBalance, kNewtonEuler, kZmpSensitivity };
+
+struct CompiledKernel {
+  const char* name;
+  Family family;
+  model::Side s1;
+  int outputs;
+  const char* const* output_names;
+  void (*run)(const KernelInputs& in, double* out);
+
+  std::vector<double> operator()(const KernelInputs& in) const {
+    std::vector<double> out(static_cast<std::size_t>(outputs), std::nan(""));
+    run(in, out.data());
+    return out;
+  }
+};
+
+// The ten kernels in kernels::kKernelNames order (= BuildKernelSpecs order).
+std::span<const CompiledKernel> CompiledKernels();
+const CompiledKernel& Kernel(Family family, model::Side s1);
+
+// The default robot, its derivation and the specs the kernels were emitted
+// from; derived once per process.
+struct Derived {
+  model::RobotModel robot;
+  biped::BipedDerivation derivation;
+  std::vector<symbolic::KernelSpec> specs;
+};
+const Derived& DefaultDerived();
+
+std::string SourcePath(const std::string& relative);  // under BIPEDGEN_SOURCE_DIR
+
+// q in +-0.4 rad, qd +-2 rad/s, qdd +-10 rad/s^2, parameters at their defaults,
+// reactions +-20 N, contacts +-0.2 m, dsway +-1.
+KernelInputs RandomInputs(std::mt19937_64& rng);
+
+// The sway of eq. (3) on both legs: th2L = th2R = th2, th6L = th6R = -th2.
+void SetSway(KernelInputs& in, double th2, double th2d, double th2dd);
+
+// The valid domain of the kernels with support s1 (kernels.h): zdd_CG - g_Z >=
+// kMinVerticalLoadFraction |g_Z| and |y_FL - y_FR| >= kMinFootSeparation, read
+// from the Core kernel's outputs at these inputs.
+bool InValidDomain(const KernelInputs& in, model::Side s1);
+
+inline bool AllFinite(const std::vector<double>& v) {
+  for (double x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+}  // namespace bipedgen::kernels_test
