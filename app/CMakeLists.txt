@@ -1,14 +1,25 @@
+# What both executables share: options, errors, atomic output, the derive command.
+add_library(bipedgen_app_common STATIC
+  cli.cc
+  derive_command.cc
+  output_files.cc)
+target_include_directories(bipedgen_app_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(bipedgen_app_common PRIVATE BIPEDGEN_DATA_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bipedgen_app_common PUBLIC
+  bipedgen::model bipedgen::derive CLI11::CLI11 fmt::fmt)
+bipedgen_target(bipedgen_app_common)
+
+# bipedgen-derive needs no runtime: it regenerates generated/ whatever state it is in.
+add_executable(bipedgen-derive derive_main.cc)
+target_link_libraries(bipedgen-derive PRIVATE bipedgen_app_common)
+bipedgen_target(bipedgen-derive)
+
 add_executable(bipedgen
   main.cc
   analyze_command.cc
-  derive_command.cc
   input_summary.cc
-  output_files.cc
   pipeline.cc)
-target_include_directories(bipedgen PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(bipedgen PRIVATE
-  BIPEDGEN_VERSION="${PROJECT_VERSION}"
-  BIPEDGEN_DATA_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(bipedgen PRIVATE BIPEDGEN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bipedgen PRIVATE
-  bipedgen::model bipedgen::derive bipedgen::runtime CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+  bipedgen_app_common bipedgen::runtime nlohmann_json::nlohmann_json)
 bipedgen_target(bipedgen)

@@ -5,7 +5,8 @@ add_library(bipedgen_runtime
   phases.cc
   sway.cc
   analysis.cc
-  analysis_output.cc)
+  analysis_output.cc
+  sensitivity.cc)
 add_library(bipedgen::runtime ALIAS bipedgen_runtime)
 target_include_directories(bipedgen_runtime PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -38,11 +38,6 @@ Sway Sway::Build(std::span<const SwayEvent> events) {
   std::vector<double> phi(events.size());
   for (std::size_t k = 0; k < phi.size(); ++k) phi[k] = std::numbers::pi * static_cast<double>(k);
   s.phase_ = s.Fit(phi);
-  for (std::size_t k = 0; k < events.size(); ++k) {
-    std::vector<double> e(events.size(), 0.0);
-    e[k] = 1.0;
-    s.basis_.push_back(s.Fit(e));
-  }
   return s;
 }
 
@@ -96,18 +91,50 @@ void Sway::Eval(const Cubic& c, double t, double& v, double& vd, double& vdd) co
   vdd = a * c.m[i] + b * c.m[i + 1];
 }
 
+std::pair<int, int> Sway::AmplitudesAt(double t, std::size_t n_amplitudes) const noexcept {
+  if (n_amplitudes == 1) return {0, 0};
+  const int n = static_cast<int>(times_.size());
+  if (t <= times_.front()) return {0, 0};
+  if (t >= times_.back()) return {n - 1, n - 1};
+  const int i = static_cast<int>(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin()) - 1;
+  return {i, i + 1};
+}
+
+void Sway::Weight(int k, double t, double& w, double& wd, double& wdd) const noexcept {
+  w = wd = wdd = 0.0;
+  const int n = static_cast<int>(times_.size());
+  if ((k == 0 && t <= times_.front()) || (k == n - 1 && t >= times_.back())) {
+    w = 1.0;  // constant beyond the first and last events
+    return;
+  }
+  // Rising from event k-1 to k, falling from k to k+1: the smoothstep
+  // s(u) = 10u^3 - 15u^4 + 6u^5 and 1 - s(u).
+  const auto blend = [&](int a, bool rising) {
+    const double h = times_[a + 1] - times_[a], u = (t - times_[a]) / h;
+    const double s = u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+    const double sd = 30.0 * u * u * (1.0 - u) * (1.0 - u) / h;
+    const double sdd = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (h * h);
+    w = rising ? s : 1.0 - s;
+    wd = rising ? sd : -sd;
+    wdd = rising ? sdd : -sdd;
+  };
+  if (k > 0 && t > times_[k - 1] && t <= times_[k]) blend(k - 1, true);
+  else if (k + 1 < n && t > times_[k] && t < times_[k + 1]) blend(k, false);
+}
+
 Sway::Amplitude Sway::AmplitudeAt(double t, const SwayParameters& p) const noexcept {
   Amplitude a;
   if (p.amplitude.size() == 1) {
     a.a = p.amplitude[0];
     return a;
   }
-  for (std::size_t k = 0; k < basis_.size() && k < p.amplitude.size(); ++k) {
-    double v, vd, vdd;
-    Eval(basis_[k], t, v, vd, vdd);
-    a.a += p.amplitude[k] * v;
-    a.ad += p.amplitude[k] * vd;
-    a.add += p.amplitude[k] * vdd;
+  const auto [k0, k1] = AmplitudesAt(t, p.amplitude.size());
+  for (int k = k0; k <= k1; ++k) {
+    double w, wd, wdd;
+    Weight(k, t, w, wd, wdd);
+    a.a += p.amplitude[k] * w;
+    a.ad += p.amplitude[k] * wd;
+    a.add += p.amplitude[k] * wdd;
   }
   return a;
 }
@@ -142,9 +169,9 @@ SwayValue Sway::Derivative(double t, const SwayParameters& p, int parameter) con
   if (parameter < n_amp) {
     // th2 is linear in each amplitude: replace A(t) by its basis function.
     if (n_amp == 1) return Compose(sigma0_, 1.0, 0.0, 0.0, c, s, phid, phidd);
-    double b, bd, bdd;
-    Eval(basis_[parameter], t, b, bd, bdd);
-    return Compose(sigma0_, b, bd, bdd, c, s, phid, phidd);
+    double w, wd, wdd;
+    Weight(parameter, t, w, wd, wdd);
+    return Compose(sigma0_, w, wd, wdd, c, s, phid, phidd);
   }
   // d/d delta: cos(psi) -> sin(psi), sin(psi) -> -cos(psi).
   const Amplitude a = AmplitudeAt(t, p);

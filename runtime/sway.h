@@ -13,6 +13,7 @@
 #pragma once
 
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "model/robot_model.h"
@@ -25,8 +26,10 @@ struct SwayEvent {
   model::Side toward = model::Side::kLeft;
 };
 
-// One amplitude for the whole gait, or one per event (A(t) is then the C2
-// spline through them).
+// One amplitude for the whole gait, or one per event: A(t) then blends the
+// two neighbouring events' amplitudes with the quintic smoothstep (C2, zero
+// first and second derivatives at the events), so each sample depends on two
+// amplitudes only and the optimizer's Jacobian stays sparse.
 struct SwayParameters {
   std::vector<double> amplitude{0.0};  // [rad]
   double phase = 0.0;                  // delta [rad]
@@ -47,6 +50,9 @@ class Sway {
   // d(th2, th2d, th2dd)/d(parameter): parameters 0 .. n_amplitudes-1 are the
   // amplitudes, n_amplitudes is the phase delta.
   SwayValue Derivative(double t, const SwayParameters& p, int parameter) const noexcept;
+  // The amplitudes th2(t) depends on (all others have zero derivative): with
+  // one per event, events k and k+1 around t; with one, just 0.
+  std::pair<int, int> AmplitudesAt(double t, std::size_t n_amplitudes) const noexcept;
 
   int num_events() const noexcept { return static_cast<int>(times_.size()); }
   std::span<const double> event_times() const noexcept { return times_; }
@@ -69,8 +75,10 @@ class Sway {
 
   std::vector<double> times_;
   double sigma0_ = 1.0;
-  Cubic phase_;                 // phi(t_k) = k pi
-  std::vector<Cubic> basis_;    // cardinal splines: basis_[k](t_j) = delta_kj
+  // The weight of amplitude k at t and its two time derivatives.
+  void Weight(int k, double t, double& w, double& wd, double& wdd) const noexcept;
+
+  Cubic phase_;  // phi(t_k) = k pi
 };
 
 }  // namespace bipedgen::runtime

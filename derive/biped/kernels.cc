@@ -213,40 +213,40 @@ KernelSpec NewtonEulerKernelSpec(const BipedDerivation& d, Side s1) {
               std::move(args), std::move(out), sq);
 }
 
-// Along the sway (eq. 3: th2L = th2R = th2, th6j = -th2j), a change of a sway
-// parameter moves (th2, th2d, th2dd) by dsway; the roll joints move by
-// +dsway (hip) and -dsway (ankle) on both legs.
+// Along the sway (eq. 3: th2L = th2R = th2, th6j = -th2j) the roll joints
+// move by +1 (hip) and -1 (ankle) per unit of th2 on both legs. The kernel
+// gives the partial derivatives with respect to th2, th2d and th2dd, so one
+// call per sample serves every sway parameter p: d/dp = sum_l d/dl * dl/dp.
 KernelSpec SensitivityKernelSpec(const BipedDerivation& d, Side s1) {
   const SupportQuantities& sq = d.support[static_cast<int>(s1)];
   const BipedSymbols& s = d.symbols;
-  std::vector<KernelArgument> args = StateArguments(s);
-  const std::array<Expr, 3> dsway = {Expr::Symbol("dth2"), Expr::Symbol("dth2d"), Expr::Symbol("dth2dd")};
-  args.push_back({"dsway", {dsway.begin(), dsway.end()}, {"dth2", "dth2d", "dth2dd"},
-                  "change of the sway angle th2 and its rates per unit of a sway parameter"});
   const std::vector<std::pair<std::string, Expr>> values = {
       {"ZMP5_x", sq.zmp5[0]},        {"ZMP5_y", sq.zmp5[1]},        {"ZMP6_x", sq.zmp6[0]},
       {"ZMP6_y", sq.zmp6[1]},        {"S_L_x", d.points[0].S.x},    {"S_L_y", d.points[0].S.y},
       {"S_R_x", d.points[1].S.x},    {"S_R_y", d.points[1].S.y}};
-  std::vector<Expr> vars, dirs, fs;
-  for (int leg = 0; leg < 2; ++leg) {
-    const int hip = leg * kJoints + 1, ankle = leg * kJoints + 5;
-    const std::array<const std::array<Expr, kQ>*, 3> levels = {&s.q, &s.qd, &s.qdd};
-    for (int level = 0; level < 3; ++level) {
-      vars.insert(vars.end(), {(*levels[level])[hip], (*levels[level])[ankle]});
-      dirs.insert(dirs.end(), {dsway[level], -dsway[level]});
-    }
-  }
+  std::vector<Expr> fs;
   for (const auto& [n, e] : values) fs.push_back(e);
-  const std::vector<Expr> dfs = symbolic::DirectionalDerivative(fs, vars, dirs);
   std::vector<KernelOutput> out;
   for (const auto& [n, e] : values) out.push_back({n, e, n + " in R [m]"});
-  for (std::size_t i = 0; i < values.size(); ++i)
-    out.push_back({"d" + values[i].first, dfs[i], "derivative of " + values[i].first + " along dsway [m per unit]"});
+  const std::array<const std::array<Expr, kQ>*, 3> levels = {&s.q, &s.qd, &s.qdd};
+  const std::array<const char*, 3> level_name = {"th2", "th2d", "th2dd"};
+  for (int level = 0; level < 3; ++level) {
+    std::vector<Expr> vars, dirs;
+    for (int leg = 0; leg < 2; ++leg) {
+      vars.insert(vars.end(), {(*levels[level])[leg * kJoints + 1], (*levels[level])[leg * kJoints + 5]});
+      dirs.insert(dirs.end(), {Expr(1.0), Expr(-1.0)});
+    }
+    const std::vector<Expr> dfs = symbolic::DirectionalDerivative(fs, vars, dirs);
+    for (std::size_t i = 0; i < values.size(); ++i)
+      out.push_back({fmt::format("d{}_d{}", values[i].first, level_name[level]), dfs[i],
+                     fmt::format("partial derivative of {} with respect to the sway's {} [m per unit]",
+                                 values[i].first, level_name[level])});
+  }
   return Spec(d, fmt::format("ZmpSensitivity{}", SupportName(s1)),
-              "ZMP (eq. 5, 6) and sole points with their exact derivatives along the sway (eq. 3): with dsway = "
-              "d(th2, th2d, th2dd)/dp of a sway parameter p it gives dZMP/dp and dS/dp. " +
-                  SupportDoc(s1),
-              std::move(args), std::move(out), sq);
+              "ZMP (eq. 5, 6) and sole points with their exact partial derivatives with respect to the sway "
+              "angle th2 (eq. 3: th2L = th2R = th2, th6j = -th2j) and its rates: a sway parameter p changes them "
+              "by sum_l d/dl dl/dp. " + SupportDoc(s1),
+              StateArguments(s), std::move(out), sq);
 }
 
 }  // namespace

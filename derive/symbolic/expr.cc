@@ -597,7 +597,7 @@ constexpr int kPrecSum = 1;
 constexpr int kPrecProduct = 2;
 constexpr int kPrecPower = 3;
 constexpr int kPrecAtom = 4;
-constexpr std::size_t kMaxPrinted = 100000;
+constexpr std::size_t kMaxPrinted = 8192;  // per node: bounds memory on shared DAGs
 
 struct Printed {
   std::string text;

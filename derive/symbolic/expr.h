@@ -139,7 +139,8 @@ class Expr {
 
   // Readable infix, deterministic and independent of construction order
   // (operands of + and * are listed in text order). Shared sub-expressions are
-  // printed in full; output past 100000 characters is cut with "...".
+  // printed in full (a tree); any sub-expression text past 8192 characters is
+  // cut with "...", which bounds time and memory on large shared DAGs.
   std::string ToString() const;
 
   const detail::Node* node() const { return node_; }

@@ -43,6 +43,7 @@ class Ranker {
   explicit Ranker(std::span<const Expr> roots) {
     std::vector<Expr> nodes = TopologicalOrder(roots);
     size_ = nodes.size();
+    for (const Expr& e : nodes) edges_ += e.args().size();
     NodeMap<int> height;
     int max_height = 0;
     for (const Expr& e : nodes) {
@@ -70,6 +71,7 @@ class Ranker {
 
   std::uint32_t rank(Expr e) const { return rank_.at(e); }
   std::size_t size() const { return size_; }
+  std::size_t edges() const { return edges_; }
 
   std::vector<Expr> Sorted(std::span<const Expr> xs) const {
     std::vector<Expr> out(xs.begin(), xs.end());
@@ -107,6 +109,7 @@ class Ranker {
 
   NodeMap<std::uint32_t> rank_;
   std::size_t size_ = 0;
+  std::size_t edges_ = 0;
 };
 
 // ------------------------------------------------------------ the builder
@@ -133,7 +136,11 @@ struct InstructionKeyHash {
       h = (h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(o.element))) * 0x100000001b3ULL;
       h = (h ^ std::bit_cast<std::uint64_t>(o.value)) * 0x100000001b3ULL;
     }
-    return static_cast<std::size_t>(h ^ (h >> 29));
+    h ^= h >> 30;  // splitmix64 finaliser: the table uses the low bits
+    h *= 0xbf58476d1ce4e5b9ULL;
+    h ^= h >> 27;
+    h *= 0x94d049bb133111ebULL;
+    return static_cast<std::size_t>(h ^ (h >> 31));
   }
 };
 
@@ -156,8 +163,10 @@ class Lowering {
   Lowering(const KernelSpec& spec, const std::unordered_map<Expr, Operand>& inputs,
            std::span<const Expr> roots)
       : spec_(spec), inputs_(inputs), ranker_(roots) {
-    instructions_.reserve(2 * ranker_.size() + 16);
-    numbering_.reserve(2 * ranker_.size() + 16);
+    // Upper estimate of the instruction count: one per edge plus power chains.
+    std::size_t estimate = ranker_.size() + 2 * ranker_.edges() + 16;
+    instructions_.reserve(estimate);
+    table_.assign(std::bit_ceil(2 * estimate), -1);
   }
 
   Operand Lower(Expr root) {
@@ -191,12 +200,33 @@ class Lowering {
   std::unordered_map<int, Division>& divisions() { return divisions_; }
 
  private:
+  // Value numbering through an open-addressing table of instruction indices.
   Operand Emit(OpCode op, Operand a, Operand b = {}, Operand c = {}) {
     if ((op == OpCode::kAdd || op == OpCode::kMul) && OperandLess(b, a)) std::swap(a, b);
     InstructionKey key{op, {a, b, c}};
-    auto [it, inserted] = numbering_.emplace(key, static_cast<int>(instructions_.size()));
-    if (inserted) instructions_.push_back({op, {a, b, c}, it->second});
-    return Temporary(it->second);
+    std::size_t mask = table_.size() - 1;
+    std::size_t slot = InstructionKeyHash{}(key) & mask;
+    while (table_[slot] >= 0) {
+      const Instruction& in = instructions_[static_cast<std::size_t>(table_[slot])];
+      if (in.op == op && in.operands == key.operands) return Temporary(in.result);
+      slot = (slot + 1) & mask;
+    }
+    int index = static_cast<int>(instructions_.size());
+    instructions_.push_back({op, {a, b, c}, index});
+    table_[slot] = index;
+    if (2 * instructions_.size() > table_.size()) Rehash();
+    return Temporary(index);
+  }
+
+  void Rehash() {
+    std::vector<int> table(table_.size() * 2, -1);
+    std::size_t mask = table.size() - 1;
+    for (const Instruction& in : instructions_) {
+      std::size_t slot = InstructionKeyHash{}(InstructionKey{in.op, in.operands}) & mask;
+      while (table[slot] >= 0) slot = (slot + 1) & mask;
+      table[slot] = in.result;
+    }
+    table_ = std::move(table);
   }
 
   Operand Value(Expr e) const { return value_.at(e); }
@@ -401,7 +431,7 @@ class Lowering {
   NodeMap<std::uint8_t> entered_;
   std::vector<Instruction> instructions_;
   std::unordered_map<int, Division> divisions_;  // by instruction
-  std::unordered_map<InstructionKey, int, InstructionKeyHash> numbering_;
+  std::vector<int> table_;  // open addressing: instruction index or -1
 };
 
 void CountOp(OpCode op, OpCounts& c) {

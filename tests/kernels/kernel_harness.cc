@@ -1,6 +1,7 @@
 #include "tests/kernels/kernel_harness.h"
 
 #include <stdexcept>
+#include <type_traits>
 
 #include "derive/biped/kernels.h"
 #include "model/robot_loader.h"
@@ -23,6 +24,18 @@ std::span<const double> KernelInputs::Argument(const std::string& name) const {
 
 namespace {
 
+// The sensitivity kernels take the sway direction dsway[3] (directional
+// derivatives) or not (partial derivatives in th2, th2d, th2dd): either works.
+template <auto Fn>
+void CallSensitivity(const KernelInputs& in, double* out) {
+  using D = const double*;
+  if constexpr (std::is_invocable_v<decltype(Fn), D, D, D, D, D, double*>) {
+    Fn(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), in.dsway.data(), out);
+  } else {
+    Fn(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), out);
+  }
+}
+
 #define BIPEDGEN_STATE_KERNEL(Name, Fam, Side_)                                                        \
   CompiledKernel {                                                                                     \
     #Name, Family::Fam, Side::Side_, k::Name##Dims::kOut, k::k##Name##OutputNames,                     \
@@ -42,10 +55,7 @@ const CompiledKernel kKernels[] = {
                           in.contacts.data(), out);
      }},
     {"ZmpSensitivityLeft", Family::kZmpSensitivity, Side::kLeft, k::ZmpSensitivityLeftDims::kOut,
-     k::kZmpSensitivityLeftOutputNames,
-     [](const KernelInputs& in, double* out) {
-       k::ZmpSensitivityLeft(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), in.dsway.data(), out);
-     }},
+     k::kZmpSensitivityLeftOutputNames, &CallSensitivity<&k::ZmpSensitivityLeft>},
     BIPEDGEN_STATE_KERNEL(CoreRight, kCore, kRight),
     BIPEDGEN_STATE_KERNEL(FullRight, kFull, kRight),
     BIPEDGEN_STATE_KERNEL(BalanceRight, kBalance, kRight),
@@ -56,10 +66,7 @@ const CompiledKernel kKernels[] = {
                            in.contacts.data(), out);
      }},
     {"ZmpSensitivityRight", Family::kZmpSensitivity, Side::kRight, k::ZmpSensitivityRightDims::kOut,
-     k::kZmpSensitivityRightOutputNames,
-     [](const KernelInputs& in, double* out) {
-       k::ZmpSensitivityRight(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), in.dsway.data(), out);
-     }},
+     k::kZmpSensitivityRightOutputNames, &CallSensitivity<&k::ZmpSensitivityRight>},
 };
 
 #undef BIPEDGEN_STATE_KERNEL

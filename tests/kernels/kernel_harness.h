@@ -29,7 +29,7 @@ struct KernelInputs {
   std::array<double, kernels::kNumJoints> q{}, qd{}, qdd{};
   std::array<double, kernels::kNumParameters> params{};
   std::array<double, 6> reactions{}, contacts{};  // NewtonEuler only
-  std::array<double, 3> dsway{};                  // ZmpSensitivity only
+  std::array<double, 3> dsway{};                  // ZmpSensitivity, if it takes a sway direction
 
   // The values of a kernel argument, by its name in the KernelSpec.
   std::span<const double> Argument(const std::string& name) const;

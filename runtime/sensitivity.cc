@@ -1,0 +1,54 @@
+#include "runtime/sensitivity.h"
+
+#include "generated/biped_kernels.h"
+
+namespace bipedgen::runtime {
+
+namespace k = bipedgen::kernels;
+
+void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form,
+                        SensitivityWorkspace& ws) noexcept {
+  using Out = k::ZmpSensitivityOut;
+  const int n_amp = static_cast<int>(sway.amplitude.size());
+  double q[kJointCount], qd[kJointCount], qdd[kJointCount], out[Out::kCount];
+  const int zx = form == ZmpForm::kPointMasses ? Out::kZMP5_x : Out::kZMP6_x;
+  // The partials of value v with respect to level l (th2, th2d, th2dd).
+  const auto partial = [&out](int v, int l) { return out[Out::kdZMP5_x_dth2 + 8 * l + v]; };
+  for (std::size_t i = 0; i < plan.t.size(); ++i) {
+    const double t = plan.t[i];
+    SwaySample& s = ws.samples[i];
+    const PhaseSample& ph = plan.phases.samples[i];
+    s.left = ph.double_support() || ph.support == model::Side::kLeft;
+    s.right = ph.double_support() || ph.support == model::Side::kRight;
+    plan.joints.Evaluate(t, q, qd, qdd);
+    const SwayValue v = plan.sway.Evaluate(t, sway);
+    for (int leg = 0; leg < 2; ++leg) {
+      const int hip = leg * model::kJointsPerLeg + 1, ankle = leg * model::kJointsPerLeg + 5;
+      q[hip] += v.q, qd[hip] += v.qd, qdd[hip] += v.qdd;
+      q[ankle] -= v.q, qd[ankle] -= v.qd, qdd[ankle] -= v.qdd;
+    }
+    s.th2 = v.q;
+    s.th2d = v.qd;
+    const auto [a0, a1] = plan.sway.AmplitudesAt(t, sway.amplitude.size());
+    std::array<int, 3> params = {a0, a1, n_amp};
+    const int n = a0 == a1 ? 2 : 3;
+    if (n == 2) params[1] = n_amp;
+    s.n_nonzero = n;
+    (ph.support == model::Side::kLeft ? k::ZmpSensitivityLeft : k::ZmpSensitivityRight)(q, qd, qdd,
+                                                                                         plan.params.data(), out);
+    const int zv = zx - Out::kZMP5_x;  // value index of the chosen ZMP's x
+    for (int j = 0; j < n; ++j) {
+      const SwayValue d = plan.sway.Derivative(t, sway, params[j]);
+      const auto along = [&](int v) { return partial(v, 0) * d.q + partial(v, 1) * d.qd + partial(v, 2) * d.qdd; };
+      s.param[j] = params[j];
+      s.d_zmp[j] = {along(zv), along(zv + 1)};
+      s.d_sole[j] = {Vec2{along(4), along(5)}, Vec2{along(6), along(7)}};
+      s.d_th2[j] = d.q;
+      s.d_th2d[j] = d.qd;
+    }
+    s.zmp = {out[zx], out[zx + 1]};
+    s.sole = {Vec2{out[Out::kS_L_x], out[Out::kS_L_y]}, Vec2{out[Out::kS_R_x], out[Out::kS_R_y]}};
+  }
+}
+
+}  // namespace bipedgen::runtime

@@ -1,0 +1,39 @@
+// The ZMP and the feet along the gait with their exact derivatives with
+// respect to the sway parameters, from the generated sensitivity kernels
+// (no finite differences): what the sway optimizer's constraints need.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "runtime/analysis.h"
+
+namespace bipedgen::runtime {
+
+// Per sample: the quantities the constraints are built from.
+struct SwaySample {
+  Vec2 zmp;                 // the chosen ZMP form, in R
+  std::array<Vec2, 2> sole;  // S_L, S_R in R
+  double th2 = 0, th2d = 0;  // sway angle and speed (th6 = -th2)
+  // The support polygon's feet: left and/or right.
+  bool left = false, right = false;
+  // Derivatives along the parameters this sample depends on (at most 3:
+  // two neighbouring amplitudes and the phase); others are zero.
+  int n_nonzero = 0;
+  std::array<int, 3> param{};
+  std::array<Vec2, 3> d_zmp{};
+  std::array<std::array<Vec2, 2>, 3> d_sole{};
+  std::array<double, 3> d_th2{}, d_th2d{};
+};
+
+struct SensitivityWorkspace {
+  std::vector<SwaySample> samples;
+  explicit SensitivityWorkspace(const GaitPlan& plan) : samples(plan.t.size()) {}
+};
+
+// Parameters are ordered amplitudes 0 .. n-1, then the phase (index n).
+// No allocation.
+void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form,
+                        SensitivityWorkspace& ws) noexcept;
+
+}  // namespace bipedgen::runtime

@@ -1,0 +1,21 @@
+# The compiled kernels of generated/ against the derivation they come from,
+# their outputs over the gait and at the boundaries, the Newton-Euler
+# residuals, and generated/'s freshness and plainness.
+bipedgen_add_test(kernels_tests
+  SOURCES kernel_harness.cc kernels_vs_interpreter_test.cc finite_outputs_test.cc newton_euler_test.cc
+          freshness_test.cc
+  LIBS bipedgen::kernels bipedgen::derive bipedgen::runtime bipedgen::model)
+
+# Emitted kernels are plain C++17 without exceptions or RTTI and compile
+# warning-free: an object library, so a regression breaks the build.
+add_library(kernels_plain_cxx17 OBJECT
+  ${PROJECT_SOURCE_DIR}/generated/core_left.cc
+  ${PROJECT_SOURCE_DIR}/generated/full_left.cc)
+set_target_properties(kernels_plain_cxx17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_include_directories(kernels_plain_cxx17 PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(kernels_plain_cxx17 PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror)
+add_dependencies(kernels_tests kernels_plain_cxx17)
+
+# generated/ is what `bipedgen derive` gives for the default robot (exit 4 when stale).
+add_test(NAME generated_is_fresh
+  COMMAND $<TARGET_FILE:bipedgen> derive --check --out ${PROJECT_SOURCE_DIR}/generated -q)

@@ -1,0 +1,283 @@
+// Every output of every kernel is finite over the recorded gait with sway,
+// over random states including the boundaries the staged double support was
+// built for (no motion, feet at one height, a foot's load at zero), and the
+// contact flags behave at the load threshold.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "runtime/gait_io.h"
+#include "runtime/motion.h"
+#include "tests/kernels/kernel_harness.h"
+
+namespace bipedgen::kernels_test {
+namespace {
+
+using model::Side;
+namespace k = bipedgen::kernels;
+
+constexpr Side kSides[] = {Side::kLeft, Side::kRight};
+const char* SideName(Side s) { return s == Side::kLeft ? "L" : "R"; }
+
+// Runs every kernel of support s1; returns how many outputs were not finite
+// and reports the first few.
+int CheckFinite(const KernelInputs& in, Side s1, const std::string& where) {
+  int bad = 0;
+  for (const CompiledKernel& kernel : CompiledKernels()) {
+    if (kernel.s1 != s1) continue;
+    const std::vector<double> out = kernel(in);
+    for (int o = 0; o < kernel.outputs; ++o)
+      if (!std::isfinite(out[o]) && ++bad <= 5)
+        ADD_FAILURE() << kernel.name << " output " << kernel.output_names[o] << " = " << out[o] << " at " << where;
+  }
+  return bad;
+}
+
+// Contact flags of the Balance kernel are 0 or 1, agree with the load, and
+// where a flag is 0 the contact offsets of Full and Balance are exactly 0.
+void CheckContactFlags(const KernelInputs& in, Side s1, const std::string& where) {
+  const std::vector<double> bal = Kernel(Family::kBalance, s1)(in);
+  const std::vector<double> full = Kernel(Family::kFull, s1)(in);
+  const int flag[2] = {k::BalanceOut::kcontact_ok_L, k::BalanceOut::kcontact_ok_R};
+  const int rz[2] = {k::BalanceOut::kRZ_L, k::BalanceOut::kRZ_R};
+  const int dx[2] = {k::BalanceOut::kdx_L, k::BalanceOut::kdx_R};
+  const int dy[2] = {k::BalanceOut::kdy_L, k::BalanceOut::kdy_R};
+  // Full's outputs are the first ones of Balance, in the same order.
+  static_assert(int{k::FullOut::kdx_L} == int{k::BalanceOut::kdx_L} &&
+                int{k::FullOut::kdy_R} == int{k::BalanceOut::kdy_R} &&
+                int{k::FullOut::kRZ_L} == int{k::BalanceOut::kRZ_L});
+  for (int j = 0; j < 2; ++j) {
+    const double f = bal[flag[j]];
+    EXPECT_TRUE(f == 0.0 || f == 1.0) << "contact_ok_" << "LR"[j] << " = " << f << " at " << where;
+    EXPECT_EQ(f == 1.0, bal[rz[j]] > k::kContactLoadThreshold)
+        << "contact_ok_" << "LR"[j] << " = " << f << " with RZ = " << bal[rz[j]] << " at " << where;
+    if (f == 0.0) {
+      EXPECT_EQ(bal[dx[j]], 0.0) << "Balance dx_" << "LR"[j] << " at " << where;
+      EXPECT_EQ(bal[dy[j]], 0.0) << "Balance dy_" << "LR"[j] << " at " << where;
+      EXPECT_EQ(full[dx[j]], 0.0) << "Full dx_" << "LR"[j] << " at " << where;
+      EXPECT_EQ(full[dy[j]], 0.0) << "Full dy_" << "LR"[j] << " at " << where;
+    }
+  }
+}
+
+// (a) The default gait in robot time at each recorded sample, with the sway
+// of eq. (3) at three amplitudes, through every kernel of both supports.
+TEST(FiniteOutputs, WholeGaitWithSway) {
+  const Derived& d = DefaultDerived();
+  const runtime::RecordedJoints joints = runtime::Retarget(runtime::ReadGait(SourcePath("data/gait/subject01_walk1_ik.mot")));
+  runtime::TimeScaleOptions options;
+  options.speed_limit = d.robot.drive_speed_limit;
+  const runtime::JointTrajectories traj = runtime::BuildJointTrajectories(joints, options);
+  ASSERT_GE(joints.time.size(), 4u);
+
+  const double period = 2.2, w = 2.0 * std::numbers::pi / period;
+  int states = 0, bad = 0, in_domain = 0;
+  std::mt19937_64 extras(1);  // reactions, contacts and dsway of NewtonEuler and ZmpSensitivity
+  for (double amplitude : {0.0, 0.1, 0.3}) {
+    for (std::size_t i = 0; i < joints.time.size(); ++i) {
+      const double t = traj.scale.factor * (joints.time[i] - joints.time.front());
+      KernelInputs in = RandomInputs(extras);
+      traj.Evaluate(t, in.q.data(), in.qd.data(), in.qdd.data());
+      for (int leg = 0; leg < 2; ++leg)  // the recording carries no sway: th2 = th6 = 0
+        for (int joint : {1, 5}) EXPECT_EQ(in.q[leg * 6 + joint], 0.0);
+      SetSway(in, amplitude * std::sin(w * t), amplitude * w * std::cos(w * t), -amplitude * w * w * std::sin(w * t));
+      const std::string where = "gait sample " + std::to_string(i) + " (t = " + std::to_string(t) +
+                                " s), sway amplitude " + std::to_string(amplitude);
+      for (Side s1 : kSides) {
+        ++states;
+        bad += CheckFinite(in, s1, where + ", s1 = " + SideName(s1));
+        CheckContactFlags(in, s1, where);
+        in_domain += InValidDomain(in, s1) ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_EQ(bad, 0);
+  std::printf("[ kernels ] gait: %zu samples x 3 sway amplitudes x 2 supports = %d states through 5 kernels each, "
+              "%d non-finite outputs; %d states in the valid domain\n",
+              joints.time.size(), states, bad, in_domain);
+}
+
+enum class Variant { kRandom, kAtRest, kFeetLevel, kFeetLevelAtRest };
+const char* VariantName(Variant v) {
+  switch (v) {
+    case Variant::kRandom: return "random";
+    case Variant::kAtRest: return "qd = qdd = 0";
+    case Variant::kFeetLevel: return "feet level";
+    case Variant::kFeetLevelAtRest: return "feet level, qd = qdd = 0";
+  }
+  return "?";
+}
+
+KernelInputs Make(Variant v, std::mt19937_64& rng) {
+  KernelInputs in = RandomInputs(rng);
+  if (v == Variant::kAtRest || v == Variant::kFeetLevelAtRest) {
+    in.qd.fill(0.0);
+    in.qdd.fill(0.0);
+  }
+  if (v == Variant::kFeetLevel || v == Variant::kFeetLevelAtRest)
+    for (int j = 0; j < 6; ++j) {  // the right leg copies the left: same rolls, same pitches, same yaw
+      in.q[6 + j] = in.q[j];
+      in.qd[6 + j] = in.qd[j];
+      in.qdd[6 + j] = in.qdd[j];
+    }
+  return in;
+}
+
+// (b) Random states and their boundaries. States outside the kernels' valid
+// domain (kernels.h) are skipped and counted.
+TEST(FiniteOutputs, RandomStatesAndBoundaries) {
+  const Derived& d = DefaultDerived();
+  const double m = d.robot.TotalMass();
+  constexpr int kPerVariant = 1000;
+  for (Variant v : {Variant::kRandom, Variant::kAtRest, Variant::kFeetLevel, Variant::kFeetLevelAtRest}) {
+    std::mt19937_64 rng(97 + static_cast<int>(v));
+    int kept[2] = {0, 0}, bad = 0;
+    for (int s = 0; s < kPerVariant; ++s) {
+      const KernelInputs in = Make(v, rng);
+      for (Side s1 : kSides) {
+        if (!InValidDomain(in, s1)) continue;
+        ++kept[static_cast<int>(s1)];
+        const std::string where = std::string(VariantName(v)) + " state " + std::to_string(s) + ", s1 = " + SideName(s1);
+        bad += CheckFinite(in, s1, where);
+        CheckContactFlags(in, s1, where);
+        const std::vector<double> bal = Kernel(Family::kBalance, s1)(in);
+        // (7z) holds for the staged vertical reactions at every state.
+        EXPECT_NEAR(bal[k::BalanceOut::kRZ_L] + bal[k::BalanceOut::kRZ_R],
+                    m * (bal[k::BalanceOut::kaCG_z] - in.params[kParamGZ]), 1e-12)
+            << where;
+        if (v == Variant::kFeetLevel || v == Variant::kFeetLevelAtRest) {
+          EXPECT_NEAR(bal[k::BalanceOut::kF_L_z], bal[k::BalanceOut::kF_R_z], 1e-15) << where;
+        }
+        if (v == Variant::kAtRest || v == Variant::kFeetLevelAtRest) {
+          // No motion: no acceleration, the ZMP under the CG, no friction needed.
+          for (int c : {k::BalanceOut::kaCG_x, k::BalanceOut::kaCG_y, k::BalanceOut::kaCG_z, k::BalanceOut::kvCG_x,
+                        k::BalanceOut::kvCG_y, k::BalanceOut::kvCG_z, k::BalanceOut::kmu_L, k::BalanceOut::kmu_R})
+            EXPECT_EQ(bal[c], 0.0) << k::kBalanceLeftOutputNames[c] << " at " << where;
+          EXPECT_NEAR(bal[k::BalanceOut::kZMP5_x], bal[k::BalanceOut::kCG_x], 1e-15) << where;
+          EXPECT_NEAR(bal[k::BalanceOut::kZMP5_y], bal[k::BalanceOut::kCG_y], 1e-15) << where;
+          EXPECT_EQ(bal[k::BalanceOut::kZMP6_x], bal[k::BalanceOut::kCG_x]) << where;
+          EXPECT_EQ(bal[k::BalanceOut::kZMP6_y], bal[k::BalanceOut::kCG_y]) << where;
+        }
+      }
+    }
+    EXPECT_EQ(bad, 0) << VariantName(v);
+    for (Side s1 : kSides) {
+      const int n = kept[static_cast<int>(s1)];
+      std::printf("[ kernels ] %-26s s1 = %s: kept %d of %d states in the valid domain (%.1f %%)\n", VariantName(v),
+                  SideName(s1), n, kPerVariant, 100.0 * n / kPerVariant);
+      EXPECT_GE(n, kPerVariant * 9 / 10) << VariantName(v) << ", s1 = " << SideName(s1);
+    }
+  }
+}
+
+// The state `base` with the sway th2 (rates kept) and the vertical load of leg
+// j from the Full kernel of support s1.
+double LoadAtSway(const KernelInputs& base, Side s1, int j, double th2) {
+  KernelInputs in = base;
+  SetSway(in, th2, base.qd[1], base.qdd[1]);
+  return Kernel(Family::kFull, s1)(in)[j == 0 ? k::FullOut::kRZ_L : k::FullOut::kRZ_R];
+}
+
+struct Bracket {
+  bool found = false;
+  double lo = 0.0, hi = 0.0;  // load(lo) - level and load(hi) - level differ in sign
+};
+
+// Scans th2 over [-0.6, 0.6] for the first crossing of `level` by the load of
+// leg j, then bisects down to adjacent doubles.
+Bracket FindCrossing(const KernelInputs& base, Side s1, int j, double level) {
+  Bracket b;
+  constexpr int kSteps = 120;
+  double prev_th = -0.6, prev_f = LoadAtSway(base, s1, j, prev_th) - level;
+  for (int i = 1; i <= kSteps && !b.found; ++i) {
+    const double th = -0.6 + 1.2 * i / kSteps;
+    const double f = LoadAtSway(base, s1, j, th) - level;
+    if ((prev_f <= 0.0) != (f <= 0.0)) b = {true, prev_th, th};
+    prev_th = th;
+    prev_f = f;
+  }
+  if (!b.found) return b;
+  const bool lo_below = LoadAtSway(base, s1, j, b.lo) - level <= 0.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (b.lo + b.hi);
+    if (mid == b.lo || mid == b.hi) break;
+    ((LoadAtSway(base, s1, j, mid) - level <= 0.0) == lo_below ? b.lo : b.hi) = mid;
+  }
+  return b;
+}
+
+// A foot's load crossing zero (where (20a, 20b) would divide by zero) and the
+// contact threshold: found by bisection in the sway angle; every output of Full
+// and Balance is finite on both sides, the flags switch where they should.
+TEST(FiniteOutputs, FootLoadCrossingZeroAndThreshold) {
+  const Derived& d = DefaultDerived();
+  const double weight = d.robot.TotalMass() * std::abs(k::kDefaultParameters[kParamGZ]);
+  std::mt19937_64 rng(4242);
+  int zero_found = 0, threshold_found = 0, tried = 0, outside = 0;
+  double max_zero_load = 0.0, max_bracket = 0.0;
+  for (int s = 0; s < 60; ++s) {
+    const KernelInputs base = RandomInputs(rng);
+    for (Side s1 : kSides)
+      for (int j = 0; j < 2; ++j)
+        for (double level : {0.0, k::kContactLoadThreshold}) {
+          ++tried;
+          const Bracket b = FindCrossing(base, s1, j, level);
+          if (!b.found) continue;
+          KernelInputs at[2] = {base, base};
+          SetSway(at[0], b.lo, base.qd[1], base.qdd[1]);
+          SetSway(at[1], b.hi, base.qd[1], base.qdd[1]);
+          if (!InValidDomain(at[0], s1) || !InValidDomain(at[1], s1)) {
+            ++outside;
+            continue;
+          }
+          (level == 0.0 ? zero_found : threshold_found) += 1;
+          EXPECT_LE(std::abs(b.hi - b.lo), 1e-15 * std::max(1.0, std::abs(b.lo)));
+          max_bracket = std::max(max_bracket, std::abs(b.hi - b.lo));
+          double flags[2];
+          for (int e = 0; e < 2; ++e) {
+            const std::string where = "state " + std::to_string(s) + ", s1 = " + SideName(s1) + ", RZ_" + "LR"[j] +
+                                      " crossing " + std::to_string(level) + " N at th2 = " +
+                                      std::to_string(e ? b.hi : b.lo);
+            for (Family f : {Family::kFull, Family::kBalance}) {
+              const CompiledKernel& kernel = Kernel(f, s1);
+              const std::vector<double> out = kernel(at[e]);
+              for (int o = 0; o < kernel.outputs; ++o)
+                EXPECT_TRUE(std::isfinite(out[o])) << kernel.name << " " << kernel.output_names[o] << " = " << out[o]
+                                                   << " at " << where;
+            }
+            CheckContactFlags(at[e], s1, where);
+            const std::vector<double> bal = Kernel(Family::kBalance, s1)(at[e]);
+            const double rz = bal[j == 0 ? k::BalanceOut::kRZ_L : k::BalanceOut::kRZ_R];
+            flags[e] = bal[j == 0 ? k::BalanceOut::kcontact_ok_L : k::BalanceOut::kcontact_ok_R];
+            if (level == 0.0) {
+              max_zero_load = std::max(max_zero_load, std::abs(rz) / weight);
+              EXPECT_EQ(flags[e], 0.0) << where << ": RZ = " << rz;
+            } else if (flags[e] == 1.0) {
+              // Just above the threshold the offset is large but exact: R_Z dx is the moment form.
+              const int dx = j == 0 ? k::BalanceOut::kdx_L : k::BalanceOut::kdx_R;
+              const int mx = j == 0 ? k::BalanceOut::kRZdx_L : k::BalanceOut::kRZdx_R;
+              EXPECT_NEAR(rz * bal[dx], bal[mx], 1e-12 * std::max(1.0, std::abs(bal[mx]))) << where;
+            }
+          }
+          if (level != 0.0) {
+            EXPECT_NE(flags[0], flags[1]) << "the flag must switch across the threshold";
+          }
+        }
+  }
+  std::printf("[ kernels ] load crossings by bisection in th2: %d at 0 N, %d at the %.3g N threshold (of %d tried, "
+              "%d outside the valid domain); widest bracket %.2e rad, largest |RZ| at a zero crossing %.2e of the "
+              "weight\n",
+              zero_found, threshold_found, k::kContactLoadThreshold, tried, outside, max_bracket, max_zero_load);
+  EXPECT_GE(zero_found, 20);
+  EXPECT_GE(threshold_found, 20);
+  EXPECT_LE(max_zero_load, 1e-14);
+}
+
+}  // namespace
+}  // namespace bipedgen::kernels_test
