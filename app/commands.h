@@ -2,10 +2,12 @@
 // code; InputError propagates to main, which reports it (exit 2).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "app/exit_codes.h"
+#include "derive/biped/paper.h"
 
 namespace bipedgen::app {
 
@@ -26,6 +28,9 @@ std::string DefaultGaitPath();
 struct DeriveOptions {
   bool check = false;         // compare with the folder instead of writing it
   std::string compare_paper;  // if set: write the paper comparison (docs/derivation.md) here
+  // Samples of a walk for the comparison's (5)-(6) distance; bipedgen sets it
+  // from the runtime, bipedgen-derive (built without the runtime) does not.
+  std::function<biped::WalkSamples(const CommonOptions&)> walk;
 };
 
 // The pipeline's own options, shared by analyze and optimize.

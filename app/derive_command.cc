@@ -34,7 +34,8 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
   for (const derive::GeneratedFile& f : gen.files) out.Add(f.path, f.content);
   out.Commit();
   if (!options.compare_paper.empty()) {
-    const biped::PaperComparison cmp = biped::ComparePaper(derivation, robot, {});
+    const biped::PaperComparison cmp =
+        biped::ComparePaper(derivation, robot, options.walk ? options.walk(common) : biped::WalkSamples{});
     const std::filesystem::path target(options.compare_paper);
     OutputSet doc(target.parent_path().empty() ? "." : target.parent_path(), {robot.urdf_path, robot.roles_path});
     doc.Add(target.filename().string(), cmp.markdown);

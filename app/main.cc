@@ -11,6 +11,7 @@
 #include "app/commands.h"
 #include "app/exit_codes.h"
 #include "app/cli.h"
+#include "app/pipeline.h"
 
 #ifndef BIPEDGEN_VERSION
 #error "BIPEDGEN_VERSION must be defined by the build"
@@ -47,6 +48,8 @@ int Main(int argc, char** argv) {
       "derive", "derive the balance equations for the robot and emit the kernels into generated/");
   AddCommonOptions(*derive, derive_opts, "generated");
   AddDeriveOptions(*derive, derive_flags);
+  // The (5)-(6) distance is shown along the default gait with the half-step sway.
+  derive_flags.walk = [](const CommonOptions& c) { return WalkForComparison(c, {{0.2}, 1.5707963267948966}); };
 
   try {
     app.parse(argc, argv);

@@ -53,4 +53,19 @@ void CheckSway(const Inputs& in, const runtime::SwayParameters& sway) {
          .hint = "choose a smaller amplitude, or widen the limits in the URDF if the robot allows it"});
 }
 
+biped::WalkSamples WalkForComparison(const CommonOptions& common, const runtime::SwayParameters& sway) {
+  const Inputs in = LoadInputs(common, PipelineOptions{});
+  runtime::Workspace ws(in.plan);
+  runtime::Analyze(in.plan, sway, in.form, ws);
+  biped::WalkSamples walk;
+  walk.description = fmt::format("default gait with the sway A = {} rad, phase {} rad", sway.amplitude[0], sway.phase);
+  for (const runtime::SampleResult& r : ws.samples) {
+    walk.q.push_back(r.q);
+    walk.qd.push_back(r.qd);
+    walk.qdd.push_back(r.qdd);
+    walk.support.push_back(r.support);
+  }
+  return walk;
+}
+
 }  // namespace bipedgen::app

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "derive/biped/paper.h"
 #include "model/robot_model.h"
 #include "runtime/analysis.h"
 #include "runtime/gait_io.h"
@@ -18,6 +19,9 @@ struct Inputs {
 };
 
 Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline);
+
+// The default gait with the given sway, as the paper comparison's walk.
+biped::WalkSamples WalkForComparison(const CommonOptions& common, const runtime::SwayParameters& sway);
 
 // Validates a sway against the plan: amplitude count, roll joint limits.
 void CheckSway(const Inputs& in, const runtime::SwayParameters& sway);

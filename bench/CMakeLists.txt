@@ -1,1 +1,6 @@
-# Google Benchmark programs; each records its figures in docs/benchmarks.md.
+# Google Benchmark programs; their figures are in docs/benchmarks.md with the
+# commands that made them.
+add_executable(derive_bench derive_bench.cc)
+target_link_libraries(derive_bench PRIVATE bipedgen::derive bipedgen::model benchmark::benchmark)
+target_compile_definitions(derive_bench PRIVATE BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+bipedgen_target(derive_bench)

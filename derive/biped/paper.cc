@@ -96,7 +96,8 @@ PaperComparison ComparePaper(const BipedDerivation& d, const model::RobotModel& 
         }
         const double w = std::max(worst[0], worst[1]);
         if (!printed && c != 1) continue;  // the correction concerns (2b) only
-        if (w == 0.0 && t == 0 && c != 1) continue;  // no d0 term in (2a), (2c)
+        // The print has no d0 term in (2a), (2c) and no l1 term in (2a), (2b).
+        if ((t == 0 && c != 1) || (t == 1 && c != 2)) continue;
         std::string note;
         if (w > kAgree)
           note = fmt::format("disagrees: left leg {} m, right leg {} m", Num(worst[0]), Num(worst[1]));
@@ -212,7 +213,9 @@ PaperComparison ComparePaper(const BipedDerivation& d, const model::RobotModel& 
   m += "formulas, by the engine's zero test on the stage symbols (32 random points in long double).\n";
   m += fmt::format("A row agrees when the largest difference is at most {:g} m (or the zero test proves the\n", kAgree);
   m += "difference identically zero). ../shared/MODEL.md names the printing errors; this file shows them.\n\n";
-  m += "## Summary\n\n| equation | agrees | largest difference | note |\n|---|---|---|---|\n";
+  m += "## Summary\n\nDifferences are in metres for (2), (5), (6); for (16)-(20) they are the largest value of the\n";
+  m += "difference at the zero test's random points of the stage symbols (no physical unit).\n\n";
+  m += "| equation | agrees | largest difference | note |\n|---|---|---|---|\n";
   for (const PaperComparison::Row& r : out.rows)
     m += fmt::format("| {} | {} | {} | {} |\n", r.equation, r.agrees ? "yes" : "**no**",
                      r.max_abs_difference == 0.0 ? "0" : Num(r.max_abs_difference), r.note);

@@ -177,7 +177,11 @@ Number PowNumber(Number a, int n) {
     a = InvNumber(a);
     n = -n;
   }
+  if (a.rational && a.den == 1 && (a.num == 0 || a.num == 1 || a.num == -1)) {
+    return ExactRational(a.num == -1 && n % 2 == 0 ? 1 : a.num, 1);
+  }
   if (a.rational) {
+    // |num| >= 2 or den >= 2 here, so the loop overflows within 63 steps.
     constexpr Int128 kMax = std::numeric_limits<std::int64_t>::max();
     Int128 num = 1, den = 1;
     bool fits = true;

@@ -94,6 +94,9 @@ TEST(symbolic_expr, R1ConstantFolding) {
   EXPECT_EQ(sqrt(Expr(2)).kind(), Kind::kSqrt);  // not exact: stays symbolic
   EXPECT_EQ(sqrt(Expr(6.25)), Expr(2.5));
   EXPECT_EQ(2 * x * 3, 6 * x);
+  EXPECT_EQ(pow(Expr(-1), 1000000001), Expr(-1));  // no long loops for 0, 1, -1
+  EXPECT_EQ(pow(Expr(1), 2000000000), Expr(1));
+  EXPECT_EQ(pow(Expr(0), 7), Expr(0));
   EXPECT_THROW(x / Expr(0), std::invalid_argument);
   EXPECT_THROW(pow(Expr(0), -1), std::invalid_argument);
 }
