@@ -75,6 +75,8 @@ TEST(FiniteOutputs, WholeGaitWithSway) {
   options.speed_limit = d.robot.drive_speed_limit;
   const runtime::JointTrajectories traj = runtime::BuildJointTrajectories(joints, options);
   ASSERT_GE(joints.time.size(), 4u);
+  // Robot time of a recorded sample: factor * (t - t0); the last one ends the trajectories.
+  EXPECT_NEAR(traj.scale.factor * (joints.time.back() - joints.time.front()), traj.t_end, 1e-9);
 
   const double period = 2.2, w = 2.0 * std::numbers::pi / period;
   int states = 0, bad = 0, in_domain = 0;
@@ -103,9 +105,10 @@ TEST(FiniteOutputs, WholeGaitWithSway) {
               joints.time.size(), states, bad, in_domain);
 }
 
-enum class Variant { kRandom, kAtRest, kFeetLevel, kFeetLevelAtRest };
+enum class Variant { kIndependentRolls, kRandom, kAtRest, kFeetLevel, kFeetLevelAtRest };
 const char* VariantName(Variant v) {
   switch (v) {
+    case Variant::kIndependentRolls: return "independent rolls";
     case Variant::kRandom: return "random";
     case Variant::kAtRest: return "qd = qdd = 0";
     case Variant::kFeetLevel: return "feet level";
@@ -115,7 +118,7 @@ const char* VariantName(Variant v) {
 }
 
 KernelInputs Make(Variant v, std::mt19937_64& rng) {
-  KernelInputs in = RandomInputs(rng);
+  KernelInputs in = v == Variant::kIndependentRolls ? RandomInputs(rng) : RandomInputsEqualRolls(rng);
   if (v == Variant::kAtRest || v == Variant::kFeetLevelAtRest) {
     in.qd.fill(0.0);
     in.qdd.fill(0.0);
@@ -130,19 +133,27 @@ KernelInputs Make(Variant v, std::mt19937_64& rng) {
 }
 
 // (b) Random states and their boundaries. States outside the kernels' valid
-// domain (kernels.h) are skipped and counted.
+// domain (kernels.h) are skipped and counted. "independent rolls" draws every
+// joint in +-0.4 rad as the interpreter comparison does; its hip rolls cross
+// the legs in ~14 % of the states (|y_FL - y_FR| < kMinFootSeparation), so
+// the other variants use equal rolls on both legs (the sway of eq. 3).
 TEST(FiniteOutputs, RandomStatesAndBoundaries) {
   const Derived& d = DefaultDerived();
   const double m = d.robot.TotalMass();
   constexpr int kPerVariant = 1000;
-  for (Variant v : {Variant::kRandom, Variant::kAtRest, Variant::kFeetLevel, Variant::kFeetLevelAtRest}) {
+  for (Variant v : {Variant::kIndependentRolls, Variant::kRandom, Variant::kAtRest, Variant::kFeetLevel,
+                    Variant::kFeetLevelAtRest}) {
     std::mt19937_64 rng(97 + static_cast<int>(v));
-    int kept[2] = {0, 0}, bad = 0;
+    int kept[2] = {0, 0}, low_load[2] = {0, 0}, close_feet[2] = {0, 0}, bad = 0;
     for (int s = 0; s < kPerVariant; ++s) {
       const KernelInputs in = Make(v, rng);
       for (Side s1 : kSides) {
-        if (!InValidDomain(in, s1)) continue;
-        ++kept[static_cast<int>(s1)];
+        const int i1 = static_cast<int>(s1);
+        const DomainCheck domain = CheckDomain(in, s1);
+        low_load[i1] += domain.load_ok ? 0 : 1;
+        close_feet[i1] += domain.separation_ok ? 0 : 1;
+        if (!domain.ok()) continue;
+        ++kept[i1];
         const std::string where = std::string(VariantName(v)) + " state " + std::to_string(s) + ", s1 = " + SideName(s1);
         bad += CheckFinite(in, s1, where);
         CheckContactFlags(in, s1, where);
@@ -168,10 +179,18 @@ TEST(FiniteOutputs, RandomStatesAndBoundaries) {
     }
     EXPECT_EQ(bad, 0) << VariantName(v);
     for (Side s1 : kSides) {
-      const int n = kept[static_cast<int>(s1)];
-      std::printf("[ kernels ] %-26s s1 = %s: kept %d of %d states in the valid domain (%.1f %%)\n", VariantName(v),
-                  SideName(s1), n, kPerVariant, 100.0 * n / kPerVariant);
-      EXPECT_GE(n, kPerVariant * 9 / 10) << VariantName(v) << ", s1 = " << SideName(s1);
+      const int i1 = static_cast<int>(s1), n = kept[i1];
+      std::printf("[ kernels ] %-26s s1 = %s: kept %4d of %d states (%.1f %%); outside: %d load, %d feet closer "
+                  "than %.2f m\n",
+                  VariantName(v), SideName(s1), n, kPerVariant, 100.0 * n / kPerVariant, low_load[i1], close_feet[i1],
+                  k::kMinFootSeparation);
+      if (v == Variant::kIndependentRolls) {
+        // Crossed legs only: the vertical load never leaves the domain at these rates.
+        EXPECT_EQ(low_load[i1], 0);
+        EXPECT_GE(n, kPerVariant * 8 / 10) << VariantName(v) << ", s1 = " << SideName(s1);
+      } else {
+        EXPECT_GE(n, kPerVariant * 9 / 10) << VariantName(v) << ", s1 = " << SideName(s1);
+      }
     }
   }
 }
@@ -222,7 +241,7 @@ TEST(FiniteOutputs, FootLoadCrossingZeroAndThreshold) {
   int zero_found = 0, threshold_found = 0, tried = 0, outside = 0;
   double max_zero_load = 0.0, max_bracket = 0.0;
   for (int s = 0; s < 60; ++s) {
-    const KernelInputs base = RandomInputs(rng);
+    const KernelInputs base = RandomInputsEqualRolls(rng);
     for (Side s1 : kSides)
       for (int j = 0; j < 2; ++j)
         for (double level : {0.0, k::kContactLoadThreshold}) {

@@ -121,11 +121,25 @@ void SetSway(KernelInputs& in, double th2, double th2d, double th2dd) {
   }
 }
 
-bool InValidDomain(const KernelInputs& in, Side s1) {
+KernelInputs RandomInputsEqualRolls(std::mt19937_64& rng) {
+  KernelInputs in = RandomInputs(rng);
+  for (int joint : {1, 5}) {
+    in.q[6 + joint] = in.q[joint];
+    in.qd[6 + joint] = in.qd[joint];
+    in.qdd[6 + joint] = in.qdd[joint];
+  }
+  return in;
+}
+
+DomainCheck CheckDomain(const KernelInputs& in, Side s1) {
   const std::vector<double> core = Kernel(Family::kCore, s1)(in);
   const double gZ = in.params[kParamGZ];
-  return core[k::CoreOut::kaCG_z] - gZ >= k::kMinVerticalLoadFraction * std::abs(gZ) &&
-         std::abs(core[k::CoreOut::kF_L_y] - core[k::CoreOut::kF_R_y]) >= k::kMinFootSeparation;
+  DomainCheck c;
+  c.load_ok = core[k::CoreOut::kaCG_z] - gZ >= k::kMinVerticalLoadFraction * std::abs(gZ);
+  c.separation_ok = std::abs(core[k::CoreOut::kF_L_y] - core[k::CoreOut::kF_R_y]) >= k::kMinFootSeparation;
+  return c;
 }
+
+bool InValidDomain(const KernelInputs& in, Side s1) { return CheckDomain(in, s1).ok(); }
 
 }  // namespace bipedgen::kernels_test

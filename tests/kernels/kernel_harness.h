@@ -70,6 +70,11 @@ std::string SourcePath(const std::string& relative);  // under BIPEDGEN_SOURCE_D
 // q in +-0.4 rad, qd +-2 rad/s, qdd +-10 rad/s^2, parameters at their defaults,
 // reactions +-20 N, contacts +-0.2 m, dsway +-1.
 KernelInputs RandomInputs(std::mt19937_64& rng);
+// The same with equal rolls on both legs (th2R = th2L, th6R = th6L, rates
+// too), as in the sway of eq. (3). Independent rolls of +-0.4 rad bring the
+// feet within kMinFootSeparation of each other (legs crossing) in about 14 %
+// of the states; with equal rolls in about 2 %.
+KernelInputs RandomInputsEqualRolls(std::mt19937_64& rng);
 
 // The sway of eq. (3) on both legs: th2L = th2R = th2, th6L = th6R = -th2.
 void SetSway(KernelInputs& in, double th2, double th2d, double th2dd);
@@ -78,6 +83,12 @@ void SetSway(KernelInputs& in, double th2, double th2d, double th2dd);
 // kMinVerticalLoadFraction |g_Z| and |y_FL - y_FR| >= kMinFootSeparation, read
 // from the Core kernel's outputs at these inputs.
 bool InValidDomain(const KernelInputs& in, model::Side s1);
+// Which of the two conditions fail.
+struct DomainCheck {
+  bool load_ok = false, separation_ok = false;
+  bool ok() const { return load_ok && separation_ok; }
+};
+DomainCheck CheckDomain(const KernelInputs& in, model::Side s1);
 
 inline bool AllFinite(const std::vector<double>& v) {
   for (double x : v)

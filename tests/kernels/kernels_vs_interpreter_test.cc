@@ -102,5 +102,39 @@ TEST(KernelsVsInterpreter, EveryOutputAgreesWithEvaluateAndInterpret) {
   }
 }
 
+// An output that two kernels share by name is one expression: Full and Balance
+// repeat Core, ZmpSensitivity repeats the ZMP and sole points, and the points
+// in R (F, S, CG) do not depend on the support leg.
+TEST(KernelsVsInterpreter, SharedOutputsAgreeAcrossKernels) {
+  const std::span<const CompiledKernel> compiled = CompiledKernels();
+  const auto in_r = [](const std::string& name) {
+    return name.starts_with("F_") || name.starts_with("S_") || name.starts_with("CG_");
+  };
+  std::mt19937_64 rng(5);
+  double max_dev = 0.0;
+  int compared = 0;
+  for (int s = 0; s < kStates; ++s) {
+    const KernelInputs in = RandomInputs(rng);
+    std::vector<std::vector<double>> out;
+    for (const CompiledKernel& kernel : compiled) out.push_back(kernel(in));
+    for (std::size_t a = 0; a < compiled.size(); ++a)
+      for (std::size_t b = a + 1; b < compiled.size(); ++b)
+        for (int i = 0; i < compiled[a].outputs; ++i)
+          for (int j = 0; j < compiled[b].outputs; ++j) {
+            const std::string name = compiled[a].output_names[i];
+            if (name != compiled[b].output_names[j]) continue;
+            if (compiled[a].s1 != compiled[b].s1 && !in_r(name)) continue;
+            if (compiled[a].family == Family::kNewtonEuler || compiled[b].family == Family::kNewtonEuler) continue;
+            const double dev = Deviation(out[a][i], out[b][j]);
+            max_dev = std::max(max_dev, dev);
+            ++compared;
+            EXPECT_LE(dev, kRelTol) << name << ": " << compiled[a].name << " " << out[a][i] << ", " << compiled[b].name
+                                    << " " << out[b][j] << " at state " << s;
+          }
+  }
+  EXPECT_GT(compared, 0);
+  std::printf("[ kernels ] %d shared outputs compared across kernels: max deviation %.2e\n", compared, max_dev);
+}
+
 }  // namespace
 }  // namespace bipedgen::kernels_test

@@ -28,7 +28,7 @@ TEST(NewtonEuler, DoubleAndSingleSupportReactionsBalance) {
   int kept = 0, moment_checked = 0, skipped = 0;
   double max_force_ds = 0.0, max_moment_x = 0.0, max_force_ss = 0.0;
   for (int s = 0; s < kStates; ++s) {
-    const KernelInputs state = RandomInputs(rng);
+    const KernelInputs state = RandomInputsEqualRolls(rng);  // see kernel_harness.h
     for (Side s1 : {Side::kLeft, Side::kRight}) {
       if (!InValidDomain(state, s1)) {
         ++skipped;

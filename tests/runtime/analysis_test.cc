@@ -1,0 +1,260 @@
+// The runtime pipeline along the default gait: Newton-Euler balance of the
+// reported forces (checked with the independent residual kernel), the ZMP as
+// the centre of pressure, the world frame, the sway's smoothness and exact
+// derivatives, and a per-sample loop that allocates nothing.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <string>
+
+#include "generated/biped_kernels.h"
+#include "model/input_error.h"
+#include "model/robot_loader.h"
+#include "runtime/analysis.h"
+#include "runtime/gait_io.h"
+#include "runtime/sensitivity.h"
+
+// Counting allocator: every global operator new in this test binary goes
+// through here. GCC cannot see that the replaced new and delete pair up.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace bipedgen::runtime {
+namespace {
+
+namespace k = bipedgen::kernels;
+
+std::string Source(const std::string& rel) { return std::string(BIPEDGEN_SOURCE_DIR) + "/" + rel; }
+
+class DefaultGait : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    robot_ = new model::RobotModel(model::LoadRobot(Source("robots/trojnacki2011.urdf")));
+    gait_ = new GaitRecording(ReadGait(Source("data/gait/subject01_walk1_ik.mot")));
+    plan_ = new GaitPlan(PlanGait(*robot_, *gait_, PlanOptions{}));
+  }
+  static void TearDownTestSuite() {
+    delete plan_;
+    delete gait_;
+    delete robot_;
+  }
+  static model::RobotModel* robot_;
+  static GaitRecording* gait_;
+  static GaitPlan* plan_;
+  const SwayParameters sway_{{0.2}, 1.5707963267948966};  // the half-step sway
+};
+model::RobotModel* DefaultGait::robot_ = nullptr;
+GaitRecording* DefaultGait::gait_ = nullptr;
+GaitPlan* DefaultGait::plan_ = nullptr;
+
+TEST_F(DefaultGait, ReportedForcesSatisfyNewtonEuler) {
+  Workspace ws(*plan_);
+  Analyze(*plan_, sway_, ZmpForm::kPointMasses, ws);
+  int double_support = 0;
+  for (const SampleResult& r : ws.samples) {
+    double reactions[6], contacts[6], out[6];
+    for (int j = 0; j < 2; ++j) {
+      reactions[3 * j] = r.reaction[j].x, reactions[3 * j + 1] = r.reaction[j].y, reactions[3 * j + 2] = r.reaction[j].z;
+      contacts[3 * j] = r.contact_point[j].x, contacts[3 * j + 1] = r.contact_point[j].y;
+      contacts[3 * j + 2] = r.contact_point[j].z;
+    }
+    (r.support == 0 ? k::NewtonEulerLeft : k::NewtonEulerRight)(r.q.data(), r.qd.data(), r.qdd.data(),
+                                                                plan_->params.data(), reactions, contacts, out);
+    EXPECT_LT(std::abs(out[0]) + std::abs(out[1]) + std::abs(out[2]), 1e-9) << "t = " << r.t;
+    if (r.double_support && r.contact_point_valid[0] && r.contact_point_valid[1]) {
+      ++double_support;
+      EXPECT_LT(std::abs(out[3]), 1e-9) << "(9x) at t = " << r.t;  // the moment (20b) was derived from
+    }
+  }
+  EXPECT_GT(double_support, 10);
+}
+
+// Eq. (11) and (12): the ZMP of eq. (5) is the centre of pressure of the
+// vertical reactions — at the ZMP itself in single support; in double support
+// along x with the contact points of (20a), along y at the F points of (16).
+TEST_F(DefaultGait, Eq5ZmpIsTheCentreOfPressure) {
+  Workspace ws(*plan_);
+  Analyze(*plan_, sway_, ZmpForm::kPointMasses, ws);
+  for (const SampleResult& r : ws.samples) {
+    if (!r.double_support) {
+      EXPECT_EQ(r.contact_point[r.support].x, r.zmp5.x);
+      EXPECT_EQ(r.contact_point[r.support].y, r.zmp5.y);
+      continue;
+    }
+    const double Z = r.reaction[0].z + r.reaction[1].z;
+    const double cop_x = (r.reaction[0].z * r.F[0].x + r.reaction_moment_x[0] + r.reaction[1].z * r.F[1].x +
+                          r.reaction_moment_x[1]) / Z;
+    const double cop_y = (r.reaction[0].z * r.F[0].y + r.reaction[1].z * r.F[1].y) / Z;
+    EXPECT_NEAR(cop_x, r.zmp5.x, 1e-12) << "t = " << r.t;
+    EXPECT_NEAR(cop_y, r.zmp5.y, 1e-12) << "t = " << r.t;
+  }
+}
+
+TEST_F(DefaultGait, StandingFootKeepsItsPlaceInTheWorld) {
+  Workspace ws(*plan_);
+  Analyze(*plan_, sway_, ZmpForm::kPointMasses, ws);
+  for (std::size_t i = 1; i < ws.samples.size(); ++i) {
+    const SampleResult &a = ws.samples[i - 1], &b = ws.samples[i];
+    if (a.support == b.support) {
+      EXPECT_NEAR(a.O_F[a.support].x, b.O_F[b.support].x, 1e-12);
+      EXPECT_NEAR(a.O_F[a.support].y, b.O_F[b.support].y, 1e-12);
+      EXPECT_NEAR(a.O_F[a.support].z, b.O_F[b.support].z, 1e-12);
+    }
+    // Hand-over (section 4.5): R moves opposite to the foot that stood at the
+    // previous sample, so its path has no jump where the support changes.
+    const int s = a.support;
+    EXPECT_NEAR(b.O_R.x - a.O_R.x, -(b.F[s].x - a.F[s].x), 1e-12) << "t = " << b.t;
+    EXPECT_NEAR(b.O_R.y - a.O_R.y, -(b.F[s].y - a.F[s].y), 1e-12) << "t = " << b.t;
+    EXPECT_NEAR(b.O_R.z - a.O_R.z, -(b.F[s].z - a.F[s].z), 1e-12) << "t = " << b.t;
+  }
+  // The robot walks forward.
+  EXPECT_GT(ws.samples.back().O_R.x - ws.samples.front().O_R.x, 0.3);
+}
+
+TEST_F(DefaultGait, PhasesAlternateWithDoubleSupportBetweenSteps) {
+  ASSERT_GE(plan_->phases.windows.size(), 3u);
+  for (std::size_t k = 1; k < plan_->phases.windows.size(); ++k)
+    EXPECT_NE(plan_->phases.windows[k].next, plan_->phases.windows[k - 1].next);
+}
+
+TEST_F(DefaultGait, SwayIsC2AcrossStepsOfDifferentLength) {
+  SwayParameters per_step{std::vector<double>(plan_->sway.num_events()), 1.0};
+  for (std::size_t k = 0; k < per_step.amplitude.size(); ++k) per_step.amplitude[k] = 0.1 + 0.05 * k;
+  const double h = 1e-7;
+  for (double t : plan_->sway.event_times()) {
+    const SwayValue a = plan_->sway.Evaluate(t - h, per_step), b = plan_->sway.Evaluate(t + h, per_step);
+    EXPECT_NEAR(a.q, b.q, 1e-5);
+    EXPECT_NEAR(a.qd, b.qd, 1e-4);
+    EXPECT_NEAR(a.qdd, b.qdd, 1e-3);
+  }
+}
+
+TEST_F(DefaultGait, SwayDerivativesMatchFiniteDifferences) {
+  SwayParameters p{std::vector<double>(plan_->sway.num_events(), 0.15), 0.9};
+  for (std::size_t k = 0; k < p.amplitude.size(); ++k) p.amplitude[k] += 0.01 * k;
+  const double h = 1e-6;
+  for (int param = 0; param <= static_cast<int>(p.amplitude.size()); ++param) {
+    for (double t = 0.05; t < plan_->t.back(); t += 0.37) {
+      SwayParameters up = p, down = p;
+      double& up_v = param < static_cast<int>(p.amplitude.size()) ? up.amplitude[param] : up.phase;
+      double& down_v = param < static_cast<int>(p.amplitude.size()) ? down.amplitude[param] : down.phase;
+      up_v += h;
+      down_v -= h;
+      const SwayValue a = plan_->sway.Evaluate(t, up), b = plan_->sway.Evaluate(t, down);
+      const SwayValue d = plan_->sway.Derivative(t, p, param);
+      EXPECT_NEAR(d.q, (a.q - b.q) / (2 * h), 1e-7);
+      EXPECT_NEAR(d.qd, (a.qd - b.qd) / (2 * h), 1e-6);
+      EXPECT_NEAR(d.qdd, (a.qdd - b.qdd) / (2 * h), 1e-5);
+    }
+  }
+}
+
+// The optimizer's derivatives come from the sensitivity kernels; central
+// differences of the plain analysis must agree.
+TEST_F(DefaultGait, ZmpSensitivitiesMatchFiniteDifferences) {
+  SwayParameters p{{0.2}, 1.3};
+  SensitivityWorkspace sens(*plan_);
+  AnalyzeSensitivity(*plan_, p, ZmpForm::kPointMasses, sens);
+  const double h = 1e-6;
+  for (int param = 0; param < 2; ++param) {
+    SwayParameters up = p, down = p;
+    (param == 0 ? up.amplitude[0] : up.phase) += h;
+    (param == 0 ? down.amplitude[0] : down.phase) -= h;
+    Workspace wu(*plan_), wd(*plan_);
+    Analyze(*plan_, up, ZmpForm::kPointMasses, wu);
+    Analyze(*plan_, down, ZmpForm::kPointMasses, wd);
+    for (std::size_t i = 0; i < plan_->t.size(); ++i) {
+      const SwaySample& s = sens.samples[i];
+      int j = 0;
+      while (j < s.n_nonzero && s.param[j] != param) ++j;
+      ASSERT_LT(j, s.n_nonzero);
+      const double fd_y = (wu.samples[i].zmp5.y - wd.samples[i].zmp5.y) / (2 * h);
+      const double fd_sy = (wu.samples[i].S[0].y - wd.samples[i].S[0].y) / (2 * h);
+      EXPECT_NEAR(s.d_zmp[j].y, fd_y, 1e-6 * (1 + std::abs(fd_y))) << "t = " << plan_->t[i] << " param " << param;
+      EXPECT_NEAR(s.d_sole[j][0].y, fd_sy, 1e-6 * (1 + std::abs(fd_sy)));
+    }
+  }
+}
+
+TEST_F(DefaultGait, PerSampleLoopAllocatesNothing) {
+  Workspace ws(*plan_);
+  SensitivityWorkspace sens(*plan_);
+  const long before = g_allocations.load();
+  Analyze(*plan_, sway_, ZmpForm::kPointMasses, ws);
+  AnalyzeSensitivity(*plan_, sway_, ZmpForm::kPointMasses, sens);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+TEST_F(DefaultGait, EveryOutputIsFiniteAndInTheKernelsDomain) {
+  Workspace ws(*plan_);
+  Analyze(*plan_, sway_, ZmpForm::kPointMasses, ws);
+  for (const SampleResult& r : ws.samples) {
+    EXPECT_TRUE(r.in_domain) << "t = " << r.t;
+    for (double v : {r.zmp5.x, r.zmp5.y, r.zmp6.x, r.zmp6.y, r.margin, r.margin_lateral, r.margin_sagittal,
+                     r.reaction[0].z, r.reaction[1].z, r.contact_point[0].x, r.contact_point[1].y, r.mu[0], r.mu[1],
+                     r.spring[0], r.spring[1]})
+      EXPECT_TRUE(std::isfinite(v)) << "t = " << r.t;
+  }
+}
+
+TEST(SupportMargin, SignedDistanceOfARectangleAndAHull) {
+  const std::array<Point3, 2> soles = {Point3{0.0, 0.031, 0.0}, Point3{0.05, -0.031, 0.0}};
+  // Single support, left foot 0.1 x 0.06 around (0, 0.031): the centre is 30 mm from the long edges.
+  PolygonMargin m = SupportMargin({0.0, 0.031}, soles, true, false, 0.1, 0.06);
+  EXPECT_NEAR(m.signed_distance, 0.03, 1e-15);
+  EXPECT_NEAR(m.lateral, 0.03, 1e-15);
+  EXPECT_NEAR(m.sagittal, 0.05, 1e-15);
+  // Outside by 10 mm laterally.
+  m = SupportMargin({0.0, 0.071}, soles, true, false, 0.1, 0.06);
+  EXPECT_NEAR(m.signed_distance, -0.01, 1e-15);
+  EXPECT_NEAR(m.lateral, -0.01, 1e-15);
+  // Outside a corner: Euclidean distance.
+  m = SupportMargin({0.08, 0.081}, soles, true, false, 0.1, 0.06);
+  EXPECT_NEAR(m.signed_distance, -std::hypot(0.03, 0.02), 1e-15);
+  // Double support: the hull of both feet contains the midpoint between them.
+  m = SupportMargin({0.025, 0.0}, soles, true, true, 0.1, 0.06);
+  EXPECT_GT(m.signed_distance, 0.0);
+  EXPECT_NEAR(m.lateral, 0.061, 1e-15);
+}
+
+TEST(PlanGait, RejectsARecordingWhereOneLegNeverLands) {
+  const model::RobotModel robot = model::LoadRobot(Source("robots/trojnacki2011.urdf"));
+  GaitRecording g = ReadGait(Source("data/gait/subject01_walk1_ik.mot"));
+  // The left leg held up in deep flexion: the right one supports throughout.
+  for (double& v : g.hip_flexion_left) v = 1.5;
+  for (double& v : g.knee_angle_left) v = -2.0;
+  try {
+    PlanGait(robot, g, PlanOptions{});
+    FAIL() << "a recording without a step was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("never changes"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlanGait, RejectsAGaitTooShortForAStep) {
+  const model::RobotModel robot = model::LoadRobot(Source("robots/trojnacki2011.urdf"));
+  GaitRecording g = ReadGait(Source("data/gait/subject01_walk1_ik.mot"));
+  const auto cut = [](std::vector<double>& v) { v.resize(40); };
+  cut(g.time), cut(g.hip_flexion_left), cut(g.hip_flexion_right), cut(g.knee_angle_left), cut(g.knee_angle_right);
+  try {
+    PlanGait(robot, g, PlanOptions{});
+    FAIL() << "a 0.65 s excerpt was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("double"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace bipedgen::runtime
