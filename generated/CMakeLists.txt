@@ -11,6 +11,7 @@ add_library(bipedgen_kernels
   balance_right.cc
   newton_euler_right.cc
   zmp_sensitivity_right.cc
+  skeleton.cc
 )
 add_library(bipedgen::kernels ALIAS bipedgen_kernels)
 target_include_directories(bipedgen_kernels PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

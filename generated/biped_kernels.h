@@ -12,6 +12,7 @@
 #include "generated/balance_right.h"
 #include "generated/newton_euler_right.h"
 #include "generated/zmp_sensitivity_right.h"
+#include "generated/skeleton.h"
 
 namespace bipedgen::kernels {
 
@@ -208,7 +209,56 @@ struct ZmpSensitivityOut {
   };
 };
 
+// Output indices of SkeletonLeft and SkeletonRight.
+struct SkeletonOut {
+  enum : int {
+    kJ1_L_x = 0,
+    kJ1_L_y = 1,
+    kJ1_L_z = 2,
+    kJ2_L_x = 3,
+    kJ2_L_y = 4,
+    kJ2_L_z = 5,
+    kJ3_L_x = 6,
+    kJ3_L_y = 7,
+    kJ3_L_z = 8,
+    kJ4_L_x = 9,
+    kJ4_L_y = 10,
+    kJ4_L_z = 11,
+    kJ5_L_x = 12,
+    kJ5_L_y = 13,
+    kJ5_L_z = 14,
+    kJ6_L_x = 15,
+    kJ6_L_y = 16,
+    kJ6_L_z = 17,
+    kS_L_x = 18,
+    kS_L_y = 19,
+    kS_L_z = 20,
+    kJ1_R_x = 21,
+    kJ1_R_y = 22,
+    kJ1_R_z = 23,
+    kJ2_R_x = 24,
+    kJ2_R_y = 25,
+    kJ2_R_z = 26,
+    kJ3_R_x = 27,
+    kJ3_R_y = 28,
+    kJ3_R_z = 29,
+    kJ4_R_x = 30,
+    kJ4_R_y = 31,
+    kJ4_R_z = 32,
+    kJ5_R_x = 33,
+    kJ5_R_y = 34,
+    kJ5_R_z = 35,
+    kJ6_R_x = 36,
+    kJ6_R_y = 37,
+    kJ6_R_z = 38,
+    kS_R_x = 39,
+    kS_R_y = 40,
+    kS_R_z = 41,
+    kCount = 42
+  };
+};
+
 // Every kernel of this folder.
-inline constexpr const char* kKernelNames[] = {"CoreLeft", "FullLeft", "BalanceLeft", "NewtonEulerLeft", "ZmpSensitivityLeft", "CoreRight", "FullRight", "BalanceRight", "NewtonEulerRight", "ZmpSensitivityRight"};
+inline constexpr const char* kKernelNames[] = {"CoreLeft", "FullLeft", "BalanceLeft", "NewtonEulerLeft", "ZmpSensitivityLeft", "CoreRight", "FullRight", "BalanceRight", "NewtonEulerRight", "ZmpSensitivityRight", "Skeleton"};
 
 }  // namespace bipedgen::kernels

@@ -150,6 +150,10 @@ void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Wor
     r.double_support = ph.double_support();
     (r.support == 0 ? k::BalanceLeft : k::BalanceRight)(r.q.data(), r.qd.data(), r.qdd.data(), params, out);
 
+    double skeleton[k::SkeletonOut::kCount];
+    k::Skeleton(r.q.data(), params, skeleton);
+    for (int j = 0; j < 2; ++j)
+      for (int p = 0; p < 7; ++p) r.skeleton[j][p] = At(skeleton, 3 * (7 * j + p));
     r.F = {At(out, Out::kF_L_x), At(out, Out::kF_R_x)};
     r.S = {At(out, Out::kS_L_x), At(out, Out::kS_R_x)};
     r.cg = At(out, Out::kCG_x);

@@ -59,6 +59,7 @@ struct SampleResult {
   std::array<bool, 2> contact{};
   std::array<double, kJointCount> q{}, qd{}, qdd{};
   std::array<Point3, 2> F, S;  // F and sole points of L, R
+  std::array<std::array<Point3, 7>, 2> skeleton;  // per leg: joint origins J1..J6 (J6 = F), then S; in R
   Point3 cg, v_cg, a_cg;       // CG in R; absolute velocity and acceleration
   Vec2 zmp5, zmp6;             // in R
   Point3 O_R, O_cg, O_zmp5, O_zmp6;

@@ -46,6 +46,10 @@ std::vector<Column> Columns() {
     AddPoint(c, fmt::format("R_F_{}", kLeg[j]), "m", [j](const SampleResult& r) -> const Point3& { return r.F[j]; });
     AddPoint(c, fmt::format("R_S_{}", kLeg[j]), "m", [j](const SampleResult& r) -> const Point3& { return r.S[j]; });
   }
+  for (int j = 0; j < 2; ++j)
+    for (int p = 0; p < 6; ++p)
+      AddPoint(c, fmt::format("R_J{}_{}", p + 1, kLeg[j]), "m",
+               [j, p](const SampleResult& r) -> const Point3& { return r.skeleton[j][p]; });
   AddPoint(c, "R_CG", "m", [](const SampleResult& r) -> const Point3& { return r.cg; });
   AddPoint(c, "O_vCG", "m_s", [](const SampleResult& r) -> const Point3& { return r.v_cg; });
   AddPoint(c, "O_aCG", "m_s2", [](const SampleResult& r) -> const Point3& { return r.a_cg; });

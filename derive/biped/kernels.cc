@@ -249,6 +249,21 @@ KernelSpec SensitivityKernelSpec(const BipedDerivation& d, Side s1) {
               StateArguments(s), std::move(out), sq);
 }
 
+// Every joint origin and sole point of both legs in R, for drawing the robot.
+KernelSpec SkeletonKernelSpec(const BipedDerivation& d) {
+  std::vector<KernelOutput> out;
+  for (int j = 0; j < 2; ++j) {
+    for (int k = 0; k < kJoints; ++k)
+      AddVec(out, fmt::format("J{}_{}", k + 1, LegName(j)), d.points[j].joint[k],
+             fmt::format("origin of joint {} of leg {} in R [m]", k + 1, LegName(j)));
+    AddVec(out, fmt::format("S_{}", LegName(j)), d.points[j].S, fmt::format("sole point S_{} in R [m]", LegName(j)));
+  }
+  std::vector<KernelArgument> args = {Argument("q", d.symbols.q, "joint angles thL1..thL6, thR1..thR6 [rad]"),
+                                      ParamsArgument(d.symbols)};
+  return Spec(d, "Skeleton", "Joint origins (J6 is F) and sole points of both legs in R, for drawing the robot.",
+              std::move(args), std::move(out), d.support[0]);
+}
+
 }  // namespace
 
 KernelSpec CoreKernelSpec(const BipedDerivation& d, Side s1) {
@@ -278,6 +293,7 @@ std::vector<KernelSpec> BuildKernelSpecs(const BipedDerivation& d) {
     specs.push_back(NewtonEulerKernelSpec(d, s1));
     specs.push_back(SensitivityKernelSpec(d, s1));
   }
+  specs.push_back(SkeletonKernelSpec(d));
   return specs;
 }
 

@@ -212,7 +212,7 @@ TEST_P(Derivation, ForcesSatisfyTheBalancesTheyWereDerivedFrom) {
 TEST_P(Derivation, EveryDivisionIsAudited) {
   // Building the specs proves each divisor is an audited quantity (or throws).
   const std::vector<symbolic::KernelSpec> specs = BuildKernelSpecs(d_);
-  EXPECT_EQ(specs.size(), 10u);
+  EXPECT_EQ(specs.size(), 11u);
   for (const symbolic::KernelSpec& s : specs) EXPECT_NO_THROW(symbolic::Emit(s)) << s.name;
 }
 
