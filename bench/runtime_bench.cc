@@ -1,0 +1,62 @@
+// Speed of the runtime pipeline (issue 5):   runtime_bench
+// BM_PlanAndAnalyze is what `bipedgen analyze` does after start-up (reading
+// the files, retargeting, smoothing, time scaling, phases, one analysis);
+// BM_Analyze and BM_Sensitivity are the per-sample loops the optimizer repeats.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "model/robot_loader.h"
+#include "runtime/analysis.h"
+#include "runtime/analysis_output.h"
+#include "runtime/gait_io.h"
+#include "runtime/sensitivity.h"
+
+namespace bipedgen::runtime {
+namespace {
+
+std::string Source(const std::string& rel) { return std::string(BIPEDGEN_SOURCE_DIR) + "/" + rel; }
+const SwayParameters kSway{{0.2}, 1.5707963267948966};
+
+void BM_PlanAndAnalyze(benchmark::State& state) {
+  for (auto _ : state) {
+    const model::RobotModel robot = model::LoadRobot(Source("robots/trojnacki2011.urdf"));
+    const GaitRecording gait = ReadGait(Source("data/gait/subject01_walk1_ik.mot"));
+    const GaitPlan plan = PlanGait(robot, gait, PlanOptions{});
+    Workspace ws(plan);
+    Analyze(plan, kSway, ZmpForm::kPointMasses, ws);
+    benchmark::DoNotOptimize(AnalysisCsv(plan, ws).size());
+  }
+}
+BENCHMARK(BM_PlanAndAnalyze)->Unit(benchmark::kMillisecond);
+
+void BM_Analyze(benchmark::State& state) {
+  const GaitPlan plan = PlanGait(model::LoadRobot(Source("robots/trojnacki2011.urdf")),
+                                 ReadGait(Source("data/gait/subject01_walk1_ik.mot")), PlanOptions{});
+  Workspace ws(plan);
+  for (auto _ : state) {
+    Analyze(plan, kSway, ZmpForm::kPointMasses, ws);
+    benchmark::DoNotOptimize(ws.samples.back().margin);
+  }
+  state.counters["samples"] = static_cast<double>(plan.t.size());
+  state.counters["ns_per_sample"] =
+      benchmark::Counter(static_cast<double>(plan.t.size()), benchmark::Counter::kIsIterationInvariantRate |
+                                                              benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Analyze)->Unit(benchmark::kMicrosecond);
+
+void BM_Sensitivity(benchmark::State& state) {
+  const GaitPlan plan = PlanGait(model::LoadRobot(Source("robots/trojnacki2011.urdf")),
+                                 ReadGait(Source("data/gait/subject01_walk1_ik.mot")), PlanOptions{});
+  SensitivityWorkspace ws(plan);
+  for (auto _ : state) {
+    AnalyzeSensitivity(plan, kSway, ZmpForm::kPointMasses, ws);
+    benchmark::DoNotOptimize(ws.samples.back().zmp.y);
+  }
+}
+BENCHMARK(BM_Sensitivity)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace bipedgen::runtime
+
+BENCHMARK_MAIN();
