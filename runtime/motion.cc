@@ -105,6 +105,12 @@ JointTrajectories BuildJointTrajectories(const RecordedJoints& joints,
   for (int j = 0; j < kJointCount; ++j) {
     recorded[j] = SmoothingSpline::FitToResidual(t, joints.q[j], options.smoothing_rms);
   }
+  // th5 = -th3 - th4 (eq. 1) exactly at every time, so the feet stay level.
+  for (const model::Side side : {model::Side::kLeft, model::Side::kRight}) {
+    const int th3 = JointIndex(side, JointRole::kHipPitch), th4 = JointIndex(side, JointRole::kKnee);
+    const int th5 = JointIndex(side, JointRole::kAnklePitch);
+    recorded[th5] = SmoothingSpline::Combination(recorded[th3], -1.0, recorded[th4], -1.0, joints.q[th5]);
+  }
 
   const double duration = recorded[0].t_last() - recorded[0].t_first();
   const double rate = static_cast<double>(n - 1) / duration;

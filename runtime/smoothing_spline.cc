@@ -260,4 +260,21 @@ SmoothingSpline SmoothingSpline::TimeScaled(double new_t_first, double factor) c
   return s;
 }
 
+SmoothingSpline SmoothingSpline::Combination(const SmoothingSpline& a, double ca, const SmoothingSpline& b, double cb,
+                                             std::span<const double> y) {
+  SmoothingSpline s = a;
+  double max_abs = 0.0, sum2 = 0.0;
+  for (std::size_t k = 0; k < s.t_.size(); ++k) {
+    s.f_[k] = ca * a.f_[k] + cb * b.f_[k];
+    s.gamma_[k] = ca * a.gamma_[k] + cb * b.gamma_[k];
+    const double r = y[k] - s.f_[k];
+    max_abs = std::max(max_abs, std::abs(r));
+    sum2 += r * r;
+  }
+  s.lambda_ = 0.0;
+  s.max_abs_residual_ = max_abs;
+  s.rms_residual_ = s.t_.empty() ? 0.0 : std::sqrt(sum2 / static_cast<double>(s.t_.size()));
+  return s;
+}
+
 }  // namespace bipedgen::runtime

@@ -61,6 +61,13 @@ class SmoothingSpline {
   // residuals are unchanged. Precondition: factor > 0 and finite.
   SmoothingSpline TimeScaled(double new_t_first, double factor) const;
 
+  // ca a + cb b on the same knots (a cubic spline again, C2), with its
+  // residuals against y. For joints tied by an identity (th5 = -th3 - th4,
+  // eq. 1), so the identity holds exactly at every time, not only at the knots.
+  // lambda() is 0 for a combination. Precondition: a and b share their knots.
+  static SmoothingSpline Combination(const SmoothingSpline& a, double ca, const SmoothingSpline& b, double cb,
+                                     std::span<const double> y);
+
   double lambda() const noexcept { return lambda_; }
   double max_abs_residual() const noexcept { return max_abs_residual_; }  // max |y_i - f(t_i)|
   double rms_residual() const noexcept { return rms_residual_; }

@@ -199,9 +199,24 @@ TEST(MotionTest, DefaultSmoothingMovesThePitchJointsByTheTargetAndLeavesZerosZer
   for (const Side side : {Side::kLeft, Side::kRight}) {
     for (const JointRole role : {JointRole::kHipPitch, JointRole::kKnee, JointRole::kAnklePitch}) {
       const int j = JointIndex(side, role);
-      EXPECT_NEAR(traj.rms_smoothing[j], kDefaultSmoothingRms, 1e-3 * kDefaultSmoothingRms) << j;
+      // th5 is not smoothed on its own: it is -th3 - th4 (eq. 1), within the target.
+      if (role == JointRole::kAnklePitch) {
+        EXPECT_LE(traj.rms_smoothing[j], 2.0 * kDefaultSmoothingRms) << j;
+      } else {
+        EXPECT_NEAR(traj.rms_smoothing[j], kDefaultSmoothingRms, 1e-3 * kDefaultSmoothingRms) << j;
+      }
       EXPECT_GT(traj.max_abs_smoothing[j], traj.rms_smoothing[j]) << j;
       EXPECT_LT(traj.max_abs_smoothing[j], 1.0 * kDeg) << j;
+    }
+    // The feet stay parallel to the body at every time, between the samples too.
+    const int th3 = JointIndex(side, JointRole::kHipPitch), th4 = JointIndex(side, JointRole::kKnee);
+    const int th5 = JointIndex(side, JointRole::kAnklePitch);
+    for (double t = 0.0; t <= traj.t_end; t += 0.0137) {
+      std::vector<double> a(kJointCount), ad(kJointCount), add(kJointCount);
+      traj.Evaluate(t, a.data(), ad.data(), add.data());
+      EXPECT_NEAR(a[th3] + a[th4] + a[th5], 0.0, 1e-15);
+      EXPECT_NEAR(ad[th3] + ad[th4] + ad[th5], 0.0, 1e-12);
+      EXPECT_NEAR(add[th3] + add[th4] + add[th5], 0.0, 1e-9);
     }
     for (const JointRole role : {JointRole::kHipYaw, JointRole::kHipRoll, JointRole::kAnkleRoll}) {
       const int j = JointIndex(side, role);
