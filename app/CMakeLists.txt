@@ -14,12 +14,17 @@ add_executable(bipedgen-derive derive_main.cc)
 target_link_libraries(bipedgen-derive PRIVATE bipedgen_app_common)
 bipedgen_target(bipedgen-derive)
 
+# The report's page assembly (app/report/), and the report subcommand below.
+add_subdirectory(report)
+
 add_executable(bipedgen
   main.cc
   analyze_command.cc
+  report_command.cc
   input_summary.cc
   pipeline.cc)
 target_compile_definitions(bipedgen PRIVATE BIPEDGEN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bipedgen PRIVATE
   bipedgen_app_common bipedgen::runtime nlohmann_json::nlohmann_json)
+target_link_libraries(bipedgen PRIVATE bipedgen_report)
 bipedgen_target(bipedgen)

@@ -46,7 +46,18 @@ struct AnalyzeOptions {
   double phase = 0.0;                   // sway phase offset [rad]
 };
 
+// bipedgen report (docs/report.md): from a run's folder, or from an analysis
+// with the given sway (and the unbalanced case, amplitude 0).
+struct ReportOptions {
+  std::string from;                    // a run's output folder; empty: analyse here
+  std::vector<double> amplitude{0.0};  // without --from: as analyze's
+  double phase = 0.0;
+  bool no_3d = false;                  // leave three.js and the 3D view out
+  std::string js_dir;                  // the Debian javascript folder; empty: /usr/share/javascript
+};
+
 ExitCode RunAnalyze(const CommonOptions& common, const PipelineOptions& pipeline, const AnalyzeOptions& options);
+ExitCode RunReport(const CommonOptions& common, const PipelineOptions& pipeline, const ReportOptions& options);
 ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options);
 
 }  // namespace bipedgen::app

@@ -42,6 +42,30 @@ int Main(int argc, char** argv) {
                       "paper's choice), pi/2 = 1.5708 in mid single support")
       ->capture_default_str();
 
+  CommonOptions report_opts;
+  PipelineOptions report_pipeline;
+  ReportOptions report_flags;
+  CLI::App* report = app.add_subcommand(
+      "report", "write out/report.html (the paper's figures 4-11 and the animation, one offline page) and "
+                "out/robot_trajectory.csv beside the URDF, from a run's folder (--from) or a new analysis");
+  AddCommonOptions(*report, report_opts, "out");
+  AddPipelineOptions(*report, report_pipeline);
+  CLI::Option* report_from = report->add_option(
+      "--from", report_flags.from,
+      "a run's output folder (analysis.csv, analysis.json, and solver.json if any); without it the analysis is run "
+      "here with --amplitude and --phase");
+  report->add_option("--amplitude", report_flags.amplitude,
+                     "without --from: sway amplitude th2 [rad], one or one per double-support window")
+      ->capture_default_str()
+      ->excludes(report_from);
+  report->add_option("--phase", report_flags.phase, "without --from: sway phase offset [rad]")
+      ->capture_default_str()
+      ->excludes(report_from);
+  report->add_flag("--no-3d", report_flags.no_3d, "leave out three.js and the 3D view (a smaller page)");
+  report->add_option("--js-dir", report_flags.js_dir,
+                     "where the Debian packages libjs-chart.js and libjs-three put their files "
+                     "(default /usr/share/javascript, or $BIPEDGEN_JS_DIR)");
+
   CommonOptions derive_opts;
   DeriveOptions derive_flags;
   CLI::App* derive = app.add_subcommand(
@@ -60,6 +84,7 @@ int Main(int argc, char** argv) {
 
   return RunReportingErrors("bipedgen", [&] {
     if (*analyze) return RunAnalyze(analyze_opts, analyze_pipeline, analyze_flags);
+    if (*report) return RunReport(report_opts, report_pipeline, report_flags);
     return RunDerive(derive_opts, derive_flags);
   });
 }

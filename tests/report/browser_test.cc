@@ -1,0 +1,131 @@
+// bipedgen report in headless Chromium: the page, opened with "#selftest",
+// renders every figure, plays the animation, checks itself and writes its
+// verdict into document.title ("REPORT-OK {json}"); this test reads it with
+// --dump-dom, compares the points the charts plot with the CSV, and saves a
+// screenshot. Chromium is installed by this test's fixture only
+// (setup_chromium.sh); without it the test is skipped, never passed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "tests/report/report_test_util.h"
+
+#ifndef BIPEDGEN_REPORT_ARTIFACT_DIR
+#error "BIPEDGEN_REPORT_ARTIFACT_DIR must name the folder for the screenshot"
+#endif
+
+namespace bipedgen::report_test {
+namespace {
+
+using nlohmann::json;
+
+std::string FindChromium() {
+  std::vector<std::string> names;
+  if (const char* e = std::getenv("BIPEDGEN_CHROMIUM"); e && *e) names.push_back(e);
+  names.insert(names.end(), {"chromium", "chromium-browser"});
+  for (const std::string& n : names) {
+    const ShellResult r = Shell("command -v " + Quote(n));
+    if (r.exit_code == 0 && !r.output.empty()) return r.output.substr(0, r.output.find('\n'));
+  }
+  return {};
+}
+
+std::string Unescape(std::string s) {
+  const std::pair<const char*, const char*> entities[] = {{"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""},
+                                                          {"&#39;", "'"}, {"&nbsp;", " "}, {"&amp;", "&"}};
+  for (const auto& [from, to] : entities)
+    for (std::size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + 1))
+      s.replace(p, std::string(from).size(), to);
+  return s;
+}
+
+std::string ChromiumCommand(const std::string& chromium, const fs::path& profile) {
+  return Quote(chromium) +
+         " --headless --no-sandbox --disable-gpu --disable-background-networking --disable-component-update"
+         " --disable-sync --no-first-run --no-default-browser-check --disable-extensions"
+         // Software WebGL for the 3D view (without it the page shows a note instead).
+         " --enable-unsafe-swiftshader"
+         " --user-data-dir=" + Quote(profile.string()) + " --virtual-time-budget=10000 --window-size=1400,2400";
+}
+
+TEST(ReportBrowser, PageRendersPlaysAndPlotsTheCsvNumbers) {
+  const std::string chromium = FindChromium();
+  if (chromium.empty())
+    GTEST_SKIP() << "Chromium is not installed: the fixture tests/report/setup_chromium.sh could not install Debian's "
+                    "'chromium' (no network, no root or no apt?); set BIPEDGEN_CHROMIUM to a browser to run this test";
+
+  const fs::path dir = TempDir("bipedgen-report-browser");
+  const RemoveOnExit cleanup{dir};
+  const ShellResult report = Bipedgen("report -q --amplitude 0.2 --phase 1.5708 --out " + Quote(dir.string()));
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  const std::string url = "file://" + (dir / "report.html").string() + "#selftest";
+
+  // The verdict, from the DOM after the page has run its self-test.
+  const fs::path dom = dir / "dom.html";
+  const ShellResult dump = Shell("timeout 180 " + ChromiumCommand(chromium, dir / "profile-dom") +
+                         " --enable-logging=stderr --v=0 --dump-dom " + Quote(url) + " > " + Quote(dom.string()));
+  ASSERT_EQ(dump.exit_code, 0) << dump.output;
+  // The browser's own log of the page's console: no uncaught exception.
+  EXPECT_EQ(dump.output.find("Uncaught"), std::string::npos) << dump.output;
+  const std::string html = ReadText(dom);
+  const std::size_t a = html.find("<title>"), b = html.find("</title>");
+  ASSERT_NE(a, std::string::npos) << html.substr(0, 2000);
+  const std::string title = Unescape(html.substr(a + 7, b - a - 7));
+  ASSERT_TRUE(title.rfind("REPORT-OK ", 0) == 0 || title.rfind("REPORT-FAIL ", 0) == 0)
+      << "the page did not finish its self-test; title: " << title.substr(0, 500) << "\nchromium: " << dump.output;
+  const json v = json::parse(title.substr(title.find(' ') + 1));
+  EXPECT_EQ(title.rfind("REPORT-OK ", 0), 0u) << v.dump(1).substr(0, 4000);
+
+  EXPECT_TRUE(v["errors"].empty()) << "console errors: " << v["errors"].dump(1);
+  EXPECT_EQ(v["charts"].get<int>(), v["rendered"].get<int>()) << "empty: " << v["empty"].dump();
+  EXPECT_GE(v["charts"].get<int>(), static_cast<int>(ExpectedFigures().size()));
+  for (const json& view : v["views"]) EXPECT_GT(view["painted"].get<int>(), 0) << view["id"];
+  EXPECT_TRUE(v["animation"]["advanced"].get<bool>()) << v["animation"].dump();
+  EXPECT_TRUE(v["animation"]["view_changed"].get<bool>()) << v["animation"].dump();
+  EXPECT_GT(v["animation"]["t1"].get<double>(), v["animation"]["t0"].get<double>());
+  std::printf("animation: %s; 3D view: %s\n", v["animation"].dump().c_str(), v["view3d"].dump().c_str());
+
+  // Every figure expected, and the points each chart plots are the CSV's.
+  std::set<std::string> ids;
+  for (const json& f : v["figures"]) ids.insert(f["id"].get<std::string>());
+  for (const std::string& id : ExpectedFigures()) EXPECT_TRUE(ids.count(id)) << "figure " << id << " not rendered";
+  const Csv run = ReadCsv(dir / "analysis.csv");
+  const Csv unbalanced = ReadCsv(dir / "analysis_unbalanced.csv");
+  int compared = 0;
+  for (const json& f : v["figures"]) {
+    EXPECT_TRUE(f["ok"].get<bool>()) << f["id"];
+    EXPECT_GT(f["painted"].get<int>(), 0) << f["id"];
+    for (const json& d : f["datasets"]) {
+      if (d["source"].is_null()) continue;
+      const json& s = d["source"];
+      const Csv& csv = s["table"] == "unbalanced" ? unbalanced : run;
+      const auto& xs = csv.at(s["x"].get<std::string>());
+      const auto& ys = csv.at(s["y"].get<std::string>());
+      EXPECT_EQ(d["n"].get<std::size_t>(), xs.size()) << f["id"] << " " << d["label"];
+      for (const json& p : d["samples"]) {
+        const std::size_t i = p["i"];
+        const double x = s["sx"].get<double>() * xs.at(i);
+        const double y = s["oy"].get<double>() + s["sy"].get<double>() * ys.at(i);
+        EXPECT_NEAR(p["x"].get<double>(), x, 1e-12 * std::max(1.0, std::abs(x))) << f["id"] << " " << d["label"] << " i=" << i;
+        EXPECT_NEAR(p["y"].get<double>(), y, 1e-12 * std::max(1.0, std::abs(y))) << f["id"] << " " << d["label"] << " i=" << i;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 200);
+
+  // A screenshot to look at (kept in the build tree).
+  const fs::path shot = fs::path(BIPEDGEN_REPORT_ARTIFACT_DIR) / "report_screenshot.png";
+  std::error_code ec;
+  fs::remove(shot, ec);
+  const ShellResult screenshot = Shell("timeout 180 " + ChromiumCommand(chromium, dir / "profile-shot") +
+                               " --hide-scrollbars --screenshot=" + Quote(shot.string()) + " " + Quote(url));
+  EXPECT_EQ(screenshot.exit_code, 0) << screenshot.output;
+  ASSERT_TRUE(fs::is_regular_file(shot)) << screenshot.output;
+  EXPECT_GT(fs::file_size(shot), 50000u);
+  std::printf("screenshot: %s\n", shot.string().c_str());
+}
+
+}  // namespace
+}  // namespace bipedgen::report_test

@@ -1,0 +1,126 @@
+// Shared by the report tests: running the bipedgen executable, reading files,
+// a small CSV reader independent of the code under test, and the page's
+// embedded data block.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#ifndef BIPEDGEN_EXE
+#error "BIPEDGEN_EXE must name the bipedgen executable"
+#endif
+
+namespace bipedgen::report_test {
+
+namespace fs = std::filesystem;
+
+struct ShellResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+inline std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs a shell command, capturing its output.
+inline ShellResult Shell(const std::string& command) {
+  ShellResult r;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int status = ::pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+inline ShellResult Bipedgen(const std::string& args) { return Shell(Quote(BIPEDGEN_EXE) + " " + args); }
+
+inline std::string ReadText(const fs::path& p) {
+  std::ifstream is(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
+// A fresh folder under the system's temporary directory.
+inline fs::path TempDir(const std::string& stem) {
+  const fs::path base = fs::temp_directory_path();
+  for (int i = 0;; ++i) {
+    fs::path d = base / (stem + "-" + std::to_string(::getpid()) + "-" + std::to_string(i));
+    if (fs::create_directory(d)) return d;
+  }
+}
+
+// Removes a folder when it goes out of scope (also after a failed ASSERT).
+struct RemoveOnExit {
+  fs::path path;
+  ~RemoveOnExit() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+using Csv = std::map<std::string, std::vector<double>>;
+
+inline Csv ReadCsv(const fs::path& p) {
+  std::ifstream is(p);
+  std::string line;
+  std::vector<std::string> names;
+  Csv csv;
+  if (!std::getline(is, line)) throw std::runtime_error("empty CSV " + p.string());
+  std::stringstream h(line);
+  for (std::string f; std::getline(h, f, ',');) names.push_back(f);
+  while (std::getline(is, line)) {
+    if (line.empty()) continue;
+    std::stringstream r(line);
+    std::size_t i = 0;
+    for (std::string f; std::getline(r, f, ','); ++i) csv[names.at(i)].push_back(std::stod(f));
+  }
+  return csv;
+}
+
+inline std::vector<std::string> CsvHeader(const fs::path& p) {
+  std::ifstream is(p);
+  std::string line;
+  std::getline(is, line);
+  std::vector<std::string> names;
+  std::stringstream h(line);
+  for (std::string f; std::getline(h, f, ',');) names.push_back(f);
+  return names;
+}
+
+// The JSON in <script type="application/json" id="bipedgen-data">…</script>.
+inline nlohmann::json PageData(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"bipedgen-data\">";
+  const std::size_t a = html.find(open);
+  if (a == std::string::npos) throw std::runtime_error("no data block in the page");
+  const std::size_t b = html.find("</script>", a);
+  return nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
+}
+
+// Figure ids the page must carry for the default run (the paper's fig. 4-11,
+// the top view, margins, springs, friction).
+inline const std::vector<std::string>& ExpectedFigures() {
+  static const std::vector<std::string> ids = {"fig4a", "fig4b",  "fig5a",  "fig5b",  "fig6",   "fig7a", "fig7b",
+                                               "fig8",  "fig9a",  "fig9b",  "fig10a", "fig10b", "fig11a", "fig11b",
+                                               "fig11c", "top",   "margin", "springs", "friction"};
+  return ids;
+}
+
+}  // namespace bipedgen::report_test
