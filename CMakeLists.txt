@@ -33,3 +33,5 @@ endif()
 if(BIPEDGEN_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(cmake/BipedgenInstall.cmake)

@@ -9,3 +9,50 @@ add_executable(runtime_bench runtime_bench.cc)
 target_link_libraries(runtime_bench PRIVATE bipedgen::runtime benchmark::benchmark)
 target_compile_definitions(runtime_bench PRIVATE BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 bipedgen_target(runtime_bench)
+
+# Kernels in controllers (issue 8): generated kernels, the hand-written Eigen
+# core kernel and the controller tick; with -DBIPEDGEN_ANCHOR_DIR=<dir> (the
+# folder bench/run_anchors.sh ran ../shared/anchors in) also the SymPy and GiNaC
+# kernels it emitted, and our core and full kernels compiled with the same
+# compiler flags as those. Off by default: the normal build never needs them.
+add_executable(kernel_bench kernel_bench.cc eigen_reference.cc)
+target_link_libraries(kernel_bench PRIVATE bipedgen::runtime Eigen3::Eigen benchmark::benchmark)
+bipedgen_target(kernel_bench)
+set(BIPEDGEN_ANCHOR_DIR "" CACHE PATH "Folder the anchors ran in (bench/run_anchors.sh); empty: not benchmarked")
+set(BIPEDGEN_ANCHOR_CFLAGS "-O2" CACHE STRING "gcc flags for the anchors' kernels and the copies compared with them")
+if(BIPEDGEN_ANCHOR_DIR)
+  find_program(BIPEDGEN_GCC gcc REQUIRED)
+  find_program(BIPEDGEN_GXX g++ REQUIRED)
+  separate_arguments(_anchor_flags UNIX_COMMAND "${BIPEDGEN_ANCHOR_CFLAGS}")
+  set(_anchor_objs)
+  foreach(_a IN ITEMS "sympy_core|sympy/out/kernel_core.c|SYMPY_CORE" "sympy_full|sympy/out/kernel_full.c|SYMPY_FULL"
+                      "ginac_core|ginac/out/kernel_ginac.c|GINAC_CORE")
+    string(REPLACE "|" ";" _a "${_a}")
+    list(GET _a 0 _name)
+    list(GET _a 1 _rel)
+    list(GET _a 2 _def)
+    if(EXISTS ${BIPEDGEN_ANCHOR_DIR}/${_rel})
+      set(_o ${CMAKE_CURRENT_BINARY_DIR}/anchor_${_name}.o)
+      add_custom_command(OUTPUT ${_o}
+        COMMAND ${BIPEDGEN_GCC} ${_anchor_flags} -Dbiped_kernel=bipedgen_anchor_${_name} -c
+                ${BIPEDGEN_ANCHOR_DIR}/${_rel} -o ${_o}
+        DEPENDS ${BIPEDGEN_ANCHOR_DIR}/${_rel} COMMENT "gcc ${BIPEDGEN_ANCHOR_CFLAGS} ${_rel}" VERBATIM)
+      list(APPEND _anchor_objs ${_o})
+      target_compile_definitions(kernel_bench PRIVATE BIPEDGEN_HAVE_${_def})
+    else()
+      message(STATUS "kernel_bench: no ${BIPEDGEN_ANCHOR_DIR}/${_rel}")
+    endif()
+  endforeach()
+  foreach(_k IN ITEMS core_left full_left)
+    set(_o ${CMAKE_CURRENT_BINARY_DIR}/${_k}_anchorflags.o)
+    add_custom_command(OUTPUT ${_o}
+      COMMAND ${BIPEDGEN_GXX} ${_anchor_flags} -std=c++17 -Dkernels=kernels_o2 -I${PROJECT_SOURCE_DIR} -c
+              ${PROJECT_SOURCE_DIR}/generated/${_k}.cc -o ${_o}
+      DEPENDS ${PROJECT_SOURCE_DIR}/generated/${_k}.cc COMMENT "g++ ${BIPEDGEN_ANCHOR_CFLAGS} generated/${_k}.cc"
+      VERBATIM)
+    list(APPEND _anchor_objs ${_o})
+  endforeach()
+  target_sources(kernel_bench PRIVATE ${_anchor_objs})
+  target_compile_definitions(kernel_bench PRIVATE BIPEDGEN_HAVE_O2_COPIES)
+endif()
+

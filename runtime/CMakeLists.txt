@@ -6,7 +6,8 @@ add_library(bipedgen_runtime
   sway.cc
   analysis.cc
   analysis_output.cc
-  sensitivity.cc)
+  sensitivity.cc
+  controller.cc)
 add_library(bipedgen::runtime ALIAS bipedgen_runtime)
 target_include_directories(bipedgen_runtime PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

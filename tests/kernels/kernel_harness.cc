@@ -67,6 +67,9 @@ const CompiledKernel kKernels[] = {
      }},
     {"ZmpSensitivityRight", Family::kZmpSensitivity, Side::kRight, k::ZmpSensitivityRightDims::kOut,
      k::kZmpSensitivityRightOutputNames, &CallSensitivity<&k::ZmpSensitivityRight>},
+    // Positions only: the same for either support; listed under the left.
+    {"Skeleton", Family::kSkeleton, Side::kLeft, k::SkeletonDims::kOut, k::kSkeletonOutputNames,
+     [](const KernelInputs& in, double* out) { k::Skeleton(in.q.data(), in.params.data(), out); }},
 };
 
 #undef BIPEDGEN_STATE_KERNEL

@@ -35,7 +35,7 @@ struct KernelInputs {
   std::span<const double> Argument(const std::string& name) const;
 };
 
-enum class Family { kCore, kFull, kBalance, kNewtonEuler, kZmpSensitivity };
+enum class Family { kCore, kFull, kBalance, kNewtonEuler, kZmpSensitivity, kSkeleton };
 
 struct CompiledKernel {
   const char* name;
@@ -52,7 +52,7 @@ struct CompiledKernel {
   }
 };
 
-// The ten kernels in kernels::kKernelNames order (= BuildKernelSpecs order).
+// The eleven kernels in kernels::kKernelNames order (= BuildKernelSpecs order).
 std::span<const CompiledKernel> CompiledKernels();
 const CompiledKernel& Kernel(Family family, model::Side s1);
 

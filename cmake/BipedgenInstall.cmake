@@ -1,0 +1,74 @@
+# `cmake --install <build> --prefix <prefix>` puts bipedgen in a prefix for a
+# controller to use (autodiff's packaging: exported namespaced targets, a
+# generated package config and version file):
+#
+#   <prefix>/include/bipedgen/{generated,runtime,model}/*.h   repo-root paths kept
+#   <prefix>/lib/libbipedgen_{kernels,model,runtime}.a
+#   <prefix>/lib/cmake/bipedgen/bipedgenConfig.cmake (+ Version, two target files)
+#   <prefix>/share/bipedgen/generated/*.manifest.json           op counts, divisions
+#   <prefix>/share/bipedgen/robots/                             the default robot
+#
+# Downstream: find_package(bipedgen CONFIG REQUIRED [COMPONENTS kernels runtime])
+# and link bipedgen::kernels (the standard library only) or bipedgen::runtime
+# (model, kernels, Eigen). A user includes <generated/biped_kernels.h>,
+# <runtime/controller.h>: the targets carry -I<prefix>/include/bipedgen.
+#
+# Two export sets, so a kernels-only user needs none of the runtime's
+# dependencies: bipedgenKernelsTargets.cmake and bipedgenRuntimeTargets.cmake.
+# Included at the end of the top-level CMakeLists.txt, after every target exists.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(BIPEDGEN_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/bipedgen" CACHE STRING
+    "Where bipedgenConfig.cmake goes, relative to the install prefix")
+set(_bipedgen_incdir "${CMAKE_INSTALL_INCLUDEDIR}/bipedgen")
+
+# The project's warning policy is linked PRIVATE (bipedgen_target); for a static
+# library CMake records that as $<LINK_ONLY:bipedgen_warnings> in the interface,
+# which would make the flags' target part of the package. It carries no link
+# item, so it is dropped from what is exported (the build keeps using it).
+# The proper fix is one line in cmake/BipedgenWarnings.cmake:
+#   target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:bipedgen_warnings>)
+foreach(_t IN ITEMS bipedgen_kernels bipedgen_model bipedgen_runtime)
+  get_target_property(_libs ${_t} INTERFACE_LINK_LIBRARIES)
+  if(_libs)
+    list(REMOVE_ITEM _libs "$<LINK_ONLY:bipedgen_warnings>")
+    set_target_properties(${_t} PROPERTIES INTERFACE_LINK_LIBRARIES "${_libs}")
+  endif()
+endforeach()
+
+set_target_properties(bipedgen_kernels PROPERTIES EXPORT_NAME kernels)
+set_target_properties(bipedgen_model PROPERTIES EXPORT_NAME model)
+set_target_properties(bipedgen_runtime PROPERTIES EXPORT_NAME runtime)
+# runtime/ and model/ headers use C++20 (<numbers>, <span>); the kernels need C++17 only.
+target_compile_features(bipedgen_runtime INTERFACE cxx_std_20)
+target_compile_features(bipedgen_model INTERFACE cxx_std_20)
+
+install(TARGETS bipedgen_kernels EXPORT bipedgenKernelsTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${_bipedgen_incdir})
+install(TARGETS bipedgen_model bipedgen_runtime EXPORT bipedgenRuntimeTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${_bipedgen_incdir})
+
+foreach(_dir IN ITEMS generated runtime model)
+  install(DIRECTORY "${PROJECT_SOURCE_DIR}/${_dir}/" DESTINATION "${_bipedgen_incdir}/${_dir}"
+          FILES_MATCHING PATTERN "*.h")
+endforeach()
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/generated/" DESTINATION "${CMAKE_INSTALL_DATADIR}/bipedgen/generated"
+        FILES_MATCHING PATTERN "*.manifest.json")
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/robots/" DESTINATION "${CMAKE_INSTALL_DATADIR}/bipedgen/robots")
+
+install(EXPORT bipedgenKernelsTargets NAMESPACE bipedgen:: DESTINATION ${BIPEDGEN_INSTALL_CMAKEDIR})
+install(EXPORT bipedgenRuntimeTargets NAMESPACE bipedgen:: DESTINATION ${BIPEDGEN_INSTALL_CMAKEDIR})
+
+configure_package_config_file("${CMAKE_CURRENT_LIST_DIR}/bipedgenConfig.cmake.in"
+  "${PROJECT_BINARY_DIR}/bipedgenConfig.cmake"
+  INSTALL_DESTINATION ${BIPEDGEN_INSTALL_CMAKEDIR}
+  PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/bipedgenConfigVersion.cmake"
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/bipedgenConfig.cmake" "${PROJECT_BINARY_DIR}/bipedgenConfigVersion.cmake"
+        DESTINATION ${BIPEDGEN_INSTALL_CMAKEDIR})

@@ -1,0 +1,89 @@
+// The balance quantities for a controller, one call per control tick: from the
+// measured (q, qd, qdd) of both legs and the support state to the CG, both
+// ZMP forms (eq. 5 and 6), the margin to the support polygon, the reactions
+// and the contact points. Pinocchio style: a ControllerModel fixed at start-up
+// (the only place that can throw) and a ControllerWorkspace that holds every
+// buffer, so Tick allocates nothing, never throws and never takes a lock.
+// docs/controller.md shows the loop; examples/controller/ is a project that
+// uses it through an installed package.
+#pragma once
+
+#include <array>
+
+#include "generated/biped_kernels.h"
+#include "model/paper_parameters.h"
+#include "model/robot_model.h"
+#include "runtime/analysis.h"
+
+namespace bipedgen::runtime {
+
+// What stays fixed while the controller runs.
+struct ControllerModel {
+  model::ParameterVector params{};             // the kernels' parameters (kParameterNames order)
+  double total_mass = 0.0;                     // m0 + 2 (m1 + ... + m6) [kg]
+  double foot_length = 0.0, foot_width = 0.0;  // sole rectangle, x by y [m]
+  ZmpForm form = ZmpForm::kPointMasses;        // the ZMP the margin is taken of
+};
+
+// From a loaded robot (model::LoadRobot). Throws InputError when the legs are
+// not mirror images in the paper's parameters (model::PaperParameters).
+ControllerModel MakeControllerModel(const model::RobotModel& robot, ZmpForm form = ZmpForm::kPointMasses);
+
+// Without a robot file: the kernels' defaults (kernels::kDefaultParameters,
+// the shipped robot) and MODEL.md's 0.100 m x 0.060 m sole.
+ControllerModel DefaultControllerModel(ZmpForm form = ZmpForm::kPointMasses) noexcept;
+
+// The measured joint state: thL1..thL6, thR1..thR6 (motion.h's layout).
+struct JointState {
+  std::array<double, kJointCount> q{};    // [rad]
+  std::array<double, kJointCount> qd{};   // [rad/s]
+  std::array<double, kJointCount> qdd{};  // [rad/s^2]
+};
+
+// Which foot stands still in O (s1: its F point does not move) and whether the
+// other one carries load too. In single support the polygon is the standing
+// sole; in double support the convex hull of both soles.
+struct SupportState {
+  model::Side standing = model::Side::kLeft;
+  bool double_support = false;
+};
+
+// One tick. Positions in R (the body frame, which only translates), reactions
+// on the legs, positive up, in N. Arrays are indexed by model::Side.
+struct TickResult {
+  SupportState support;
+  std::array<Point3, 2> F{}, S{};  // ankle-roll points and sole points
+  Point3 cg, v_cg, a_cg;           // CG (eq. 4); its absolute velocity and acceleration
+  Vec2 zmp5, zmp6;                 // ZMP from all point masses (eq. 5) and from the CG only (eq. 6)
+  double ground_z = 0.0;           // z in R of the ground, the standing sole's plane [m]
+  // The chosen form's ZMP against the support polygon: signed distance to its
+  // edge (positive inside) and its lateral and sagittal parts [m].
+  PolygonMargin margin;
+  std::array<Point3, 2> reaction{};       // single support (eq. 10) or the staged split (eq. 16-17)
+  std::array<Point3, 2> contact_point{};  // where each reaction acts; a lifted foot: its sole point
+  std::array<bool, 2> contact_point_valid{};  // false where the load is below the kernels' threshold
+  std::array<double, 2> mu{};                 // least friction coefficient (eq. 22), 0 off the ground
+  // zdd_CG - g_Z and the feet's lateral separation within the kernels' valid
+  // domain (kernels::kMinVerticalLoadFraction, kMinFootSeparation); outside
+  // it the double-support split is not to be trusted.
+  bool in_domain = false;
+  // Every output is a finite number. False only for a non-finite input or one
+  // far outside any motion the robot can make; the result is then not usable.
+  bool finite = false;
+};
+
+// Every buffer a tick needs, allocated once.
+struct ControllerWorkspace {
+  std::array<double, kernels::BalanceOut::kCount> kernel_out{};  // the Balance kernel's outputs
+  TickResult result;
+};
+
+// One control tick: the standing leg's Balance kernel (generated/), then the
+// margin and the reactions. Returns ws.result. Unchecked and noexcept: the
+// inputs are values the caller measured; a NaN gives finite = false, never a
+// throw or a trap. No allocation, no I/O, no locks; about 1 us
+// (docs/benchmarks.md, "Kernels in controllers").
+const TickResult& Tick(const ControllerModel& model, const JointState& joints, const SupportState& support,
+                       ControllerWorkspace& ws) noexcept;
+
+}  // namespace bipedgen::runtime
