@@ -56,7 +56,22 @@ struct ReportOptions {
   std::string js_dir;                  // the Debian javascript folder; empty: /usr/share/javascript
 };
 
+// bipedgen optimize (docs/optimize.md): the sway that keeps the ZMP in the foot.
+struct OptimizeOptions {
+  std::string solver = "ipopt";             // or "nlopt"
+  std::string algorithm;                    // nlopt: slsqp (default), mma or cobyla
+  std::string hessian;                      // ipopt: quasi-newton (default) or finite-difference
+  std::string objective = "max-margin";     // or "min-amplitude"
+  double margin = 0.005;                    // [m] the margin min-amplitude requires
+  bool per_step = false;                    // one amplitude per double-support window
+  std::string polygon = "lateral";          // or "full" (the 2-D support polygon)
+  double phase_start = 1.5707963267948966;  // [rad] pi/2, the half-step phase
+  double amplitude_start = 0.1;             // [rad]
+  int max_iterations = 1000;                // Ipopt iterations; NLopt evaluations
+};
+
 ExitCode RunAnalyze(const CommonOptions& common, const PipelineOptions& pipeline, const AnalyzeOptions& options);
+ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& pipeline, const OptimizeOptions& options);
 ExitCode RunReport(const CommonOptions& common, const PipelineOptions& pipeline, const ReportOptions& options);
 ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options);
 

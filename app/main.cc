@@ -42,6 +42,49 @@ int Main(int argc, char** argv) {
                       "paper's choice), pi/2 = 1.5708 in mid single support")
       ->capture_default_str();
 
+  CommonOptions optimize_opts;
+  PipelineOptions optimize_pipeline;
+  OptimizeOptions optimize_flags;
+  CLI::App* optimize = app.add_subcommand(
+      "optimize", "choose the sway (amplitude and phase of th2 = -th6) that keeps the ZMP inside the support "
+                  "polygon with the largest margin; write the optimized joint trajectories and reports to out/");
+  AddCommonOptions(*optimize, optimize_opts, "out");
+  AddPipelineOptions(*optimize, optimize_pipeline);
+  optimize->add_option("--solver", optimize_flags.solver, "ipopt or nlopt")
+      ->check(CLI::IsMember({"ipopt", "nlopt"}))
+      ->capture_default_str();
+  optimize->add_option("--algorithm", optimize_flags.algorithm,
+                       "with --solver nlopt: slsqp (default) or mma (gradient-based), cobyla (derivative-free)")
+      ->check(CLI::IsMember({"slsqp", "mma", "cobyla"}));
+  optimize->add_option("--hessian", optimize_flags.hessian,
+                       "with --solver ipopt: quasi-newton (default, L-BFGS) or finite-difference (central differences "
+                       "of the exact gradient); no exact Hessian exists")
+      ->check(CLI::IsMember({"quasi-newton", "finite-difference", "exact"}));
+  optimize->add_option("--objective", optimize_flags.objective,
+                       "max-margin: the largest smallest margin; min-amplitude: the smallest sway with --margin")
+      ->check(CLI::IsMember({"max-margin", "min-amplitude"}))
+      ->capture_default_str();
+  optimize->add_option("--margin", optimize_flags.margin, "the margin min-amplitude requires [m]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  optimize->add_flag("--per-step", optimize_flags.per_step, "one amplitude per double-support window");
+  optimize->add_option("--polygon", optimize_flags.polygon,
+                       "lateral: the ZMP within the support polygon's lateral extent (the paper's criterion); full: "
+                       "inside every edge of the 2-D polygon")
+      ->check(CLI::IsMember({"lateral", "full"}))
+      ->capture_default_str();
+  optimize->add_option("--phase-start", optimize_flags.phase_start,
+                       "initial sway phase [rad], in [-pi, pi]: pi/2 the half-step phase; the paper's 0 is also run "
+                       "and reported")
+      ->capture_default_str();
+  optimize->add_option("--amplitude-start", optimize_flags.amplitude_start, "initial sway amplitude [rad]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  optimize->add_option("--max-iterations", optimize_flags.max_iterations,
+                       "Ipopt's iteration limit, NLopt's evaluation limit")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
   CommonOptions report_opts;
   PipelineOptions report_pipeline;
   ReportOptions report_flags;
@@ -84,6 +127,7 @@ int Main(int argc, char** argv) {
 
   return RunReportingErrors("bipedgen", [&] {
     if (*analyze) return RunAnalyze(analyze_opts, analyze_pipeline, analyze_flags);
+    if (*optimize) return RunOptimize(optimize_opts, optimize_pipeline, optimize_flags);
     if (*report) return RunReport(report_opts, report_pipeline, report_flags);
     return RunDerive(derive_opts, derive_flags);
   });

@@ -56,3 +56,8 @@ if(BIPEDGEN_ANCHOR_DIR)
   target_compile_definitions(kernel_bench PRIVATE BIPEDGEN_HAVE_O2_COPIES)
 endif()
 
+# The sway optimization's speed (issue 6).
+add_executable(optimize_bench optimize_bench.cc)
+target_link_libraries(optimize_bench PRIVATE bipedgen::optimize benchmark::benchmark)
+target_compile_definitions(optimize_bench PRIVATE BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+bipedgen_target(optimize_bench)

@@ -1,1 +1,18 @@
-# The sway optimization (bipedgen::optimize) lands here with issue 6.
+# The sway optimization: the problem stated once (nlp.h, sway_problem.h) and
+# one thin adapter per solver. The solvers' headers stay private.
+add_library(bipedgen_optimize
+  nlp.cc
+  solve_status.cc
+  sway_problem.cc
+  ipopt_backend.cc
+  nlopt_backend.cc
+  working_set.cc
+  sway_optimizer.cc
+  sway_output.cc)
+add_library(bipedgen::optimize ALIAS bipedgen_optimize)
+target_include_directories(bipedgen_optimize PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(bipedgen_optimize
+  PUBLIC bipedgen::runtime
+  PRIVATE PkgConfig::IPOPT NLopt::nlopt fmt::fmt nlohmann_json::nlohmann_json)
+bipedgen_target(bipedgen_optimize)

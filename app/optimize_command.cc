@@ -1,0 +1,186 @@
+// bipedgen optimize: the sway problem (optimize/) on the loaded robot and gait;
+// the optimum's joint trajectories, margins, solver report and full analysis
+// written atomically, or, when no sway works, the worst samples and exit 3
+// with nothing written.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include "app/commands.h"
+#include "app/input_summary.h"
+#include "app/output_files.h"
+#include "app/pipeline.h"
+#include "model/input_error.h"
+#include "optimize/sway_optimizer.h"
+#include "optimize/sway_output.h"
+#include "runtime/analysis_output.h"
+
+namespace bipedgen::app {
+namespace {
+
+namespace opt = bipedgen::optimize;
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+opt::SwayOptimizeOptions ToLibrary(const OptimizeOptions& o, runtime::ZmpForm form) {
+  const bool ipopt = o.solver == "ipopt";
+  if (ipopt && !o.algorithm.empty())
+    throw InputError({.what = "--algorithm applies to NLopt only",
+                      .where = "--algorithm",
+                      .expected = "--solver nlopt with --algorithm slsqp|mma|cobyla",
+                      .got = fmt::format("--solver ipopt --algorithm {}", o.algorithm),
+                      .hint = "add --solver nlopt, or drop --algorithm"});
+  if (!ipopt && !o.hessian.empty())
+    throw InputError({.what = "--hessian applies to Ipopt only",
+                      .where = "--hessian",
+                      .expected = "--solver ipopt",
+                      .got = fmt::format("--solver {} --hessian {}", o.solver, o.hessian),
+                      .hint = "drop --hessian"});
+  if (o.hessian == "exact")
+    throw InputError({.what = "no exact Hessian is available",
+                      .where = "--hessian",
+                      .expected = "quasi-newton or finite-difference",
+                      .got = "exact",
+                      .hint = "the generated kernels give exact first derivatives only; finite-difference takes "
+                              "central differences of the exact gradient (not exact)"});
+  opt::SwayOptimizeOptions r;
+  opt::SwayProblemOptions& p = r.problem;
+  p.objective = o.objective == "min-amplitude" ? opt::SwayObjective::kMinAmplitude : opt::SwayObjective::kMaxMargin;
+  p.polygon = o.polygon == "full" ? opt::SupportPolygon::kFull : opt::SupportPolygon::kLateral;
+  p.form = form;
+  p.per_step = o.per_step;
+  p.required_margin = o.margin;
+  p.start_amplitude = {o.amplitude_start};
+  p.start_phase = o.phase_start;
+  r.solver.backend = ipopt ? opt::Backend::kIpopt : opt::Backend::kNlopt;
+  r.solver.ipopt.max_iterations = o.max_iterations;
+  r.solver.ipopt.hessian =
+      o.hessian == "finite-difference" ? opt::IpoptHessian::kFiniteDifference : opt::IpoptHessian::kLimitedMemory;
+  r.solver.nlopt.max_evaluations = o.max_iterations;
+  r.solver.nlopt.algorithm = o.algorithm == "mma"      ? opt::NloptAlgorithm::kMma
+                             : o.algorithm == "cobyla" ? opt::NloptAlgorithm::kCobyla
+                                                       : opt::NloptAlgorithm::kSlsqp;
+  return r;
+}
+
+std::string Amplitudes(const runtime::SwayParameters& s) {
+  if (s.amplitude.size() == 1) return fmt::format("{:.4f} rad ({:.2f} deg)", s.amplitude[0], s.amplitude[0] * kDeg);
+  std::string a = "per step";
+  for (double v : s.amplitude) a += fmt::format(" {:.4f}", v);
+  return a + " rad";
+}
+
+std::string Sway(const opt::SwaySolution& s) {
+  return fmt::format("amplitude {}, phase {:.4f} rad ({:.1f} deg)", Amplitudes(s.sway), s.sway.phase,
+                     s.sway.phase * kDeg);
+}
+
+std::string Where(const opt::SwaySolution& s) {
+  return s.worst.empty() ? std::string() : fmt::format(" at t = {:.3f} s", s.worst.front().t);
+}
+
+std::string SolverLine(const opt::SwaySolution& s) {
+  const opt::SolveReport& r = s.report;
+  std::string line = fmt::format("{} ({}): {} ({}, code {})", r.solver, r.algorithm, opt::ToString(r.status),
+                                 r.raw_message, r.raw_code);
+  if (r.iterations >= 0) line += fmt::format(", {} iterations", r.iterations);
+  line += fmt::format(", {} evaluations, {:.1f} ms", r.evaluations, r.seconds * 1e3);
+  if (s.working_set_rounds > 0)
+    line += fmt::format("; working set {} of {} rows, {} round{}", s.working_set_rows, s.constraints,
+                        s.working_set_rounds, s.working_set_rounds == 1 ? "" : "s");
+  return line;
+}
+
+// Why there is nothing to write: to stderr, also with --quiet.
+void ReportFailure(const opt::SwaySolution& s, const std::string& out) {
+  std::fprintf(stderr, "bipedgen optimize: %s: %s\n", std::string(opt::ToString(s.report.status)).c_str(),
+               s.report.note.empty() ? s.report.raw_message.c_str() : s.report.note.c_str());
+  std::fprintf(stderr, "  best found: %s, margin %+.2f mm\n", Sway(s).c_str(), s.margin * 1e3);
+  if (!s.worst.empty()) std::fprintf(stderr, "  worst samples:\n");
+  for (const opt::WorstSample& w : s.worst)
+    std::fprintf(stderr, "    t = %.3f s  margin %+.2f mm  (%s)\n", w.t, w.margin * 1e3,
+                 w.double_support ? "double support" : (w.support == 0 ? "left foot" : "right foot"));
+  std::fprintf(stderr, "  solver: %s\n", SolverLine(s).c_str());
+  std::fprintf(stderr, "  nothing written to %s\n", out.c_str());
+}
+
+std::string Summary(const opt::SwayOptimization& r, const opt::SwayOptimizeOptions& o, const runtime::Workspace& ws) {
+  const opt::SwaySolution& best = r.optimum;
+  const char* kind = o.problem.polygon == opt::SupportPolygon::kLateral ? "lateral" : "2-D";
+  std::string s;
+  s += fmt::format("optimum  {}: {} margin {:+.2f} mm{}\n", Sway(best), kind, best.margin * 1e3, Where(best));
+  if (r.paper_phase) {
+    const opt::SwaySolution& p = *r.paper_phase;
+    s += fmt::format("paper    phase fixed at 0 (the paper's), amplitude optimised: {}, best lateral margin "
+                     "{:+.2f} mm{}{}\n",
+                     Amplitudes(p.sway), p.margin * 1e3, Where(p), p.margin < 0 ? ": no amplitude keeps it positive" : "");
+  }
+  if (r.from_paper_start) {
+    const opt::SwaySolution& p = *r.from_paper_start;
+    const bool same = std::abs(p.margin - best.margin) < 1e-6;
+    s += fmt::format("start    from phase 0: {}: {}, margin {:+.2f} mm{}\n", opt::ToString(p.report.status), Sway(p),
+                     p.margin * 1e3, same ? " (the same optimum)" : " (a different local optimum)");
+  }
+  std::size_t lat = 0, sag = 0, all = 0;
+  const auto& S = ws.samples;
+  for (std::size_t i = 1; i < S.size(); ++i) {
+    if (S[i].margin_lateral < S[lat].margin_lateral) lat = i;
+    if (S[i].margin_sagittal < S[sag].margin_sagittal) sag = i;
+    if (S[i].margin < S[all].margin) all = i;
+  }
+  s += fmt::format("margins  lateral {:+.1f} mm at t = {:.3f} s; sagittal {:+.1f} mm at t = {:.3f} s{}; 2-D {:+.1f} mm\n",
+                   S[lat].margin_lateral * 1e3, S[lat].t, S[sag].margin_sagittal * 1e3, S[sag].t,
+                   S[sag].margin_sagittal < 0 ? " (outside the foot along x: the lateral sway cannot fix that)" : "",
+                   S[all].margin * 1e3);
+  const opt::LateralRanges l = opt::ComputeLateralRanges(ws, o.problem.form);
+  s += fmt::format("lateral  about the walking line: ZMP {:+.1f}..{:+.1f} mm, F_L {:+.1f}..{:+.1f} mm, "
+                   "F_R {:+.1f}..{:+.1f} mm\n",
+                   l.zmp_min * 1e3, l.zmp_max * 1e3, l.f_min[0] * 1e3, l.f_max[0] * 1e3, l.f_min[1] * 1e3,
+                   l.f_max[1] * 1e3);
+  s += fmt::format("solver   {}\n", SolverLine(best));
+  return s;
+}
+
+}  // namespace
+
+ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& pipeline, const OptimizeOptions& options) {
+  const Inputs in = LoadInputs(common, pipeline);
+  const opt::SwayOptimizeOptions o = ToLibrary(options, in.form);
+  const opt::SwayOptimization r = opt::OptimizeSway(in.plan, o);
+  if (r.optimum.report.status != opt::SolveStatus::kSolved) {
+    ReportFailure(r.optimum, common.out);
+    return ExitCode::kInfeasible;
+  }
+  // No CheckSway: the roll limits are the problem's own rows, met within the
+  // solver's tolerance, and a strict check would refuse an optimum 1e-9 rad on a limit.
+  const runtime::SwayParameters& sway = r.optimum.sway;
+  runtime::Workspace ws(in.plan);
+  runtime::Analyze(in.plan, sway, in.form, ws);
+
+  opt::JointNames names;
+  for (int side = 0; side < 2; ++side)
+    for (int role = 0; role < model::kJointsPerLeg; ++role)
+      names[runtime::JointIndex(static_cast<model::Side>(side), static_cast<model::JointRole>(role))] =
+          in.robot.joint(static_cast<model::Side>(side), static_cast<model::JointRole>(role)).name;
+
+  nlohmann::ordered_json inputs = {{"robot", SummariseRobot(in.robot)}, {"gait", SummariseGait(in.gait)}};
+  OutputSet out(common.out, {in.robot.urdf_path, in.robot.roles_path, in.gait.source});
+  out.Add("inputs.json", inputs.dump(2) + "\n");
+  out.Add("trajectory.csv", opt::TrajectoryCsv(ws, names));
+  out.Add("trajectory.json", opt::TrajectoryJson(ws, names));
+  out.Add("margins.csv", opt::MarginsCsv(ws));
+  out.Add("solver.json", opt::SolverJson({r, o, ws}));
+  out.Add("analysis.csv", runtime::AnalysisCsv(in.plan, ws));
+  out.Add("analysis.json", runtime::AnalysisSummaryJson({in.plan, ws, sway, in.form}));
+  const auto written = out.Commit();
+  if (!common.quiet) {
+    std::fputs(FormatInputSummary(in.robot, in.gait).c_str(), stdout);
+    std::fputs(Summary(r, o, ws).c_str(), stdout);
+    for (const auto& p : written) std::printf("wrote  %s\n", p.string().c_str());
+  }
+  return ExitCode::kOk;
+}
+
+}  // namespace bipedgen::app

@@ -1,0 +1,160 @@
+// The sway optimization's speed (issue 6): amplitude and phase over the
+// default gait with Ipopt (target < 50 ms), one amplitude per step plus phase
+// (< 250 ms), and the growth with the number of samples (the recording
+// repeated 2 and 4 times). For scale: the same with every row handed to the
+// solver (no working set), NLopt SLSQP, one problem evaluation (the
+// sensitivity pass), and Ipopt's fixed cost on a one-variable problem.
+// Figures: docs/benchmarks.md.
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <string>
+
+#include "model/robot_loader.h"
+#include "optimize/nlp.h"
+#include "optimize/sway_optimizer.h"
+#include "optimize/sway_problem.h"
+#include "runtime/analysis.h"
+#include "runtime/gait_io.h"
+#include "runtime/sensitivity.h"
+
+namespace bipedgen::optimize {
+namespace {
+
+std::string Source(const std::string& rel) { return std::string(BIPEDGEN_SOURCE_DIR) + "/" + rel; }
+
+const model::RobotModel& Robot() {
+  static const model::RobotModel robot = model::LoadRobot(Source("robots/trojnacki2011.urdf"));
+  return robot;
+}
+
+// The recording repeated `times` times, each copy shifted by the recording's
+// length plus one sample interval.
+runtime::GaitRecording Repeated(int times) {
+  const runtime::GaitRecording g = runtime::ReadGait(Source("data/gait/subject01_walk1_ik.mot"));
+  runtime::GaitRecording r = g;
+  const double period = g.duration() + 1.0 / g.sample_rate_hz;
+  for (int k = 1; k < times; ++k)
+    for (int i = 0; i < g.size(); ++i) {
+      r.time.push_back(g.time[i] + k * period);
+      r.hip_flexion_left.push_back(g.hip_flexion_left[i]);
+      r.hip_flexion_right.push_back(g.hip_flexion_right[i]);
+      r.knee_angle_left.push_back(g.knee_angle_left[i]);
+      r.knee_angle_right.push_back(g.knee_angle_right[i]);
+    }
+  r.sample_rate_hz = (r.size() - 1) / r.duration();
+  return r;
+}
+
+const runtime::GaitPlan& Plan(int times) {
+  static std::map<int, runtime::GaitPlan> plans;
+  auto it = plans.find(times);
+  if (it == plans.end()) it = plans.emplace(times, runtime::PlanGait(Robot(), Repeated(times), {})).first;
+  return it->second;
+}
+
+struct Case {
+  int times = 1;  // repetitions of the recording
+  bool per_step = false;
+  Backend backend = Backend::kIpopt;
+  bool working_set = true;
+  IpoptHessian hessian = IpoptHessian::kLimitedMemory;
+};
+
+// One SolveSway: the max-margin problem, no comparisons.
+void Run(benchmark::State& state, const Case& c) {
+  const runtime::GaitPlan& plan = Plan(c.times);
+  SwayProblemOptions problem;
+  problem.per_step = c.per_step;
+  SolverSettings solver;
+  solver.backend = c.backend;
+  solver.ipopt.hessian = c.hessian;
+  SwaySolution s;
+  for (auto _ : state) {
+    s = SolveSway(plan, problem, solver, 5, c.working_set);
+    benchmark::ClobberMemory();  // not DoNotOptimize(double&): its "+r" constraint garbles doubles in benchmark 1.7
+  }
+  state.counters["samples"] = static_cast<double>(plan.t.size());
+  state.counters["events"] = plan.sway.num_events();
+  state.counters["iterations"] = s.report.iterations;
+  state.counters["evaluations"] = s.report.evaluations;
+  state.counters["rows"] = c.working_set ? s.working_set_rows : s.constraints;
+  state.counters["rounds"] = s.working_set_rounds;
+  state.counters["margin_mm"] = s.margin * 1e3;
+  state.counters["solved"] = s.report.status == SolveStatus::kSolved;
+}
+
+void BM_AmplitudePhaseIpopt(benchmark::State& state) { Run(state, {}); }
+void BM_PerStepPhaseIpopt(benchmark::State& state) { Run(state, {.per_step = true}); }
+void BM_AmplitudePhaseIpoptAllRows(benchmark::State& state) { Run(state, {.working_set = false}); }
+void BM_PerStepPhaseIpoptAllRows(benchmark::State& state) { Run(state, {.per_step = true, .working_set = false}); }
+void BM_AmplitudePhaseIpoptFdHessian(benchmark::State& state) {
+  Run(state, {.hessian = IpoptHessian::kFiniteDifference});
+}
+void BM_AmplitudePhaseNlopt(benchmark::State& state) { Run(state, {.backend = Backend::kNlopt}); }
+void BM_PerStepPhaseNlopt(benchmark::State& state) { Run(state, {.per_step = true, .backend = Backend::kNlopt}); }
+void BM_RepeatedGaitIpopt(benchmark::State& state) { Run(state, {.times = static_cast<int>(state.range(0))}); }
+void BM_RepeatedGaitPerStepIpopt(benchmark::State& state) {
+  Run(state, {.times = static_cast<int>(state.range(0)), .per_step = true});
+}
+void BM_RepeatedGaitIpoptAllRows(benchmark::State& state) {
+  Run(state, {.times = static_cast<int>(state.range(0)), .working_set = false});
+}
+
+// One evaluation of the problem: the sensitivity pass over every sample.
+void BM_SensitivityPass(benchmark::State& state) {
+  const runtime::GaitPlan& plan = Plan(static_cast<int>(state.range(0)));
+  runtime::SensitivityWorkspace ws(plan);
+  const runtime::SwayParameters sway{{0.2}, 1.5};
+  for (auto _ : state) {
+    runtime::AnalyzeSensitivity(plan, sway, runtime::ZmpForm::kPointMasses, ws);
+    benchmark::ClobberMemory();
+  }
+  state.counters["samples"] = static_cast<double>(plan.t.size());
+}
+
+// min x^2 s.t. x >= 1: what any Ipopt solve costs before the problem matters
+// (options, MUMPS set-up, timing).
+class OneVariable final : public Nlp {
+ public:
+  int num_variables() const noexcept override { return 1; }
+  int num_constraints() const noexcept override { return 1; }
+  void VariableBounds(std::span<double> lo, std::span<double> hi) const override { lo[0] = -10, hi[0] = 10; }
+  void ConstraintBounds(std::span<double> lo, std::span<double> hi) const override { lo[0] = 1, hi[0] = kInfinity; }
+  void InitialPoint(std::span<double> x) const override { x[0] = 5; }
+  double Objective(std::span<const double> x) override { return x[0] * x[0]; }
+  void ObjectiveGradient(std::span<const double> x, std::span<double> g) override { g[0] = 2 * x[0]; }
+  void Constraints(std::span<const double> x, std::span<double> g) override { g[0] = x[0]; }
+  const SparsityPattern& JacobianStructure() const noexcept override { return pattern_; }
+  void JacobianValues(std::span<const double>, std::span<double> v) override { v[0] = 1; }
+
+ private:
+  SparsityPattern pattern_{{0}, {0}};
+};
+
+void BM_IpoptOneVariable(benchmark::State& state) {
+  int iterations = 0;
+  for (auto _ : state) {
+    OneVariable p;
+    iterations = Solve(p, SolverSettings{}).iterations;
+  }
+  state.counters["iterations"] = iterations;
+}
+
+BENCHMARK(BM_AmplitudePhaseIpopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PerStepPhaseIpopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AmplitudePhaseIpoptAllRows)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PerStepPhaseIpoptAllRows)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AmplitudePhaseIpoptFdHessian)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AmplitudePhaseNlopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PerStepPhaseNlopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RepeatedGaitIpopt)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RepeatedGaitPerStepIpopt)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RepeatedGaitIpoptAllRows)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SensitivityPass)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_IpoptOneVariable)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace bipedgen::optimize
+
+BENCHMARK_MAIN();

@@ -1,0 +1,29 @@
+#include "optimize/nlp.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bipedgen::optimize {
+
+std::string Nlp::VariableName(int i) const {
+  std::string name = "x";  // not "x" + to_string(i): GCC 12 warns falsely there (-Wrestrict, PR 105329)
+  name += std::to_string(i);
+  return name;
+}
+
+double MaxViolation(Nlp& nlp, std::span<const double> x) {
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  std::vector<double> lo(n), hi(n), g(m), glo(m), ghi(m);
+  nlp.VariableBounds(lo, hi);
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) worst = std::max({worst, lo[i] - x[i], x[i] - hi[i]});
+  nlp.Constraints(x, g);
+  nlp.ConstraintBounds(glo, ghi);
+  for (int i = 0; i < m; ++i) {
+    if (!std::isfinite(g[i])) return kInfinity;  // a NaN must not pass as feasible
+    worst = std::max({worst, glo[i] - g[i], g[i] - ghi[i]});
+  }
+  return worst;
+}
+
+}  // namespace bipedgen::optimize

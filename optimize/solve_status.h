@@ -1,0 +1,80 @@
+// One status for every backend, with the solver's own code and message kept
+// beside it (ifopt/TOWR), and the settings each backend accepts.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "optimize/nlp.h"
+
+namespace bipedgen::optimize {
+
+enum class SolveStatus {
+  kSolved,          // converged, and the point meets the constraints within the tolerance
+  kInfeasible,      // the solver, or the problem's own check, found no feasible point
+  kIterationLimit,  // stopped by the iteration, evaluation or time limit
+  kStalled,         // stopped on a step or objective tolerance at a point that violates the constraints
+  kFailed,          // any other failure (numerical trouble, invalid problem, exception)
+};
+
+// "solved", "infeasible", "iteration_limit", "stalled", "failed".
+std::string_view ToString(SolveStatus s) noexcept;
+
+struct SolveReport {
+  SolveStatus status = SolveStatus::kFailed;
+  std::string solver;     // "ipopt", "nlopt"
+  std::string algorithm;  // e.g. "interior point, limited-memory BFGS Hessian", "SLSQP"
+  int raw_code = 0;       // the solver's return code, unchanged
+  std::string raw_message;  // its name or message for that code
+  std::string note;         // why status differs from what the raw code says, if it does
+  int iterations = -1;      // -1: the solver does not report iterations (NLopt)
+  int evaluations = 0;      // objective evaluations
+  double seconds = 0.0;     // wall time of the solve
+  std::vector<double> x;    // the final point
+  double objective = 0.0;
+  double max_violation = 0.0;  // MaxViolation at x
+};
+
+enum class Backend { kIpopt, kNlopt };
+
+enum class IpoptHessian {
+  kLimitedMemory,     // L-BFGS from the exact first derivatives (default)
+  kFiniteDifference,  // NOT exact: central differences of the exact Lagrangian gradient
+};
+
+struct IpoptSettings {
+  IpoptHessian hessian = IpoptHessian::kLimitedMemory;
+  int max_iterations = 1000;
+  double tolerance = 1e-10;            // Ipopt's "tol" (scaled NLP error)
+  double constraint_tolerance = 1e-8;  // "constr_viol_tol", and the final check [the rows' units]
+};
+
+enum class NloptAlgorithm { kSlsqp, kMma, kCobyla };
+
+struct NloptSettings {
+  NloptAlgorithm algorithm = NloptAlgorithm::kSlsqp;
+  int max_evaluations = 5000;
+  double xtol_rel = 1e-12, ftol_rel = 1e-14;
+  // Passed to NLopt with each row; a "tolerance reached" is re-checked against it.
+  // 10 nm in the polygon rows: far below any margin that matters.
+  double constraint_tolerance = 1e-8;
+};
+
+struct SolverSettings {
+  Backend backend = Backend::kIpopt;
+  IpoptSettings ipopt;
+  NloptSettings nlopt;
+};
+
+// The constraint tolerance of the chosen backend [the constraints' units].
+double ConstraintTolerance(const SolverSettings& s) noexcept;
+
+// For the adapters: report.objective and report.max_violation at report.x.
+// False (both set to infinity, error set) if the problem throws.
+bool EvaluateFinal(Nlp& nlp, SolveReport& report, std::string& error) noexcept;
+
+// Dispatches to SolveWithIpopt or SolveWithNlopt.
+SolveReport Solve(Nlp& nlp, const SolverSettings& settings);
+
+}  // namespace bipedgen::optimize

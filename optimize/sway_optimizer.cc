@@ -1,0 +1,118 @@
+#include "optimize/sway_optimizer.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "optimize/working_set.h"
+
+namespace bipedgen::optimize {
+namespace {
+
+SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, const SolverSettings& solver,
+                       int worst_count, bool working_set) {
+  SwaySolution s;
+  SolveReport report;
+  if (working_set) {
+    std::vector<double> x0(problem.num_variables());
+    problem.InitialPoint(x0);
+    WorkingSetReport ws;
+    report = SolveWithWorkingSet(problem, solver, problem.CandidateRows(x0), &ws);
+    s.working_set_rounds = ws.rounds;
+    s.working_set_rows = ws.rows;
+  } else {
+    report = Solve(problem, solver);
+  }
+  s.sway = problem.SwayAt(report.x);
+  std::vector<double> margins(plan.t.size());
+  problem.SampleMargins(report.x, margins);
+  s.margin = *std::min_element(margins.begin(), margins.end());
+  s.worst = WorstSamples(plan, margins, worst_count);
+  s.variables = problem.num_variables();
+  s.constraints = problem.num_constraints();
+  s.jacobian_nonzeros = problem.JacobianStructure().size();
+  s.report = std::move(report);
+  return s;
+}
+
+}  // namespace
+
+std::vector<WorstSample> WorstSamples(const runtime::GaitPlan& plan, std::span<const double> margin, int count) {
+  std::vector<WorstSample> w;
+  const int n = static_cast<int>(margin.size());
+  for (int i = 0; i < n; ++i) {
+    // A plateau counts once: its first sample.
+    const bool left_ok = i == 0 || margin[i] < margin[i - 1];
+    const bool right_ok = i == n - 1 || margin[i] <= margin[i + 1];
+    if (!left_ok || !right_ok) continue;
+    const runtime::PhaseSample& ph = plan.phases.samples[i];
+    w.push_back({i, plan.t[i], margin[i], ph.double_support(), static_cast<int>(ph.support)});
+  }
+  std::stable_sort(w.begin(), w.end(), [](const WorstSample& a, const WorstSample& b) { return a.margin < b.margin; });
+  if (static_cast<int>(w.size()) > count) w.resize(std::max(0, count));
+  return w;
+}
+
+SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& options, const SolverSettings& solver,
+                       int worst_count, bool working_set) {
+  if (options.objective == SwayObjective::kMinAmplitude) {
+    // Phase one: the largest margin reachable. Below the required margin the
+    // problem has no solution (up to local optimality: the max-margin problem
+    // is always feasible, so this verdict does not rest on a solver's
+    // infeasibility detection); above it, its optimum is a feasible start.
+    SwayProblemOptions first = options;
+    first.objective = SwayObjective::kMaxMargin;
+    SwaySolution best = SolveSway(plan, first, solver, worst_count, working_set);
+    if (best.report.status != SolveStatus::kSolved) {
+      best.feasibility = best.report;
+      return best;
+    }
+    if (best.margin < options.required_margin - ConstraintTolerance(solver)) {
+      best.feasibility = best.report;
+      best.report.status = SolveStatus::kInfeasible;
+      best.report.note = fmt::format(
+          "the largest margin any sway reaches is {:+.2f} mm, below the required {:.2f} mm", best.margin * 1e3,
+          options.required_margin * 1e3);
+      return best;
+    }
+    SwayProblemOptions second = options;
+    second.start_amplitude = best.sway.amplitude;
+    second.start_phase = best.sway.phase;
+    SwayProblem problem(plan, second);
+    SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set);
+    s.feasibility = best.report;
+    return s;
+  }
+
+  SwayProblem problem(plan, options);
+  SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set);
+  if (s.report.status == SolveStatus::kSolved && s.margin < 0.0) {
+    s.report.status = SolveStatus::kInfeasible;
+    s.report.note = fmt::format(
+        "the best margin is {:+.2f} mm: no sway keeps the ZMP inside the support polygon at every sample",
+        s.margin * 1e3);
+  }
+  return s;
+}
+
+SwayOptimization OptimizeSway(const runtime::GaitPlan& plan, const SwayOptimizeOptions& options) {
+  SwayOptimization r;
+  r.optimum = SolveSway(plan, options.problem, options.solver, options.worst_count, options.working_set);
+  if (options.compare_paper_start && options.problem.start_phase != 0.0 && !options.problem.fix_phase) {
+    SwayProblemOptions p = options.problem;
+    p.start_phase = 0.0;
+    r.from_paper_start = SolveSway(plan, p, options.solver, options.worst_count, options.working_set);
+  }
+  if (options.compare_paper_phase) {
+    SwayProblemOptions p = options.problem;
+    p.objective = SwayObjective::kMaxMargin;
+    p.polygon = SupportPolygon::kLateral;
+    p.fix_phase = true;
+    p.start_phase = 0.0;
+    r.paper_phase = SolveSway(plan, p, options.solver, options.worst_count, options.working_set);
+  }
+  return r;
+}
+
+}  // namespace bipedgen::optimize

@@ -1,0 +1,42 @@
+// The optimization's result files: the optimized joint trajectories (CSV and
+// JSON, for position-controlled servos), the ZMP margins per sample, and the
+// solver report. SI units and radians; numbers printed shortest round-trip.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "optimize/sway_optimizer.h"
+#include "runtime/analysis.h"
+
+namespace bipedgen::optimize {
+
+// Joint names in q order (thL1..thL6, thR1..thR6): the URDF's.
+using JointNames = std::array<std::string, runtime::kJointCount>;
+
+// t_s, then <joint>_rad for the 12 joints, then <joint>_rad_s.
+std::string TrajectoryCsv(const runtime::Workspace& ws, const JointNames& names);
+// {"time_s": [...], "joints": [{"name", "symbol", "position_unit", "position", "velocity_unit", "velocity"}]}.
+std::string TrajectoryJson(const runtime::Workspace& ws, const JointNames& names);
+// t_s, margin_lateral_m, margin_sagittal_m, margin_2d_m, support_leg_0L_1R, double_support.
+std::string MarginsCsv(const runtime::Workspace& ws);
+
+struct SolverReportInputs {
+  const SwayOptimization& result;
+  const SwayOptimizeOptions& options;
+  const runtime::Workspace& ws;  // Analyze at result.optimum.sway
+};
+// Status, solver, algorithm, raw code and message, iterations, evaluations,
+// time, the optimum, the worst samples, the comparisons (paper start, paper
+// phase), the sagittal margin, and the lateral ranges of the ZMP and F points.
+std::string SolverJson(const SolverReportInputs& in);
+
+// Lateral ranges in O about the walking line (the mean y of the feet's F
+// points over the walk) [m], for the comparison with the paper's figures.
+struct LateralRanges {
+  double zmp_min = 0, zmp_max = 0;
+  std::array<double, 2> f_min{}, f_max{};  // F_L, F_R
+};
+LateralRanges ComputeLateralRanges(const runtime::Workspace& ws, runtime::ZmpForm form);
+
+}  // namespace bipedgen::optimize

@@ -1,0 +1,125 @@
+// The sway problem (issue 6), stated once for any solver: choose the sway's
+// amplitude(s) A and phase delta (runtime/sway.h) so the ZMP stays inside the
+// support polygon along the whole gait.
+//
+// Variables, in order: the amplitudes (one, or one per double-support event),
+// the phase delta unless it is fixed, and for the epigraph objective the
+// margin m [m].
+// Constraints, per analysis sample, in order:
+//   - the support polygon, each row h(x) >= m (max-margin) or >= the required
+//     margin (min-amplitude), h the ZMP's distance inside one edge:
+//       lateral (default, the paper's criterion): y - y_min and y_max - y,
+//         y_min/y_max the polygon's lateral extent (S_y -+ W/2 over the support feet);
+//       full: also x - x_min and x_max - x, and in double support the two
+//         edges of the hull parallel to S_L - S_R (the hull of two equal
+//         axis-aligned soles has exactly these six edges);
+//   - th2 within the hip roll limits and th6 = -th2 within the ankle roll limits;
+//   - |th2d| <= the drive speed limit.
+// Objectives: max-margin minimises -m; min-amplitude minimises sum A_k^2.
+// Values and derivatives come from runtime::AnalyzeSensitivity (exact, from
+// the generated kernels); the Jacobian is sparse: a sample's rows depend on at
+// most two amplitudes, the phase and m.
+#pragma once
+
+#include <numbers>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "optimize/nlp.h"
+#include "runtime/analysis.h"
+#include "runtime/sensitivity.h"
+
+namespace bipedgen::optimize {
+
+enum class SwayObjective { kMaxMargin, kMinAmplitude };
+enum class SupportPolygon { kLateral, kFull };
+
+struct SwayProblemOptions {
+  SwayObjective objective = SwayObjective::kMaxMargin;
+  SupportPolygon polygon = SupportPolygon::kLateral;
+  runtime::ZmpForm form = runtime::ZmpForm::kPointMasses;
+  bool per_step = false;          // one amplitude per double-support event
+  double required_margin = 0.005;  // [m], the rows' lower bound for min-amplitude
+  // The start: one amplitude (copied to every event with per_step) or one per
+  // event [rad], and delta [rad]. delta = pi/2 is the half-step phase.
+  std::vector<double> start_amplitude{0.1};
+  double start_phase = std::numbers::pi / 2;
+  bool fix_phase = false;  // delta stays at start_phase and is no variable (the paper's: 0)
+  // The phase's bounds [rad]: one turn, so that with A >= 0 every sway is
+  // reachable once.
+  double phase_lower = -std::numbers::pi, phase_upper = std::numbers::pi;
+};
+
+// What a constraint row stands for.
+enum class RowKind {
+  kLateralLow,    // y - y_min
+  kLateralHigh,   // y_max - y
+  kSagittalLow,   // x - x_min (full polygon)
+  kSagittalHigh,  // x_max - x (full polygon)
+  kDiagonalPlus,   // double support, full polygon: the hull's edges parallel to S_L - S_R,
+  kDiagonalMinus,  // outward normals +-(-d_y, d_x), d = S_L - S_R
+  kRollLimit,  // th2
+  kSpeedLimit,  // th2d
+};
+struct RowInfo {
+  int sample = 0;
+  RowKind kind = RowKind::kLateralLow;
+};
+
+class SwayProblem final : public Nlp {
+ public:
+  // The plan must outlive the problem. Throws InputError for a start amplitude
+  // count that is neither 1 nor one per event, a start phase outside the phase
+  // bounds, a negative start amplitude, or a negative required margin.
+  SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions options);
+
+  int num_variables() const noexcept override { return n_vars_; }
+  int num_constraints() const noexcept override { return static_cast<int>(rows_.size()); }
+  void VariableBounds(std::span<double> lower, std::span<double> upper) const override;
+  void ConstraintBounds(std::span<double> lower, std::span<double> upper) const override;
+  void InitialPoint(std::span<double> x) const override;
+  double Objective(std::span<const double> x) override;
+  void ObjectiveGradient(std::span<const double> x, std::span<double> gradient) override;
+  void Constraints(std::span<const double> x, std::span<double> g) override;
+  const SparsityPattern& JacobianStructure() const noexcept override { return jacobian_; }
+  void JacobianValues(std::span<const double> x, std::span<double> values) override;
+  std::string VariableName(int i) const override;
+
+  const SwayProblemOptions& options() const noexcept { return options_; }
+  int num_amplitudes() const noexcept { return n_amp_; }
+  int phase_index() const noexcept { return phase_var_; }    // -1 when fixed
+  int margin_index() const noexcept { return margin_var_; }  // -1 unless max-margin
+  const std::vector<RowInfo>& rows() const noexcept { return rows_; }
+
+  // The sway a point stands for.
+  runtime::SwayParameters SwayAt(std::span<const double> x) const;
+  // Per sample: the smallest of its polygon rows' h(x), the ZMP's margin as
+  // the constraints see it [m] (lateral: the lateral margin; full: the 2-D
+  // margin where the ZMP is inside, a lower bound on it outside).
+  void SampleMargins(std::span<const double> x, std::span<double> margin);
+  // Rows to start a working set with (working_set.h): for each row kind, the
+  // rows whose slack (distance to the nearer bound) is a local minimum over
+  // time at x. The active rows at an optimum are among such minima.
+  std::vector<int> CandidateRows(std::span<const double> x);
+
+ private:
+  void Update(std::span<const double> x);
+  // h of a polygon row and its derivative along the sample's j-th parameter.
+  double RowValue(const runtime::SwaySample& s, RowKind kind) const;
+  double RowDerivative(const runtime::SwaySample& s, RowKind kind, int j) const;
+  int VariableOf(int param) const noexcept;  // sensitivity parameter -> variable, -1 if fixed
+
+  const runtime::GaitPlan* plan_;
+  SwayProblemOptions options_;
+  int n_amp_ = 1, n_vars_ = 0, phase_var_ = -1, margin_var_ = -1;
+  double th2_lower_ = 0, th2_upper_ = 0;
+  std::vector<RowInfo> rows_;
+  std::vector<int> row_begin_;  // per row: its first Jacobian entry
+  SparsityPattern jacobian_;
+  runtime::SensitivityWorkspace ws_;
+  runtime::SwayParameters sway_;
+  std::vector<double> x0_, cached_x_;
+};
+
+}  // namespace bipedgen::optimize

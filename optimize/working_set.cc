@@ -1,0 +1,105 @@
+#include "optimize/working_set.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace bipedgen::optimize {
+
+RowSubset::RowSubset(Nlp& base, std::vector<int> rows, std::vector<double> x0)
+    : base_(base), rows_(std::move(rows)), x0_(std::move(x0)) {
+  std::sort(rows_.begin(), rows_.end());
+  rows_.erase(std::unique(rows_.begin(), rows_.end()), rows_.end());
+  const int m = base.num_constraints();
+  std::vector<int> index(m, -1);
+  for (std::size_t i = 0; i < rows_.size(); ++i) index[rows_[i]] = static_cast<int>(i);
+  const SparsityPattern& p = base.JacobianStructure();
+  for (int k = 0; k < p.size(); ++k)
+    if (const int r = index[p.rows[k]]; r >= 0) {
+      entries_.push_back(k);
+      pattern_.rows.push_back(r);
+      pattern_.cols.push_back(p.cols[k]);
+    }
+  lower_.resize(m);
+  upper_.resize(m);
+  base.ConstraintBounds(lower_, upper_);
+  g_.resize(m);
+  values_.resize(p.size());
+}
+
+void RowSubset::VariableBounds(std::span<double> lower, std::span<double> upper) const {
+  base_.VariableBounds(lower, upper);
+}
+
+void RowSubset::ConstraintBounds(std::span<double> lower, std::span<double> upper) const {
+  for (std::size_t i = 0; i < rows_.size(); ++i) lower[i] = lower_[rows_[i]], upper[i] = upper_[rows_[i]];
+}
+
+void RowSubset::InitialPoint(std::span<double> x) const { std::copy(x0_.begin(), x0_.end(), x.begin()); }
+
+void RowSubset::Constraints(std::span<const double> x, std::span<double> g) {
+  base_.Constraints(x, g_);
+  for (std::size_t i = 0; i < rows_.size(); ++i) g[i] = g_[rows_[i]];
+}
+
+void RowSubset::JacobianValues(std::span<const double> x, std::span<double> values) {
+  base_.JacobianValues(x, values_);
+  for (std::size_t i = 0; i < entries_.size(); ++i) values[i] = values_[entries_[i]];
+}
+
+SolveReport SolveWithWorkingSet(Nlp& nlp, const SolverSettings& settings, std::span<const int> initial_rows,
+                                WorkingSetReport* info, int max_rounds) {
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  const double tol = ConstraintTolerance(settings);
+  std::vector<int> rows(initial_rows.begin(), initial_rows.end());
+  std::vector<char> in(m, 0);
+  for (int r : rows) in[r] = 1;
+  std::vector<double> x(n), g(m), lo(m), hi(m);
+  nlp.InitialPoint(x);
+  nlp.ConstraintBounds(lo, hi);
+
+  SolveReport total;
+  int iterations = 0, evaluations = 0, round = 0;
+  double seconds = 0;
+  bool settled = false;
+  while (round < max_rounds) {
+    ++round;
+    RowSubset sub(nlp, rows, x);
+    SolveReport r = Solve(sub, settings);
+    if (r.iterations >= 0) iterations += r.iterations;
+    evaluations += r.evaluations;
+    seconds += r.seconds;
+    x = r.x;
+    total = std::move(r);
+    if (total.status != SolveStatus::kSolved) break;
+    nlp.Constraints(x, g);
+    int added = 0;
+    for (int i = 0; i < m; ++i)
+      if (!in[i] && (!(g[i] >= lo[i] - tol) || !(g[i] <= hi[i] + tol))) {
+        in[i] = 1;
+        rows.push_back(i);
+        ++added;
+      }
+    if (added == 0) {
+      settled = true;
+      break;
+    }
+  }
+  if (total.iterations >= 0) total.iterations = iterations;
+  total.evaluations = evaluations;
+  total.seconds = seconds;
+  std::string error;
+  EvaluateFinal(nlp, total, error);
+  if (!error.empty()) {
+    total.status = SolveStatus::kFailed;
+    total.raw_message += ": " + error;
+  } else if (total.status == SolveStatus::kSolved && !settled) {
+    total.status = SolveStatus::kStalled;
+    total.note = fmt::format("the working set did not settle in {} rounds", max_rounds);
+  }
+  if (info != nullptr) *info = {round, static_cast<int>(rows.size())};
+  return total;
+}
+
+}  // namespace bipedgen::optimize

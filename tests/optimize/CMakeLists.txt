@@ -1,0 +1,12 @@
+# The sway optimization: derivatives against central differences, both
+# backends on an analytic problem and on the default gait, infeasible cases,
+# and the bipedgen optimize command end to end.
+bipedgen_add_test(optimize_tests
+  SOURCES
+    sway_problem_test.cc
+    backends_test.cc
+    sway_optimizer_test.cc
+    optimize_command_test.cc
+  LIBS bipedgen::optimize nlohmann_json::nlohmann_json)
+target_compile_definitions(optimize_tests PRIVATE BIPEDGEN_EXECUTABLE="$<TARGET_FILE:bipedgen>")
+add_dependencies(optimize_tests bipedgen)

@@ -1,0 +1,128 @@
+// bipedgen optimize end to end: the files it writes, both solvers' agreement
+// through them, and exit 3 with nothing written when no sway works.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace bipedgen::optimize {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class OptimizeCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("bipedgen_optimize_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs bipedgen optimize with args; returns its exit code, stderr in err_.
+  int Run(const std::string& args, const fs::path& out) {
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string cmd = std::string(BIPEDGEN_EXECUTABLE) + " optimize -q --out " + out.string() + " " + args +
+                            " 2> " + err.string();
+    const int rc = std::system(cmd.c_str());
+    err_ = ReadText(err);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  }
+
+  fs::path dir_;
+  std::string err_;
+};
+
+TEST_F(OptimizeCommand, WritesTheTrajectoriesMarginsAndReports) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(Run("", out), 0) << err_;
+  for (const char* f : {"trajectory.csv", "trajectory.json", "margins.csv", "solver.json", "analysis.csv",
+                        "analysis.json", "inputs.json"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+
+  std::istringstream csv(ReadText(out / "trajectory.csv"));
+  std::string header, row;
+  std::getline(csv, header);
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 24) << header;  // t, 12 angles, 12 speeds
+  EXPECT_EQ(header.rfind("t_s,L_hip_yaw_rad,L_hip_roll_rad", 0), 0u) << header;
+  int rows = 0;
+  while (std::getline(csv, row)) ++rows;
+
+  const auto traj = nlohmann::json::parse(ReadText(out / "trajectory.json"));
+  ASSERT_EQ(traj["joints"].size(), 12u);
+  EXPECT_EQ(traj["joints"][1]["name"], "L_hip_roll");
+  EXPECT_EQ(traj["joints"][1]["position_unit"], "rad");
+  EXPECT_EQ(static_cast<int>(traj["time"].size()), rows);
+  // th6 = -th2 on both legs (eq. 3).
+  for (std::size_t i = 0; i < traj["time"].size(); ++i)
+    EXPECT_DOUBLE_EQ(traj["joints"][5]["position"][i].get<double>(), -traj["joints"][1]["position"][i].get<double>());
+
+  const auto solver = nlohmann::json::parse(ReadText(out / "solver.json"));
+  EXPECT_EQ(solver["status"], "solved");
+  EXPECT_EQ(solver["solver"], "ipopt");
+  EXPECT_GT(solver["margin_m"].get<double>(), 0.0);
+  EXPECT_TRUE(solver.contains("paper_phase"));
+  EXPECT_LT(solver["paper_phase"]["margin_m"].get<double>(), 0.0);
+  EXPECT_TRUE(solver.contains("from_paper_phase_start"));
+  EXPECT_LT(solver["analysis_margins"]["sagittal"]["min_m"].get<double>(), 0.0);
+  EXPECT_NEAR(solver["analysis_margins"]["lateral"]["min_m"].get<double>(), solver["margin_m"].get<double>(), 1e-12);
+
+  std::istringstream margins(ReadText(out / "margins.csv"));
+  std::getline(margins, header);
+  EXPECT_EQ(header, "t_s,margin_lateral_m,margin_sagittal_m,margin_2d_m,support_leg_0L_1R,double_support");
+}
+
+TEST_F(OptimizeCommand, BothSolversAgreeThroughTheirReports) {
+  ASSERT_EQ(Run("", dir_ / "ipopt"), 0) << err_;
+  ASSERT_EQ(Run("--solver nlopt", dir_ / "nlopt"), 0) << err_;
+  const auto a = nlohmann::json::parse(ReadText(dir_ / "ipopt" / "solver.json"));
+  const auto b = nlohmann::json::parse(ReadText(dir_ / "nlopt" / "solver.json"));
+  EXPECT_EQ(b["solver"], "nlopt");
+  EXPECT_NEAR(a["amplitude_rad"][0].get<double>(), b["amplitude_rad"][0].get<double>(), 1e-6);
+  EXPECT_NEAR(a["phase_rad"].get<double>(), b["phase_rad"].get<double>(), 1e-6);
+  EXPECT_NEAR(a["margin_m"].get<double>(), b["margin_m"].get<double>(), 1e-6);
+}
+
+TEST_F(OptimizeCommand, InfeasibleExitsThreeAndWritesNothing) {
+  const fs::path out = dir_ / "out";
+  EXPECT_EQ(Run("--solver nlopt --objective min-amplitude --margin 0.1", out), 3);
+  EXPECT_NE(err_.find("infeasible"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("worst samples"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("t = "), std::string::npos) << err_;
+  EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out));
+}
+
+TEST_F(OptimizeCommand, AnInfeasibleRunLeavesEarlierResultsUntouched) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(Run("--solver nlopt", out), 0) << err_;
+  const std::string before = ReadText(out / "trajectory.csv");
+  EXPECT_EQ(Run("--solver nlopt --objective min-amplitude --margin 0.1", out), 3);
+  EXPECT_EQ(ReadText(out / "trajectory.csv"), before);
+}
+
+TEST_F(OptimizeCommand, RefusesOptionsThatDoNotApply) {
+  EXPECT_EQ(Run("--hessian exact", dir_ / "a"), 2);
+  EXPECT_NE(err_.find("no exact Hessian"), std::string::npos) << err_;
+  EXPECT_EQ(Run("--algorithm mma", dir_ / "b"), 2);
+  EXPECT_EQ(Run("--solver nlopt --hessian finite-difference", dir_ / "c"), 2);
+  EXPECT_EQ(Run("--phase-start 4", dir_ / "d"), 2);
+  EXPECT_EQ(Run("--polygon round", dir_ / "e"), 2);
+}
+
+}  // namespace
+}  // namespace bipedgen::optimize
