@@ -54,7 +54,9 @@ struct SwayOptimization {
 // One problem, solved and checked: max-margin is kInfeasible when its best
 // margin is below zero (no sway keeps the ZMP in the polygon); min-amplitude
 // when the best reachable margin is below the required one. The solver's raw
-// code and message stay in the report; the note says why.
+// code and message stay in the report; the note says why. working_set: solve
+// through SolveWithWorkingSet from the problem's CandidateRows, else hand the
+// solver every row.
 SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& problem,
                        const SolverSettings& solver, int worst_count = 5, bool working_set = true);
 
