@@ -5,6 +5,12 @@ target_link_libraries(derive_bench PRIVATE bipedgen::derive bipedgen::model benc
 target_compile_definitions(derive_bench PRIVATE BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 bipedgen_target(derive_bench)
 
+# The expression engine alone (derive/symbolic): build, schedule, emit, print,
+# zero test and a cold first use, over chains of growing length.
+add_executable(symbolic_bench symbolic_bench.cc)
+target_link_libraries(symbolic_bench PRIVATE bipedgen::symbolic benchmark::benchmark)
+bipedgen_target(symbolic_bench)
+
 add_executable(runtime_bench runtime_bench.cc)
 target_link_libraries(runtime_bench PRIVATE bipedgen::runtime benchmark::benchmark)
 target_compile_definitions(runtime_bench PRIVATE BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

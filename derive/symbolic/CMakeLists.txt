@@ -7,7 +7,8 @@ add_library(bipedgen_symbolic
   evaluate.cc
   kernel.cc
   zero_test.cc
-  solve.cc)
+  solve.cc
+  traversal.cc)
 add_library(bipedgen::symbolic ALIAS bipedgen_symbolic)
 target_include_directories(bipedgen_symbolic PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -4,8 +4,8 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
-#include <deque>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "derive/symbolic/print.h"
 #include "derive/symbolic/small_vec.h"
 #include "derive/symbolic/traversal.h"
 
@@ -149,6 +150,8 @@ bool IsOneNumber(const Number& n) { return n.rational && n.num == 1 && n.den == 
 bool IsNegative(const Number& n) { return n.rational ? n.num < 0 : n.value < 0; }
 
 Number AddNumbers(const Number& a, const Number& b) {
+  if (IsZeroNumber(a)) return b;  // operands are normalised already
+  if (IsZeroNumber(b)) return a;
   if (a.rational && b.rational) {
     return Normalise(Int128{a.num} * b.den + Int128{b.num} * a.den, Int128{a.den} * b.den);
   }
@@ -156,6 +159,8 @@ Number AddNumbers(const Number& a, const Number& b) {
 }
 
 Number MulNumbers(const Number& a, const Number& b) {
+  if (IsOneNumber(a)) return b;
+  if (IsOneNumber(b)) return a;
   if (a.rational && b.rational) {
     return Normalise(Int128{a.num} * b.num, Int128{a.den} * b.den);
   }
@@ -214,8 +219,29 @@ std::uint64_t Mix(std::uint64_t h, std::uint64_t v) {
   return h;
 }
 
-// Hash-consing pool. Nodes live in a deque (stable addresses), argument arrays
-// in a bump arena, symbol names in a deque of strings. Nothing is ever freed.
+// What follows a node's header: the arguments of an operation, or these.
+struct ConstantPayload {
+  std::int64_t num;  // rational constants
+  std::int64_t den;
+  double value;  // rounded value of num/den if rational
+};
+struct SymbolPayload {
+  const char* name;
+  std::size_t size;
+};
+
+const ConstantPayload& ConstantOf(const Node* n) {
+  return *std::launder(reinterpret_cast<const ConstantPayload*>(n + 1));
+}
+std::string_view NameOf(const Node* n) {
+  const auto& p = *std::launder(reinterpret_cast<const SymbolPayload*>(n + 1));
+  return {p.name, p.size};
+}
+
+// Hash-consing pool. Each node is its 32-byte header followed by its
+// arguments (or constant / symbol payload, the name's characters after it),
+// bump-allocated in large chunks: nodes made together sit together, and no
+// node costs a heap allocation of its own. Nothing is ever freed.
 class Pool {
  public:
   static Pool& Get() {
@@ -236,7 +262,7 @@ class Pool {
 
   const Node* Intern(const Key& key) {
     std::uint64_t h = HashKey(key);
-    std::size_t mask = table_.size() - 1;
+    std::size_t mask = table_size_ - 1;
     std::size_t slot = h & mask;
     while (const Node* n = table_[slot]) {
       if (n->hash == h && Matches(*n, key)) return n;
@@ -244,7 +270,7 @@ class Pool {
     }
     const Node* n = Create(key, h);
     table_[slot] = n;
-    if (++count_ * 2 > table_.size()) Rehash();
+    if (++count_ * 2 > table_size_) Rehash();
     return n;
   }
 
@@ -255,10 +281,12 @@ class Pool {
   const Node* one() const { return one_; }
 
  private:
-  Pool() : table_(1 << 12, nullptr) {
+  Pool() {
+    PrimeAllocator();
+    table_ = NewTable(table_size_);
     by_id_.reserve(1 << 12);
     Key z;
-  z.kind = Kind::kConstant;
+    z.kind = Kind::kConstant;
     z.rational = true;
     zero_ = Intern(z);
     z.num = 1;
@@ -266,102 +294,152 @@ class Pool {
     one_ = Intern(z);
   }
 
+  // One multiply per field, one finalising mix.
+  // Emit's texts and schedules are large buffers (100 KiB to a few MiB)
+  // freed after each kernel. glibc maps blocks above its mmap threshold
+  // (128 KiB at start) afresh each time and hands the top of its heap back to
+  // the system past its trim threshold, so a program emitting kernels one
+  // after another would fault their pages in again every time (~45 faults a
+  // core kernel, a third of its warm time on this machine; 800 for a 48-joint
+  // chain). glibc raises both thresholds itself after freeing a large block;
+  // freeing one 8 MiB block at start-up lets them settle at 8 and 16 MiB right
+  // away. Elsewhere this is a harmless allocation (it is never touched).
+  static void PrimeAllocator() {
+    static void* volatile block = nullptr;  // volatile: the pair is not elided
+    block = std::malloc(std::size_t{8} << 20);
+    std::free(block);
+  }
+
   static std::uint64_t HashKey(const Key& k) {
-    std::uint64_t h = Mix(0x51ed27f3a1c0ffeeULL, static_cast<std::uint64_t>(k.kind));
+    constexpr std::uint64_t kMul = 0x9e3779b97f4a7c15ULL;
+    std::uint64_t h = (0x51ed27f3a1c0ffeeULL ^ static_cast<std::uint64_t>(k.kind)) * kMul;
+    auto add = [&h](std::uint64_t v) {
+      h = (h ^ v) * kMul;
+      h ^= h >> 32;
+    };
     switch (k.kind) {
       case Kind::kConstant:
         if (k.rational) {
-          h = Mix(h, static_cast<std::uint64_t>(k.num));
-          h = Mix(h, static_cast<std::uint64_t>(k.den));
+          add(static_cast<std::uint64_t>(k.num));
+          add(static_cast<std::uint64_t>(k.den));
         } else {
-          h = Mix(h, std::bit_cast<std::uint64_t>(k.value) ^ 0xd1b54a32d192ed03ULL);
+          add(std::bit_cast<std::uint64_t>(k.value) ^ 0xd1b54a32d192ed03ULL);
         }
         break;
       case Kind::kSymbol:
-        h = Mix(h, std::hash<std::string_view>{}(k.name));
+        add(std::hash<std::string_view>{}(k.name));
         break;
       case Kind::kPow:
-        h = Mix(h, static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.exponent)));
+        add(static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.exponent)));
         break;
       default:
         break;
     }
-    for (const Expr& a : k.args) h = Mix(h, a.id());
-    return h;
+    for (const Expr& a : k.args) add(a.id());
+    return Mix(0, h);
   }
 
   static bool Matches(const Node& n, const Key& k) {
     if (n.kind != k.kind || n.num_args != k.args.size()) return false;
     switch (k.kind) {
-      case Kind::kConstant:
+      case Kind::kConstant: {
         if (n.rational != k.rational) return false;
-        if (k.rational) return n.num == k.num && n.den == k.den;
-        return std::bit_cast<std::uint64_t>(n.value) == std::bit_cast<std::uint64_t>(k.value);
+        const ConstantPayload& c = ConstantOf(&n);
+        if (k.rational) return c.num == k.num && c.den == k.den;
+        return std::bit_cast<std::uint64_t>(c.value) == std::bit_cast<std::uint64_t>(k.value);
+      }
       case Kind::kSymbol:
-        return n.name == k.name;
+        return NameOf(&n) == k.name;
       case Kind::kPow:
         if (n.exponent != k.exponent) return false;
         break;
       default:
         break;
     }
+    const Expr* args = std::launder(reinterpret_cast<const Expr*>(&n + 1));
     for (std::size_t i = 0; i < k.args.size(); ++i) {
-      if (!(n.args[i] == k.args[i])) return false;
+      if (!(args[i] == k.args[i])) return false;
     }
     return true;
   }
+
+  static constexpr std::size_t Round8(std::size_t n) { return (n + 7) & ~std::size_t{7}; }
 
   const Node* Create(const Key& k, std::uint64_t h) {
     if (by_id_.size() >= std::numeric_limits<std::uint32_t>::max()) {
       throw std::logic_error("symbolic: node pool exhausted (2^32 nodes)");
     }
-    Node& n = nodes_.emplace_back();
-    n.kind = k.kind;
-    n.rational = k.rational;
-    n.exponent = k.exponent;
-    n.id = static_cast<std::uint32_t>(by_id_.size());
-    n.num_args = static_cast<std::uint32_t>(k.args.size());
-    n.hash = h;
-    n.args = k.args.empty() ? nullptr : StoreArgs(k.args);
-    n.num = k.num;
-    n.den = k.den;
-    n.value = k.value;
-    if (k.kind == Kind::kSymbol) n.name = names_.emplace_back(k.name);
-    n.term_base = nullptr;
-    by_id_.push_back(&n);
-    return &n;
+    std::size_t bytes = sizeof(Node);
+    if (k.kind == Kind::kConstant) {
+      bytes += sizeof(ConstantPayload);
+    } else if (k.kind == Kind::kSymbol) {
+      bytes += sizeof(SymbolPayload) + Round8(k.name.size());
+    } else {
+      bytes += k.args.size() * sizeof(Expr);
+    }
+    std::byte* memory = Allocate(bytes);
+    Node* n = ::new (static_cast<void*>(memory)) Node;
+    n->kind = k.kind;
+    n->rational = k.rational;
+    n->reserved = 0;
+    n->num_args = static_cast<std::uint32_t>(k.args.size());
+    n->id = static_cast<std::uint32_t>(by_id_.size());
+    n->exponent = k.exponent;
+    n->hash = h;
+    n->term_base = nullptr;
+    std::byte* tail = memory + sizeof(Node);
+    if (k.kind == Kind::kConstant) {
+      ::new (static_cast<void*>(tail)) ConstantPayload{k.num, k.den, k.value};
+    } else if (k.kind == Kind::kSymbol) {
+      char* name = reinterpret_cast<char*>(tail + sizeof(SymbolPayload));
+      std::memcpy(name, k.name.data(), k.name.size());
+      ::new (static_cast<void*>(tail)) SymbolPayload{name, k.name.size()};
+    } else {
+      std::uninitialized_copy(k.args.begin(), k.args.end(), reinterpret_cast<Expr*>(tail));
+    }
+    by_id_.push_back(n);
+    return n;
   }
 
-  const Expr* StoreArgs(std::span<const Expr> args) {
-    std::size_t bytes = args.size() * sizeof(Expr);
+  // 8-byte aligned, uninitialised (never zero-filled: pages are touched only
+  // when nodes are written into them).
+  std::byte* Allocate(std::size_t bytes) {
     if (bytes > arena_left_) {
-      std::size_t chunk = std::max<std::size_t>(bytes, 1 << 16);
-      arena_.push_back(std::make_unique<std::byte[]>(chunk));
+      std::size_t chunk = std::max<std::size_t>(bytes, std::size_t{1} << 18);
+      arena_.push_back(std::unique_ptr<std::byte[]>(new std::byte[chunk]));
       arena_next_ = arena_.back().get();
       arena_left_ = chunk;
     }
-    Expr* out = std::uninitialized_copy(args.begin(), args.end(), reinterpret_cast<Expr*>(arena_next_));
+    std::byte* out = arena_next_;
     arena_next_ += bytes;
     arena_left_ -= bytes;
-    return std::launder(out - args.size());
+    return out;
+  }
+
+  // The table lives in zero pages (all slots null), touched as slots fill.
+  static const Node** NewTable(std::size_t size) {
+    return static_cast<const Node**>(detail::ZeroedAllocate(size * sizeof(const Node*)));
   }
 
   void Rehash() {
-    std::vector<const Node*> table(table_.size() * 2, nullptr);
-    std::size_t mask = table.size() - 1;
-    for (const Node* n : table_) {
+    std::size_t size = table_size_ * 2;
+    const Node** table = NewTable(size);
+    std::size_t mask = size - 1;
+    for (std::size_t i = 0; i < table_size_; ++i) {
+      const Node* n = table_[i];
       if (!n) continue;
       std::size_t slot = n->hash & mask;
       while (table[slot]) slot = (slot + 1) & mask;
       table[slot] = n;
     }
-    table_ = std::move(table);
+    detail::ZeroedFree(table_, table_size_ * sizeof(const Node*));
+    table_ = table;
+    table_size_ = size;
   }
 
-  std::vector<const Node*> table_;
+  const Node** table_ = nullptr;
+  std::size_t table_size_ = std::size_t{1} << 13;
   std::size_t count_ = 0;
-  std::deque<Node> nodes_;
-  std::deque<std::string> names_;
   std::vector<const Node*> by_id_;
   std::vector<std::unique_ptr<std::byte[]>> arena_;
   std::byte* arena_next_ = nullptr;
@@ -370,7 +448,10 @@ class Pool {
   const Node* one_ = nullptr;
 };
 
-Number NumberOf(const Node* n) { return Number{n->rational, n->num, n->den, n->value}; }
+Number NumberOf(const Node* n) {
+  const ConstantPayload& c = ConstantOf(n);
+  return Number{n->rational, c.num, c.den, c.value};
+}
 Number NumberOf(Expr e) { return NumberOf(e.node()); }
 
 Expr MakeConstant(const Number& v) {
@@ -398,7 +479,7 @@ Expr TermBase(Expr e) {
   const Node* n = e.node();
   if (!n->term_base) {
     if (n->num_args == 2) {
-      n->term_base = n->args[1].node();
+      n->term_base = e.args()[1].node();
     } else {
       n->term_base = InternOp(Kind::kMul, e.args().subspan(1)).node();
     }
@@ -423,22 +504,73 @@ Expr MakeAdd(std::span<const Expr> in);
 Expr MakeMul(std::span<const Expr> in);
 Expr MakePow(Expr x, std::int64_t n);
 
+// A running constant: reuses the node when it is the only constant seen.
+struct ConstantSum {
+  Number value;
+  const Node* node = nullptr;  // the only constant operand, if exactly one
+  int count = 0;
+};
+
 struct Term {
   const Node* base;
-  Number coef;
+  const Node* coef;      // the coefficient's node; nullptr for 1
   const Node* original;  // reused when the term does not merge
 };
 
+Number CoefficientNumber(const Term& t) { return t.coef ? NumberOf(t.coef) : ExactRational(1, 1); }
+
+// Sorts by key(x), fast when nearly sorted (the usual case: the terms of an
+// existing sum plus a few new ones).
+template <typename T, typename Key>
+void SortNearly(T* begin, T* end, Key key) {
+  std::size_t descents = 0;
+  for (T* p = begin + (begin != end); p < end; ++p) descents += key(p[0]) < key(p[-1]);
+  if (descents == 0) return;
+  if (descents > 4) {
+    std::sort(begin, end, [&](const T& a, const T& b) { return key(a) < key(b); });
+    return;
+  }
+  for (T* p = begin + 1; p < end; ++p) {  // insertion sort: a few elements out of place
+    T x = *p;
+    T* q = p;
+    for (; q > begin && key(x) < key(q[-1]); --q) *q = q[-1];
+    *q = x;
+  }
+}
+
+// The sum of the coefficients of like terms (all sharing one base). Exact for
+// rationals in any order; doubles are summed in increasing order, so the
+// result does not depend on the order the terms came in.
+Number SumCoefficients(const Term* begin, const Term* end) {
+  bool exact = true;
+  for (const Term* t = begin; t != end && exact; ++t) exact = !t->coef || t->coef->rational;
+  if (exact || end - begin < 3) {
+    Number sum = CoefficientNumber(*begin);
+    for (const Term* t = begin + 1; t != end; ++t) sum = AddNumbers(sum, CoefficientNumber(*t));
+    return sum;
+  }
+  SmallVec<double, 8> values;
+  for (const Term* t = begin; t != end; ++t) values.push_back(CoefficientNumber(*t).value);
+  std::sort(values.begin(), values.end());
+  Number sum = FromDouble(values[0]);
+  for (std::size_t i = 1; i < values.size(); ++i) sum = AddNumbers(sum, FromDouble(values[i]));
+  return sum;
+}
+
 Expr MakeAdd(std::span<const Expr> in) {
-  Number constant = ExactRational(0, 1);
+  ConstantSum constant{ExactRational(0, 1)};
+  std::size_t total = 0;
+  for (const Expr& x : in) total += x.kind() == Kind::kAdd ? x.args().size() : 1;
   SmallVec<Term, 8> terms;
+  terms.reserve(total);
   auto push = [&](Expr x) {
     if (x.is_constant()) {
-      constant = AddNumbers(constant, NumberOf(x));
+      constant.value = constant.count++ == 0 ? NumberOf(x) : AddNumbers(constant.value, NumberOf(x));
+      constant.node = constant.count == 1 ? x.node() : nullptr;
     } else if (HasCoefficient(x)) {
-      terms.push_back({TermBase(x).node(), NumberOf(x.args()[0]), x.node()});
+      terms.push_back({TermBase(x).node(), x.args()[0].node(), x.node()});
     } else {
-      terms.push_back({x.node(), ExactRational(1, 1), x.node()});
+      terms.push_back({x.node(), nullptr, x.node()});
     }
   };
   for (const Expr& x : in) {
@@ -448,30 +580,33 @@ Expr MakeAdd(std::span<const Expr> in) {
       push(x);
     }
   }
-  std::sort(terms.begin(), terms.end(),
-            [](const Term& a, const Term& b) { return a.base->id < b.base->id; });
+  SortNearly(terms.begin(), terms.end(), [](const Term& t) { return t.base->id; });
+  // out[0] is kept for the constant term.
   SmallVec<Expr, 8> out;
+  out.reserve(terms.size() + 1);
+  out.push_back(Expr());
   for (std::size_t i = 0; i < terms.size();) {
     std::size_t j = i + 1;
-    Number coef = terms[i].coef;
-    while (j < terms.size() && terms[j].base == terms[i].base) {
-      coef = AddNumbers(coef, terms[j].coef);
-      ++j;
-    }
+    while (j < terms.size() && terms[j].base == terms[i].base) ++j;
     if (j == i + 1) {
       out.push_back(Wrap(terms[i].original));
-    } else if (!IsZeroNumber(coef)) {
-      out.push_back(Scale(coef, Wrap(terms[i].base)));
+    } else {
+      Number coef = SumCoefficients(&terms[i], &terms[0] + j);
+      if (!IsZeroNumber(coef)) out.push_back(Scale(coef, Wrap(terms[i].base)));
     }
     i = j;
   }
-  if (out.empty()) return MakeConstant(constant);
-  if (out.size() == 1 && IsZeroNumber(constant)) return out[0];
-  std::sort(out.begin(), out.end(), ExprIdLess{});
-  SmallVec<Expr, 8> args;
-  if (!IsZeroNumber(constant)) args.push_back(MakeConstant(constant));
-  args.append(out.span());
-  return InternOp(Kind::kAdd, args.span());
+  auto constant_expr = [&] { return constant.node ? Wrap(constant.node) : MakeConstant(constant.value); };
+  if (out.size() == 1) return constant_expr();
+  if (out.size() == 2 && IsZeroNumber(constant.value)) return out[1];
+  SortNearly(out.begin() + 1, out.end(), [](const Expr& e) { return e.id(); });
+  std::span<const Expr> args = out.span();
+  if (IsZeroNumber(constant.value)) {
+    args = args.subspan(1);
+  } else {
+    out[0] = constant_expr();
+  }
+  return InternOp(Kind::kAdd, args);
 }
 
 Expr InternPow(Expr base, std::int64_t n) {
@@ -493,11 +628,13 @@ std::int64_t CheckedExponent(std::int64_t n) {
 }
 
 Expr MakeMul(std::span<const Expr> in) {
-  Number coef = ExactRational(1, 1);
+  ConstantSum product{ExactRational(1, 1)};  // the coefficient
+  Number& coef = product.value;
   SmallVec<Factor, 8> factors;
   auto push = [&](Expr x) {
     if (x.is_constant()) {
-      coef = MulNumbers(coef, NumberOf(x));
+      coef = product.count++ == 0 ? NumberOf(x) : MulNumbers(coef, NumberOf(x));
+      product.node = product.count == 1 ? x.node() : nullptr;
     } else if (x.kind() == Kind::kPow) {
       factors.push_back({x.args()[0].node(), x.exponent(), x.node()});
     } else {
@@ -511,9 +648,9 @@ Expr MakeMul(std::span<const Expr> in) {
       push(x);
     }
   }
-  if (IsZeroNumber(coef)) return MakeConstant(coef);
-  std::sort(factors.begin(), factors.end(),
-            [](const Factor& a, const Factor& b) { return a.base->id < b.base->id; });
+  auto coef_expr = [&] { return product.node ? Wrap(product.node) : MakeConstant(coef); };
+  if (IsZeroNumber(coef)) return coef_expr();
+  SortNearly(factors.begin(), factors.end(), [](const Factor& f) { return f.base->id; });
   SmallVec<Expr, 8> out;
   SmallVec<Expr, 4> redo;  // pow(sqrt(x), 2k) -> x^k may be any expression
   for (std::size_t i = 0; i < factors.size();) {
@@ -537,14 +674,16 @@ Expr MakeMul(std::span<const Expr> in) {
   }
   if (!redo.empty()) {
     redo.append(out.span());
-    redo.push_back(MakeConstant(coef));
+    redo.push_back(coef_expr());
     return MakeMul(redo.span());
   }
-  if (out.empty()) return MakeConstant(coef);
+  if (out.empty()) return coef_expr();
   if (out.size() == 1 && IsOneNumber(coef)) return out[0];
-  std::sort(out.begin(), out.end(), ExprIdLess{});
+  SortNearly(out.begin(), out.end(), [](const Expr& e) { return e.id(); });
+  if (IsOneNumber(coef)) return InternOp(Kind::kMul, out.span());
   SmallVec<Expr, 8> args;
-  if (!IsOneNumber(coef)) args.push_back(MakeConstant(coef));
+  args.reserve(out.size() + 1);
+  args.push_back(coef_expr());
   args.append(out.span());
   return InternOp(Kind::kMul, args.span());
 }
@@ -597,16 +736,20 @@ bool ExactSqrt(std::int64_t v, std::int64_t* root) {
 
 // ---------------------------------------------------------------- printing
 
+// The text of a node is its printed form P, cut to kMaxPrinted characters
+// plus "..." when longer. Texts are not materialised: each node's P is a list
+// of segments (literals and references to the children's texts), so printing
+// a DAG costs O(nodes + edges) whatever the lengths, and only the root's text
+// (at most kMaxPrinted + 3 characters) is ever copied out. Operands are
+// sorted by comparing these ropes lazily, chunk by chunk.
+
 constexpr int kPrecSum = 1;
 constexpr int kPrecProduct = 2;
 constexpr int kPrecPower = 3;
 constexpr int kPrecAtom = 4;
-constexpr std::size_t kMaxPrinted = 8192;  // per node: bounds memory on shared DAGs
-
-struct Printed {
-  std::string text;
-  int prec = kPrecAtom;
-};
+constexpr std::uint32_t kMaxPrinted = 8192;  // per node: bounds memory on shared DAGs
+constexpr char kDots[] = "...";
+constexpr std::uint64_t kFlat = 256;  // texts up to this long are stored flat
 
 std::string ShortestDouble(double v) {
   char buf[64];
@@ -614,146 +757,548 @@ std::string ShortestDouble(double v) {
   return std::string(buf, res.ptr);
 }
 
-Printed PrintConstant(const Number& n) {
-  if (n.rational) {
-    if (n.den == 1) return {fmt::format("{}", n.num), n.num < 0 ? kPrecSum : kPrecAtom};
-    return {fmt::format("{}/{}", n.num, n.den), n.num < 0 ? kPrecSum : kPrecProduct};
-  }
-  return {ShortestDouble(n.value), n.value < 0 ? kPrecSum : kPrecAtom};
-}
+}  // namespace
 
-void Cap(std::string& s) {
-  if (s.size() > kMaxPrinted) {
-    s.resize(kMaxPrinted);
-    s += "...";
-  }
-}
+namespace detail {
 
-std::string Paren(const Printed& p, int min_prec) {
-  if (p.prec >= min_prec) return p.text;
-  return "(" + p.text + ")";
-}
-
-std::string Join(std::vector<std::string>& parts, std::string_view sep) {
-  std::sort(parts.begin(), parts.end());
-  std::string out;
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    if (i) out += sep;
-    out += parts[i];
-  }
-  return out;
-}
-
-class Printer {
+class TextPrinter::Impl {
  public:
-  const Printed& Print(Expr root) {
-    PostOrder(std::span<const Expr>(&root, 1), [&](Expr e) {
-      index_.set(e, static_cast<std::uint32_t>(printed_.size()));
-      printed_.push_back(PrintNode(e));
-      Cap(printed_.back().text);
-    });
-    return printed_[index_.at(root)];
+  std::string Text(Expr root) {
+    PostOrder(
+        std::span<const Expr>(&root, 1),
+        [&](Expr e) {
+          if (!index_.contains(e)) Print(e);
+        },
+        [&](Expr e) { return !index_.contains(e); });
+    const Entry& r = entries_[index_.at(root)];
+    std::string out;
+    out.reserve(r.length);
+    Cursor c(*this);
+    c.Start(segments_.data() + r.begin, r.count, r.capped ? kMaxPrinted : r.length);
+    for (std::string_view chunk = c.Next(); !chunk.empty(); chunk = c.Next()) out.append(chunk);
+    if (r.capped) out += "...";
+    return out;
   }
 
  private:
-  const Printed& Of(Expr e) const { return printed_[index_.at(e)]; }
+  struct Segment {
+    const char* text;      // nullptr: the text of entry `node`
+    std::uint32_t length;  // characters
+    std::uint32_t node;
+  };
+  struct Entry {
+    std::uint32_t begin = 0;   // segments_[begin, begin + count) is P
+    std::uint32_t count = 0;
+    std::uint32_t length = 0;  // length of the text (with the cut and "...")
+    bool capped = false;
+    bool flat = false;  // P is one literal (short texts)
+    std::uint8_t prec = kPrecAtom;
+  };
+  // A range of a segment vector: one operand while sorting.
+  struct Part {
+    std::uint32_t begin;
+    std::uint32_t end;
+    bool negative;
+  };
 
-  // |coef| * factors, as "a*b/(c*d)". coef must be non-negative.
-  std::string Product(const Number& coef, std::span<const Expr> factors) const {
-    std::vector<std::string> num, den;
-    for (const Expr& f : factors) {
-      if (f.kind() == Kind::kPow && f.exponent() < 0) {
-        std::string base = Paren(Of(f.args()[0]), kPrecAtom);
-        den.push_back(f.exponent() == -1 ? base : fmt::format("{}^{}", base, -f.exponent()));
-      } else {
-        num.push_back(Paren(Of(f), kPrecProduct));
+  // Characters of a rope, in chunks.
+  class Cursor {
+   public:
+    explicit Cursor(const Impl& p) : p_(p) {}
+    void Start(const Segment* segs, std::uint32_t count, std::uint32_t budget) {
+      stack_.clear();
+      produced_ = 0;
+      Push(segs, count, budget);
+    }
+    // The next chunk; empty at the end.
+    std::string_view Next() {
+      while (!stack_.empty()) {
+        Frame& f = stack_.back();
+        if (f.budget == 0 || f.seg == f.end) {
+          stack_.pop_back();
+          continue;
+        }
+        const Segment& s = *f.seg;
+        if (s.text) {
+          std::uint32_t n = std::min(s.length - f.off, f.budget);
+          const char* out = s.text + f.off;
+          f.off += n;
+          f.budget -= n;
+          if (f.off == s.length) {
+            ++f.seg;
+            f.off = 0;
+          }
+          produced_ += n;
+          return {out, n};
+        }
+        const Entry& child = p_.entries_[s.node];
+        if (f.off == 0) {  // descend into the child's P, cut to what it prints
+          std::uint32_t budget = std::min(f.budget, child.capped ? kMaxPrinted : child.length);
+          f.budget -= budget;
+          f.off = 1;
+          Push(p_.segments_.data() + child.begin, child.count, budget);  // f is invalid from here
+          continue;
+        }
+        if (child.capped && f.off < 4) {  // back from the child: its "...", off - 1 dots done
+          std::uint32_t n = std::min<std::uint32_t>(4 - f.off, f.budget);
+          const char* out = kDots + (f.off - 1);
+          f.off += n;
+          f.budget -= n;
+          if (f.off == 4) {
+            ++f.seg;
+            f.off = 0;
+          }
+          produced_ += n;
+          return {out, n};
+        }
+        ++f.seg;
+        f.off = 0;
+      }
+      return {};
+    }
+    // At the start of a reference (with no chunk pending): the node and the
+    // budget its text would get.
+    bool AtReference(std::uint32_t* node, std::uint32_t* budget) {
+      while (!stack_.empty() && (stack_.back().budget == 0 || stack_.back().seg == stack_.back().end)) {
+        stack_.pop_back();
+      }
+      if (stack_.empty()) return false;
+      const Frame& f = stack_.back();
+      if (f.seg->text || f.off != 0) return false;
+      const Entry& child = p_.entries_[f.seg->node];
+      *node = f.seg->node;
+      *budget = std::min(f.budget, child.capped ? kMaxPrinted : child.length);
+      return true;
+    }
+    // After AtReference: passes over the reference's text (budget characters).
+    void Skip(std::uint32_t budget) {
+      Frame& f = stack_.back();
+      f.budget -= budget;
+      f.off = 1;
+      produced_ += budget;
+    }
+    // After AtReference: enters the reference; returns the new frame's serial.
+    std::uint64_t Descend(std::uint32_t budget) {
+      Frame& f = stack_.back();
+      const Entry& child = p_.entries_[f.seg->node];
+      f.budget -= budget;
+      f.off = 1;
+      Push(p_.segments_.data() + child.begin, child.count, budget);
+      return stack_.back().serial;
+    }
+    std::size_t depth() const { return stack_.size(); }
+    // Whether the frame entered at `depth` with `serial` is still open.
+    bool Open(std::size_t depth, std::uint64_t serial) const {
+      return depth <= stack_.size() && stack_[depth - 1].serial == serial;
+    }
+    std::uint64_t produced() const { return produced_; }
+
+   private:
+    struct Frame {
+      const Segment* seg;
+      const Segment* end;
+      std::uint32_t off;     // literal: characters done; reference: 0 before, 1.. after the child
+      std::uint32_t budget;  // characters this frame may still produce
+      std::uint64_t serial;
+    };
+    void Push(const Segment* begin, std::uint32_t count, std::uint32_t budget) {
+      stack_.push_back({begin, begin + count, 0, budget, ++serial_});
+    }
+    const Impl& p_;
+    std::vector<Frame> stack_;
+    std::uint64_t produced_ = 0;  // characters returned since Start
+    std::uint64_t serial_ = 0;
+  };
+
+  // Remembered comparisons of two nodes' texts: they first differ at offset
+  // lcp, and sign is the comparison there. Keyed by (smaller, larger) index.
+  struct Memo {
+    std::uint64_t key = ~std::uint64_t{0};
+    std::uint32_t lcp = 0;
+    int sign = 0;
+  };
+  static std::uint64_t MemoKey(std::uint32_t a, std::uint32_t b) {
+    return a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a);
+  }
+  const Memo* FindMemo(std::uint64_t key) const {
+    if (memo_.empty()) return nullptr;
+    std::size_t mask = memo_.size() - 1;
+    for (std::size_t slot = Mix(0, key) & mask;; slot = (slot + 1) & mask) {
+      if (memo_[slot].key == key) return &memo_[slot];
+      if (memo_[slot].key == ~std::uint64_t{0}) return nullptr;
+    }
+  }
+  void AddMemo(std::uint32_t a, std::uint32_t b, std::uint32_t lcp, int sign) {
+    if (2 * (memo_count_ + 1) > memo_.size()) {
+      std::vector<Memo> old = std::move(memo_);
+      memo_.assign(std::max<std::size_t>(1024, 2 * old.size()), Memo{});
+      memo_count_ = 0;
+      for (const Memo& m : old) {
+        if (m.key != ~std::uint64_t{0}) Insert(m);
       }
     }
-    std::string num_text = Join(num, "*");
-    std::string den_text = Join(den, "*");
-    std::string coef_num, coef_den;
-    if (coef.rational) {
-      if (coef.num != 1) coef_num = fmt::format("{}", coef.num);
-      if (coef.den != 1) coef_den = fmt::format("{}", coef.den);
-    } else {
-      coef_num = ShortestDouble(coef.value);
+    Insert({MemoKey(a, b), lcp, a < b ? sign : -sign});
+  }
+  void Insert(const Memo& m) {
+    std::size_t mask = memo_.size() - 1;
+    for (std::size_t slot = Mix(0, m.key) & mask;; slot = (slot + 1) & mask) {
+      if (memo_[slot].key == m.key) return;
+      if (memo_[slot].key == ~std::uint64_t{0}) {
+        memo_[slot] = m;
+        ++memo_count_;
+        return;
+      }
     }
-    if (!coef_num.empty()) num_text = num_text.empty() ? coef_num : coef_num + "*" + num_text;
-    if (num_text.empty()) num_text = "1";
-    if (!coef_den.empty()) den_text = den_text.empty() ? coef_den : coef_den + "*" + den_text;
-    if (den_text.empty()) return num_text;
-    bool single = den.size() + (coef_den.empty() ? 0 : 1) == 1;
-    return num_text + "/" + (single ? den_text : "(" + den_text + ")");
   }
 
-  Printed PrintNode(Expr e) const {
+  // Three-way comparison of two ropes as strings (memcmp order, then length).
+  // Where both sides reach a reference at the same offset, the same node is
+  // skipped whole, and two different nodes are compared once: the outcome is
+  // remembered, so shared deep prefixes are not walked again and again.
+  int Compare(const Segment* a, std::uint32_t na, const Segment* b, std::uint32_t nb) {
+    if (na > 0 && nb > 0 && a[0].text && b[0].text) {  // most texts differ in their first literal
+      std::size_t n = std::min(a[0].length, b[0].length);
+      if (int r = std::memcmp(a[0].text, b[0].text, n); r != 0) return r < 0 ? -1 : 1;
+    }
+    Cursor& ca_cursor = cursor_a_;
+    Cursor& cb_cursor = cursor_b_;
+    ca_cursor.Start(a, na, std::numeric_limits<std::uint32_t>::max());
+    cb_cursor.Start(b, nb, std::numeric_limits<std::uint32_t>::max());
+    pairs_.clear();
+    // Records, for every pair of texts entered together and still open, that
+    // they first differ at offset `at` (from the start of the comparison).
+    auto finish = [&](int sign, std::uint64_t at) {
+      for (const Pair& p : pairs_) {
+        if (ca_cursor.Open(p.depth_a, p.serial_a) && cb_cursor.Open(p.depth_b, p.serial_b)) {
+          AddMemo(p.node_a, p.node_b, static_cast<std::uint32_t>(at - p.start), sign);
+        }
+      }
+      return sign;
+    };
+    std::string_view ca, cb;
+    while (true) {
+      if (ca.empty() && cb.empty()) {
+        std::uint32_t node_a = 0, node_b = 0, budget_a = 0, budget_b = 0;
+        while (ca_cursor.AtReference(&node_a, &budget_a) && cb_cursor.AtReference(&node_b, &budget_b)) {
+          if (node_a == node_b && budget_a == budget_b) {  // the same text on both sides
+            ca_cursor.Skip(budget_a);
+            cb_cursor.Skip(budget_b);
+            continue;
+          }
+          if (node_a != node_b) {
+            if (const Memo* m = FindMemo(MemoKey(node_a, node_b)); m && m->lcp < budget_a && m->lcp < budget_b) {
+              int sign = node_a < node_b ? m->sign : -m->sign;
+              return finish(sign, ca_cursor.produced() + m->lcp);
+            }
+          }
+          Pair pair{node_a, node_b, 0, 0, 0, 0, ca_cursor.produced()};
+          pair.serial_a = ca_cursor.Descend(budget_a);
+          pair.serial_b = cb_cursor.Descend(budget_b);
+          pair.depth_a = ca_cursor.depth();
+          pair.depth_b = cb_cursor.depth();
+          if (node_a != node_b) pairs_.push_back(pair);
+        }
+      }
+      if (ca.empty()) ca = ca_cursor.Next();
+      if (cb.empty()) cb = cb_cursor.Next();
+      if (ca.empty() || cb.empty()) return static_cast<int>(!ca.empty()) - static_cast<int>(!cb.empty());
+      std::size_t n = std::min(ca.size(), cb.size());
+      if (int r = std::memcmp(ca.data(), cb.data(), n); r != 0) {
+        std::size_t i = 0;
+        while (ca[i] == cb[i]) ++i;
+        std::uint64_t at = ca_cursor.produced() - ca.size() + i;
+        return finish(r < 0 ? -1 : 1, at);
+      }
+      ca.remove_prefix(n);
+      cb.remove_prefix(n);
+    }
+  }
+
+  // Sorts parts (ranges of segs) by text, then positive before negative.
+  void SortParts(std::vector<Segment>& segs, Part* begin, Part* end) {
+    if (end - begin < 2) return;
+    std::sort(begin, end, [&](const Part& x, const Part& y) {
+      int r = Compare(segs.data() + x.begin, x.end - x.begin, segs.data() + y.begin, y.end - y.begin);
+      if (r != 0) return r < 0;
+      return x.negative < y.negative;
+    });
+  }
+
+  char* Reserve(std::size_t n) {
+    if (n > arena_left_) {
+      std::size_t chunk = std::max<std::size_t>(n, 16384);
+      arena_.push_back(std::unique_ptr<char[]>(new char[chunk]));
+      arena_next_ = arena_.back().get();
+      arena_left_ = chunk;
+    }
+    char* out = arena_next_;
+    arena_next_ += n;
+    arena_left_ -= n;
+    return out;
+  }
+  const char* Store(std::string_view s) {
+    char* out = Reserve(s.size());
+    std::memcpy(out, s.data(), s.size());
+    return out;
+  }
+  static Segment Lit(const char* text, std::size_t n) { return {text, static_cast<std::uint32_t>(n), 0}; }
+  static Segment Lit(std::string_view s) { return Lit(s.data(), s.size()); }
+  Segment Owned(std::string_view s) { return Lit(Store(s), s.size()); }
+  Segment Integer(std::int64_t v) {
+    char buf[24];
+    auto res = std::to_chars(buf, buf + sizeof(buf), v);
+    return Owned(std::string_view(buf, static_cast<std::size_t>(res.ptr - buf)));
+  }
+  // The text of e: its flat literal when short, else a reference.
+  Segment Ref(Expr e) const {
+    std::uint32_t i = index_.at(e);
+    const Entry& entry = entries_[i];
+    if (entry.flat) return segments_[entry.begin];
+    return {nullptr, entry.length, i};
+  }
+  // Paren(Of(e), min_prec)
+  void Paren(std::vector<Segment>& out, Expr e, int min_prec) const {
+    if (entries_[index_.at(e)].prec >= min_prec) {
+      out.push_back(Ref(e));
+    } else {
+      out.push_back(Lit("("));
+      out.push_back(Ref(e));
+      out.push_back(Lit(")"));
+    }
+  }
+  // Constant text and precedence.
+  std::pair<Segment, int> ConstantText(const Number& n) {
+    if (n.rational) {
+      if (n.den == 1) return {Integer(n.num), n.num < 0 ? kPrecSum : kPrecAtom};
+      char num[24], den[24];
+      auto rn = std::to_chars(num, num + sizeof(num), n.num);
+      auto rd = std::to_chars(den, den + sizeof(den), n.den);
+      std::string text(num, rn.ptr);
+      text += '/';
+      text.append(den, rd.ptr);
+      return {Owned(text), n.num < 0 ? kPrecSum : kPrecProduct};
+    }
+    return {Owned(ShortestDouble(n.value)), n.value < 0 ? kPrecSum : kPrecAtom};
+  }
+
+  void AppendJoined(std::vector<Segment>& out, const std::vector<Segment>& segs, const Part* begin, const Part* end) {
+    for (const Part* p = begin; p != end; ++p) {
+      if (p != begin) out.push_back(Lit("*"));
+      out.insert(out.end(), segs.begin() + p->begin, segs.begin() + p->end);
+    }
+  }
+
+  // |coef| * factors as "a*b/(c*d)" into out. coef must be non-negative.
+  void Product(std::vector<Segment>& out, const Number& coef, std::span<const Expr> factors) {
+    prod_segs_.clear();
+    num_.clear();
+    den_.clear();
+    for (const Expr& f : factors) {
+      auto begin = static_cast<std::uint32_t>(prod_segs_.size());
+      if (f.kind() == Kind::kPow && f.exponent() < 0) {
+        Paren(prod_segs_, f.args()[0], kPrecAtom);
+        if (f.exponent() != -1) {
+          prod_segs_.push_back(Lit("^"));
+          prod_segs_.push_back(Integer(-std::int64_t{f.exponent()}));
+        }
+        den_.push_back({begin, static_cast<std::uint32_t>(prod_segs_.size()), false});
+      } else {
+        Paren(prod_segs_, f, kPrecProduct);
+        num_.push_back({begin, static_cast<std::uint32_t>(prod_segs_.size()), false});
+      }
+    }
+    SortParts(prod_segs_, num_.data(), num_.data() + num_.size());
+    SortParts(prod_segs_, den_.data(), den_.data() + den_.size());
+    bool has_coef_num = false, has_coef_den = false;
+    Segment coef_num{}, coef_den{};
+    if (coef.rational) {
+      if (coef.num != 1) {
+        coef_num = Integer(coef.num);
+        has_coef_num = true;
+      }
+      if (coef.den != 1) {
+        coef_den = Integer(coef.den);
+        has_coef_den = true;
+      }
+    } else {
+      coef_num = Owned(ShortestDouble(coef.value));
+      has_coef_num = true;
+    }
+    if (has_coef_num) {
+      out.push_back(coef_num);
+      if (!num_.empty()) out.push_back(Lit("*"));
+    } else if (num_.empty()) {
+      out.push_back(Lit("1"));
+    }
+    AppendJoined(out, prod_segs_, num_.data(), num_.data() + num_.size());
+    if (!has_coef_den && den_.empty()) return;
+    out.push_back(Lit("/"));
+    bool single = den_.size() + (has_coef_den ? 1 : 0) == 1;
+    if (!single) out.push_back(Lit("("));
+    if (has_coef_den) {
+      out.push_back(coef_den);
+      if (!den_.empty()) out.push_back(Lit("*"));
+    }
+    AppendJoined(out, prod_segs_, den_.data(), den_.data() + den_.size());
+    if (!single) out.push_back(Lit(")"));
+  }
+
+  void Print(Expr e) {
+    Entry entry;
+    entry.begin = static_cast<std::uint32_t>(segments_.size());
+    entry.prec = PrintNode(e, segments_);
+    entry.count = static_cast<std::uint32_t>(segments_.size()) - entry.begin;
+    std::uint64_t length = 0;
+    for (std::uint32_t i = entry.begin; i < entry.begin + entry.count; ++i) length += segments_[i].length;
+    entry.capped = length > kMaxPrinted;
+    entry.length = entry.capped ? kMaxPrinted + 3 : static_cast<std::uint32_t>(length);
+    if (length <= kFlat && entry.count > 1) {
+      // Short: its children are short too, so every segment is a literal;
+      // store the text as one.
+      char* text = Reserve(length);
+      std::size_t at = 0;
+      for (std::uint32_t i = entry.begin; i < entry.begin + entry.count; ++i) {
+        std::memcpy(text + at, segments_[i].text, segments_[i].length);
+        at += segments_[i].length;
+      }
+      segments_.resize(entry.begin);
+      segments_.push_back(Lit(text, length));
+      entry.count = 1;
+    }
+    entry.flat = !entry.capped && entry.count == 1 && segments_[entry.begin].text;
+    index_.set(e, static_cast<std::uint32_t>(entries_.size()));
+    entries_.push_back(entry);
+  }
+
+  // Appends P(e) to out; returns its precedence.
+  int PrintNode(Expr e, std::vector<Segment>& out) {
     auto args = e.args();
     switch (e.kind()) {
-      case Kind::kConstant:
-        return PrintConstant(NumberOf(e));
+      case Kind::kConstant: {
+        auto [text, prec] = ConstantText(NumberOf(e));
+        out.push_back(text);
+        return prec;
+      }
       case Kind::kSymbol:
-        return {std::string(e.symbol_name()), kPrecAtom};
+        out.push_back(Lit(e.symbol_name()));
+        return kPrecAtom;
       case Kind::kAdd: {
-        std::vector<std::pair<std::string, bool>> terms;  // text, negative
-        std::string constant;
-        bool constant_negative = false;
+        add_segs_.clear();
+        terms_.clear();
+        bool has_constant = false, constant_negative = false;
+        Segment constant{};
         for (const Expr& a : args) {
           if (a.is_constant()) {
             Number c = NumberOf(a);
             constant_negative = IsNegative(c);
-            constant = PrintConstant(AbsNumber(c)).text;
+            constant = ConstantText(AbsNumber(c)).first;
+            has_constant = true;
           } else if (HasNegativeCoefficient(a)) {
-            terms.emplace_back(Product(AbsNumber(NumberOf(a.args()[0])), a.args().subspan(1)), true);
+            auto begin = static_cast<std::uint32_t>(add_segs_.size());
+            Product(add_segs_, AbsNumber(NumberOf(a.args()[0])), a.args().subspan(1));
+            terms_.push_back({begin, static_cast<std::uint32_t>(add_segs_.size()), true});
           } else {
-            terms.emplace_back(Of(a).text, false);
+            auto begin = static_cast<std::uint32_t>(add_segs_.size());
+            add_segs_.push_back(Ref(a));
+            terms_.push_back({begin, begin + 1, false});
           }
         }
-        std::sort(terms.begin(), terms.end());
-        if (!constant.empty()) terms.emplace_back(constant, constant_negative);
-        std::string out;
-        for (std::size_t i = 0; i < terms.size(); ++i) {
+        SortParts(add_segs_, terms_.data(), terms_.data() + terms_.size());
+        if (has_constant) {
+          auto begin = static_cast<std::uint32_t>(add_segs_.size());
+          add_segs_.push_back(constant);
+          terms_.push_back({begin, begin + 1, constant_negative});
+        }
+        for (std::size_t i = 0; i < terms_.size(); ++i) {
           if (i == 0) {
-            out = terms[i].second ? "-" + terms[i].first : terms[i].first;
+            if (terms_[i].negative) out.push_back(Lit("-"));
           } else {
-            out += terms[i].second ? " - " : " + ";
-            out += terms[i].first;
+            out.push_back(Lit(terms_[i].negative ? " - " : " + "));
           }
+          out.insert(out.end(), add_segs_.begin() + terms_[i].begin, add_segs_.begin() + terms_[i].end);
         }
-        return {out, kPrecSum};
+        return kPrecSum;
       }
       case Kind::kMul: {
         Number coef = HasCoefficient(e) ? NumberOf(args[0]) : ExactRational(1, 1);
         auto factors = HasCoefficient(e) ? args.subspan(1) : args;
-        std::string text = Product(AbsNumber(coef), factors);
-        if (IsNegative(coef)) return {"-" + text, kPrecSum};
-        return {text, kPrecProduct};
+        bool negative = IsNegative(coef);
+        if (negative) out.push_back(Lit("-"));
+        Product(out, AbsNumber(coef), factors);
+        return negative ? kPrecSum : kPrecProduct;
       }
       case Kind::kPow: {
-        std::string base = Paren(Of(args[0]), kPrecAtom);
-        if (e.exponent() > 0) return {fmt::format("{}^{}", base, e.exponent()), kPrecPower};
-        if (e.exponent() == -1) return {"1/" + base, kPrecProduct};
-        return {fmt::format("1/{}^{}", base, -e.exponent()), kPrecProduct};
+        int n = e.exponent();
+        if (n < 0) out.push_back(Lit("1/"));
+        Paren(out, args[0], kPrecAtom);
+        if (n > 0) {
+          out.push_back(Lit("^"));
+          out.push_back(Integer(n));
+          return kPrecPower;
+        }
+        if (n != -1) {
+          out.push_back(Lit("^"));
+          out.push_back(Integer(-std::int64_t{n}));
+        }
+        return kPrecProduct;
       }
       case Kind::kSin:
-        return {"sin(" + Of(args[0]).text + ")", kPrecAtom};
       case Kind::kCos:
-        return {"cos(" + Of(args[0]).text + ")", kPrecAtom};
       case Kind::kSqrt:
-        return {"sqrt(" + Of(args[0]).text + ")", kPrecAtom};
-      case Kind::kAbs:
-        return {"abs(" + Of(args[0]).text + ")", kPrecAtom};
+      case Kind::kAbs: {
+        const char* name = e.kind() == Kind::kSin ? "sin(" : e.kind() == Kind::kCos ? "cos(" : e.kind() == Kind::kSqrt ? "sqrt(" : "abs(";
+        out.push_back(Lit(std::string_view(name)));
+        out.push_back(Ref(args[0]));
+        out.push_back(Lit(")"));
+        return kPrecAtom;
+      }
       case Kind::kLess:
-        return {"(" + Of(args[0]).text + " < " + Of(args[1]).text + ")", kPrecAtom};
+        out.push_back(Lit("("));
+        out.push_back(Ref(args[0]));
+        out.push_back(Lit(" < "));
+        out.push_back(Ref(args[1]));
+        out.push_back(Lit(")"));
+        return kPrecAtom;
       case Kind::kSelect:
-        return {"select(" + Of(args[0]).text + ", " + Of(args[1]).text + ", " + Of(args[2]).text + ")",
-                kPrecAtom};
+        out.push_back(Lit("select("));
+        out.push_back(Ref(args[0]));
+        out.push_back(Lit(", "));
+        out.push_back(Ref(args[1]));
+        out.push_back(Lit(", "));
+        out.push_back(Ref(args[2]));
+        out.push_back(Lit(")"));
+        return kPrecAtom;
     }
     throw std::logic_error("symbolic: unknown node kind");
   }
 
-  NodeMap<std::uint32_t> index_;
-  std::vector<Printed> printed_;
+  NodeMap<std::uint32_t> index_;  // node -> entries_ index
+  std::vector<Entry> entries_;
+  std::vector<Segment> segments_;
+  std::vector<Segment> add_segs_, prod_segs_;  // operands being sorted
+  std::vector<Part> terms_, num_, den_;
+  Cursor cursor_a_{*this}, cursor_b_{*this};
+  struct Pair {  // texts entered together in a comparison
+    std::uint32_t node_a, node_b;
+    std::size_t depth_a, depth_b;
+    std::uint64_t serial_a, serial_b;
+    std::uint64_t start;  // offset where both began
+  };
+  std::vector<Pair> pairs_;
+  std::vector<Memo> memo_;
+  std::size_t memo_count_ = 0;
+  std::vector<std::unique_ptr<char[]>> arena_;  // numbers' text
+  char* arena_next_ = nullptr;
+  std::size_t arena_left_ = 0;
 };
+
+TextPrinter::TextPrinter() : impl_(std::make_unique<Impl>()) {}
+TextPrinter::~TextPrinter() = default;
+std::string TextPrinter::Text(Expr e) { return impl_->Text(e); }
+
+}  // namespace detail
+
+namespace {
 
 [[noreturn]] void WrongKind(const char* what, Expr e) {
   throw std::logic_error(fmt::format("symbolic: {} called on a {} node", what, KindName(e.kind())));
@@ -811,13 +1356,14 @@ std::uint32_t NodeCount() { return Pool::Get().size(); }
 
 double Expr::constant_value() const {
   if (!is_constant()) WrongKind("constant_value", *this);
-  return node_->value;
+  return ConstantOf(node_).value;
 }
 
 long double Expr::constant_value_long() const {
   if (!is_constant()) WrongKind("constant_value_long", *this);
-  if (node_->rational) return static_cast<long double>(node_->num) / static_cast<long double>(node_->den);
-  return node_->value;
+  const ConstantPayload& c = ConstantOf(node_);
+  if (node_->rational) return static_cast<long double>(c.num) / static_cast<long double>(c.den);
+  return c.value;
 }
 
 bool Expr::is_rational() const {
@@ -827,12 +1373,12 @@ bool Expr::is_rational() const {
 
 std::int64_t Expr::numerator() const {
   if (!is_constant() || !node_->rational) WrongKind("numerator", *this);
-  return node_->num;
+  return ConstantOf(node_).num;
 }
 
 std::int64_t Expr::denominator() const {
   if (!is_constant() || !node_->rational) WrongKind("denominator", *this);
-  return node_->den;
+  return ConstantOf(node_).den;
 }
 
 bool Expr::IsZero() const { return node_ == Pool::Get().zero(); }
@@ -840,7 +1386,7 @@ bool Expr::IsOne() const { return node_ == Pool::Get().one(); }
 
 std::string_view Expr::symbol_name() const {
   if (!is_symbol()) WrongKind("symbol_name", *this);
-  return node_->name;
+  return NameOf(node_);
 }
 
 int Expr::exponent() const {
@@ -849,8 +1395,8 @@ int Expr::exponent() const {
 }
 
 std::string Expr::ToString() const {
-  Printer printer;
-  return printer.Print(*this).text;
+  detail::TextPrinter printer;
+  return printer.Text(*this);
 }
 
 // ---------------------------------------------------------------- operations

@@ -56,6 +56,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <new>
 #include <span>
 #include <string>
 #include <string_view>
@@ -83,21 +84,20 @@ std::string_view KindName(Kind kind);
 class Expr;
 
 namespace detail {
-// An interned node. Immutable after creation except the cached term_base.
+// An interned node: this 32-byte header, immediately followed by its
+// num_args arguments (an operation) or by its payload (a constant's value, a
+// symbol's name). Immutable after creation except the cached term_base.
 struct Node {
   Kind kind;
-  bool rational;        // constants: num/den exact
-  std::int32_t exponent;  // kPow
-  std::uint32_t id;
+  bool rational;          // constants: num/den exact
+  std::uint16_t reserved;
   std::uint32_t num_args;
+  std::uint32_t id;
+  std::int32_t exponent;  // kPow
   std::uint64_t hash;
-  const Expr* args;
-  std::int64_t num;  // rational constants
-  std::int64_t den;
-  double value;           // constants (rounded value of num/den if rational)
-  std::string_view name;  // symbols
   mutable const Node* term_base;  // Mul with coefficient: the Mul without it
 };
+static_assert(sizeof(Node) == 32);
 }  // namespace detail
 
 class Expr {
@@ -132,7 +132,9 @@ class Expr {
   bool IsOne() const;
 
   std::string_view symbol_name() const;  // symbols only
-  std::span<const Expr> args() const { return {node_->args, node_->num_args}; }
+  std::span<const Expr> args() const {
+    return {std::launder(reinterpret_cast<const Expr*>(node_ + 1)), node_->num_args};
+  }
   int exponent() const;  // kPow only
 
   bool operator==(const Expr& other) const { return node_ == other.node_; }

@@ -4,12 +4,15 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
-#include <optional>
+#include <cstring>
+#include <iterator>
 #include <stdexcept>
 #include <unordered_set>
 
 #include <fmt/format.h>
 
+#include "derive/symbolic/print.h"
+#include "derive/symbolic/small_vec.h"
 #include "derive/symbolic/traversal.h"
 
 namespace bipedgen::symbolic {
@@ -38,55 +41,106 @@ bool HasCoefficient(Expr e) { return e.kind() == Kind::kMul && e.args()[0].is_co
 
 // A total order on the DAG's nodes that depends on structure only: by height,
 // then kind, payload, and the (sorted, for + and *) ranks of the children.
+// Computed bottom-up, one level at a time: a node is compared through its
+// children's ranks, never by walking their sub-DAGs. The rank doubles as a
+// dense index 0..size()-1 for the scheduler's per-node arrays.
 class Ranker {
  public:
   explicit Ranker(std::span<const Expr> roots) {
-    std::vector<Expr> nodes = TopologicalOrder(roots);
-    size_ = nodes.size();
-    for (const Expr& e : nodes) edges_ += e.args().size();
-    NodeMap<int> height;
-    int max_height = 0;
-    for (const Expr& e : nodes) {
-      int h = 0;
-      for (const Expr& a : e.args()) h = std::max(h, height.at(a) + 1);
-      height.set(e, h);
+    std::vector<Expr> topo = TopologicalOrder(roots);
+    const auto n = static_cast<std::uint32_t>(topo.size());
+    // rank_ holds topological positions until the ranks are known.
+    std::vector<std::uint32_t> height(n);
+    std::uint32_t max_height = 0;
+    std::size_t edges = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      Expr e = topo[i];
+      std::uint32_t h = 0;
+      for (const Expr& a : e.args()) h = std::max(h, height[rank_.at(a)] + 1);
+      height[i] = h;
       max_height = std::max(max_height, h);
+      edges += e.args().size();
+      rank_.set(e, i);
     }
-    std::vector<std::vector<Expr>> levels(static_cast<std::size_t>(max_height) + 1);
-    for (const Expr& e : nodes) levels[static_cast<std::size_t>(height.at(e))].push_back(e);
+    // Counting sort by height.
+    std::vector<std::uint32_t> level_begin(static_cast<std::size_t>(max_height) + 2, 0);
+    for (std::uint32_t h : height) ++level_begin[h + 1];
+    for (std::size_t l = 1; l < level_begin.size(); ++l) level_begin[l] += level_begin[l - 1];
+    std::vector<std::uint32_t> by_level(n);
+    {
+      std::vector<std::uint32_t> fill(level_begin.begin(), level_begin.end() - 1);
+      for (std::uint32_t i = 0; i < n; ++i) by_level[fill[height[i]]++] = i;
+    }
+    std::vector<std::uint32_t> rank_of(n);  // by topological position
+    nodes_.resize(n);
+    kid_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
+    kids_.reserve(edges);
+    std::vector<Item> items;
+    std::vector<std::uint32_t> scratch;
     std::uint32_t next = 0;
-    for (auto& level : levels) {
-      std::vector<Item> items;
-      items.reserve(level.size());
-      for (const Expr& e : level) {
-        Item item{e, {}};
-        for (const Expr& a : e.args()) item.kids.push_back(rank_.at(a));
-        if (e.kind() == Kind::kAdd || e.kind() == Kind::kMul) std::sort(item.kids.begin(), item.kids.end());
-        items.push_back(std::move(item));
+    for (std::uint32_t l = 0; l <= max_height; ++l) {
+      items.clear();
+      scratch.clear();
+      for (std::uint32_t k = level_begin[l]; k < level_begin[l + 1]; ++k) {
+        Expr e = topo[by_level[k]];
+        Item item{e, by_level[k], static_cast<std::uint32_t>(scratch.size()),
+                  static_cast<std::uint32_t>(e.args().size()), 0, 0};
+        for (const Expr& a : e.args()) scratch.push_back(rank_of[rank_.at(a)]);
+        if (e.kind() == Kind::kAdd || e.kind() == Kind::kMul) {
+          std::sort(scratch.begin() + item.kid_begin, scratch.end());
+        }
+        // Sort keys: kind and exponent, then the first two children's ranks
+        // (+1, so that a missing child sorts first, as a shorter sequence).
+        item.head = static_cast<std::uint64_t>(e.kind()) << 56;
+        if (e.kind() == Kind::kPow) {
+          item.head |= static_cast<std::uint64_t>(static_cast<std::uint32_t>(e.exponent()) ^ 0x80000000u);
+        }
+        const std::uint32_t* kids = scratch.data() + item.kid_begin;
+        std::uint64_t first = item.kid_count > 0 ? std::uint64_t{kids[0]} + 1 : 0;
+        std::uint64_t second = item.kid_count > 1 ? std::uint64_t{kids[1]} + 1 : 0;
+        item.kids2 = first << 32 | second;
+        items.push_back(item);
       }
-      std::sort(items.begin(), items.end(), Less);
-      for (const Item& item : items) rank_.set(item.e, next++);
+      std::sort(items.begin(), items.end(),
+                [&scratch](const Item& a, const Item& b) { return Less(a, b, scratch); });
+      for (const Item& item : items) {
+        rank_of[item.topo] = next;
+        nodes_[next] = item.e;
+        auto first = scratch.begin() + item.kid_begin;
+        auto begin = kids_.insert(kids_.end(), first, first + item.kid_count);
+        std::sort(begin, kids_.end());  // children in rank order (traversal)
+        kid_begin_[next + 1] = static_cast<std::uint32_t>(kids_.size());
+        ++next;
+      }
     }
+    for (std::uint32_t r = 0; r < n; ++r) rank_.set(nodes_[r], r);
+    edges_ = edges;
   }
 
   std::uint32_t rank(Expr e) const { return rank_.at(e); }
-  std::size_t size() const { return size_; }
-  std::size_t edges() const { return edges_; }
-
-  std::vector<Expr> Sorted(std::span<const Expr> xs) const {
-    std::vector<Expr> out(xs.begin(), xs.end());
-    std::sort(out.begin(), out.end(), [&](Expr a, Expr b) { return rank(a) < rank(b); });
-    return out;
+  bool contains(Expr e) const { return rank_.contains(e); }
+  Expr node(std::uint32_t r) const { return nodes_[r]; }
+  // The children's ranks, ascending.
+  std::span<const std::uint32_t> kids(std::uint32_t r) const {
+    return {kids_.data() + kid_begin_[r], kid_begin_[r + 1] - kid_begin_[r]};
   }
+  std::size_t size() const { return nodes_.size(); }
+  std::size_t edges() const { return edges_; }
 
  private:
   struct Item {
     Expr e;
-    std::vector<std::uint32_t> kids;
+    std::uint32_t topo;
+    std::uint32_t kid_begin;  // in the level's scratch
+    std::uint32_t kid_count;
+    std::uint64_t head;   // kind, exponent (order-preserving)
+    std::uint64_t kids2;  // the first two children's ranks
   };
 
-  static bool Less(const Item& a, const Item& b) {
-    if (a.e.kind() != b.e.kind()) return a.e.kind() < b.e.kind();
+  // By kind, payload, then the children's ranks lexicographically; the keys
+  // decide most comparisons without touching the nodes.
+  static bool Less(const Item& a, const Item& b, const std::vector<std::uint32_t>& kids) {
+    if (a.head != b.head) return a.head < b.head;
     switch (a.e.kind()) {
       case Kind::kConstant: {
         double va = a.e.constant_value(), vb = b.e.constant_value();
@@ -98,341 +152,74 @@ class Ranker {
       }
       case Kind::kSymbol:
         return a.e.symbol_name() < b.e.symbol_name();
-      case Kind::kPow:
-        if (a.e.exponent() != b.e.exponent()) return a.e.exponent() < b.e.exponent();
-        break;
       default:
         break;
     }
-    return a.kids < b.kids;
+    if (a.kids2 != b.kids2) return a.kids2 < b.kids2;
+    if (a.kid_count <= 2 || b.kid_count <= 2) return a.kid_count < b.kid_count;
+    const std::uint32_t* ka = kids.data() + a.kid_begin;
+    const std::uint32_t* kb = kids.data() + b.kid_begin;
+    return std::lexicographical_compare(ka, ka + a.kid_count, kb, kb + b.kid_count);
   }
 
   NodeMap<std::uint32_t> rank_;
-  std::size_t size_ = 0;
+  std::vector<Expr> nodes_;  // by rank
+  std::vector<std::uint32_t> kid_begin_;
+  std::vector<std::uint32_t> kids_;
   std::size_t edges_ = 0;
 };
 
 // ------------------------------------------------------------ the builder
 
-bool OperandLess(const Operand& a, const Operand& b) {
-  if (a.kind != b.kind) return a.kind > b.kind;  // constants, then inputs, then temporaries
-  if (a.index != b.index) return a.index < b.index;
-  if (a.element != b.element) return a.element < b.element;
-  return std::bit_cast<std::uint64_t>(a.value) < std::bit_cast<std::uint64_t>(b.value);
-}
+// A value in the schedule: a temporary, an input element or a constant,
+// packed in 32 bits (kind in the top two bits, then an index: the
+// instruction, the input table entry or the constant table entry).
+using Code = std::uint32_t;
+constexpr Code kKindShift = 30;
+constexpr Code kTemporaryCode = 0u << kKindShift;
+constexpr Code kInputCode = 1u << kKindShift;
+constexpr Code kConstantCode = 2u << kKindShift;
+constexpr Code kIndexMask = (1u << kKindShift) - 1;
+constexpr Code kNone = 0xffffffffu;  // an unused operand slot
+constexpr Code kUnset = 0xfffffffeu;
 
-struct InstructionKey {
+constexpr Code CodeKind(Code c) { return c >> kKindShift; }
+constexpr std::uint32_t CodeIndex(Code c) { return c & kIndexMask; }
+constexpr bool IsTemporary(Code c) { return c != kNone && c != kUnset && CodeKind(c) == 0; }
+
+struct InputElement {
+  int argument;
+  int element;
+};
+
+// The schedule in compact form (16 bytes an instruction).
+struct Instr {
+  Code a, b, c;
   OpCode op;
-  std::array<Operand, 3> operands;
-  bool operator==(const InstructionKey&) const = default;
 };
 
-struct InstructionKeyHash {
-  std::size_t operator()(const InstructionKey& k) const noexcept {
-    std::uint64_t h = static_cast<std::uint64_t>(k.op) * 0x9e3779b97f4a7c15ULL;
-    for (const Operand& o : k.operands) {
-      h = (h ^ static_cast<std::uint64_t>(o.kind)) * 0x100000001b3ULL;
-      h = (h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(o.index))) * 0x100000001b3ULL;
-      h = (h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(o.element))) * 0x100000001b3ULL;
-      h = (h ^ std::bit_cast<std::uint64_t>(o.value)) * 0x100000001b3ULL;
-    }
-    h ^= h >> 30;  // splitmix64 finaliser: the table uses the low bits
-    h *= 0xbf58476d1ce4e5b9ULL;
-    h ^= h >> 27;
-    h *= 0x94d049bb133111ebULL;
-    return static_cast<std::size_t>(h ^ (h >> 31));
-  }
+struct CompactProgram {
+  std::vector<Instr> instructions;  // live, numbered in program order
+  std::vector<Code> outputs;
+  std::vector<double> constants;
+  std::vector<InputElement> inputs;
+  std::vector<Division> divisions;
+  OpCounts ops;
 };
 
-Operand Constant(double v) {
-  Operand o;
-  o.kind = Operand::Kind::kConstant;
-  o.value = v == 0.0 ? 0.0 : v;
-  return o;
+std::uint64_t Mix64(std::uint64_t h) {
+  h ^= h >> 30;  // splitmix64 finaliser
+  h *= 0xbf58476d1ce4e5b9ULL;
+  h ^= h >> 27;
+  h *= 0x94d049bb133111ebULL;
+  return h ^ (h >> 31);
 }
 
-Operand Temporary(int index) {
-  Operand o;
-  o.kind = Operand::Kind::kTemporary;
-  o.index = index;
-  return o;
+std::uint64_t HashInstr(OpCode op, Code a, Code b, Code c) {
+  std::uint64_t h = (static_cast<std::uint64_t>(a) << 32 | b) * 0x9e3779b97f4a7c15ULL;
+  h ^= (static_cast<std::uint64_t>(c) << 8 | static_cast<std::uint64_t>(op)) * 0xc2b2ae3d27d4eb4fULL;
+  return Mix64(h);
 }
-
-class Lowering {
- public:
-  Lowering(const KernelSpec& spec, const std::unordered_map<Expr, Operand>& inputs,
-           std::span<const Expr> roots)
-      : spec_(spec), inputs_(inputs), ranker_(roots) {
-    // Upper estimate of the instruction count: one per edge plus power chains.
-    std::size_t estimate = ranker_.size() + 2 * ranker_.edges() + 16;
-    instructions_.reserve(estimate);
-    table_.assign(std::bit_ceil(2 * estimate), -1);
-  }
-
-  Operand Lower(Expr root) {
-    struct Frame {
-      Expr node;
-      std::vector<Expr> kids;
-      std::size_t next;
-    };
-    std::vector<Frame> stack;
-    if (value_.contains(root)) return value_.at(root);
-    stack.push_back({root, ranker_.Sorted(root.args()), 0});
-    entered_.set(root, 1);
-    while (!stack.empty()) {
-      Frame& top = stack.back();
-      if (top.next < top.kids.size()) {
-        Expr child = top.kids[top.next++];
-        if (!entered_.contains(child)) {
-          entered_.set(child, 1);
-          stack.push_back({child, ranker_.Sorted(child.args()), 0});
-        }
-        continue;
-      }
-      Expr done = top.node;
-      stack.pop_back();
-      value_.set(done, LowerNode(done));
-    }
-    return value_.at(root);
-  }
-
-  std::vector<Instruction>& instructions() { return instructions_; }
-  std::unordered_map<int, Division>& divisions() { return divisions_; }
-
- private:
-  // Value numbering through an open-addressing table of instruction indices.
-  Operand Emit(OpCode op, Operand a, Operand b = {}, Operand c = {}) {
-    if ((op == OpCode::kAdd || op == OpCode::kMul) && OperandLess(b, a)) std::swap(a, b);
-    InstructionKey key{op, {a, b, c}};
-    std::size_t mask = table_.size() - 1;
-    std::size_t slot = InstructionKeyHash{}(key) & mask;
-    while (table_[slot] >= 0) {
-      const Instruction& in = instructions_[static_cast<std::size_t>(table_[slot])];
-      if (in.op == op && in.operands == key.operands) return Temporary(in.result);
-      slot = (slot + 1) & mask;
-    }
-    int index = static_cast<int>(instructions_.size());
-    instructions_.push_back({op, {a, b, c}, index});
-    table_[slot] = index;
-    if (2 * instructions_.size() > table_.size()) Rehash();
-    return Temporary(index);
-  }
-
-  void Rehash() {
-    std::vector<int> table(table_.size() * 2, -1);
-    std::size_t mask = table.size() - 1;
-    for (const Instruction& in : instructions_) {
-      std::size_t slot = InstructionKeyHash{}(InstructionKey{in.op, in.operands}) & mask;
-      while (table[slot] >= 0) slot = (slot + 1) & mask;
-      table[slot] = in.result;
-    }
-    table_ = std::move(table);
-  }
-
-  Operand Value(Expr e) const { return value_.at(e); }
-
-  // op^n for n >= 1 by repeated squaring, top bit first: x^3 = (x*x)*x.
-  Operand PowChain(Operand op, int n) {
-    Operand result = op;
-    int top = std::bit_width(static_cast<unsigned>(n)) - 1;
-    for (int bit = top - 1; bit >= 0; --bit) {
-      result = Emit(OpCode::kMul, result, result);
-      if ((n >> bit) & 1) result = Emit(OpCode::kMul, result, op);
-    }
-    return result;
-  }
-
-  Operand Divide(Operand numerator, const std::vector<std::pair<Expr, int>>& bases) {
-    std::optional<Operand> den;
-    Division division{0, Expr(1), {}, {}};
-    std::vector<Expr> parts;
-    for (const auto& [base, k] : bases) {
-      Operand p = PowChain(Value(base), k);
-      den = den ? Emit(OpCode::kMul, *den, p) : p;
-      division.factors.push_back(base);
-      division.powers.push_back(k);
-      parts.push_back(pow(base, k));
-    }
-    division.denominator = Product(parts);
-    Operand result = Emit(OpCode::kDiv, numerator, *den);
-    if (!divisions_.contains(result.index)) {
-      division.instruction = result.index;
-      divisions_.emplace(result.index, std::move(division));
-    }
-    return result;
-  }
-
-  // The product node e: its value, its magnitude |c|*rest (for subtraction),
-  // or its rest without the coefficient (for a factored coefficient).
-  enum class Part { kValue, kMagnitude, kRest };
-  Operand LowerProduct(Expr e, Part part) {
-    auto args = e.args();
-    double c = 1.0;
-    if (HasCoefficient(e)) {
-      c = args[0].constant_value();
-      args = args.subspan(1);
-    }
-    std::optional<Operand> num;
-    std::vector<std::pair<Expr, int>> dens;
-    for (const Expr& f : ranker_.Sorted(args)) {
-      if (f.kind() == Kind::kPow && f.exponent() < 0) {
-        dens.emplace_back(f.args()[0], -f.exponent());
-      } else {
-        num = num ? Emit(OpCode::kMul, *num, Value(f)) : Value(f);
-      }
-    }
-    double k = part == Part::kValue ? c : part == Part::kMagnitude ? std::abs(c) : 1.0;
-    bool negate = k == -1.0;
-    if (negate) k = 1.0;
-    if (k != 1.0) num = num ? Emit(OpCode::kMul, Constant(k), *num) : Constant(k);
-    Operand result;
-    if (!dens.empty()) {
-      if (!num) {
-        num = Constant(negate ? -1.0 : 1.0);
-        negate = false;
-      }
-      result = Divide(*num, dens);
-    } else {
-      result = *num;
-    }
-    return negate ? Emit(OpCode::kNeg, result) : result;
-  }
-
-  // |term| for a term with negative coefficient (memoised).
-  Operand Magnitude(Expr term) {
-    if (const Operand* m = magnitude_.find(term)) return *m;
-    Operand m = LowerProduct(term, Part::kMagnitude);
-    magnitude_.set(term, m);
-    return m;
-  }
-
-  // Signed parts -> one operand: the first positive part leads, the others are
-  // added or subtracted in order; all negative -> negate the first.
-  struct Signed {
-    bool negative;
-    Operand magnitude;
-  };
-  Operand Accumulate(const std::vector<Signed>& parts, std::optional<double> constant) {
-    auto lead = std::find_if(parts.begin(), parts.end(), [](const Signed& p) { return !p.negative; });
-    Operand acc;
-    std::size_t used = parts.size();
-    if (lead != parts.end()) {
-      acc = lead->magnitude;
-      used = static_cast<std::size_t>(lead - parts.begin());
-    } else if (constant && *constant > 0) {
-      acc = Constant(*constant);
-      constant.reset();
-    } else {
-      acc = Emit(OpCode::kNeg, parts[0].magnitude);
-      used = 0;
-    }
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      if (i == used) continue;
-      acc = Emit(parts[i].negative ? OpCode::kSub : OpCode::kAdd, acc, parts[i].magnitude);
-    }
-    if (constant) {
-      acc = *constant > 0 ? Emit(OpCode::kAdd, acc, Constant(*constant))
-                          : Emit(OpCode::kSub, acc, Constant(-*constant));
-    }
-    return acc;
-  }
-
-  // Terms sharing a coefficient magnitude |c| != 1 are summed first and
-  // multiplied once: 0.4*a - 0.4*b -> 0.4*(a - b).
-  Operand LowerSum(Expr e) {
-    std::optional<double> constant;
-    std::vector<Expr> terms;
-    for (const Expr& a : e.args()) {
-      if (a.is_constant()) {
-        constant = a.constant_value();
-      } else {
-        terms.push_back(a);
-      }
-    }
-    terms = ranker_.Sorted(terms);
-    auto magnitude_of = [](Expr t) { return HasCoefficient(t) ? std::abs(t.args()[0].constant_value()) : 1.0; };
-    std::vector<Signed> parts;
-    std::vector<bool> done(terms.size(), false);
-    for (std::size_t i = 0; i < terms.size(); ++i) {
-      if (done[i]) continue;
-      Expr t = terms[i];
-      bool negative = HasCoefficient(t) && t.args()[0].constant_value() < 0;
-      double m = magnitude_of(t);
-      std::vector<std::size_t> group = {i};
-      if (m != 1.0) {
-        for (std::size_t j = i + 1; j < terms.size(); ++j) {
-          if (!done[j] && magnitude_of(terms[j]) == m) group.push_back(j);
-        }
-      }
-      if (group.size() == 1) {
-        parts.push_back({negative, negative ? Magnitude(t) : Value(t)});
-        continue;
-      }
-      std::vector<Signed> inner;
-      bool any_positive = false;
-      for (std::size_t j : group) {
-        done[j] = true;
-        bool neg = terms[j].args()[0].constant_value() < 0;
-        any_positive = any_positive || !neg;
-        inner.push_back({neg, LowerProduct(terms[j], Part::kRest)});
-      }
-      if (!any_positive) {
-        for (Signed& p : inner) p.negative = false;
-      }
-      Operand sum = Accumulate(inner, std::nullopt);
-      parts.push_back({!any_positive, Emit(OpCode::kMul, Constant(m), sum)});
-    }
-    return Accumulate(parts, constant);
-  }
-
-  Operand LowerNode(Expr e) {
-    auto args = e.args();
-    switch (e.kind()) {
-      case Kind::kConstant:
-        return Constant(e.constant_value());
-      case Kind::kSymbol: {
-        auto it = inputs_.find(e);
-        if (it == inputs_.end()) {
-          throw std::invalid_argument(fmt::format(
-              "Schedule({}): symbol '{}' is used by an output but is not an element of any argument "
-              "(hint: add it to a KernelArgument or substitute it first)",
-              spec_.name, e.symbol_name()));
-        }
-        return it->second;
-      }
-      case Kind::kAdd:
-        return LowerSum(e);
-      case Kind::kMul:
-        return LowerProduct(e, Part::kValue);
-      case Kind::kPow:
-        if (e.exponent() > 0) return PowChain(Value(args[0]), e.exponent());
-        return Divide(Constant(1.0), {{args[0], -e.exponent()}});
-      case Kind::kSin:
-        return Emit(OpCode::kSin, Value(args[0]));
-      case Kind::kCos:
-        return Emit(OpCode::kCos, Value(args[0]));
-      case Kind::kSqrt:
-        return Emit(OpCode::kSqrt, Value(args[0]));
-      case Kind::kAbs:
-        return Emit(OpCode::kAbs, Value(args[0]));
-      case Kind::kLess:
-        return Emit(OpCode::kLess, Value(args[0]), Value(args[1]));
-      case Kind::kSelect:
-        return Emit(OpCode::kSelect, Value(args[0]), Value(args[1]), Value(args[2]));
-    }
-    throw std::logic_error("symbolic: unknown node kind in Schedule");
-  }
-
-  const KernelSpec& spec_;
-  const std::unordered_map<Expr, Operand>& inputs_;
-  Ranker ranker_;
-  NodeMap<Operand> value_;
-  NodeMap<Operand> magnitude_;
-  NodeMap<std::uint8_t> entered_;
-  std::vector<Instruction> instructions_;
-  std::unordered_map<int, Division> divisions_;  // by instruction
-  std::vector<int> table_;  // open addressing: instruction index or -1
-};
 
 void CountOp(OpCode op, OpCounts& c) {
   switch (op) {
@@ -450,15 +237,22 @@ void CountOp(OpCode op, OpCounts& c) {
   }
 }
 
-std::unordered_map<Expr, Operand> ValidateAndMapInputs(const KernelSpec& spec) {
+// The spec's input symbols with their codes, validated.
+struct Inputs {
+  std::vector<InputElement> elements;  // by code index
+  std::vector<Expr> symbols;           // by code index
+};
+
+Inputs ValidateInputs(const KernelSpec& spec) {
   auto fail = [&](const std::string& what, const std::string& hint) {
     throw std::invalid_argument(fmt::format("KernelSpec '{}': {} (hint: {})", spec.name, what, hint));
   };
   if (!IsIdentifier(spec.name)) fail(fmt::format("name '{}' is not a C++ identifier", spec.name), "use UpperCamel");
   if (!IsQualifiedIdentifier(spec.ns)) fail(fmt::format("namespace '{}' is not a C++ namespace", spec.ns), "e.g. bipedgen::kernels");
   if (spec.outputs.empty()) fail("no outputs", "add at least one KernelOutput");
-  std::unordered_map<Expr, Operand> inputs;
-  std::unordered_set<std::string> names = {"out"};
+  Inputs inputs;
+  NodeSet seen;
+  std::unordered_set<std::string_view> names = {"out"};
   for (std::size_t a = 0; a < spec.arguments.size(); ++a) {
     const KernelArgument& arg = spec.arguments[a];
     if (!IsIdentifier(arg.name)) fail(fmt::format("argument name '{}' is not a C++ identifier", arg.name), "use snake_case");
@@ -471,23 +265,446 @@ std::unordered_map<Expr, Operand> ValidateAndMapInputs(const KernelSpec& spec) {
     for (std::size_t i = 0; i < arg.symbols.size(); ++i) {
       Expr s = arg.symbols[i];
       if (!s.is_symbol()) fail(fmt::format("element {} of argument '{}' is not a symbol: {}", i, arg.name, s.ToString()), "arguments hold symbols");
-      Operand o;
-      o.kind = Operand::Kind::kInput;
-      o.index = static_cast<int>(a);
-      o.element = static_cast<int>(i);
-      if (!inputs.emplace(s, o).second) {
+      if (!seen.insert(s)) {
         fail(fmt::format("symbol '{}' appears twice in the arguments", s.symbol_name()), "each symbol is one element");
       }
+      inputs.elements.push_back({static_cast<int>(a), static_cast<int>(i)});
+      inputs.symbols.push_back(s);
     }
   }
   return inputs;
 }
+
+class Lowering {
+ public:
+  Lowering(const KernelSpec& spec, Inputs inputs, std::span<const Expr> roots)
+      : spec_(spec), ranker_(roots), inputs_(std::move(inputs.elements)) {
+    const std::size_t n = ranker_.size();
+    value_.assign(n, kUnset);
+    magnitude_.assign(n, kUnset);
+    input_.assign(n, kUnset);
+    entered_.assign(n, 0);
+    for (std::size_t i = 0; i < inputs.symbols.size(); ++i) {
+      if (ranker_.contains(inputs.symbols[i])) {
+        input_[ranker_.rank(inputs.symbols[i])] = kInputCode | static_cast<Code>(i);
+      }
+    }
+    // About two instructions a node; the table grows when 3/4 full.
+    instructions_.reserve(3 * ranker_.size() + 16);
+    table_.assign(std::bit_ceil(4 * ranker_.size() + 16), -1);
+    constant_table_.assign(64, -1);
+  }
+
+  Code Lower(Expr root) {
+    const std::uint32_t rr = ranker_.rank(root);
+    if (value_[rr] != kUnset) return value_[rr];
+    std::vector<Frame>& stack = stack_;
+    auto push = [&](std::uint32_t r) {
+      entered_[r] = 1;
+      auto kids = ranker_.kids(r);
+      stack.push_back({r, 0, static_cast<std::uint32_t>(kids.size())});
+    };
+    push(rr);
+    while (!stack.empty()) {
+      Frame& top = stack.back();
+      if (top.next < top.end) {
+        std::uint32_t child = ranker_.kids(top.node)[top.next++];
+        if (!entered_[child]) push(child);
+        continue;
+      }
+      std::uint32_t done = top.node;
+      stack.pop_back();
+      value_[done] = LowerNode(done);
+    }
+    return value_[rr];
+  }
+
+  // Removes dead instructions (values lowered but only used through their
+  // magnitude or a fused division) and numbers the rest in program order.
+  CompactProgram Finish(std::span<const Code> outputs) {
+    const std::size_t n = instructions_.size();
+    // number[i]: 1 if instruction i is live, then its number in the program.
+    std::vector<std::uint32_t> number(n, 0);
+    auto mark = [&](Code o) {
+      if (IsTemporary(o)) number[CodeIndex(o)] = 1;
+    };
+    for (Code o : outputs) mark(o);
+    for (std::size_t i = n; i-- > 0;) {
+      if (!number[i]) continue;
+      mark(instructions_[i].a);
+      mark(instructions_[i].b);
+      mark(instructions_[i].c);
+    }
+    CompactProgram p;
+    auto remap = [&](Code o) { return IsTemporary(o) ? kTemporaryCode | number[CodeIndex(o)] : o; };
+    std::size_t next_division = 0, count = 0;
+    for (std::size_t i = 0; i < n; ++i) {  // compacts in place: operands precede their uses
+      while (next_division < divisions_.size() && divisions_[next_division].instruction < static_cast<int>(i)) {
+        ++next_division;
+      }
+      if (!number[i]) continue;
+      Instr in = instructions_[i];
+      in.a = remap(in.a);
+      in.b = remap(in.b);
+      in.c = remap(in.c);
+      number[i] = static_cast<std::uint32_t>(count);
+      if (next_division < divisions_.size() && divisions_[next_division].instruction == static_cast<int>(i)) {
+        Division division = std::move(divisions_[next_division]);
+        division.instruction = static_cast<int>(count);
+        p.divisions.push_back(std::move(division));
+      }
+      CountOp(in.op, p.ops);
+      instructions_[count++] = in;
+    }
+    instructions_.resize(count);
+    p.instructions = std::move(instructions_);
+    p.outputs.reserve(outputs.size());
+    for (Code o : outputs) p.outputs.push_back(remap(o));
+    p.constants = std::move(constants_);
+    p.inputs = std::move(inputs_);
+    return p;
+  }
+
+ private:
+  // constants < inputs < temporaries, then by index, element, value bits.
+  bool OperandLess(Code a, Code b) const {
+    if (CodeKind(a) != CodeKind(b)) return CodeKind(a) > CodeKind(b);
+    switch (CodeKind(a)) {
+      case 0:
+        return CodeIndex(a) < CodeIndex(b);
+      case 1: {
+        const InputElement& x = inputs_[CodeIndex(a)];
+        const InputElement& y = inputs_[CodeIndex(b)];
+        if (x.argument != y.argument) return x.argument < y.argument;
+        return x.element < y.element;
+      }
+      default:
+        return std::bit_cast<std::uint64_t>(constants_[CodeIndex(a)]) <
+               std::bit_cast<std::uint64_t>(constants_[CodeIndex(b)]);
+    }
+  }
+
+  Code Constant(double v) {
+    if (v == 0.0) v = 0.0;
+    std::uint64_t bits = std::bit_cast<std::uint64_t>(v);
+    std::size_t mask = constant_table_.size() - 1;
+    std::size_t slot = Mix64(bits) & mask;
+    while (constant_table_[slot] >= 0) {
+      if (std::bit_cast<std::uint64_t>(constants_[static_cast<std::size_t>(constant_table_[slot])]) == bits) {
+        return kConstantCode | static_cast<Code>(constant_table_[slot]);
+      }
+      slot = (slot + 1) & mask;
+    }
+    auto index = static_cast<std::int32_t>(constants_.size());
+    constants_.push_back(v);
+    constant_table_[slot] = index;
+    if (2 * constants_.size() > constant_table_.size()) {
+      std::vector<std::int32_t> table(constant_table_.size() * 2, -1);
+      std::size_t m = table.size() - 1;
+      for (std::size_t i = 0; i < constants_.size(); ++i) {
+        std::size_t s = Mix64(std::bit_cast<std::uint64_t>(constants_[i])) & m;
+        while (table[s] >= 0) s = (s + 1) & m;
+        table[s] = static_cast<std::int32_t>(i);
+      }
+      constant_table_ = std::move(table);
+    }
+    return kConstantCode | static_cast<Code>(index);
+  }
+
+  // Value numbering through an open-addressing table of instruction indices.
+  Code Emit(OpCode op, Code a, Code b = kNone, Code c = kNone) {
+    if ((op == OpCode::kAdd || op == OpCode::kMul) && OperandLess(b, a)) std::swap(a, b);
+    std::size_t mask = table_.size() - 1;
+    std::size_t slot = HashInstr(op, a, b, c) & mask;
+    while (table_[slot] >= 0) {
+      const Instr& in = instructions_[static_cast<std::size_t>(table_[slot])];
+      if (in.op == op && in.a == a && in.b == b && in.c == c) return kTemporaryCode | static_cast<Code>(table_[slot]);
+      slot = (slot + 1) & mask;
+    }
+    if (instructions_.size() >= kIndexMask) throw std::logic_error("symbolic: too many instructions in Schedule");
+    auto index = static_cast<std::int32_t>(instructions_.size());
+    instructions_.push_back({a, b, c, op});
+    table_[slot] = index;
+    if (4 * instructions_.size() > 3 * table_.size()) Rehash();
+    return kTemporaryCode | static_cast<Code>(index);
+  }
+
+  void Rehash() {
+    std::vector<std::int32_t> table(table_.size() * 2, -1);
+    std::size_t mask = table.size() - 1;
+    for (std::size_t i = 0; i < instructions_.size(); ++i) {
+      const Instr& in = instructions_[i];
+      std::size_t slot = HashInstr(in.op, in.a, in.b, in.c) & mask;
+      while (table[slot] >= 0) slot = (slot + 1) & mask;
+      table[slot] = static_cast<std::int32_t>(i);
+    }
+    table_ = std::move(table);
+  }
+
+  Code Value(Expr e) const { return value_[ranker_.rank(e)]; }
+
+  // op^n for n >= 1 by repeated squaring, top bit first: x^3 = (x*x)*x.
+  Code PowChain(Code op, int n) {
+    Code result = op;
+    int top = std::bit_width(static_cast<unsigned>(n)) - 1;
+    for (int bit = top - 1; bit >= 0; --bit) {
+      result = Emit(OpCode::kMul, result, result);
+      if ((n >> bit) & 1) result = Emit(OpCode::kMul, result, op);
+    }
+    return result;
+  }
+
+  struct Base {
+    Expr base;
+    int power;
+  };
+  Code Divide(Code numerator, std::span<const Base> bases) {
+    Code den = kNone;
+    for (const Base& b : bases) {
+      Code p = PowChain(Value(b.base), b.power);
+      den = den == kNone ? p : Emit(OpCode::kMul, den, p);
+    }
+    std::size_t before = instructions_.size();
+    Code result = Emit(OpCode::kDiv, numerator, den);
+    if (instructions_.size() > before) {  // a new division: record what it divides by
+      Division division{static_cast<int>(CodeIndex(result)), Expr(1), {}, {}};
+      detail::SmallVec<Expr, 8> parts;
+      for (const Base& b : bases) {
+        division.factors.push_back(b.base);
+        division.powers.push_back(b.power);
+        parts.push_back(pow(b.base, b.power));
+      }
+      division.denominator = Product(parts.span());
+      divisions_.push_back(std::move(division));
+    }
+    return result;
+  }
+
+  // The product node r: its value, its magnitude |c|*rest (for subtraction),
+  // or its rest without the coefficient (for a factored coefficient).
+  enum class Part { kValue, kMagnitude, kRest };
+  Code LowerProduct(std::uint32_t r, Part part) {
+    Expr e = ranker_.node(r);
+    double c = HasCoefficient(e) ? e.args()[0].constant_value() : 1.0;
+    Code num = kNone;
+    detail::SmallVec<Base, 8> dens;
+    for (std::uint32_t fr : ranker_.kids(r)) {  // the factors in rank order
+      Expr f = ranker_.node(fr);
+      if (f.is_constant()) continue;  // the coefficient
+      if (f.kind() == Kind::kPow && f.exponent() < 0) {
+        dens.push_back({f.args()[0], -f.exponent()});
+      } else {
+        num = num == kNone ? value_[fr] : Emit(OpCode::kMul, num, value_[fr]);
+      }
+    }
+    double k = part == Part::kValue ? c : part == Part::kMagnitude ? std::abs(c) : 1.0;
+    bool negate = k == -1.0;
+    if (negate) k = 1.0;
+    if (k != 1.0) num = num != kNone ? Emit(OpCode::kMul, Constant(k), num) : Constant(k);
+    Code result;
+    if (!dens.empty()) {
+      if (num == kNone) {
+        num = Constant(negate ? -1.0 : 1.0);
+        negate = false;
+      }
+      result = Divide(num, dens.span());
+    } else {
+      result = num;
+    }
+    return negate ? Emit(OpCode::kNeg, result) : result;
+  }
+
+  // |term| for a term with negative coefficient (memoised).
+  Code Magnitude(std::uint32_t term) {
+    if (magnitude_[term] == kUnset) magnitude_[term] = LowerProduct(term, Part::kMagnitude);
+    return magnitude_[term];
+  }
+
+  // Signed parts -> one operand: the first positive part leads, the others are
+  // added or subtracted in order; all negative -> negate the first.
+  struct Signed {
+    bool negative;
+    Code magnitude;
+  };
+  // constant: the sum's constant term, 0 if none (a sum's constant is never 0).
+  Code Accumulate(std::span<const Signed> parts, double constant) {
+    auto lead = std::find_if(parts.begin(), parts.end(), [](const Signed& p) { return !p.negative; });
+    Code acc;
+    std::size_t used = parts.size();
+    if (lead != parts.end()) {
+      acc = lead->magnitude;
+      used = static_cast<std::size_t>(lead - parts.begin());
+    } else if (constant > 0) {
+      acc = Constant(constant);
+      constant = 0;
+    } else {
+      acc = Emit(OpCode::kNeg, parts[0].magnitude);
+      used = 0;
+    }
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      if (i == used) continue;
+      acc = Emit(parts[i].negative ? OpCode::kSub : OpCode::kAdd, acc, parts[i].magnitude);
+    }
+    if (constant != 0) {
+      acc = constant > 0 ? Emit(OpCode::kAdd, acc, Constant(constant)) : Emit(OpCode::kSub, acc, Constant(-constant));
+    }
+    return acc;
+  }
+
+  static double CoefficientOf(Expr t) { return HasCoefficient(t) ? t.args()[0].constant_value() : 1.0; }
+
+  // Terms sharing a coefficient magnitude |c| != 1 are summed first and
+  // multiplied once: 0.4*a - 0.4*b -> 0.4*(a - b). Each group is lowered at
+  // its first term, its terms in rank order.
+  Code LowerSum(std::uint32_t r) {
+    double constant = 0;
+    detail::SmallVec<std::uint32_t, 16> terms;  // ranks, in rank order
+    for (std::uint32_t t : ranker_.kids(r)) {
+      Expr x = ranker_.node(t);
+      if (x.is_constant()) {
+        constant = x.constant_value();
+      } else {
+        terms.push_back(t);
+      }
+    }
+    const std::size_t n = terms.size();
+    // Groups of equal magnitude != 1: sorted by (magnitude, position), each
+    // group is a run of `order`; it is lowered at its first term.
+    detail::SmallVec<double, 16> magnitude;
+    detail::SmallVec<std::uint32_t, 16> order;
+    for (std::size_t i = 0; i < n; ++i) {
+      magnitude.push_back(std::abs(CoefficientOf(ranker_.node(terms[i]))));
+      order.push_back(static_cast<std::uint32_t>(i));
+    }
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      std::uint64_t ma = std::bit_cast<std::uint64_t>(magnitude[a]), mb = std::bit_cast<std::uint64_t>(magnitude[b]);
+      return ma != mb ? ma < mb : a < b;
+    });
+    // run_begin[i], run_end[i]: the run of `order` holding term i's group, for
+    // the group's first term; other members are marked by run_end == 0.
+    detail::SmallVec<std::uint32_t, 16> run_begin, run_end;
+    for (std::size_t i = 0; i < n; ++i) {
+      run_begin.push_back(0);
+      run_end.push_back(0);
+    }
+    for (std::size_t k = 0; k < n;) {
+      std::size_t end = k + 1;
+      if (magnitude[order[k]] != 1.0) {
+        while (end < n && magnitude[order[end]] == magnitude[order[k]]) ++end;
+      }
+      run_begin[order[k]] = static_cast<std::uint32_t>(k);
+      run_end[order[k]] = static_cast<std::uint32_t>(end);
+      k = end;
+    }
+    detail::SmallVec<Signed, 16> parts;
+    detail::SmallVec<Signed, 16> inner;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (run_end[i] == 0) continue;  // lowered with its group
+      std::uint32_t t = terms[i];
+      bool negative = CoefficientOf(ranker_.node(t)) < 0;
+      if (run_end[i] - run_begin[i] == 1) {
+        parts.push_back({negative, negative ? Magnitude(t) : value_[t]});
+        continue;
+      }
+      inner.clear();
+      bool any_positive = false;
+      for (std::uint32_t k = run_begin[i]; k < run_end[i]; ++k) {
+        std::uint32_t tj = terms[order[k]];
+        bool neg = CoefficientOf(ranker_.node(tj)) < 0;
+        any_positive = any_positive || !neg;
+        inner.push_back({neg, LowerProduct(tj, Part::kRest)});
+      }
+      if (!any_positive) {
+        for (Signed& p : inner) p.negative = false;
+      }
+      Code sum = Accumulate(inner.span(), 0);
+      parts.push_back({!any_positive, Emit(OpCode::kMul, Constant(magnitude[i]), sum)});
+    }
+    return Accumulate(parts.span(), constant);
+  }
+
+  Code LowerNode(std::uint32_t r) {
+    Expr e = ranker_.node(r);
+    auto args = e.args();
+    switch (e.kind()) {
+      case Kind::kConstant:
+        return Constant(e.constant_value());
+      case Kind::kSymbol: {
+        if (input_[r] == kUnset) {
+          throw std::invalid_argument(fmt::format(
+              "Schedule({}): symbol '{}' is used by an output but is not an element of any argument "
+              "(hint: add it to a KernelArgument or substitute it first)",
+              spec_.name, e.symbol_name()));
+        }
+        return input_[r];
+      }
+      case Kind::kAdd:
+        return LowerSum(r);
+      case Kind::kMul:
+        return LowerProduct(r, Part::kValue);
+      case Kind::kPow:
+        if (e.exponent() > 0) return PowChain(Value(args[0]), e.exponent());
+        {
+          Base base{args[0], -e.exponent()};
+          return Divide(Constant(1.0), std::span<const Base>(&base, 1));
+        }
+      case Kind::kSin:
+        return Emit(OpCode::kSin, Value(args[0]));
+      case Kind::kCos:
+        return Emit(OpCode::kCos, Value(args[0]));
+      case Kind::kSqrt:
+        return Emit(OpCode::kSqrt, Value(args[0]));
+      case Kind::kAbs:
+        return Emit(OpCode::kAbs, Value(args[0]));
+      case Kind::kLess:
+        return Emit(OpCode::kLess, Value(args[0]), Value(args[1]));
+      case Kind::kSelect:
+        return Emit(OpCode::kSelect, Value(args[0]), Value(args[1]), Value(args[2]));
+    }
+    throw std::logic_error("symbolic: unknown node kind in Schedule");
+  }
+
+  struct Frame {
+    std::uint32_t node;
+    std::uint32_t next;  // kids of node still to visit: [next, end)
+    std::uint32_t end;
+  };
+
+  const KernelSpec& spec_;
+  Ranker ranker_;
+  std::vector<InputElement> inputs_;  // by input code index
+  std::vector<Code> value_;           // by rank
+  std::vector<Code> magnitude_;       // by rank
+  std::vector<Code> input_;           // by rank: the symbol's input code
+  std::vector<std::uint8_t> entered_;
+  std::vector<Frame> stack_;
+  std::vector<Instr> instructions_;
+  std::vector<Division> divisions_;  // by increasing instruction
+  std::vector<std::int32_t> table_;  // open addressing: instruction index or -1
+  std::vector<double> constants_;
+  std::vector<std::int32_t> constant_table_;
+};
 
 std::string ElementName(const KernelArgument& arg, std::size_t i) {
   return arg.element_names.empty() ? std::string(arg.symbols[i].symbol_name()) : arg.element_names[i];
 }
 
 // ------------------------------------------------------------ printing
+// Text is appended to one string per file; no per-line temporaries.
+
+void AppendInt(std::string& out, long long v) {
+  char buf[24];
+  auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  out.append(buf, res.ptr);
+}
+
+void AppendHex16(char* out, std::uint64_t v) {
+  const char* digits = "0123456789abcdef";
+  for (int i = 15; i >= 0; --i) {
+    out[i] = digits[v & 0xf];
+    v >>= 4;
+  }
+}
 
 std::string UpperCamel(std::string_view snake) {
   std::string out;
@@ -503,105 +720,318 @@ std::string UpperCamel(std::string_view snake) {
   return out;
 }
 
-std::string JsonString(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
+bool NeedsEscape(char c) { return c == '"' || c == '\\' || static_cast<unsigned char>(c) < 0x20; }
+
+// Whether any of the 8 bytes of w needs escaping (< 0x20, '"' or '\\').
+bool WordNeedsEscape(std::uint64_t w) {
+  constexpr std::uint64_t kOnes = 0x0101010101010101ULL, kHigh = 0x8080808080808080ULL;
+  auto has_zero = [](std::uint64_t v) { return ((v - kOnes) & ~v & kHigh) != 0; };
+  bool below_space = ((w - kOnes * 0x20) & ~w & kHigh) != 0;
+  return below_space || has_zero(w ^ (kOnes * '"')) || has_zero(w ^ (kOnes * '\\'));
+}
+
+void AppendJson(std::string& out, std::string_view s) {
+  out.reserve(out.size() + s.size() + 2);
+  out += '"';
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    while (i + 8 <= s.size()) {  // skip clean words (the common case) 8 bytes at a time
+      std::uint64_t w;
+      std::memcpy(&w, s.data() + i, 8);
+      if (WordNeedsEscape(w)) break;
+      i += 8;
+    }
+    if (i >= s.size()) break;
+    char c = s[i];
+    if (!NeedsEscape(c)) continue;
+    out.append(s.substr(start, i - start));
+    start = i + 1;
     switch (c) {
       case '"': out += "\\\""; break;
       case '\\': out += "\\\\"; break;
       case '\n': out += "\\n"; break;
       case '\t': out += "\\t"; break;
       case '\r': out += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
-        } else {
-          out += c;
-        }
+      default: {
+        char buf[8] = {'\\', 'u', '0', '0', 0, 0, 0, 0};
+        const char* digits = "0123456789abcdef";
+        auto u = static_cast<unsigned char>(c);
+        buf[4] = digits[u >> 4];
+        buf[5] = digits[u & 0xf];
+        out.append(buf, 6);
+      }
     }
   }
-  return out + "\"";
+  out.append(s.substr(start));
+  out += '"';
 }
 
-std::string CString(std::string_view s) { return JsonString(s); }  // same escapes are valid C++
-
 // Each line of text prefixed by `indent` "// ".
-std::string Comment(std::string_view text, std::string_view indent) {
-  std::string out;
+void AppendComment(std::string& out, std::string_view text, std::string_view indent) {
   std::size_t start = 0;
   while (start <= text.size()) {
     std::size_t end = text.find('\n', start);
     if (end == std::string_view::npos) end = text.size();
     std::string_view line = text.substr(start, end - start);
-    out += fmt::format("{}//{}{}\n", indent, line.empty() ? "" : " ", line);
+    out += indent;
+    out += "//";
+    if (!line.empty()) out += ' ';
+    out += line;
+    out += '\n';
     start = end + 1;
   }
-  return out;
 }
+
+// Appends to a string through a raw cursor: Reserve(n) once per line, then
+// unchecked writes. The string is grown ahead and cut to size by Finish.
+class Writer {
+ public:
+  explicit Writer(std::string& s) : s_(s), p_(s.data() + s.size()), end_(p_) {}
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+  ~Writer() { Finish(); }
+
+  void Reserve(std::size_t n) {
+    if (static_cast<std::size_t>(end_ - p_) >= n) return;
+    // In steps of 16 KiB within the capacity (each page is zeroed just before
+    // it is written), doubling past it.
+    std::size_t pos = static_cast<std::size_t>(p_ - s_.data());
+    std::size_t capacity = s_.capacity();
+    std::size_t target = pos + n <= capacity ? std::min(capacity, pos + std::max<std::size_t>(n, 16384))
+                                             : std::max(pos + n, 2 * capacity);
+    s_.resize(target);
+    p_ = s_.data() + pos;
+    end_ = s_.data() + s_.size();
+  }
+  void Put(std::string_view v) {
+    std::memcpy(p_, v.data(), v.size());
+    p_ += v.size();
+  }
+  void Put(char c) { *p_++ = c; }
+  void Int(std::uint64_t v) { p_ = std::to_chars(p_, end_, v).ptr; }
+  void Finish() {
+    if (s_.data() + s_.size() != p_) s_.resize(static_cast<std::size_t>(p_ - s_.data()));
+    end_ = p_;
+  }
+
+ private:
+  std::string& s_;
+  char* p_;
+  char* end_;
+};
 
 class Printer {
  public:
-  Printer(const KernelSpec& spec, bool tmpl) : spec_(spec), tmpl_(tmpl) {}
-
-  std::string OperandText(const Operand& o, bool first) const {
-    switch (o.kind) {
-      case Operand::Kind::kTemporary:
-        return fmt::format("t{}", o.index);
-      case Operand::Kind::kInput:
-        return fmt::format("{}[{}]", spec_.arguments[static_cast<std::size_t>(o.index)].name, o.element);
-      case Operand::Kind::kConstant:
-        if (tmpl_) return fmt::format("Scalar({})", FormatDouble(o.value));
-        if (o.value < 0 && !first) return fmt::format("({})", FormatDouble(o.value));
-        return FormatDouble(o.value);
+  Printer(const KernelSpec& spec, const CompactProgram& program, bool tmpl)
+      : spec_(spec), program_(program), tmpl_(tmpl) {
+    constant_text_.reserve(program.constants.size());
+    for (double v : program.constants) {
+      constant_text_.push_back(FormatDouble(v));
+      max_operand_ = std::max(max_operand_, constant_text_.back().size() + 10);
     }
-    return {};
+    for (const KernelArgument& arg : spec.arguments) max_operand_ = std::max(max_operand_, arg.name.size() + 12);
   }
 
-  std::string InstructionText(const Instruction& in) const {
-    auto a = [&](int i, bool first = false) { return OperandText(in.operands[static_cast<std::size_t>(i)], first); };
-    std::string fn = tmpl_ ? "" : "std::";
-    std::string one = tmpl_ ? "Scalar(1)" : "1.0";
-    std::string zero = tmpl_ ? "Scalar(0)" : "0.0";
-    switch (in.op) {
-      case OpCode::kAdd: return a(0, true) + " + " + a(1);
-      case OpCode::kSub: return a(0, true) + " - " + a(1);
-      case OpCode::kMul: return a(0, true) + " * " + a(1);
-      case OpCode::kDiv: return a(0, true) + " / " + a(1);
-      case OpCode::kNeg: return "-" + a(0);
-      case OpCode::kSin: return fn + "sin(" + a(0, true) + ")";
-      case OpCode::kCos: return fn + "cos(" + a(0, true) + ")";
-      case OpCode::kSqrt: return fn + "sqrt(" + a(0, true) + ")";
-      case OpCode::kAbs: return fn + "abs(" + a(0, true) + ")";
-      case OpCode::kLess: return "(" + a(0, true) + " < " + a(1) + ") ? " + one + " : " + zero;
-      case OpCode::kSelect: return "(" + a(0, true) + " != " + zero + ") ? " + a(1, true) + " : " + a(2, true);
+  // Exact lengths of what Operand and Instruction write (for reserving).
+  std::size_t OperandLength(Code o, bool first) const {
+    switch (CodeKind(o)) {
+      case 0:
+        return 1 + Digits(CodeIndex(o));
+      case 1: {
+        const InputElement& in = program_.inputs[CodeIndex(o)];
+        return spec_.arguments[static_cast<std::size_t>(in.argument)].name.size() + 2 +
+               Digits(static_cast<std::uint64_t>(in.element));
+      }
+      default: {
+        std::size_t text = constant_text_[CodeIndex(o)].size();
+        if (tmpl_) return text + 8;
+        return program_.constants[CodeIndex(o)] < 0 && !first ? text + 2 : text;
+      }
     }
-    return {};
+  }
+  std::size_t InstructionLength(const Instr& in) const {
+    const std::size_t call = (tmpl_ ? 0 : 5) + 2;  // "std::" name "(" a ")"
+    const std::size_t one = tmpl_ ? 9 : 3, zero = tmpl_ ? 9 : 3;
+    switch (in.op) {
+      case OpCode::kAdd:
+      case OpCode::kSub:
+      case OpCode::kMul:
+      case OpCode::kDiv:
+        return OperandLength(in.a, true) + 3 + OperandLength(in.b, false);
+      case OpCode::kNeg:
+        return 1 + OperandLength(in.a, false);
+      case OpCode::kSin:
+      case OpCode::kCos:
+      case OpCode::kAbs:
+        return call + 3 + OperandLength(in.a, true);
+      case OpCode::kSqrt:
+        return call + 4 + OperandLength(in.a, true);
+      case OpCode::kLess:  // "(" a " < " b ") ? " one " : " zero
+        return 1 + OperandLength(in.a, true) + 3 + OperandLength(in.b, false) + 4 + one + 3 + zero;
+      case OpCode::kSelect:  // "(" a " != " zero ") ? " b " : " c
+        return 1 + OperandLength(in.a, true) + 4 + zero + 4 + OperandLength(in.b, true) + 3 +
+               OperandLength(in.c, true);
+    }
+    return 0;
+  }
+  static std::size_t Digits(std::uint64_t v) {
+    std::size_t n = 1;
+    for (; v >= 10; v /= 10) ++n;
+    return n;
+  }
+
+  // The longest text of one instruction (three operands and the syntax).
+  std::size_t MaxInstruction() const { return 3 * max_operand_ + 64; }
+  std::size_t MaxOperand() const { return max_operand_; }
+
+  void Operand(Writer& out, Code o, bool first) const {
+    switch (CodeKind(o)) {
+      case 0:
+        out.Put('t');
+        out.Int(CodeIndex(o));
+        return;
+      case 1: {
+        const InputElement& in = program_.inputs[CodeIndex(o)];
+        out.Put(spec_.arguments[static_cast<std::size_t>(in.argument)].name);
+        out.Put('[');
+        out.Int(static_cast<std::uint64_t>(in.element));
+        out.Put(']');
+        return;
+      }
+      default: {
+        const std::string& text = constant_text_[CodeIndex(o)];
+        if (tmpl_) {
+          out.Put("Scalar(");
+          out.Put(text);
+          out.Put(')');
+        } else if (program_.constants[CodeIndex(o)] < 0 && !first) {
+          out.Put('(');
+          out.Put(text);
+          out.Put(')');
+        } else {
+          out.Put(text);
+        }
+      }
+    }
+  }
+
+  void Instruction(Writer& out, const Instr& in) const {
+    auto binary = [&](std::string_view op) {
+      Operand(out, in.a, true);
+      out.Put(op);
+      Operand(out, in.b, false);
+    };
+    auto call = [&](std::string_view name) {
+      if (!tmpl_) out.Put("std::");
+      out.Put(name);
+      out.Put('(');
+      Operand(out, in.a, true);
+      out.Put(')');
+    };
+    std::string_view one = tmpl_ ? "Scalar(1)" : "1.0";
+    std::string_view zero = tmpl_ ? "Scalar(0)" : "0.0";
+    switch (in.op) {
+      case OpCode::kAdd: binary(" + "); return;
+      case OpCode::kSub: binary(" - "); return;
+      case OpCode::kMul: binary(" * "); return;
+      case OpCode::kDiv: binary(" / "); return;
+      case OpCode::kNeg:
+        out.Put('-');
+        Operand(out, in.a, false);
+        return;
+      case OpCode::kSin: call("sin"); return;
+      case OpCode::kCos: call("cos"); return;
+      case OpCode::kSqrt: call("sqrt"); return;
+      case OpCode::kAbs: call("abs"); return;
+      case OpCode::kLess:
+        out.Put('(');
+        binary(" < ");
+        out.Put(") ? ");
+        out.Put(one);
+        out.Put(" : ");
+        out.Put(zero);
+        return;
+      case OpCode::kSelect:
+        out.Put('(');
+        Operand(out, in.a, true);
+        out.Put(" != ");
+        out.Put(zero);
+        out.Put(") ? ");
+        Operand(out, in.b, true);
+        out.Put(" : ");
+        Operand(out, in.c, true);
+        return;
+    }
   }
 
  private:
   const KernelSpec& spec_;
+  const CompactProgram& program_;
   bool tmpl_;
+  std::vector<std::string> constant_text_;
+  std::size_t max_operand_ = 24;  // "t" and 20 digits, with room
 };
 
-std::string Banner(const KernelSpec& spec, std::string_view body) {
-  std::string regenerate = spec.regenerate.empty() ? spec.generator : spec.regenerate;
-  return fmt::format("// Generated by {}. Do not edit. Regenerate: {}\n// Digest: fnv1a64:{:016x}\n",
-                     spec.generator, regenerate, Fnv1a64(body));
+// Appends the banner with a placeholder digest; returns where the digest's
+// 16 hex digits are, to be filled by PatchDigest once the body follows.
+std::size_t AppendBanner(std::string& out, const KernelSpec& spec) {
+  const std::string& regenerate = spec.regenerate.empty() ? spec.generator : spec.regenerate;
+  out += "// Generated by ";
+  out += spec.generator;
+  out += ". Do not edit. Regenerate: ";
+  out += regenerate;
+  out += "\n// Digest: fnv1a64:";
+  std::size_t at = out.size();
+  out.append(16, '0');
+  out += '\n';
+  return at;
 }
 
-std::string Signature(const KernelSpec& spec, std::string_view scalar) {
-  std::string params;
-  for (const KernelArgument& arg : spec.arguments) params += fmt::format("const {}* {}, ", scalar, arg.name);
-  return fmt::format("void {}({}{}* out) noexcept", spec.name, params, scalar);
+// Fills the digest of the text after body_begin; returns it.
+std::uint64_t PatchDigest(std::string& out, std::size_t digest_at, std::size_t body_begin) {
+  std::uint64_t h = Fnv1a64(std::string_view(out).substr(body_begin));
+  AppendHex16(out.data() + digest_at, h);
+  return h;
 }
 
-std::string Body(const KernelSpec& spec, const Program& program, bool tmpl, std::string_view indent) {
-  Printer printer(spec, tmpl);
-  std::string scalar = tmpl ? "Scalar" : "double";
-  std::string out;
+void AppendSignature(std::string& out, const KernelSpec& spec, std::string_view scalar) {
+  out += "void ";
+  out += spec.name;
+  out += '(';
+  for (const KernelArgument& arg : spec.arguments) {
+    out += "const ";
+    out += scalar;
+    out += "* ";
+    out += arg.name;
+    out += ", ";
+  }
+  out += scalar;
+  out += "* out) noexcept";
+}
+
+// The length of the instruction and output lines AppendBody writes (exact;
+// the few other lines are bounded by the slack callers add).
+std::size_t BodyLength(const KernelSpec& spec, const CompactProgram& program, bool tmpl, std::string_view indent) {
+  Printer printer(spec, program, tmpl);
+  const std::size_t prefix = indent.size() + 14 + 3 + 2;  // "const double t" (or Scalar) " = " ";\n"
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < program.instructions.size(); ++i) {
+    n += prefix + Printer::Digits(i) + printer.InstructionLength(program.instructions[i]);
+  }
+  for (std::size_t i = 0; i < program.outputs.size(); ++i) {
+    n += indent.size() + 10 + Printer::Digits(i) + printer.OperandLength(program.outputs[i], true);  // "out[" i "] = " ";\n"
+  }
+  return n;
+}
+
+void AppendBody(std::string& text, const KernelSpec& spec, const CompactProgram& program, bool tmpl,
+                std::string_view indent) {
+  Printer printer(spec, program, tmpl);
+  std::string_view scalar = tmpl ? "Scalar" : "double";
+  Writer out(text);
   if (tmpl) {
     bool uses[4] = {false, false, false, false};
-    for (const auto& in : program.instructions) {
+    for (const Instr& in : program.instructions) {
       if (in.op == OpCode::kSin) uses[0] = true;
       if (in.op == OpCode::kCos) uses[1] = true;
       if (in.op == OpCode::kSqrt) uses[2] = true;
@@ -609,61 +1039,92 @@ std::string Body(const KernelSpec& spec, const Program& program, bool tmpl, std:
     }
     const char* names[4] = {"sin", "cos", "sqrt", "abs"};
     for (int i = 0; i < 4; ++i) {
-      if (uses[i]) out += fmt::format("{}using std::{};\n", indent, names[i]);
+      if (!uses[i]) continue;
+      out.Reserve(indent.size() + 32);
+      out.Put(indent);
+      out.Put("using std::");
+      out.Put(names[i]);
+      out.Put(";\n");
     }
   }
   std::vector<bool> used(spec.arguments.size(), false);
-  auto mark = [&](const Operand& o) {
-    if (o.kind == Operand::Kind::kInput) used[static_cast<std::size_t>(o.index)] = true;
+  auto mark = [&](Code o) {
+    if (o != kNone && CodeKind(o) == 1) used[static_cast<std::size_t>(program.inputs[CodeIndex(o)].argument)] = true;
   };
-  for (const auto& in : program.instructions) {
-    for (int i = 0; i < OperandCount(in.op); ++i) mark(in.operands[static_cast<std::size_t>(i)]);
+  for (const Instr& in : program.instructions) {
+    mark(in.a);
+    mark(in.b);
+    mark(in.c);
   }
-  for (const auto& o : program.outputs) mark(o);
+  for (Code o : program.outputs) mark(o);
   for (std::size_t a = 0; a < spec.arguments.size(); ++a) {
-    if (!used[a]) out += fmt::format("{}(void){};\n", indent, spec.arguments[a].name);
+    if (used[a]) continue;
+    out.Reserve(indent.size() + spec.arguments[a].name.size() + 16);
+    out.Put(indent);
+    out.Put("(void)");
+    out.Put(spec.arguments[a].name);
+    out.Put(";\n");
   }
-  for (const auto& in : program.instructions) {
-    out += fmt::format("{}const {} t{} = {};\n", indent, scalar, in.result, printer.InstructionText(in));
+  const std::size_t line = indent.size() + printer.MaxInstruction() + 48;
+  for (std::size_t i = 0; i < program.instructions.size(); ++i) {
+    out.Reserve(line);
+    out.Put(indent);
+    out.Put("const ");
+    out.Put(scalar);
+    out.Put(" t");
+    out.Int(i);
+    out.Put(" = ");
+    printer.Instruction(out, program.instructions[i]);
+    out.Put(";\n");
   }
   for (std::size_t i = 0; i < program.outputs.size(); ++i) {
-    out += fmt::format("{}out[{}] = {};\n", indent, i, printer.OperandText(program.outputs[i], true));
+    out.Reserve(indent.size() + printer.MaxOperand() + 48);
+    out.Put(indent);
+    out.Put("out[");
+    out.Int(i);
+    out.Put("] = ");
+    printer.Operand(out, program.outputs[i], true);
+    out.Put(";\n");
   }
-  return out;
 }
 
-std::string Declarations(const KernelSpec& spec, const Program& program) {
-  std::string out;
-  if (!spec.doc.empty()) out += Comment(spec.doc, "");
-  if (!spec.doc.empty()) out += "//\n";
+void AppendDeclarations(std::string& out, const KernelSpec& spec, const CompactProgram& program) {
+  auto it = std::back_inserter(out);
+  if (!spec.doc.empty()) {
+    AppendComment(out, spec.doc, "");
+    out += "//\n";
+  }
   out += "// Arguments (element: name):\n";
   for (const KernelArgument& arg : spec.arguments) {
-    out += fmt::format("//   {}[{}]{}{}\n", arg.name, arg.symbols.size(), arg.doc.empty() ? "" : ": ", arg.doc);
+    fmt::format_to(it, "//   {}[{}]{}{}\n", arg.name, arg.symbols.size(), arg.doc.empty() ? "" : ": ", arg.doc);
     for (std::size_t i = 0; i < arg.symbols.size(); ++i) {
-      out += fmt::format("//     {}[{}]: {}\n", arg.name, i, ElementName(arg, i));
+      fmt::format_to(it, "//     {}[{}]: {}\n", arg.name, i, ElementName(arg, i));
     }
   }
-  out += fmt::format("// Outputs out[{}]:\n", spec.outputs.size());
+  fmt::format_to(it, "// Outputs out[{}]:\n", spec.outputs.size());
   for (std::size_t i = 0; i < spec.outputs.size(); ++i) {
     const KernelOutput& o = spec.outputs[i];
-    out += fmt::format("//   out[{}] {}{}{}\n", i, o.name, o.doc.empty() ? "" : ": ", o.doc);
+    fmt::format_to(it, "//   out[{}] {}{}{}\n", i, o.name, o.doc.empty() ? "" : ": ", o.doc);
   }
-  out += fmt::format(
-      "// Cost: {} arithmetic operations ({} add, {} sub, {} mul, {} div, {} neg), {} sin, {} cos, {} sqrt, {} abs, "
-      "{} compare, {} select; {} temporaries.\n",
-      program.ops.total_arithmetic(), program.ops.add, program.ops.sub, program.ops.mul, program.ops.div,
-      program.ops.neg, program.ops.sin, program.ops.cos, program.ops.sqrt, program.ops.abs, program.ops.compare,
-      program.ops.select, program.temporaries);
+  const OpCounts& c = program.ops;
+  fmt::format_to(it,
+                 "// Cost: {} arithmetic operations ({} add, {} sub, {} mul, {} div, {} neg), {} sin, {} cos, {} sqrt, "
+                 "{} abs, {} compare, {} select; {} temporaries.\n",
+                 c.total_arithmetic(), c.add, c.sub, c.mul, c.div, c.neg, c.sin, c.cos, c.sqrt, c.abs, c.compare,
+                 c.select, program.instructions.size());
   out += "// Unchecked and noexcept: every pointer must hold its Dims size; no allocation.\n";
-  out += fmt::format("struct {}Dims {{\n", spec.name);
+  fmt::format_to(it, "struct {}Dims {{\n", spec.name);
   for (const KernelArgument& arg : spec.arguments) {
-    out += fmt::format("  static constexpr int k{} = {};\n", UpperCamel(arg.name), arg.symbols.size());
+    fmt::format_to(it, "  static constexpr int k{} = {};\n", UpperCamel(arg.name), arg.symbols.size());
   }
-  out += fmt::format("  static constexpr int kOut = {};\n}};\n\n", spec.outputs.size());
-  out += fmt::format("inline constexpr const char* k{}OutputNames[] = {{\n", spec.name);
-  for (const KernelOutput& o : spec.outputs) out += fmt::format("    {},\n", CString(o.name));
+  fmt::format_to(it, "  static constexpr int kOut = {};\n}};\n\n", spec.outputs.size());
+  fmt::format_to(it, "inline constexpr const char* k{}OutputNames[] = {{\n", spec.name);
+  for (const KernelOutput& o : spec.outputs) {
+    out += "    ";
+    AppendJson(out, o.name);  // the same escapes are valid C++
+    out += ",\n";
+  }
   out += "};\n\n";
-  return out;
 }
 
 std::vector<std::string> NamespaceParts(std::string_view ns) {
@@ -675,6 +1136,38 @@ std::vector<std::string> NamespaceParts(std::string_view ns) {
     if (pos == std::string_view::npos) return parts;
     start = pos + 2;
   }
+}
+
+CompactProgram ScheduleCompact(const KernelSpec& spec) {
+  Inputs inputs = ValidateInputs(spec);
+  std::vector<Expr> roots;
+  roots.reserve(spec.outputs.size());
+  for (const KernelOutput& o : spec.outputs) roots.push_back(o.value);
+  Lowering lowering(spec, std::move(inputs), roots);
+  std::vector<Code> outputs;
+  outputs.reserve(roots.size());
+  for (const Expr& r : roots) outputs.push_back(lowering.Lower(r));
+  return lowering.Finish(outputs);
+}
+
+Operand ToOperand(const CompactProgram& p, Code c) {
+  Operand o;
+  if (c == kNone) return o;
+  switch (CodeKind(c)) {
+    case 0:
+      o.kind = Operand::Kind::kTemporary;
+      o.index = static_cast<int>(CodeIndex(c));
+      break;
+    case 1:
+      o.kind = Operand::Kind::kInput;
+      o.index = p.inputs[CodeIndex(c)].argument;
+      o.element = p.inputs[CodeIndex(c)].element;
+      break;
+    default:
+      o.kind = Operand::Kind::kConstant;
+      o.value = p.constants[CodeIndex(c)];
+  }
+  return o;
 }
 
 }  // namespace
@@ -721,51 +1214,18 @@ int OperandCount(OpCode op) {
 }
 
 Program Schedule(const KernelSpec& spec) {
-  auto inputs = ValidateAndMapInputs(spec);
-  std::vector<Expr> roots;
-  for (const KernelOutput& o : spec.outputs) roots.push_back(o.value);
-  Lowering lowering(spec, inputs, roots);
-  std::vector<Operand> outputs;
-  for (const Expr& r : roots) outputs.push_back(lowering.Lower(r));
-
-  // Dead-code removal (values lowered but only used through their magnitude
-  // or a fused division), then renumbering in program order.
-  auto& all = lowering.instructions();
-  std::vector<char> live(all.size(), 0);
-  auto mark = [&](const Operand& o) {
-    if (o.kind == Operand::Kind::kTemporary) live[static_cast<std::size_t>(o.index)] = 1;
-  };
-  for (const Operand& o : outputs) mark(o);
-  for (std::size_t i = all.size(); i-- > 0;) {
-    if (!live[i]) continue;
-    for (int k = 0; k < OperandCount(all[i].op); ++k) mark(all[i].operands[static_cast<std::size_t>(k)]);
-  }
-  std::vector<int> renumber(all.size(), -1);
+  CompactProgram p = ScheduleCompact(spec);
   Program program;
-  program.instructions.reserve(all.size());
-  for (const KernelArgument& arg : spec.arguments) program.argument_sizes.push_back(static_cast<int>(arg.symbols.size()));
-  auto remap = [&](Operand o) {
-    if (o.kind == Operand::Kind::kTemporary) o.index = renumber[static_cast<std::size_t>(o.index)];
-    return o;
-  };
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    if (!live[i]) continue;
-    Instruction in = all[i];
-    for (int k = 0; k < OperandCount(in.op); ++k) {
-      in.operands[static_cast<std::size_t>(k)] = remap(in.operands[static_cast<std::size_t>(k)]);
-    }
-    for (int k = OperandCount(in.op); k < 3; ++k) in.operands[static_cast<std::size_t>(k)] = Operand{};
-    in.result = static_cast<int>(program.instructions.size());
-    renumber[i] = in.result;
-    if (auto d = lowering.divisions().find(static_cast<int>(i)); d != lowering.divisions().end()) {
-      Division division = d->second;
-      division.instruction = in.result;
-      program.divisions.push_back(std::move(division));
-    }
-    CountOp(in.op, program.ops);
-    program.instructions.push_back(in);
+  program.instructions.reserve(p.instructions.size());
+  for (std::size_t i = 0; i < p.instructions.size(); ++i) {
+    const Instr& in = p.instructions[i];
+    program.instructions.push_back(
+        {in.op, {ToOperand(p, in.a), ToOperand(p, in.b), ToOperand(p, in.c)}, static_cast<int>(i)});
   }
-  for (const Operand& o : outputs) program.outputs.push_back(remap(o));
+  for (Code o : p.outputs) program.outputs.push_back(ToOperand(p, o));
+  for (const KernelArgument& arg : spec.arguments) program.argument_sizes.push_back(static_cast<int>(arg.symbols.size()));
+  program.divisions = std::move(p.divisions);
+  program.ops = p.ops;
   program.temporaries = static_cast<int>(program.instructions.size());
   return program;
 }
@@ -816,29 +1276,44 @@ std::vector<double> Interpret(const Program& program, std::span<const std::vecto
 }
 
 EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
-  Program program = Schedule(spec);
+  CompactProgram program = ScheduleCompact(spec);
 
-  // Audit every division before printing anything.
+  // Audit every division before printing anything. One printer serves every
+  // denominator, so their shared sub-expressions are printed once, and each
+  // distinct text is made and kept once (texts of large DAGs are 8 KiB).
+  detail::TextPrinter printer;
+  std::vector<std::string> texts;
+  std::unordered_map<Expr, std::size_t> text_of;
+  auto text = [&](Expr e) {
+    auto [it, fresh] = text_of.try_emplace(e, texts.size());
+    if (fresh) texts.push_back(printer.Text(e));
+    return it->second;
+  };
   struct Audit {
-    std::string factor;
+    std::size_t factor;  // in texts
     const DivisionReason* reason;
   };
   std::vector<std::vector<Audit>> audits;
+  std::vector<std::size_t> denominator_text;
+  audits.reserve(program.divisions.size());
+  denominator_text.reserve(program.divisions.size());
   for (const Division& d : program.divisions) {
     std::vector<Audit> a;
+    denominator_text.push_back(text(d.denominator));
     if (auto it = spec.denominators.find(d.denominator); it != spec.denominators.end()) {
-      a.push_back({d.denominator.ToString(), &it->second});
+      a.push_back({denominator_text.back(), &it->second});
     } else {
       for (const Expr& f : d.factors) {
         if (f.is_constant()) continue;
         auto jt = spec.denominators.find(f);
         if (jt == spec.denominators.end()) {
+          const std::size_t factor = text(f);
           throw std::invalid_argument(fmt::format(
               "Emit({}): division by '{}' is not audited: KernelSpec::denominators has no entry for '{}' "
               "(hint: add a DivisionReason saying why it cannot vanish, or guard it with select)",
-              spec.name, d.denominator.ToString(), f.ToString()));
+              spec.name, texts[denominator_text.back()], texts[factor]));
         }
-        a.push_back({f.ToString(), &jt->second});
+        a.push_back({text(f), &jt->second});
       }
     }
     audits.push_back(std::move(a));
@@ -846,83 +1321,164 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
 
   EmittedKernel k;
   k.ops = program.ops;
-  k.temporaries = program.temporaries;
+  k.temporaries = static_cast<int>(program.instructions.size());
   std::string file = SnakeCase(spec.name);
   k.header_name = file + ".h";
   k.source_name = options.header_only_template ? "" : file + ".cc";
   auto parts = NamespaceParts(spec.ns);
   std::string open, close;
-  for (const auto& p : parts) open += fmt::format("namespace {} {{\n", p);
-  for (std::size_t i = parts.size(); i-- > 0;) close += fmt::format("}}  // namespace {}\n", parts[i]);
+  for (const auto& p : parts) open += "namespace " + p + " {\n";
+  for (std::size_t i = parts.size(); i-- > 0;) close += "}  // namespace " + parts[i] + "\n";
 
-  std::string header_body = "#pragma once\n\n";
-  if (options.header_only_template) header_body += "#include <cmath>\n\n";
-  header_body += open + "\n" + Declarations(spec, program);
-  if (options.header_only_template) {
-    header_body += "template <typename Scalar>\ninline " + Signature(spec, "Scalar") + " {\n" +
-                   Body(spec, program, true, "  ") + "}\n";
-  } else {
-    header_body += Signature(spec, "double") + ";\n";
+  // Each file is reserved once at (nearly) its final size, so the text is
+  // written in place: no regrowth copies, no banner + body concatenation, and
+  // no more memory touched than the text needs.
+  std::size_t fixed = 2048 + spec.doc.size() + 2 * spec.name.size() + 2 * spec.ns.size() + spec.generator.size() +
+                      spec.regenerate.size() + options.include_prefix.size();
+  for (const KernelArgument& arg : spec.arguments) {
+    fixed += 96 + 3 * arg.name.size() + arg.doc.size() + 16 * arg.symbols.size();
+    for (std::size_t i = 0; i < arg.symbols.size(); ++i) fixed += ElementName(arg, i).size();
   }
-  header_body += "\n" + close;
-  k.header = Banner(spec, header_body) + header_body;
+  for (const KernelOutput& o : spec.outputs) fixed += 32 + 2 * o.name.size() + o.doc.size();
+  std::string& header = k.header;
+  header.reserve(fixed + (options.header_only_template ? BodyLength(spec, program, true, "  ") : 0));
+  std::size_t header_digest_at = AppendBanner(header, spec);
+  const std::size_t header_begin = header.size();
+  header += "#pragma once\n\n";
+  if (options.header_only_template) header += "#include <cmath>\n\n";
+  header += open;
+  header += '\n';
+  AppendDeclarations(header, spec, program);
+  if (options.header_only_template) {
+    header += "template <typename Scalar>\ninline ";
+    AppendSignature(header, spec, "Scalar");
+    header += " {\n";
+    AppendBody(header, spec, program, true, "  ");
+    header += "}\n";
+  } else {
+    AppendSignature(header, spec, "double");
+    header += ";\n";
+  }
+  header += '\n';
+  header += close;
+  const std::uint64_t header_digest = PatchDigest(header, header_digest_at, header_begin);
 
-  std::string source_digest;
+  char source_digest[16];
   if (!options.header_only_template) {
-    std::string body = fmt::format("#include \"{}{}\"\n\n#include <cmath>\n\n", options.include_prefix, k.header_name);
-    body += open + "\n" + Signature(spec, "double") + " {\n" + Body(spec, program, false, "  ") + "}\n\n" + close;
-    k.source = Banner(spec, body) + body;
-    source_digest = fmt::format("{:016x}", Fnv1a64(body));
+    std::string& source = k.source;
+    source.reserve(2048 + 2 * spec.name.size() + 2 * spec.ns.size() + spec.generator.size() + spec.regenerate.size() +
+                   options.include_prefix.size() + 32 * spec.arguments.size() + BodyLength(spec, program, false, "  "));
+    std::size_t digest_at = AppendBanner(source, spec);
+    const std::size_t begin = source.size();
+    source += "#include \"";
+    source += options.include_prefix;
+    source += k.header_name;
+    source += "\"\n\n#include <cmath>\n\n";
+    source += open;
+    source += '\n';
+    AppendSignature(source, spec, "double");
+    source += " {\n";
+    AppendBody(source, spec, program, false, "  ");
+    source += "}\n\n";
+    source += close;
+    AppendHex16(source_digest, PatchDigest(source, digest_at, begin));
   }
 
   // Manifest: fixed key order, two-space indentation.
-  std::string m = "{\n";
-  m += fmt::format("  \"kernel\": {},\n", JsonString(spec.name));
-  m += fmt::format("  \"namespace\": {},\n", JsonString(spec.ns));
-  m += fmt::format("  \"generator\": {},\n", JsonString(spec.generator));
-  m += fmt::format("  \"header\": {},\n", JsonString(k.header_name));
-  m += fmt::format("  \"source\": {},\n", JsonString(k.source_name));
-  m += fmt::format("  \"digest\": {{\"header\": \"{:016x}\", \"source\": {}}},\n", Fnv1a64(header_body),
-                   JsonString(source_digest));
+  std::string& m = k.manifest_json;
+  // Reserved from an upper estimate (JSON escapes aside): regrowth would copy
+  // and touch twice the memory.
+  std::size_t manifest_estimate = 4096 + spec.doc.size();
+  for (const KernelArgument& arg : spec.arguments) {
+    manifest_estimate += 64 + arg.name.size() + arg.doc.size() + 24 * arg.symbols.size();
+    for (const std::string& e : arg.element_names) manifest_estimate += e.size();
+  }
+  for (const KernelOutput& o : spec.outputs) manifest_estimate += 64 + o.name.size() + o.doc.size();
+  for (std::size_t i = 0; i < audits.size(); ++i) {
+    manifest_estimate += 96 + texts[denominator_text[i]].size();
+    for (const Audit& a : audits[i]) manifest_estimate += 64 + texts[a.factor].size() + a.reason->text.size();
+  }
+  m.reserve(manifest_estimate + manifest_estimate / 4);
+  auto it = std::back_inserter(m);
+  m += "{\n  \"kernel\": ";
+  AppendJson(m, spec.name);
+  m += ",\n  \"namespace\": ";
+  AppendJson(m, spec.ns);
+  m += ",\n  \"generator\": ";
+  AppendJson(m, spec.generator);
+  m += ",\n  \"header\": ";
+  AppendJson(m, k.header_name);
+  m += ",\n  \"source\": ";
+  AppendJson(m, k.source_name);
+  m += ",\n  \"digest\": {\"header\": \"";
+  char hex[16];
+  AppendHex16(hex, header_digest);
+  m.append(hex, 16);
+  m += "\", \"source\": ";
+  AppendJson(m, options.header_only_template ? std::string_view() : std::string_view(source_digest, 16));
+  m += "},\n";
   m += "  \"arguments\": [";
   for (std::size_t a = 0; a < spec.arguments.size(); ++a) {
     const KernelArgument& arg = spec.arguments[a];
     m += a ? ",\n    " : "\n    ";
-    m += fmt::format("{{\"name\": {}, \"size\": {}, \"doc\": {}, \"elements\": [", JsonString(arg.name),
-                     arg.symbols.size(), JsonString(arg.doc));
-    for (std::size_t i = 0; i < arg.symbols.size(); ++i) m += (i ? ", " : "") + JsonString(ElementName(arg, i));
+    m += "{\"name\": ";
+    AppendJson(m, arg.name);
+    m += ", \"size\": ";
+    AppendInt(m, static_cast<long long>(arg.symbols.size()));
+    m += ", \"doc\": ";
+    AppendJson(m, arg.doc);
+    m += ", \"elements\": [";
+    for (std::size_t i = 0; i < arg.symbols.size(); ++i) {
+      if (i) m += ", ";
+      AppendJson(m, ElementName(arg, i));
+    }
     m += "]}";
   }
   m += spec.arguments.empty() ? "],\n" : "\n  ],\n";
   m += "  \"outputs\": [";
   for (std::size_t i = 0; i < spec.outputs.size(); ++i) {
     m += i ? ",\n    " : "\n    ";
-    m += fmt::format("{{\"index\": {}, \"name\": {}, \"doc\": {}}}", i, JsonString(spec.outputs[i].name),
-                     JsonString(spec.outputs[i].doc));
+    m += "{\"index\": ";
+    AppendInt(m, static_cast<long long>(i));
+    m += ", \"name\": ";
+    AppendJson(m, spec.outputs[i].name);
+    m += ", \"doc\": ";
+    AppendJson(m, spec.outputs[i].doc);
+    m += '}';
   }
   m += "\n  ],\n";
   const OpCounts& c = program.ops;
-  m += fmt::format(
-      "  \"ops\": {{\"add\": {}, \"sub\": {}, \"mul\": {}, \"div\": {}, \"neg\": {}, \"sin\": {}, \"cos\": {}, "
-      "\"sqrt\": {}, \"abs\": {}, \"compare\": {}, \"select\": {}, \"total_arithmetic\": {}}},\n",
-      c.add, c.sub, c.mul, c.div, c.neg, c.sin, c.cos, c.sqrt, c.abs, c.compare, c.select, c.total_arithmetic());
-  m += fmt::format("  \"temporaries\": {},\n", program.temporaries);
-  m += "  \"divisions\": [";
+  fmt::format_to(it,
+                 "  \"ops\": {{\"add\": {}, \"sub\": {}, \"mul\": {}, \"div\": {}, \"neg\": {}, \"sin\": {}, "
+                 "\"cos\": {}, \"sqrt\": {}, \"abs\": {}, \"compare\": {}, \"select\": {}, \"total_arithmetic\": {}}},\n",
+                 c.add, c.sub, c.mul, c.div, c.neg, c.sin, c.cos, c.sqrt, c.abs, c.compare, c.select,
+                 c.total_arithmetic());
+  m += "  \"temporaries\": ";
+  AppendInt(m, static_cast<long long>(program.instructions.size()));
+  m += ",\n  \"divisions\": [";
   for (std::size_t i = 0; i < program.divisions.size(); ++i) {
     const Division& d = program.divisions[i];
     m += i ? ",\n    " : "\n    ";
-    m += fmt::format("{{\"temporary\": \"t{}\", \"denominator\": {}, \"reasons\": [", d.instruction,
-                     JsonString(d.denominator.ToString()));
+    m += "{\"temporary\": \"t";
+    AppendInt(m, d.instruction);
+    m += "\", \"denominator\": ";
+    AppendJson(m, texts[denominator_text[i]]);
+    m += ", \"reasons\": [";
     for (std::size_t j = 0; j < audits[i].size(); ++j) {
       const Audit& a = audits[i][j];
-      m += fmt::format("{}{{\"factor\": {}, \"kind\": \"{}\", \"text\": {}}}", j ? ", " : "", JsonString(a.factor),
-                       DivisionReasonName(a.reason->kind), JsonString(a.reason->text));
+      if (j) m += ", ";
+      m += "{\"factor\": ";
+      AppendJson(m, texts[a.factor]);
+      m += ", \"kind\": \"";
+      m += DivisionReasonName(a.reason->kind);
+      m += "\", \"text\": ";
+      AppendJson(m, a.reason->text);
+      m += '}';
     }
     m += "]}";
   }
   m += program.divisions.empty() ? "]\n" : "\n  ]\n";
   m += "}\n";
-  k.manifest_json = std::move(m);
   return k;
 }
 

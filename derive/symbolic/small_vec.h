@@ -24,12 +24,18 @@ class SmallVec {
   }
 
   void push_back(const T& value) {
-    if (size_ == capacity_) Grow();
+    if (size_ == capacity_) Grow(2 * capacity_);
     ::new (static_cast<void*>(data_ + size_)) T(value);
     ++size_;
   }
   void append(std::span<const T> values) {
-    for (const T& v : values) push_back(v);
+    if (values.empty()) return;
+    reserve(size_ + values.size());
+    std::memcpy(static_cast<void*>(data_ + size_), static_cast<const void*>(values.data()), values.size() * sizeof(T));
+    size_ += values.size();
+  }
+  void reserve(std::size_t n) {
+    if (n > capacity_) Grow(n);
   }
   void clear() { size_ = 0; }
   void pop_back() { --size_; }
@@ -37,6 +43,7 @@ class SmallVec {
   bool empty() const { return size_ == 0; }
   T* begin() { return data_; }
   T* end() { return data_ + size_; }
+  T* data() { return data_; }
   const T* begin() const { return data_; }
   const T* end() const { return data_ + size_; }
   T& operator[](std::size_t i) { return data_[i]; }
@@ -46,8 +53,7 @@ class SmallVec {
 
  private:
   T* Inline() { return std::launder(reinterpret_cast<T*>(buffer_)); }
-  void Grow() {
-    std::size_t capacity = capacity_ * 2;
+  void Grow(std::size_t capacity) {
     T* data = static_cast<T*>(::operator new(capacity * sizeof(T)));
     std::memcpy(static_cast<void*>(data), static_cast<const void*>(data_), size_ * sizeof(T));
     if (data_ != Inline()) ::operator delete(data_);

@@ -21,6 +21,12 @@
 // ten orders of magnitude. The comparisons of less/select are assumed not to
 // flip under rounding.
 //
+// Structural fast path: a sum is first tried with numeric coefficients
+// distributed over nested sums (c*(a + b) -> c*a + c*b) and like terms
+// collected in exact rational arithmetic (at most 4096 expanded terms); if all
+// cancel it is exactly zero and no sample is drawn (samples_used = 0).
+// Otherwise, or for anything else, the sampling decides.
+//
 // Sampling: each symbol (in name order) uniform in its range; the default range
 // is [-2, 2] with values |x| < 1e-3 redrawn (away from poles of 1/x). A point
 // where the value or bound is not finite is redrawn, up to 4 * samples + 16
