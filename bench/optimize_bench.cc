@@ -71,7 +71,7 @@ void Run(benchmark::State& state, const Case& c) {
   solver.ipopt.hessian = c.hessian;
   SwaySolution s;
   for (auto _ : state) {
-    s = SolveSway(plan, problem, solver, 5, c.working_set);
+    s = SolveSway(plan, problem, solver, 5, c.working_set, /*history=*/false);
     benchmark::ClobberMemory();  // not DoNotOptimize(double&): its "+r" constraint garbles doubles in benchmark 1.7
   }
   state.counters["samples"] = static_cast<double>(plan.t.size());

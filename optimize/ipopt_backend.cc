@@ -14,8 +14,12 @@
 #pragma GCC diagnostic ignored "-Wpedantic"
 #pragma GCC diagnostic ignored "-Wdeprecated-copy"
 #include "IpIpoptApplication.hpp"
+#include "IpIpoptCalculatedQuantities.hpp"
+#include "IpIpoptData.hpp"
+#include "IpOrigIpoptNLP.hpp"
 #include "IpSolveStatistics.hpp"
 #include "IpTNLP.hpp"
+#include "IpTNLPAdapter.hpp"
 #pragma GCC diagnostic pop
 
 namespace bipedgen::optimize {
@@ -140,7 +144,25 @@ class TnlpAdapter final : public Ipopt::TNLP {
     f_ = f;
   }
 
+  // The accepted iterate, in the problem's own variables. Ipopt 3.11 has no
+  // TNLP::get_curr_iterate: its TNLPAdapter maps the internal vector back
+  // (ResortX). In the restoration phase the NLP is a different one and the
+  // iterate is not a point of this problem: not recorded.
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj_value, Number, Number, Number,
+                             Number, Number, Number, Number, Index, const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override {
+    if (mode != Ipopt::RegularMode || ip_data == nullptr || ip_cq == nullptr) return true;
+    auto* orig = dynamic_cast<Ipopt::OrigIpoptNLP*>(Ipopt::GetRawPtr(ip_cq->GetIpoptNLP()));
+    auto* adapter = orig == nullptr ? nullptr : dynamic_cast<Ipopt::TNLPAdapter*>(Ipopt::GetRawPtr(orig->nlp()));
+    if (adapter == nullptr) return true;
+    Iterate it{.index = iter, .objective = obj_value, .x = std::vector<double>(n_)};
+    adapter->ResortX(*ip_data->curr()->x(), it.x.data());
+    history_.push_back(std::move(it));
+    return true;
+  }
+
   const std::vector<double>& x() const noexcept { return x_; }
+  std::vector<Iterate>& history() noexcept { return history_; }
   double f() const noexcept { return f_; }
   int evaluations() const noexcept { return evaluations_; }
   const std::string& error() const noexcept { return error_; }
@@ -174,6 +196,7 @@ class TnlpAdapter final : public Ipopt::TNLP {
   int n_, m_;
   int evaluations_ = 0;
   std::vector<double> x_, jac_;
+  std::vector<Iterate> history_;
   double f_ = 0.0;
   std::string error_;
 };
@@ -218,6 +241,8 @@ SolveReport SolveWithIpopt(Nlp& nlp, const IpoptSettings& settings) {
   if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics(); Ipopt::IsValid(stats))
     r.iterations = stats->IterationCount();
   r.evaluations = tnlp->evaluations();
+  r.history_unit = HistoryUnit::kIteration;
+  r.history = std::move(tnlp->history());
   r.x = tnlp->x();
   if (r.x.empty()) {  // Ipopt stopped before finalize_solution: report the start
     r.x.resize(nlp.num_variables());

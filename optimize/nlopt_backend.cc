@@ -26,6 +26,7 @@ struct Context {
   std::vector<double> g, jac;
   std::string error;
   int evaluations = 0;
+  std::vector<Iterate> history;  // every evaluation of the objective
 };
 
 // An exception must not unwind through NLopt's C frames: stop it instead.
@@ -47,6 +48,7 @@ double ObjectiveCallback(unsigned n, const double* x, double* grad, void* data) 
     const std::span<const double> xs(x, n);
     f = c.nlp->Objective(xs);
     if (grad != nullptr) c.nlp->ObjectiveGradient(xs, {grad, n});
+    c.history.push_back({.index = c.evaluations, .objective = f, .x = {x, x + n}});
   });
   return f;
 }
@@ -177,6 +179,8 @@ SolveReport SolveWithNlopt(Nlp& nlp, const NloptSettings& settings) {
   r.raw_message = nlopt_result_to_string(code);
   if (const char* msg = nlopt_get_errmsg(opt); msg != nullptr && *msg) r.raw_message += std::string(": ") + msg;
   r.evaluations = c.evaluations;
+  r.history_unit = HistoryUnit::kEvaluation;
+  r.history = std::move(c.history);
   nlopt_destroy(opt);
 
   r.x = x;

@@ -18,6 +18,10 @@ std::string_view ToString(SolveStatus s) noexcept {
   return "failed";
 }
 
+std::string_view ToString(HistoryUnit u) noexcept {
+  return u == HistoryUnit::kIteration ? "iteration" : "evaluation";
+}
+
 double ConstraintTolerance(const SolverSettings& s) noexcept {
   return s.backend == Backend::kIpopt ? s.ipopt.constraint_tolerance : s.nlopt.constraint_tolerance;
 }

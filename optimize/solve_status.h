@@ -21,6 +21,23 @@ enum class SolveStatus {
 // "solved", "infeasible", "iteration_limit", "stalled", "failed".
 std::string_view ToString(SolveStatus s) noexcept;
 
+// A point the solver reached, for the progress report.
+struct Iterate {
+  int index = 0;  // the iteration (or evaluation) number, counted on over working-set rounds
+  int round = 1;  // the working-set round (working_set.h); 1 without one
+  double objective = 0.0;
+  std::vector<double> x;
+};
+
+// What SolveReport::history holds one entry per.
+enum class HistoryUnit {
+  kIteration,   // Ipopt: the accepted iterates; the first is the start (iteration 0)
+  kEvaluation,  // NLopt: every objective evaluation (NLopt has no iterations to report)
+};
+
+// "iteration", "evaluation".
+std::string_view ToString(HistoryUnit u) noexcept;
+
 struct SolveReport {
   SolveStatus status = SolveStatus::kFailed;
   std::string solver;     // "ipopt", "nlopt"
@@ -34,6 +51,8 @@ struct SolveReport {
   std::vector<double> x;    // the final point
   double objective = 0.0;
   double max_violation = 0.0;  // MaxViolation at x
+  HistoryUnit history_unit = HistoryUnit::kIteration;
+  std::vector<Iterate> history;  // in the order the solver reached them
 };
 
 enum class Backend { kIpopt, kNlopt };

@@ -11,7 +11,7 @@ namespace bipedgen::optimize {
 namespace {
 
 SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, const SolverSettings& solver,
-                       int worst_count, bool working_set) {
+                       int worst_count, bool working_set, bool history) {
   SwaySolution s;
   SolveReport report;
   if (working_set) {
@@ -24,8 +24,15 @@ SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, cons
   } else {
     report = Solve(problem, solver);
   }
-  s.sway = problem.SwayAt(report.x);
   std::vector<double> margins(plan.t.size());
+  if (history)
+    for (const Iterate& it : report.history) {
+      const runtime::SwayParameters sway = problem.SwayAt(it.x);
+      problem.SampleMargins(it.x, margins);
+      s.history.push_back({it.index, it.round, it.objective, sway.amplitude, sway.phase,
+                           *std::min_element(margins.begin(), margins.end())});
+    }
+  s.sway = problem.SwayAt(report.x);
   problem.SampleMargins(report.x, margins);
   s.margin = *std::min_element(margins.begin(), margins.end());
   s.worst = WorstSamples(plan, margins, worst_count);
@@ -55,7 +62,7 @@ std::vector<WorstSample> WorstSamples(const runtime::GaitPlan& plan, std::span<c
 }
 
 SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& options, const SolverSettings& solver,
-                       int worst_count, bool working_set) {
+                       int worst_count, bool working_set, bool history) {
   if (options.objective == SwayObjective::kMinAmplitude) {
     // Phase one: the largest margin reachable. Below the required margin the
     // problem has no solution (up to local optimality: the max-margin problem
@@ -63,7 +70,7 @@ SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& 
     // infeasibility detection); above it, its optimum is a feasible start.
     SwayProblemOptions first = options;
     first.objective = SwayObjective::kMaxMargin;
-    SwaySolution best = SolveSway(plan, first, solver, worst_count, working_set);
+    SwaySolution best = SolveSway(plan, first, solver, worst_count, working_set, history);
     if (best.report.status != SolveStatus::kSolved) {
       best.feasibility = best.report;
       return best;
@@ -80,13 +87,13 @@ SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& 
     second.start_amplitude = best.sway.amplitude;
     second.start_phase = best.sway.phase;
     SwayProblem problem(plan, second);
-    SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set);
+    SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set, history);
     s.feasibility = best.report;
     return s;
   }
 
   SwayProblem problem(plan, options);
-  SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set);
+  SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set, history);
   if (s.report.status == SolveStatus::kSolved && s.margin < 0.0) {
     s.report.status = SolveStatus::kInfeasible;
     s.report.note = fmt::format(
@@ -98,11 +105,11 @@ SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& 
 
 SwayOptimization OptimizeSway(const runtime::GaitPlan& plan, const SwayOptimizeOptions& options) {
   SwayOptimization r;
-  r.optimum = SolveSway(plan, options.problem, options.solver, options.worst_count, options.working_set);
+  r.optimum = SolveSway(plan, options.problem, options.solver, options.worst_count, options.working_set, options.history);
   if (options.compare_paper_start && options.problem.start_phase != 0.0 && !options.problem.fix_phase) {
     SwayProblemOptions p = options.problem;
     p.start_phase = 0.0;
-    r.from_paper_start = SolveSway(plan, p, options.solver, options.worst_count, options.working_set);
+    r.from_paper_start = SolveSway(plan, p, options.solver, options.worst_count, options.working_set, options.history);
   }
   if (options.compare_paper_phase) {
     SwayProblemOptions p = options.problem;
@@ -110,7 +117,7 @@ SwayOptimization OptimizeSway(const runtime::GaitPlan& plan, const SwayOptimizeO
     p.polygon = SupportPolygon::kLateral;
     p.fix_phase = true;
     p.start_phase = 0.0;
-    r.paper_phase = SolveSway(plan, p, options.solver, options.worst_count, options.working_set);
+    r.paper_phase = SolveSway(plan, p, options.solver, options.worst_count, options.working_set, options.history);
   }
   return r;
 }

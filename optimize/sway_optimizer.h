@@ -23,6 +23,7 @@ struct SwayOptimizeOptions {
   bool compare_paper_start = true;  // also solve from delta = 0 (free), if the start is not 0 already
   bool compare_paper_phase = true;  // also maximise the lateral margin with delta fixed at 0
   int worst_count = 5;              // samples named in the report
+  bool history = true;              // SwaySolution::history (an analysis per iterate)
 };
 
 // A sample where the margin is smallest (a local minimum over time).
@@ -31,6 +32,18 @@ struct WorstSample {
   double t = 0, margin = 0;  // [s], [m]
   bool double_support = false;
   int support = 0;  // 0 left, 1 right
+};
+
+// The solver's progress in the sway's terms: the point of each entry of
+// SolveReport::history, and the smallest margin over the gait there (whatever
+// the solver's own variables claimed; the epigraph margin of an infeasible
+// iterate is not a margin the robot has).
+struct SwayIterate {
+  int index = 0, round = 1;
+  double objective = 0.0;
+  std::vector<double> amplitude;  // [rad]: one, or one per double-support event
+  double phase = 0.0;             // [rad]
+  double margin = 0.0;            // [m]
 };
 
 struct SwaySolution {
@@ -43,6 +56,7 @@ struct SwaySolution {
   // min-amplitude first maximises the margin (is the required one reachable?
   // and a feasible start): that solve's report.
   std::optional<SolveReport> feasibility;
+  std::vector<SwayIterate> history;  // of report (its history_unit)
 };
 
 struct SwayOptimization {
@@ -56,9 +70,10 @@ struct SwayOptimization {
 // when the best reachable margin is below the required one. The solver's raw
 // code and message stay in the report; the note says why. working_set: solve
 // through SolveWithWorkingSet from the problem's CandidateRows, else hand the
-// solver every row.
+// solver every row. history: fill SwaySolution::history.
 SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& problem,
-                       const SolverSettings& solver, int worst_count = 5, bool working_set = true);
+                       const SolverSettings& solver, int worst_count = 5, bool working_set = true,
+                       bool history = true);
 
 // SolveSway with the options, plus the comparisons. Throws InputError for
 // invalid options (SwayProblem's checks).

@@ -50,6 +50,19 @@ ordered_json SolutionJson(const SwaySolution& s) {
                        {"constraints", s.constraints},
                        {"jacobian_nonzeros", s.jacobian_nonzeros}};
   if (s.feasibility) j["feasibility_phase"] = ReportJson(*s.feasibility);
+  // The progress, one entry per iteration (Ipopt) or evaluation (NLopt); the
+  // margin is the gait's smallest at that point, not the solver's variable.
+  const std::string unit(ToString(s.report.history_unit));
+  j["history_unit"] = unit;
+  ordered_json history = ordered_json::array();
+  for (const SwayIterate& h : s.history)
+    history.push_back({{unit, h.index},
+                       {"working_set_round", h.round},
+                       {"objective", h.objective},
+                       {"margin_m", h.margin},
+                       {"amplitude_rad", h.amplitude},
+                       {"phase_rad", h.phase}});
+  j["history"] = history;
   return j;
 }
 

@@ -48,6 +48,23 @@ void RowSubset::JacobianValues(std::span<const double> x, std::span<double> valu
   for (std::size_t i = 0; i < entries_.size(); ++i) values[i] = values_[entries_[i]];
 }
 
+namespace {
+
+// A round's history after the earlier rounds': numbered on from them. A
+// later round starts where the last one ended (Ipopt's iteration 0 of it is
+// the same point, with more rows): that repeat is left out.
+void AppendRound(SolveReport& r, int round, std::vector<Iterate>& history) {
+  const int offset = history.empty() ? 0 : history.back().index;
+  for (Iterate& it : r.history) {
+    if (round > 1 && r.history_unit == HistoryUnit::kIteration && it.index == 0) continue;
+    it.index += offset;
+    it.round = round;
+    history.push_back(std::move(it));
+  }
+}
+
+}  // namespace
+
 SolveReport SolveWithWorkingSet(Nlp& nlp, const SolverSettings& settings, std::span<const int> initial_rows,
                                 WorkingSetReport* info, int max_rounds) {
   const int n = nlp.num_variables(), m = nlp.num_constraints();
@@ -60,6 +77,7 @@ SolveReport SolveWithWorkingSet(Nlp& nlp, const SolverSettings& settings, std::s
   nlp.ConstraintBounds(lo, hi);
 
   SolveReport total;
+  std::vector<Iterate> history;
   int iterations = 0, evaluations = 0, round = 0;
   double seconds = 0;
   bool settled = false;
@@ -67,6 +85,7 @@ SolveReport SolveWithWorkingSet(Nlp& nlp, const SolverSettings& settings, std::s
     ++round;
     RowSubset sub(nlp, rows, x);
     SolveReport r = Solve(sub, settings);
+    AppendRound(r, round, history);
     if (r.iterations >= 0) iterations += r.iterations;
     evaluations += r.evaluations;
     seconds += r.seconds;
@@ -89,6 +108,7 @@ SolveReport SolveWithWorkingSet(Nlp& nlp, const SolverSettings& settings, std::s
   if (total.iterations >= 0) total.iterations = iterations;
   total.evaluations = evaluations;
   total.seconds = seconds;
+  total.history = std::move(history);
   std::string error;
   EvaluateFinal(nlp, total, error);
   if (!error.empty()) {

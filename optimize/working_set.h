@@ -48,7 +48,8 @@ struct WorkingSetReport {
 
 // Solves nlp through RowSubset rounds, starting from initial_rows (any order;
 // duplicates ignored). A row counts as violated beyond ConstraintTolerance.
-// The report sums iterations, evaluations and time over the rounds and gives
+// The report sums iterations, evaluations and time over the rounds, joins
+// their histories (numbered on, each entry with its round), and gives
 // the last round's raw code and message; max_violation and objective are the
 // whole problem's. A round that does not solve ends the loop with its status;
 // max_rounds without settling: kStalled.

@@ -178,16 +178,22 @@ ordered_json SolverRows(const ordered_json& solver) {
 std::vector<Figure> HistoryFigures(const ordered_json& solver) {
   const auto h = solver.find("history");
   if (h == solver.end() || !h->is_array() || h->empty()) return {};
+  // The x axis: what one entry is (bipedgen optimize writes history_unit:
+  // "iteration" for Ipopt, "evaluation" for NLopt, which has no iterations).
+  static constexpr const char* kCounterKeys[] = {"iteration", "evaluation", "iter", "k"};
+  const std::string unit =
+      solver.contains("history_unit") && solver["history_unit"].is_string() ? solver["history_unit"].get<std::string>()
+                                                                            : "iteration";
   std::map<std::string, std::vector<std::pair<double, double>>> lines;
   std::vector<std::string> order;
   for (std::size_t i = 0; i < h->size(); ++i) {
     const ordered_json& e = (*h)[i];
     if (!e.is_object()) continue;
     double it = static_cast<double>(i);
-    for (const char* key : {"iteration", "iter", "k"})
+    for (const char* key : kCounterKeys)
       if (e.contains(key) && e[key].is_number()) it = e[key].get<double>();
     for (const auto& [k, v] : e.items()) {
-      if (k == "iteration" || k == "iter" || k == "k") continue;
+      if (std::find(std::begin(kCounterKeys), std::end(kCounterKeys), k) != std::end(kCounterKeys)) continue;
       const auto add = [&](const std::string& name, double value) {
         if (!lines.count(name)) order.push_back(name);
         lines[name].emplace_back(it, value);
@@ -198,12 +204,12 @@ std::vector<Figure> HistoryFigures(const ordered_json& solver) {
           if (v[a].is_number()) add(v.size() == 1 ? k : fmt::format("{}[{}]", k, a), v[a].get<double>());
     }
   }
-  Figure margin{.id = "opt_margin", .group = "Optimizer", .title = "Optimizer progress: margin per iteration",
-                .kind = "iterations", .x_label = "iteration", .y_label = "value (units as named)"};
-  Figure sway{.id = "opt_sway", .group = "Optimizer", .title = "Optimizer progress: sway parameters per iteration",
-              .kind = "iterations", .x_label = "iteration", .y_label = "[rad]"};
-  Figure other{.id = "opt_other", .group = "Optimizer", .title = "Optimizer progress: other quantities per iteration",
-               .kind = "iterations", .x_label = "iteration", .y_label = "value (units as named)"};
+  Figure margin{.id = "opt_margin", .group = "Optimizer", .title = "Optimizer progress: smallest margin per " + unit,
+                .kind = "iterations", .x_label = unit, .y_label = "value (units as named)"};
+  Figure sway{.id = "opt_sway", .group = "Optimizer", .title = "Optimizer progress: sway parameters per " + unit,
+              .kind = "iterations", .x_label = unit, .y_label = "[rad]"};
+  Figure other{.id = "opt_other", .group = "Optimizer", .title = "Optimizer progress: other quantities per " + unit,
+               .kind = "iterations", .x_label = unit, .y_label = "value (units as named)"};
   static const char* kPalette[8] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
   int n = 0;
   for (const std::string& name : order) {

@@ -208,6 +208,36 @@ TEST(Backends, IterationLimitIsReported) {
   EXPECT_EQ(rn.status, SolveStatus::kIterationLimit) << rn.raw_message;
 }
 
+// The progress record: Ipopt's accepted iterates, from the start to the
+// point it returns; NLopt's every evaluation, as many as it counted.
+TEST(Backends, HistoryRunsFromTheStartToTheResult) {
+  for (const Case& c : Cases()) {
+    EpigraphProblem p;
+    const SolveReport r = Solve(p, c.settings);
+    ASSERT_FALSE(r.history.empty()) << c.name;
+    std::vector<double> x0(3);
+    p.InitialPoint(x0);
+    EXPECT_EQ(r.history.front().x, x0) << c.name;
+    for (std::size_t k = 1; k < r.history.size(); ++k)
+      EXPECT_EQ(r.history[k].index, r.history[k - 1].index + 1) << c.name;
+    for (const Iterate& it : r.history) {
+      EXPECT_EQ(it.round, 1);
+      EXPECT_DOUBLE_EQ(it.objective, p.Objective(it.x)) << c.name << " at " << it.index;
+    }
+    if (c.settings.backend == Backend::kIpopt) {
+      EXPECT_EQ(r.history_unit, HistoryUnit::kIteration);
+      EXPECT_EQ(r.history.front().index, 0);
+      EXPECT_EQ(static_cast<int>(r.history.size()), r.iterations + 1) << c.name;
+      // The last accepted iterate is the solution Ipopt hands back.
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.history.back().x[i], r.x[i], 1e-12) << c.name;
+    } else {
+      EXPECT_EQ(r.history_unit, HistoryUnit::kEvaluation);
+      EXPECT_EQ(static_cast<int>(r.history.size()), r.evaluations) << c.name;
+      EXPECT_EQ(r.history.front().index, 1);
+    }
+  }
+}
+
 TEST(NloptRecheck, ToleranceReachedCountsOnlyWithinTheConstraints) {
   std::string note;
   EXPECT_EQ(ClassifyNloptResult(4 /* NLOPT_XTOL_REACHED */, 0.0, 1e-9, &note), SolveStatus::kSolved);
@@ -228,6 +258,8 @@ TEST(SolveStatus, NamesAreStable) {
   EXPECT_EQ(ToString(SolveStatus::kIterationLimit), "iteration_limit");
   EXPECT_EQ(ToString(SolveStatus::kStalled), "stalled");
   EXPECT_EQ(ToString(SolveStatus::kFailed), "failed");
+  EXPECT_EQ(ToString(HistoryUnit::kIteration), "iteration");
+  EXPECT_EQ(ToString(HistoryUnit::kEvaluation), "evaluation");
 }
 
 }  // namespace

@@ -3,9 +3,11 @@
 // paper's phase, and infeasible problems named as such.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "optimize/sway_optimizer.h"
 #include "tests/optimize/default_gait.h"
@@ -107,6 +109,42 @@ TEST(DefaultGait, TheWorkingSetFindsTheOptimumOfAllRows) {
     EXPECT_GT(ws.working_set_rounds, 0);
     EXPECT_LT(ws.working_set_rows, ws.constraints / 4);
     ExpectSameOptimum(all, ws, 1e-8);
+  }
+}
+
+// The progress record in the sway's terms, over the working-set rounds: it
+// starts at the start, ends at the optimum with the same margin, is numbered
+// on across rounds, and each margin is the gait's at that point (checked
+// against a solve that starts there and may not move).
+TEST(DefaultGait, TheHistoryGoesFromTheStartToTheOptimum) {
+  for (const Backend b : {Backend::kIpopt, Backend::kNlopt}) {
+    const SwayProblemOptions o;
+    const SwaySolution s = SolveSway(DefaultPlan(), o, With(b));
+    ASSERT_EQ(s.report.status, SolveStatus::kSolved) << Describe(s);
+    ASSERT_EQ(s.history.size(), s.report.history.size());
+    ASSERT_GE(s.history.size(), 2u);
+    EXPECT_EQ(s.history.front().amplitude, o.start_amplitude);
+    EXPECT_EQ(s.history.front().phase, o.start_phase);
+    // Ipopt hands back its last iterate up to rounding in the bound
+    // relaxation; NLopt its best point, which its last evaluation reached.
+    EXPECT_NEAR(s.history.back().margin, s.margin, 1e-10);
+    EXPECT_NEAR(s.history.back().amplitude[0], s.sway.amplitude[0], 1e-10);
+    for (std::size_t k = 1; k < s.history.size(); ++k) {
+      EXPECT_GT(s.history[k].index, s.history[k - 1].index);
+      EXPECT_GE(s.history[k].round, s.history[k - 1].round);
+    }
+    EXPECT_EQ(s.history.back().round, s.working_set_rounds);
+    EXPECT_GT(s.history.back().margin, s.history.front().margin);
+
+    const SwayIterate& mid = s.history[s.history.size() / 2];
+    SwayProblemOptions at = o;
+    at.start_amplitude = mid.amplitude;
+    at.start_phase = mid.phase;
+    SwayProblem p(DefaultPlan(), at);
+    std::vector<double> x0(p.num_variables()), margins(DefaultPlan().t.size());
+    p.InitialPoint(x0);
+    p.SampleMargins(x0, margins);
+    EXPECT_EQ(*std::min_element(margins.begin(), margins.end()), mid.margin);
   }
 }
 

@@ -57,7 +57,11 @@ TEST(ReportBrowser, PageRendersPlaysAndPlotsTheCsvNumbers) {
 
   const fs::path dir = TempDir("bipedgen-report-browser");
   const RemoveOnExit cleanup{dir};
-  const ShellResult report = Bipedgen("report -q --amplitude 0.2 --phase 1.5708 --out " + Quote(dir.string()));
+  // What scripts/run does: an optimize run, then its report (with the
+  // optimizer's progress figures from solver.json's history).
+  const ShellResult optimize = Bipedgen("optimize -q --out " + Quote(dir.string()));
+  ASSERT_EQ(optimize.exit_code, 0) << optimize.output;
+  const ShellResult report = Bipedgen("report -q --from " + Quote(dir.string()) + " --out " + Quote(dir.string()));
   ASSERT_EQ(report.exit_code, 0) << report.output;
   const std::string url = "file://" + (dir / "report.html").string() + "#selftest";
 
@@ -90,6 +94,19 @@ TEST(ReportBrowser, PageRendersPlaysAndPlotsTheCsvNumbers) {
   std::set<std::string> ids;
   for (const json& f : v["figures"]) ids.insert(f["id"].get<std::string>());
   for (const std::string& id : ExpectedFigures()) EXPECT_TRUE(ids.count(id)) << "figure " << id << " not rendered";
+  for (const char* id : {"opt_margin", "opt_sway"}) EXPECT_TRUE(ids.count(id)) << "figure " << id << " not rendered";
+  // The progress figure plots solver.json's history: the margin per iteration.
+  const json solver = json::parse(ReadText(dir / "solver.json"));
+  const json page = PageData(ReadText(dir / "report.html"));
+  const json* margins = nullptr;
+  for (const json& f : page["figures"])
+    if (f["id"] == "opt_margin") margins = &f["datasets"][0]["points"];
+  ASSERT_NE(margins, nullptr);
+  ASSERT_EQ(margins->size(), solver["history"].size());
+  for (std::size_t k = 0; k < margins->size(); ++k) {
+    EXPECT_EQ((*margins)[k][0].get<double>(), solver["history"][k]["iteration"].get<double>());
+    EXPECT_EQ((*margins)[k][1].get<double>(), solver["history"][k]["margin_m"].get<double>());
+  }
   const Csv run = ReadCsv(dir / "analysis.csv");
   const Csv unbalanced = ReadCsv(dir / "analysis_unbalanced.csv");
   int compared = 0;
