@@ -26,6 +26,11 @@ void CheckSeriesLength(std::size_t expected, std::size_t got, const std::string&
                     .hint = hint});
 }
 
+// "thL4" for JointIndex(kLeft, kKnee) = 3: MODEL.md's names.
+std::string JointName(int j) {
+  return fmt::format("th{}{}", j < model::kJointsPerLeg ? 'L' : 'R', j % model::kJointsPerLeg + 1);
+}
+
 void CheckPositive(double value, const char* name, const char* hint) {
   if (std::isfinite(value) && value > 0.0) return;
   throw InputError({.what = fmt::format("invalid {}", name),
@@ -81,6 +86,31 @@ JointTrajectories BuildJointTrajectories(const RecordedJoints& joints,
     CheckSeriesLength(n, joints.q[j].size(), fmt::format("BuildJointTrajectories, joint {}", j),
                       "Retarget fills every joint, the zero joints too");
   }
+  // Checked here rather than by each joint's spline, so that a message names
+  // the joint and the sample.
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ti = joints.time[i];
+    if (!std::isfinite(ti))
+      throw InputError({.what = "non-finite time",
+                        .where = fmt::format("BuildJointTrajectories, sample {}", i),
+                        .expected = "a finite time [s]",
+                        .got = fmt::format("t = {}", ti),
+                        .hint = "remove or repair the sample"});
+    if (i > 0 && !(ti > joints.time[i - 1]))
+      throw InputError({.what = "time not strictly increasing",
+                        .where = fmt::format("BuildJointTrajectories, sample {}", i),
+                        .expected = fmt::format("t > {} (sample {})", joints.time[i - 1], i - 1),
+                        .got = fmt::format("t = {}", ti),
+                        .hint = "sort the samples by time and drop repeated times"});
+  }
+  for (int j = 0; j < kJointCount; ++j)
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(joints.q[j][i]))
+        throw InputError({.what = "non-finite joint angle",
+                          .where = fmt::format("BuildJointTrajectories, joint {} ({}), sample {}", j, JointName(j), i),
+                          .expected = "a finite angle [rad]",
+                          .got = fmt::format("{}", joints.q[j][i]),
+                          .hint = "ReadGait rejects NaN and inf; fill the gaps of a recording built by hand"});
   if (!std::isfinite(options.smoothing_rms) || options.smoothing_rms < 0.0) {
     throw InputError(
         {.what = "invalid smoothing target",

@@ -2,9 +2,16 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "model/input_error.h"
 
 namespace bipedgen::runtime {
+namespace {
+
+const char* SideName(model::Side s) { return s == model::Side::kLeft ? "left" : "right"; }
+
+}  // namespace
 
 using model::Side;
 
@@ -33,7 +40,7 @@ Phases DetectPhases(std::span<const double> t, std::span<const double> z_FL, std
                       .where = "gait phases",
                       .expected = "at least one step (z_FL <= z_FR on some samples, z_FL > z_FR on others)",
                       .got = fmt::format("the {} leg supports on all {} samples",
-                                         p.samples.front().support == Side::kLeft ? "left" : "right", n),
+                                         SideName(p.samples.front().support), n),
                       .hint = "a recording of standing or of one leg only cannot be balanced by stepping"});
   // Complete windows: both feet in contact, single support before and after.
   for (std::size_t i = 1; i < n; ++i) {
@@ -54,10 +61,40 @@ Phases DetectPhases(std::span<const double> t, std::span<const double> z_FL, std
   if (p.windows.empty())
     throw InputError({.what = "no double support in the recording",
                       .where = "gait phases",
-                      .expected = fmt::format("samples where both F points are within {} m of the ground",
+                      .expected = fmt::format("samples where both F points are within {:g} m of the ground",
                                               contact_travel),
                       .got = "never both feet in contact (running, or a foot never lands)",
                       .hint = "the paper's method balances walking: it needs double-support phases"});
+  // The sway is locked to the steps: every foot must swing, and every double
+  // support must hand the support to the other leg. A foot that stays within
+  // the spring's travel, or touches down and lifts again under the same
+  // standing leg, makes double supports that are not steps.
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    const bool lifts = std::any_of(p.samples.begin(), p.samples.end(), [side](const PhaseSample& s) {
+      return !(side == Side::kLeft ? s.contact_left : s.contact_right);
+    });
+    if (!lifts)
+      throw InputError({.what = fmt::format("the {} foot never lifts", SideName(side)),
+                        .where = "gait phases",
+                        .expected = fmt::format("the {} F point more than {:g} m above the standing foot's in "
+                                                "its swing",
+                                                SideName(side), contact_travel),
+                        .got = fmt::format("at most {:g} m above it on all {} samples", contact_travel, n),
+                        .hint = "the method balances walking, where each foot swings in turn; a foot that shuffles "
+                                "or a leg held straight does not step"});
+  }
+  for (const DoubleSupportWindow& w : p.windows) {
+    const Side before = p.samples[w.first - 1].support;
+    if (w.next != before) continue;
+    const Side other = before == Side::kLeft ? Side::kRight : Side::kLeft;
+    throw InputError(
+        {.what = fmt::format("the {} foot touches down without taking the support over", SideName(other)),
+         .where = fmt::format("gait phases, double support from {:.3f} to {:.3f} s", w.t_begin, w.t_end),
+         .expected = "the other leg to support after each double support (a step)",
+         .got = fmt::format("the {} leg supports before and after it", SideName(before)),
+         .hint = "the swing foot comes within the spring's travel of the ground and lifts again: a stiff or frozen "
+                 "knee that does not clear the ground, a stop, or a turn; the sway follows the steps"});
+  }
   return p;
 }
 

@@ -32,8 +32,10 @@ struct Phases {
 // A foot is in contact while its F point is within `contact_travel` above the
 // standing foot's (the spring's travel h_max - h_min: eq. 21 carries load over
 // that range). z_F: heights of F_L and F_R in R at the sample times.
-// Throws InputError when the recording has no complete double-support window
-// or the support never changes (no step).
+// Throws InputError when the support never changes (no step), the recording
+// has no complete double-support window, a foot never lifts, or a double
+// support does not hand the support to the other leg (a foot touches down and
+// lifts again under the same standing leg): the sway is locked to steps.
 Phases DetectPhases(std::span<const double> t, std::span<const double> z_FL, std::span<const double> z_FR,
                     double contact_travel);
 

@@ -31,7 +31,9 @@ Sway Sway::Build(std::span<const SwayEvent> events) {
                         .expected = "the other leg to support next after each double support",
                         .got = fmt::format("the {} leg twice in a row",
                                            events[k].toward == model::Side::kLeft ? "left" : "right"),
-                        .hint = "the recording may contain a stop, a turn or a step on the spot"});
+                        .hint = "every double support DetectPhases accepts hands the support over; a support "
+                                "change between two samples with no double support between them breaks the "
+                                "alternation (a finer analysis, PlanOptions::oversample, may find it)"});
     s.times_.push_back(events[k].time);
   }
   s.sigma0_ = model::SideSign(events.front().toward);
