@@ -6,3 +6,9 @@ bipedgen_add_test(runtime_gait_io_tests
 bipedgen_add_test(runtime_analysis_tests
   SOURCES analysis_test.cc
   LIBS bipedgen::runtime)
+
+# Seeded random walks, corrupted inputs, phases, sway, margins and controller
+# states: the runtime's properties for any input.
+bipedgen_add_test(runtime_property_tests
+  SOURCES property_test.cc
+  LIBS bipedgen::runtime fmt::fmt)
