@@ -9,6 +9,7 @@ enum class ExitCode : int {
   kBadInput = 2,       // usage error, unreadable or invalid robot, gait or option
   kInfeasible = 3,     // the problem has no solution (for example no sway keeps the ZMP in the foot)
   kStale = 4,          // derive --check: generated/ differs from the derivation
+  kNotConverged = 5,   // the solver stopped without an answer: iteration limit, stall or failure
 };
 
 constexpr int ToInt(ExitCode c) noexcept { return static_cast<int>(c); }

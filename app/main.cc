@@ -23,7 +23,7 @@ int Main(int argc, char** argv) {
   CLI::App app{"bipedgen: a biped's balance equations, derived symbolically, emitted as "
                "singularity-free C++ kernels, and its lateral sway optimized so the ZMP stays "
                "in the foot.\nExit codes: 0 ok, 1 internal error, 2 bad input, 3 infeasible, "
-               "4 generated code stale."};
+               "4 generated code stale, 5 the solver did not converge."};
   app.set_version_flag("--version", std::string("bipedgen ") + BIPEDGEN_VERSION);
   app.require_subcommand(1);
 

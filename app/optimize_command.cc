@@ -1,7 +1,7 @@
 // bipedgen optimize: the sway problem (optimize/) on the loaded robot and gait;
 // the optimum's joint trajectories, margins, solver report and full analysis
 // written atomically, or, when no sway works, the worst samples and exit 3
-// with nothing written.
+// with nothing written; exit 5 when the solver stops without an answer.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -103,6 +103,9 @@ void ReportFailure(const opt::SwaySolution& s, const std::string& out) {
     std::fprintf(stderr, "    t = %.3f s  margin %+.2f mm  (%s)\n", w.t, w.margin * 1e3,
                  w.double_support ? "double support" : (w.support == 0 ? "left foot" : "right foot"));
   std::fprintf(stderr, "  solver: %s\n", SolverLine(s).c_str());
+  if (s.report.status != opt::SolveStatus::kInfeasible)
+    std::fprintf(stderr, "  the solver stopped without an answer: raise --max-iterations, or try another --solver or "
+                         "--phase-start\n");
   std::fprintf(stderr, "  nothing written to %s\n", out.c_str());
 }
 
@@ -151,7 +154,10 @@ ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& pipelin
   const opt::SwayOptimization r = opt::OptimizeSway(in.plan, o);
   if (r.optimum.report.status != opt::SolveStatus::kSolved) {
     ReportFailure(r.optimum, common.out);
-    return ExitCode::kInfeasible;
+    // Infeasible is an answer about the problem; an iteration limit, a stall
+    // or a failure says nothing about it, and a retry may solve it.
+    return r.optimum.report.status == opt::SolveStatus::kInfeasible ? ExitCode::kInfeasible
+                                                                     : ExitCode::kNotConverged;
   }
   // No CheckSway: the roll limits are the problem's own rows, met within the
   // solver's tolerance, and a strict check would refuse an optimum 1e-9 rad on a limit.

@@ -133,4 +133,20 @@ TEST(Cli, DeriveCheckReportsAStaleFolder) {
   fs::remove_all(dir);
 }
 
+// Exit 5, not 3: stopping at the iteration limit proves nothing about the
+// problem (the same options with the default limit solve it).
+TEST(Cli, SolverThatStopsAtItsLimitExitsFiveAndWritesNothing) {
+  const fs::path dir = TempDir("not_converged");
+  for (const char* solver : {"ipopt", "nlopt"}) {
+    const fs::path out = dir / solver;
+    const CliRun r =
+        Bipedgen(std::string("optimize -q --solver ") + solver + " --max-iterations 1 --out " + out.string());
+    EXPECT_EQ(r.code, 5) << solver << ": " << r.output;
+    EXPECT_EQ(r.output.rfind("bipedgen optimize: iteration_limit: ", 0), 0u) << r.output;
+    EXPECT_NE(r.output.find("raise --max-iterations"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << "a run that did not converge wrote results";
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
