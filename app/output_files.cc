@@ -49,6 +49,15 @@ std::vector<fs::path> OutputSet::Commit() {
                           .expected = "an output path different from every input",
                           .got = "the same file as input " + in.string(),
                           .hint = "choose another folder with --out"});
+    // A rename cannot replace a folder; found late, the files renamed before
+    // it would be left from a failed run.
+    std::error_code ec;
+    if (fs::is_directory(target, ec))
+      throw InputError({.what = "cannot replace a folder with an output file",
+                        .where = target.string(),
+                        .expected = "a file or nothing at the output's path",
+                        .got = "a folder",
+                        .hint = "remove or rename the folder, or choose another folder with --out"});
   }
   // Stage every file first; only when all are written do the renames start.
   std::vector<fs::path> temps;

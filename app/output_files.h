@@ -19,8 +19,9 @@ class OutputSet {
   void Add(const std::string& relative_path, std::string content);
 
   // Writes every staged file in full to a temporary beside its target, and only
-  // then renames them into place. Throws InputError if a target is an input or
-  // cannot be written; the temporaries are removed on failure.
+  // then renames them into place. Throws InputError, before writing anything,
+  // if a target is an input or a folder, and if a file cannot be written; the
+  // temporaries are removed on failure.
   std::vector<std::filesystem::path> Commit();
 
   const std::filesystem::path& dir() const noexcept { return dir_; }

@@ -1,3 +1,6 @@
 bipedgen_add_test(app_cli_tests SOURCES cli_test.cc LIBS)
 target_compile_definitions(app_cli_tests PRIVATE BIPEDGEN_EXE="$<TARGET_FILE:bipedgen>")
 add_dependencies(app_cli_tests bipedgen)
+
+# The mapping of errors to exit codes and messages, without the binary.
+bipedgen_add_test(app_reporting_tests SOURCES reporting_test.cc LIBS bipedgen_app_common)

@@ -149,4 +149,100 @@ TEST(Cli, SolverThatStopsAtItsLimitExitsFiveAndWritesNothing) {
   fs::remove_all(dir);
 }
 
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// The shipped robot copied to dir, with the first `from` after `anchor` in
+// `file` replaced by `to`; returns the URDF's path.
+fs::path EditedRobot(const fs::path& dir, const std::string& file = "", const std::string& anchor = "",
+                     const std::string& from = "", const std::string& to = "") {
+  const std::string robots = std::string(BIPEDGEN_SOURCE_DIR) + "/robots/";
+  for (const std::string f : {"trojnacki2011.urdf", "trojnacki2011.roles.json"}) {
+    std::string text = ReadText(robots + f);
+    if (f == file) {
+      const std::size_t at = text.find(from, text.find(anchor));
+      EXPECT_NE(at, std::string::npos) << from << " is not in " << f;
+      if (at != std::string::npos) text.replace(at, from.size(), to);
+    }
+    std::ofstream(dir / f, std::ios::binary) << text;
+  }
+  return dir / "trojnacki2011.urdf";
+}
+
+// The kernels share one set of lengths and masses between the legs.
+TEST(Cli, LegsThatAreNotMirrorImagesExitTwo) {
+  const fs::path dir = TempDir("asymmetric");
+  const fs::path urdf = EditedRobot(dir, "trojnacki2011.urdf", "<link name=\"R_shin\">", "<mass value=\"0.103\"/>",
+                                    "<mass value=\"0.2\"/>");
+  const CliRun r = Bipedgen("analyze -q --robot " + urdf.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("link 'L_shin' mass: the legs are not mirror images"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("left 0.103, right 0.2"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+// The legs swapped in the role map: each is a valid chain, but the "left" hip
+// is at -y.
+TEST(Cli, LegsSwappedInTheRoleMapExitTwo) {
+  const fs::path dir = TempDir("swapped");
+  std::string roles = ReadText(std::string(BIPEDGEN_SOURCE_DIR) + "/robots/trojnacki2011.roles.json");
+  const std::size_t left = roles.find("\"left\""), right = roles.find("\"right\"");
+  ASSERT_TRUE(left != std::string::npos && right != std::string::npos);
+  roles.replace(right, 7, "\"left\"");
+  roles.replace(left, 6, "\"right\"");
+  const fs::path urdf = EditedRobot(dir);
+  std::ofstream(dir / "trojnacki2011.roles.json", std::ios::binary) << roles;
+  const CliRun r = Bipedgen("analyze -q --robot " + urdf.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("joint 'R_hip_yaw': the left hip is not on the left"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, WrongNumberOfAmplitudesExitsTwo) {
+  const fs::path dir = TempDir("amplitudes");
+  const CliRun r = Bipedgen("analyze -q --amplitude 0.1 0.2 --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--amplitude: wrong number of sway amplitudes: expected 1 or 5"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+// Output folders that cannot take the results: each is refused with exit 2,
+// and nothing of the run is left, neither a result nor a temporary.
+TEST(Cli, OutputThatCannotBeWrittenExitsTwoAndLeavesNothing) {
+  const fs::path dir = TempDir("unwritable");
+  const auto expect_refused = [](const CliRun& r, const std::string& what) {
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(what), std::string::npos) << r.output;
+  };
+  // Under a regular file.
+  std::ofstream(dir / "file") << "x";
+  expect_refused(Bipedgen("analyze -q --out " + (dir / "file" / "out").string()), "cannot create the output folder");
+  // A folder where an output file goes: found before anything is written.
+  fs::create_directories(dir / "taken" / "analysis.csv" / "kept");
+  expect_refused(Bipedgen("analyze -q --out " + (dir / "taken").string()),
+                 "analysis.csv: cannot replace a folder with an output file");
+  EXPECT_FALSE(fs::exists(dir / "taken" / "inputs.json")) << "a refused run wrote part of its results";
+  // procfs takes no new files, even from root.
+  if (fs::is_directory("/proc/self"))
+    expect_refused(Bipedgen("analyze -q --out /proc/self"), "cannot create a temporary output file");
+  // Writes beyond a 512-byte file size limit fail (EFBIG; SIGXFSZ ignored).
+  const std::string limited = "trap '' XFSZ; ulimit -f 1; " + std::string(BIPEDGEN_EXE) + " analyze -q --out " +
+                              (dir / "limited").string() + " 2>&1";
+  FILE* p = popen(limited.c_str(), "r");
+  CliRun r;
+  std::array<char, 4096> buf;
+  while (p && fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+  const int status = p ? pclose(p) : -1;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  expect_refused(r, "cannot write a temporary output file");
+  EXPECT_TRUE(!fs::exists(dir / "limited") || fs::is_empty(dir / "limited")) << "a temporary was left behind";
+  fs::remove_all(dir);
+}
+
 }  // namespace
