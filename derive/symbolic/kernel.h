@@ -124,6 +124,10 @@ struct Program {
   std::vector<Division> divisions;
   OpCounts ops;
   int temporaries = 0;
+  // The most temporaries live at once (computed and still to be read; the
+  // outputs are stored at the end): what the compiler must hold in registers
+  // or spill to the stack.
+  int max_live = 0;
 };
 
 // Flattens the outputs' DAG into an ordered instruction list: each shared node
@@ -140,6 +144,7 @@ struct EmittedKernel {
   std::string manifest_json;
   OpCounts ops;
   int temporaries = 0;
+  int max_live = 0;  // Program::max_live
   std::string header_name;  // snake_case file names, e.g. "zmp_left_support.h"
   std::string source_name;
 };

@@ -25,6 +25,7 @@ foreach(_f IN LISTS _gen_cc _gen_h)
   string(REPLACE "namespace bipedgen::kernels {" "namespace bipedgen::kernels_float {" _text "${_text}")
   string(REGEX REPLACE "([0-9]+\\.[0-9]+)" "\\1f" _text "${_text}")
   string(REPLACE "double" "float" _text "${_text}")
+  string(REPLACE "__builtin_##fn" "__builtin_##fn##f" _text "${_text}")  # sinf, cosf, ... under gcc
   get_filename_component(_name ${_f} NAME)
   set(_out ${_float_root}/float/${_name})
   set(_old "")
@@ -60,6 +61,7 @@ add_test(NAME kernels_call_no_allocator
 # ---- stack use of each kernel (gcc -fstack-usage of the C++17 builds above).
 add_test(NAME kernels_stack_usage
   COMMAND ${CMAKE_COMMAND} -DDIRS=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles -DLIMIT=65536
+          -DMANIFESTS=${PROJECT_SOURCE_DIR}/generated
           -P ${CMAKE_CURRENT_SOURCE_DIR}/report_stack_usage.cmake)
 
 # ---- install this build tree into a fresh prefix, then configure, build and

@@ -1,6 +1,7 @@
-# cmake -DDIRS=<dir> -DLIMIT=<bytes> -P report_stack_usage.cmake
+# cmake -DDIRS=<dir> -DLIMIT=<bytes> -DMANIFESTS=<generated/> -P report_stack_usage.cmake
 # Prints gcc's -fstack-usage figure of every kernel (double and float builds)
-# and fails when one exceeds LIMIT or is not static (a VLA or alloca).
+# beside its manifest's stack figure (the values live at once, in bytes), and
+# fails when one exceeds LIMIT or is not static (a VLA or alloca).
 file(GLOB_RECURSE _su ${DIRS}/*.su)
 if(NOT _su)
   message(FATAL_ERROR "no .su files under ${DIRS}: build kernels_cxx17_double and kernels_cxx17_float first")
@@ -19,7 +20,15 @@ foreach(_f IN LISTS _su)
     set(_fn "${CMAKE_MATCH_1}")
     set(_bytes "${CMAKE_MATCH_2}")
     set(_kind "${CMAKE_MATCH_3}")
-    message(STATUS "${_dir}: ${_fn}: ${_bytes} bytes (${_kind})")
+    get_filename_component(_source "${_f}" NAME)
+    string(REGEX REPLACE "\\.cc\\.su$" "" _stem "${_source}")
+    string(REGEX MATCH "[a-z]+$" _scalar "${_dir}")
+    set(_live "?")
+    if(EXISTS ${MANIFESTS}/${_stem}.manifest.json)
+      file(READ ${MANIFESTS}/${_stem}.manifest.json _manifest)
+      string(JSON _live GET "${_manifest}" stack "max_live_bytes_${_scalar}")
+    endif()
+    message(STATUS "${_dir}: ${_fn}: ${_bytes} bytes (${_kind}); manifest: ${_live} bytes live at once")
     if(_bytes GREATER LIMIT OR NOT _kind STREQUAL "static")
       string(APPEND _bad "${_fn} ${_bytes} ${_kind}\n")
     endif()

@@ -5,12 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <random>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -96,6 +98,27 @@ TEST(symbolic_kernel, ScheduleOfRandomExpressionsAgreesWithEvaluate) {
       }
     }
   }
+  // max_live against a direct simulation: the set of values computed and
+  // still to be read (by a later instruction or an output) after each one.
+  std::set<int> live;
+  std::size_t most = 0;
+  auto read_later = [&](int t, std::size_t after) {
+    for (Operand o : program.outputs)
+      if (o.kind == Operand::Kind::kTemporary && o.index == t) return true;
+    for (std::size_t j = after + 1; j < program.instructions.size(); ++j)
+      for (int k = 0; k < OperandCount(program.instructions[j].op); ++k) {
+        const Operand& o = program.instructions[j].operands[static_cast<std::size_t>(k)];
+        if (o.kind == Operand::Kind::kTemporary && o.index == t) return true;
+      }
+    return false;
+  };
+  for (std::size_t i = 0; i < program.instructions.size(); ++i) {
+    live.insert(static_cast<int>(i));
+    std::erase_if(live, [&](int t) { return !read_later(t, i); });
+    most = std::max(most, live.size());
+  }
+  EXPECT_EQ(program.max_live, static_cast<int>(most));
+  EXPECT_GT(program.max_live, 1);
   std::vector<std::vector<double>> wrong = {{1.0}};
   EXPECT_THROW(Interpret(program, wrong), std::invalid_argument);
 }
@@ -213,8 +236,13 @@ TEST(symbolic_kernel, PrintedFormsAndOpCounts) {
   EXPECT_NE(src.find("#include \"gen/sym_test_trig.h\""), std::string::npos);
   EXPECT_EQ(src.find("pow("), std::string::npos);
   EXPECT_EQ(src.find("iostream"), std::string::npos);
-  EXPECT_EQ(CountOf(src, "std::sin(q[0])"), 1);
-  EXPECT_EQ(CountOf(src, "std::cos(q[0])"), 1);
+  EXPECT_EQ(CountOf(src, "BIPEDGEN_MATH(sin)(q[0])"), 1);
+  EXPECT_EQ(CountOf(src, "BIPEDGEN_MATH(cos)(q[0])"), 1);
+  // Built-ins under gcc and clang, <cmath> elsewhere; the macro ends with the file.
+  EXPECT_NE(src.find("#if defined(__GNUC__)\n#define BIPEDGEN_MATH(fn) __builtin_##fn\n#else\n#include <cmath>\n"
+                     "#define BIPEDGEN_MATH(fn) std::fn\n#endif\n"),
+            std::string::npos);
+  EXPECT_EQ(src.rfind("#undef BIPEDGEN_MATH\n"), src.size() - 21);
   EXPECT_EQ(CountOf(src, "q[0] * q[0]"), 1);  // x^2 once, shared by x^3, x^4, x^5
   EXPECT_NE(src.find("0.1 * "), std::string::npos);
   EXPECT_NE(src.find("out[6] = 2.5;"), std::string::npos);
@@ -229,10 +257,10 @@ TEST(symbolic_kernel, PrintedFormsAndOpCounts) {
     std::string rhs = (*it)[1];
     if (rhs.find(" != ") != std::string::npos) ++printed.select;
     else if (rhs.find(" < ") != std::string::npos) ++printed.compare;
-    else if (rhs.find("std::sin(") == 0) ++printed.sin;
-    else if (rhs.find("std::cos(") == 0) ++printed.cos;
-    else if (rhs.find("std::sqrt(") == 0) ++printed.sqrt;
-    else if (rhs.find("std::abs(") == 0) ++printed.abs;
+    else if (rhs.find("BIPEDGEN_MATH(sin)(") == 0) ++printed.sin;
+    else if (rhs.find("BIPEDGEN_MATH(cos)(") == 0) ++printed.cos;
+    else if (rhs.find("BIPEDGEN_MATH(sqrt)(") == 0) ++printed.sqrt;
+    else if (rhs.find("BIPEDGEN_MATH(fabs)(") == 0) ++printed.abs;
     else if (rhs.find(" + ") != std::string::npos) ++printed.add;
     else if (rhs.find(" - ") != std::string::npos) ++printed.sub;
     else if (rhs.find(" * ") != std::string::npos) ++printed.mul;
