@@ -29,6 +29,20 @@ Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) 
 
 void CheckSway(const Inputs& in, const runtime::SwayParameters& sway) {
   const int events = in.plan.sway.num_events();
+  // NaN passes every comparison below, and would fill the results.
+  for (const double a : sway.amplitude)
+    if (!std::isfinite(a))
+      throw InputError({.what = "invalid sway amplitude",
+                        .where = "--amplitude",
+                        .expected = "finite amplitudes [rad]",
+                        .got = fmt::format("{}", a),
+                        .hint = "0.2 with --phase 1.5708 is the half-step sway"});
+  if (!std::isfinite(sway.phase))
+    throw InputError({.what = "invalid sway phase",
+                      .where = "--phase",
+                      .expected = "a finite phase [rad]",
+                      .got = fmt::format("{}", sway.phase),
+                      .hint = "0 is the paper's, pi/2 = 1.5708 the half-step phase"});
   if (!in.plan.sway.ValidAmplitudeCount(sway.amplitude.size()))
     throw InputError({.what = "wrong number of sway amplitudes",
                       .where = "--amplitude",

@@ -23,7 +23,8 @@ Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline);
 // The default gait with the given sway, as the paper comparison's walk.
 biped::WalkSamples WalkForComparison(const CommonOptions& common, const runtime::SwayParameters& sway);
 
-// Validates a sway against the plan: amplitude count, roll joint limits.
+// Validates a sway against the plan: finite values, amplitude count, roll
+// joint limits.
 void CheckSway(const Inputs& in, const runtime::SwayParameters& sway);
 
 }  // namespace bipedgen::app

@@ -34,6 +34,23 @@ void AddSway(const SwayValue& s, double* q, double* qd, double* qdd) noexcept {
 
 Point3 At(const double* out, int i) { return {out[i], out[i + 1], out[i + 2]}; }
 
+// Double precision has a range: a time scale far from 1 overflows the joint
+// speeds (x 1 / factor), accelerations (x 1 / factor^2) or the splines' cubic
+// terms, and a NaN would pass the phase detection as a height.
+void CheckFiniteMotion(const GaitPlan& plan, int i, const double* q, const double* qd, const double* qdd) {
+  for (int j = 0; j < kJointCount; ++j) {
+    if (std::isfinite(q[j]) && std::isfinite(qd[j]) && std::isfinite(qdd[j])) continue;
+    const TimeScale& s = plan.joints.scale;
+    throw InputError({.what = "the time scale takes the motion beyond double precision",
+                      .where = fmt::format("gait plan, joint {}, t = {} s (sample {})", j, plan.t[i], i),
+                      .expected = "finite joint angles, speeds and accelerations",
+                      .got = fmt::format("q = {}, qd = {}, qdd = {} with robot time x{:g} the recorded "
+                                         "({:g} s per recorded sample)",
+                                         q[j], qd[j], qdd[j], s.factor, s.seconds_per_sample),
+                      .hint = "choose a time scale nearer the recording's (the paper's is 0.08 s per sample)"});
+  }
+}
+
 double Cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
@@ -78,6 +95,7 @@ GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, con
   double q[kJointCount], qd[kJointCount], qdd[kJointCount], out[k::BalanceOut::kCount];
   for (int i = 0; i < n; ++i) {
     plan.joints.Evaluate(plan.t[i], q, qd, qdd);
+    CheckFiniteMotion(plan, i, q, qd, qdd);
     k::BalanceLeft(q, qd, qdd, plan.params.data(), out);
     zL[i] = out[k::BalanceOut::kF_L_z];
     zR[i] = out[k::BalanceOut::kF_R_z];

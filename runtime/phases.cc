@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "model/input_error.h"
 
@@ -25,6 +26,19 @@ Phases DetectPhases(std::span<const double> t, std::span<const double> z_FL, std
                     double contact_travel) {
   Phases p;
   const std::size_t n = t.size();
+  if (z_FL.size() != n || z_FR.size() != n)
+    throw InputError({.what = "height series of another length than the times",
+                      .where = "gait phases",
+                      .expected = fmt::format("{} heights of each F point, one per time", n),
+                      .got = fmt::format("{} of F_L and {} of F_R", z_FL.size(), z_FR.size()),
+                      .hint = "pass the heights at the sample times"});
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(z_FL[i]) || !std::isfinite(z_FR[i]))
+      throw InputError({.what = "non-finite F height",
+                        .where = fmt::format("gait phases, sample {}", i),
+                        .expected = "finite heights of F_L and F_R in R [m]",
+                        .got = fmt::format("z_FL = {}, z_FR = {}", z_FL[i], z_FR[i]),
+                        .hint = "a NaN would count as the right foot standing"});
   p.samples.resize(n);
   bool support_changed = false;
   for (std::size_t i = 0; i < n; ++i) {

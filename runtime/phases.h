@@ -32,7 +32,8 @@ struct Phases {
 // A foot is in contact while its F point is within `contact_travel` above the
 // standing foot's (the spring's travel h_max - h_min: eq. 21 carries load over
 // that range). z_F: heights of F_L and F_R in R at the sample times.
-// Throws InputError when the support never changes (no step), the recording
+// Throws InputError for heights that are not finite or not one per time, and
+// when the support never changes (no step), the recording
 // has no complete double-support window, a foot never lifts, or a double
 // support does not hand the support to the other leg (a foot touches down and
 // lifts again under the same standing leg): the sway is locked to steps.

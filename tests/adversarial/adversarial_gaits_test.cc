@@ -367,6 +367,20 @@ TEST(AdversarialGait, HundredfoldStretchAtAFixedTimePerSampleIsTheSameWalk) {
   EXPECT_LT(worst, 1e-12) << "largest difference [m]";
 }
 
+// The other way: a fixed time per sample so small or so large that the
+// speeds, accelerations or the splines' cubic terms overflow. The phases
+// would see NaN heights as "the right foot stands" and blame the gait.
+TEST(AdversarialGait, TimeScaleBeyondDoublePrecisionIsNamed) {
+  for (const double seconds_per_sample : {1e-300, 1e200}) {
+    PlanOptions fixed;
+    fixed.time_scale.mode = runtime::TimeScaleMode::kFixedPerSample;
+    fixed.time_scale.seconds_per_sample = seconds_per_sample;
+    const InputError::Parts p = PlanExpectingError(Walk(), fixed);
+    EXPECT_EQ(p.what, "the time scale takes the motion beyond double precision") << seconds_per_sample;
+    EXPECT_EQ(p.where.rfind("gait plan, joint ", 0), 0u) << p.where;
+  }
+}
+
 // --- through the bipedgen command ------------------------------------------------
 
 struct CliRun {
@@ -465,6 +479,14 @@ TEST_F(AdversarialCli, StepOnTheSpotIsBalancedInTheFullPolygon) {
 }
 
 TEST_F(AdversarialCli, HundredfoldStretchIsBalanced) { ExpectBalanced(Stretched(), "stretched"); }
+
+TEST_F(AdversarialCli, TimeScaleBeyondDoublePrecisionExitsTwo) {
+  const fs::path out = dir_ / "out";
+  const CliRun r = Bipedgen("analyze -q --time-scale fixed --seconds-per-sample 1e-300 --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("the time scale takes the motion beyond double precision"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
 
 }  // namespace
 }  // namespace bipedgen

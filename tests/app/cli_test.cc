@@ -212,6 +212,19 @@ TEST(Cli, WrongNumberOfAmplitudesExitsTwo) {
   fs::remove_all(dir);
 }
 
+// A NaN or infinite sway would pass every limit check and fill the results.
+TEST(Cli, NonFiniteSwayExitsTwo) {
+  const fs::path dir = TempDir("nan_sway");
+  for (const auto& [args, what] : {std::pair{"--amplitude nan", "--amplitude: invalid sway amplitude"},
+                                   std::pair{"--amplitude 0.1 --phase inf", "--phase: invalid sway phase"}}) {
+    const CliRun r = Bipedgen(std::string("analyze -q ") + args + " --out " + (dir / "out").string());
+    EXPECT_EQ(r.code, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(what), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out")) << args;
+  }
+  fs::remove_all(dir);
+}
+
 // Output folders that cannot take the results: each is refused with exit 2,
 // and nothing of the run is left, neither a result nor a temporary.
 TEST(Cli, OutputThatCannotBeWrittenExitsTwoAndLeavesNothing) {

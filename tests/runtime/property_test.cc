@@ -369,6 +369,24 @@ TEST(RandomPhases, WindowsAreCompleteHandOversOrTheErrorSaysWhichRuleFailed) {
   EXPECT_GE(refused.size(), 5u);
 }
 
+TEST(RandomPhases, NonFiniteOrMismatchedHeightsAreNamed) {
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < 100; ++k) {
+    RandomHeights h = MakeHeights(rng);
+    const std::string context = "case " + std::to_string(k);
+    if (UniformInt(rng, 0, 3) == 0) {
+      (UniformInt(rng, 0, 1) ? h.zL : h.zR).pop_back();
+      ExpectInputError([&] { (void)DetectPhases(h.t, h.zL, h.zR, 0.01); },
+                       "height series of another length than the times", "gait phases", context);
+      continue;
+    }
+    const int i = UniformInt(rng, 0, static_cast<int>(h.t.size()) - 1);
+    (UniformInt(rng, 0, 1) ? h.zL : h.zR)[i] = std::array{kNan, kInf, -kInf}[UniformInt(rng, 0, 2)];
+    ExpectInputError([&] { (void)DetectPhases(h.t, h.zL, h.zR, 0.01); }, "non-finite F height",
+                     "gait phases, sample " + std::to_string(i), context);
+  }
+}
+
 // --- the sway ----------------------------------------------------------------------------
 
 std::vector<SwayEvent> RandomEvents(std::mt19937_64& rng, int n) {
