@@ -15,7 +15,8 @@
 #   callgrind instructions per evaluation (valgrind --tool=callgrind, 10^4 evaluations)
 #   summary   (part of bench) medians and ratios of DIR/kernel_bench.json again
 #   compile   gcc -O2 compile time of generated/core_left.cc and full_left.cc
-#             against SymPy's emitted kernels, interleaved rounds, medians
+#             against SymPy's emitted kernels, interleaved rounds, medians; and
+#             the compiler's instruction counts under callgrind (repeatable)
 # Needs (for this benchmark only, not in scripts/bootstrap): python3-sympy
 # python3-numpy python3-mpmath libginac-dev valgrind (Debian packages).
 # DIR defaults to /tmp/bipedgen-anchors: outside the repository.
@@ -134,6 +135,15 @@ stage_compile() {
     printf '%-26s median %s s CPU of %s  (%s)\n' "$name" \
       "$(echo "${times[$name]}" | tr ' ' '\n' | grep . | sort -n | sed -n "$((rounds / 2 + 1))p")" \
       "${times[$name]}" "${j#*|}" | tee -a "$log"
+  done
+  # The compiler's instructions (valgrind --tool=callgrind over the driver,
+  # cc1/cc1plus and as): the same count whatever else the machine runs.
+  local cg=$work/compile-callgrind
+  for j in "${jobs[@]}"; do
+    rm -rf "$cg" && mkdir -p "$cg"
+    valgrind --tool=callgrind --trace-children=yes --callgrind-out-file="$cg/out.%p" ${j#*|} 2>/dev/null
+    printf '%-26s %s compiler instructions\n' "${j%%|*}" \
+      "$(cat "$cg"/out.* | awk '/^summary:/ {n += $2} END {printf "%.0f", n}')" | tee -a "$log"
   done
   if [[ -f $anchors/ginac/out/kernel_ginac.c ]]; then
     printf '%-26s %s s CPU (one round)\n' "ginac kernel_ginac.c" \
