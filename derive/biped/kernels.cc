@@ -3,10 +3,11 @@
 #include <fmt/format.h>
 
 #include <stdexcept>
-#include <unordered_set>
+#include <vector>
 
-#include "derive/symbolic/differentiate.h"
 #include "derive/biped/dynamics.h"
+#include "derive/symbolic/differentiate.h"
+#include "derive/symbolic/traversal.h"
 #include "derive/symbolic/zero_test.h"
 
 namespace bipedgen::biped {
@@ -96,18 +97,12 @@ std::vector<KernelOutput> DoubleSupportOutputs(const SupportQuantities& sq) {
 // Finds every divisor in the outputs and states why it cannot vanish: each is
 // proved to be one of the audited quantities, or the kernel is not emitted.
 void AuditDivisions(const BipedDerivation& d, const SupportQuantities& sq, KernelSpec& spec) {
-  std::vector<Expr> stack;
-  std::unordered_set<Expr> seen;
-  for (const KernelOutput& o : spec.outputs) stack.push_back(o.value);
-  std::vector<Expr> divisors;
-  while (!stack.empty()) {
-    const Expr e = stack.back();
-    stack.pop_back();
-    if (!seen.insert(e).second) continue;
+  std::vector<Expr> roots, divisors;
+  for (const KernelOutput& o : spec.outputs) roots.push_back(o.value);
+  symbolic::PostOrder(roots, [&](Expr e) {
     if (e.kind() == symbolic::Kind::kPow && e.exponent() < 0 && !e.args()[0].is_constant())
       divisors.push_back(e.args()[0]);
-    for (const Expr& a : e.args()) stack.push_back(a);
-  }
+  });
   const Expr separation = d.points[0].F().y - d.points[1].F().y;
   const std::string domain = fmt::format(
       "valid domain: zdd_CG - g_Z >= {} |g_Z|, |y_FL - y_FR| >= {} m; masses > 0 (checked when the robot is loaded)",
