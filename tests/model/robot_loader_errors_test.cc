@@ -338,5 +338,27 @@ TEST(LoadRobotFiles, EmptyUrdf) {
   EXPECT_THAT(p.what, HasSubstr("urdfdom rejected"));
 }
 
+// Checks the cases above leave without a test (docs/errors.md lists each
+// check with its test).
+// clang-format off
+const ErrorCase kMoreCases[] = {
+    // "_spring" is a comment key: the object moves aside, a number takes its place.
+    {"SpringNotAnObject", {Roles("\"spring\": {", "\"spring\": 300, \"_spring\": {")},
+     File::kRoles, ": key spring", "not an object", "300"},
+    {"RoleNameNotAString", {Roles("\"knee\": \"L_knee\"", "\"knee\": 5")},
+     File::kRoles, ": key legs.left.knee", "not a name", "5"},
+    {"FootWithTwoCollisions",
+     {Urdf(kLFoot, "<collision>",
+           "<collision><geometry><box size=\"0.1 0.06 0.004\"/></geometry></collision><collision>")},
+     File::kUrdf, ": link 'L_foot'", "several collisions", "2 <collision> elements"},
+    {"FootCollisionACylinder",
+     {Urdf(kLFoot, "<box size=\"0.1 0.06 0.004\"/>", "<cylinder radius=\"0.03\" length=\"0.004\"/>")},
+     File::kUrdf, ": link 'L_foot'", "not a box", "another geometry"},
+};
+// clang-format on
+
+INSTANTIATE_TEST_SUITE_P(MoreMalformed, LoadRobotRejects, testing::ValuesIn(kMoreCases),
+                         [](const testing::TestParamInfo<ErrorCase>& info) { return info.param.name; });
+
 }  // namespace
 }  // namespace bipedgen::model
