@@ -258,4 +258,82 @@ TEST(Cli, OutputThatCannotBeWrittenExitsTwoAndLeavesNothing) {
   fs::remove_all(dir);
 }
 
+// A gait file that exists but cannot be read: without permission for an
+// ordinary user; root reads any file, but not a write-only sysfs attribute.
+TEST(Cli, UnreadableGaitExitsTwo) {
+  const fs::path dir = TempDir("unreadable");
+  const fs::path gait = dir / "walk.mot";
+  if (::geteuid() != 0) {
+    fs::copy_file(std::string(BIPEDGEN_SOURCE_DIR) + "/data/gait/subject01_walk1_ik.mot", gait);
+    fs::permissions(gait, fs::perms::none);
+  } else {
+    std::error_code ec;
+    for (const auto& bus : fs::directory_iterator("/sys/bus", ec))
+      if (fs::is_regular_file(bus.path() / "drivers_probe")) {
+        fs::create_symlink(bus.path() / "drivers_probe", gait);
+        break;
+      }
+    if (!fs::exists(gait)) GTEST_SKIP() << "running as root without a write-only sysfs file to read";
+  }
+  const CliRun r = Bipedgen("analyze -q --gait " + gait.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("walk.mot: cannot read file"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+// bipedgen report --from a folder that is not a run's, or whose files are
+// not what bipedgen wrote: each refused with exit 2 and no page.
+TEST(Cli, ReportFromARunsFolderThatIsBrokenExitsTwo) {
+  const fs::path dir = TempDir("broken_run");
+  const fs::path run = dir / "run";
+  ASSERT_EQ(Bipedgen("analyze -q --out " + run.string()).code, 0);
+  const auto report = [&](const fs::path& from, const std::string& what) {
+    const CliRun r = Bipedgen("report -q --from " + from.string() + " --out " + (dir / "page").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(what), std::string::npos) << what << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir / "page" / "report.html"));
+  };
+  std::ofstream(dir / "file") << "x";
+  report(dir / "file", "file: not a folder");
+  const std::string summary = ReadText(run / "analysis.json");
+  fs::remove(run / "analysis.json");
+  report(run, "analysis.json: cannot read the file");
+  std::ofstream(run / "analysis.json") << "{\"time_scale\": ";
+  report(run, "analysis.json: not valid JSON");
+  std::ofstream(run / "analysis.json") << summary;
+  // A stored unbalanced case without its time column, as long as the run.
+  {
+    std::ofstream csv(run / "analysis_unbalanced.csv");
+    csv << "a,b\n";
+    std::istringstream rows(ReadText(run / "analysis.csv"));
+    std::string line;
+    std::getline(rows, line);
+    while (std::getline(rows, line)) csv << "1,2\n";
+  }
+  report(run, "analysis_unbalanced.csv: a column is missing");
+  fs::remove(run / "analysis_unbalanced.csv");
+  // The run's table without the columns the figures need.
+  std::ofstream(run / "analysis.csv") << "t_s,x\n0,1\n";
+  report(run, "analysis.csv: columns are missing");
+  fs::remove_all(dir);
+}
+
+// The unbalanced case of a run is computed from the gait the run read; when
+// that is gone the page is still written, without figures 5 and 7a, and the
+// command says why.
+TEST(Cli, ReportWithoutTheRunsGaitWarnsAndWrites) {
+  const fs::path dir = TempDir("gone_gait");
+  const fs::path gait = dir / "walk.mot";
+  fs::copy_file(std::string(BIPEDGEN_SOURCE_DIR) + "/data/gait/subject01_walk1_ik.mot", gait);
+  ASSERT_EQ(Bipedgen("analyze -q --gait " + gait.string() + " --out " + (dir / "run").string()).code, 0);
+  fs::remove(gait);
+  const CliRun r = Bipedgen("report --from " + (dir / "run").string() + " --out " + (dir / "page").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("bipedgen: warning: no unbalanced case: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("walk.mot: file not found"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::is_regular_file(dir / "page" / "report.html"));
+  fs::remove_all(dir);
+}
+
 }  // namespace
