@@ -150,11 +150,49 @@ PolygonMargin SupportMargin(const Vec2& p, const std::array<Point3, 2>& soles, b
   return m;
 }
 
-void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Workspace& ws) noexcept {
+void EvaluateBalance(const double* q, const double* qd, const double* qdd, const double* params, int support,
+                     bool double_support, double* out, BalanceSample& s) noexcept {
   using Out = k::BalanceOut;
+  const double h6 = params[model::kH6], gZ = params[model::kGZ];
+  (support == 0 ? k::BalanceLeft : k::BalanceRight)(q, qd, qdd, params, out);
+  s.F = {At(out, Out::kF_L_x), At(out, Out::kF_R_x)};
+  s.S = {At(out, Out::kS_L_x), At(out, Out::kS_R_x)};
+  s.cg = At(out, Out::kCG_x);
+  s.v_cg = At(out, Out::kvCG_x);
+  s.a_cg = At(out, Out::kaCG_x);
+  s.zmp5 = {out[Out::kZMP5_x], out[Out::kZMP5_y]};
+  s.zmp6 = {out[Out::kZMP6_x], out[Out::kZMP6_y]};
+  s.Oz_R = out[Out::kOz_R];
+  for (int j = 0; j < 2; ++j) {
+    s.reaction[j] = {};
+    s.contact_point[j] = {s.S[j].x, s.S[j].y, s.F[j].z - h6};
+    s.reaction_moment_x[j] = s.reaction_moment_y[j] = 0.0;
+    s.contact_point_valid[j] = false;
+    s.mu[j] = 0.0;
+  }
+  if (double_support) {
+    for (int j = 0; j < 2; ++j) {
+      s.reaction[j] = {out[Out::kRX_L + j], out[Out::kRY_L + j], out[Out::kRZ_L + j]};
+      s.reaction_moment_x[j] = out[Out::kRZdx_L + j];
+      s.reaction_moment_y[j] = out[Out::kRZdy_L + j];
+      s.contact_point_valid[j] = out[Out::kcontact_ok_L + j] != 0.0;
+      s.contact_point[j] = {s.F[j].x + out[Out::kdx_L + j], s.F[j].y + out[Out::kdy_L + j], s.F[j].z - h6};
+      s.mu[j] = out[Out::kmu_L + j];
+    }
+  } else {
+    s.reaction[support] = At(out, Out::kRSS_x);
+    s.contact_point[support] = {s.zmp5.x, s.zmp5.y, -s.Oz_R};
+    s.contact_point_valid[support] = true;
+    s.mu[support] = out[Out::kmu_L + support];
+  }
+  s.in_domain = s.a_cg.z - gZ >= k::kMinVerticalLoadFraction * std::abs(gZ) &&
+                std::abs(s.F[0].y - s.F[1].y) >= k::kMinFootSeparation;
+}
+
+void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Workspace& ws) noexcept {
   const double* params = plan.params.data();
   const double h6 = params[model::kH6], gZ = params[model::kGZ], m = plan.total_mass;
-  double out[Out::kCount];
+  double out[k::BalanceOut::kCount];
   Point3 O_Fs1{};
   int prev_support = -1;
   for (std::size_t i = 0; i < plan.t.size(); ++i) {
@@ -166,20 +204,13 @@ void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Wor
     r.support = static_cast<int>(ph.support);
     r.contact = {ph.contact_left, ph.contact_right};
     r.double_support = ph.double_support();
-    (r.support == 0 ? k::BalanceLeft : k::BalanceRight)(r.q.data(), r.qd.data(), r.qdd.data(), params, out);
+    EvaluateBalance(r.q.data(), r.qd.data(), r.qdd.data(), params, r.support, r.double_support, out, r);
+    const double Oz_R = r.Oz_R;
 
     double skeleton[k::SkeletonOut::kCount];
     k::Skeleton(r.q.data(), params, skeleton);
     for (int j = 0; j < 2; ++j)
       for (int p = 0; p < 7; ++p) r.skeleton[j][p] = At(skeleton, 3 * (7 * j + p));
-    r.F = {At(out, Out::kF_L_x), At(out, Out::kF_R_x)};
-    r.S = {At(out, Out::kS_L_x), At(out, Out::kS_R_x)};
-    r.cg = At(out, Out::kCG_x);
-    r.v_cg = At(out, Out::kvCG_x);
-    r.a_cg = At(out, Out::kaCG_x);
-    r.zmp5 = {out[Out::kZMP5_x], out[Out::kZMP5_y]};
-    r.zmp6 = {out[Out::kZMP6_x], out[Out::kZMP6_y]};
-    const double Oz_R = out[Out::kOz_R];
 
     // World frame (section 4.5): the standing foot keeps its place in O; at a
     // change of support the new standing foot keeps the place it has then.
@@ -205,31 +236,6 @@ void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Wor
     r.margin_lateral = pm.lateral;
     r.margin_sagittal = pm.sagittal;
 
-    // Reactions: (10-11) in single support, at the ZMP of (5); (16-20) in double support.
-    for (int j = 0; j < 2; ++j) {
-      r.reaction[j] = {};
-      r.contact_point[j] = {r.S[j].x, r.S[j].y, r.F[j].z - h6};
-      r.reaction_moment_x[j] = r.reaction_moment_y[j] = 0.0;
-      r.contact_point_valid[j] = false;
-      r.mu[j] = 0.0;
-    }
-    if (r.double_support) {
-      for (int j = 0; j < 2; ++j) {
-        r.reaction[j] = {out[Out::kRX_L + j], out[Out::kRY_L + j], out[Out::kRZ_L + j]};
-        r.reaction_moment_x[j] = out[Out::kRZdx_L + j];
-        r.reaction_moment_y[j] = out[Out::kRZdy_L + j];
-        r.contact_point_valid[j] = out[Out::kcontact_ok_L + j] != 0.0;
-        r.contact_point[j] = {r.F[j].x + out[Out::kdx_L + j], r.F[j].y + out[Out::kdy_L + j], r.F[j].z - h6};
-        r.mu[j] = out[Out::kmu_L + j];
-      }
-    } else {
-      const int s1 = r.support;
-      r.reaction[s1] = At(out, Out::kRSS_x);
-      r.contact_point[s1] = {r.zmp5.x, r.zmp5.y, -Oz_R};
-      r.contact_point_valid[s1] = true;
-      r.mu[s1] = out[Out::kmu_L + s1];
-    }
-
     // The foot spring (eq. 21): the standing foot fully compressed at h_min,
     // the other at h_min plus its F point's height above the standing one.
     const model::SpringModel& sp = plan.spring;
@@ -244,8 +250,6 @@ void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Wor
     const double fy = m * r.a_cg.y - r.reaction[0].y - r.reaction[1].y;
     const double fz = m * (r.a_cg.z - gZ) - r.reaction[0].z - r.reaction[1].z;
     r.force_residual = std::sqrt(fx * fx + fy * fy + fz * fz);
-    r.in_domain = r.a_cg.z - gZ >= k::kMinVerticalLoadFraction * std::abs(gZ) &&
-                  std::abs(r.F[0].y - r.F[1].y) >= k::kMinFootSeparation;
   }
 }
 

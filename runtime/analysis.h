@@ -51,30 +51,44 @@ struct Point3 {
   double x = 0, y = 0, z = 0;
 };
 
-// One sample: positions in R unless named O; reactions on the legs, positive up.
-struct SampleResult {
+// What the standing leg's Balance kernel gives at one sample, read as the
+// paper's quantities: positions in R, reactions on the legs, positive up.
+struct BalanceSample {
+  std::array<Point3, 2> F, S;  // F and sole points of L, R
+  Point3 cg, v_cg, a_cg;       // CG in R; absolute velocity and acceleration
+  Vec2 zmp5, zmp6;             // ZMP (eq. 5) and (eq. 6), in R
+  double Oz_R = 0;             // height of R above the ground [m]
+  std::array<Point3, 2> reaction;       // on L, R [N]
+  std::array<Point3, 2> contact_point;  // in R; for a foot off the ground: its sole point
+  std::array<double, 2> reaction_moment_x{}, reaction_moment_y{};  // R_Z dx, R_Z dy (double support)
+  std::array<bool, 2> contact_point_valid{};  // false where the load is below the kernels' threshold
+  std::array<double, 2> mu{};                 // (eq. 22), 0 for a foot off the ground
+  bool in_domain = true;  // zdd_CG - g_Z and the feet's separation within the kernels' bounds
+};
+
+// The per-sample step of Analyze and of the controller's Tick: runs the
+// standing leg's Balance kernel into out (kernels::BalanceOut::kCount values)
+// and reads it; reactions by (10-11) at the ZMP of (5) in single support, by
+// the staged split (16-20) in double support.
+void EvaluateBalance(const double* q, const double* qd, const double* qdd, const double* params, int support,
+                     bool double_support, double* out, BalanceSample& s) noexcept;
+
+// One sample of a gait: the balance quantities and what needs the gait's
+// history (the world frame O, the spring), the margin, the residual.
+struct SampleResult : BalanceSample {
   double t = 0;
   int support = 0;  // s1: 0 left, 1 right
   bool double_support = false;
   std::array<bool, 2> contact{};
   std::array<double, kJointCount> q{}, qd{}, qdd{};
-  std::array<Point3, 2> F, S;  // F and sole points of L, R
   std::array<std::array<Point3, 7>, 2> skeleton;  // per leg: joint origins J1..J6 (J6 = F), then S; in R
-  Point3 cg, v_cg, a_cg;       // CG in R; absolute velocity and acceleration
-  Vec2 zmp5, zmp6;             // in R
   Point3 O_R, O_cg, O_zmp5, O_zmp6;
   std::array<Point3, 2> O_F;
   // ZMP (the chosen form) against the support polygon: signed distance to its
   // edge (positive inside), and the lateral and sagittal parts.
   double margin = 0, margin_lateral = 0, margin_sagittal = 0;
-  std::array<Point3, 2> reaction;  // on L, R [N]
-  std::array<Point3, 2> contact_point;  // in R; for a foot off the ground: its sole point
-  std::array<double, 2> reaction_moment_x{}, reaction_moment_y{};  // R_Z dx, R_Z dy (double support)
-  std::array<bool, 2> contact_point_valid{};  // false where the load is below the kernels' threshold
-  std::array<double, 2> spring{};             // (eq. 21) [N]
-  std::array<double, 2> mu{};                 // (eq. 22), 0 for a foot off the ground
-  bool in_domain = true;  // zdd_CG - g_Z and the feet's separation within the kernels' bounds
-  double force_residual = 0;   // |(eq. 7)| of the reported reactions [N]
+  std::array<double, 2> spring{};  // (eq. 21) [N]
+  double force_residual = 0;       // |(eq. 7)| of the reported reactions [N]
 };
 
 struct Workspace {

@@ -48,25 +48,16 @@ struct SupportState {
   bool double_support = false;
 };
 
-// One tick. Positions in R (the body frame, which only translates), reactions
-// on the legs, positive up, in N. Arrays are indexed by model::Side.
-struct TickResult {
+// One tick: the balance quantities (BalanceSample: points, CG, both ZMP forms,
+// reactions, contact points, mu, in_domain) and what a tick adds. Positions in
+// R (the body frame, which only translates), reactions on the legs, positive
+// up, in N. Arrays are indexed by model::Side.
+struct TickResult : BalanceSample {
   SupportState support;
-  std::array<Point3, 2> F{}, S{};  // ankle-roll points and sole points
-  Point3 cg, v_cg, a_cg;           // CG (eq. 4); its absolute velocity and acceleration
-  Vec2 zmp5, zmp6;                 // ZMP from all point masses (eq. 5) and from the CG only (eq. 6)
-  double ground_z = 0.0;           // z in R of the ground, the standing sole's plane [m]
+  double ground_z = 0.0;  // z in R of the ground, the standing sole's plane [m] (-Oz_R)
   // The chosen form's ZMP against the support polygon: signed distance to its
   // edge (positive inside) and its lateral and sagittal parts [m].
   PolygonMargin margin;
-  std::array<Point3, 2> reaction{};       // single support (eq. 10) or the staged split (eq. 16-17)
-  std::array<Point3, 2> contact_point{};  // where each reaction acts; a lifted foot: its sole point
-  std::array<bool, 2> contact_point_valid{};  // false where the load is below the kernels' threshold
-  std::array<double, 2> mu{};                 // least friction coefficient (eq. 22), 0 off the ground
-  // zdd_CG - g_Z and the feet's lateral separation within the kernels' valid
-  // domain (kernels::kMinVerticalLoadFraction, kMinFootSeparation); outside
-  // it the double-support split is not to be trusted.
-  bool in_domain = false;
   // Every output is a finite number. False only for a non-finite input or one
   // far outside any motion the robot can make; the result is then not usable.
   bool finite = false;
