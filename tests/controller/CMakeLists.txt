@@ -45,7 +45,7 @@ target_include_directories(kernels_cxx17_float PUBLIC ${_float_root})
 target_compile_options(kernels_cxx17_float PRIVATE ${_strict} -fstack-usage)
 
 bipedgen_add_test(controller_tests
-  SOURCES controller_test.cc
+  SOURCES controller_test.cc ${PROJECT_SOURCE_DIR}/tests/support/counting_allocator.cc
   LIBS bipedgen::runtime bipedgen::model)
 
 bipedgen_add_test(eigen_reference_tests

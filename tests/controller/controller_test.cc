@@ -5,11 +5,8 @@
 // tests/runtime/analysis_test.cc does for Analyze).
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 #include <string>
 
@@ -18,20 +15,8 @@
 #include "runtime/analysis.h"
 #include "runtime/controller.h"
 #include "runtime/gait_io.h"
+#include "tests/support/counting_allocator.h"
 
-// Counting allocator: every global operator new in this test binary goes
-// through here. GCC cannot see that the replaced new and delete pair up.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace bipedgen::runtime {
 namespace {
@@ -148,13 +133,13 @@ TEST(Controller, TickAllocatesNothing) {
   std::vector<JointState> states(1000);
   for (JointState& js : states) js = RandomState(rng);
   double sink = 0;
-  const long before = g_allocations.load();
+  const long before = bipedgen::test_support::AllocationCount();
   for (int rep = 0; rep < 10; ++rep)
     for (std::size_t i = 0; i < states.size(); ++i) {
       const SupportState support{i % 2 ? model::Side::kRight : model::Side::kLeft, i % 3 == 0};
       sink += Tick(model, states[i], support, ws).margin.signed_distance;
     }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(bipedgen::test_support::AllocationCount() - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 
@@ -162,7 +147,7 @@ TEST(Controller, KernelsAllocateNothing) {
   std::mt19937_64 rng(5);
   const JointState js = RandomState(rng);
   double out[64];
-  const long before = g_allocations.load();
+  const long before = bipedgen::test_support::AllocationCount();
   for (int rep = 0; rep < 100; ++rep) {
     k::CoreLeft(js.q.data(), js.qd.data(), js.qdd.data(), k::kDefaultParameters, out);
     k::FullLeft(js.q.data(), js.qd.data(), js.qdd.data(), k::kDefaultParameters, out);
@@ -170,7 +155,7 @@ TEST(Controller, KernelsAllocateNothing) {
     k::BalanceRight(js.q.data(), js.qd.data(), js.qdd.data(), k::kDefaultParameters, out);
     k::Skeleton(js.q.data(), k::kDefaultParameters, out);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(bipedgen::test_support::AllocationCount() - before, 0);
 }
 
 }  // namespace

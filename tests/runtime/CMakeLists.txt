@@ -4,7 +4,7 @@ bipedgen_add_test(runtime_gait_io_tests
   LIBS bipedgen::runtime GTest::gmock fmt::fmt)
 
 bipedgen_add_test(runtime_analysis_tests
-  SOURCES analysis_test.cc
+  SOURCES analysis_test.cc ${PROJECT_SOURCE_DIR}/tests/support/counting_allocator.cc
   LIBS bipedgen::runtime)
 
 # Seeded random walks, corrupted inputs, phases, sway, margins and controller

@@ -4,10 +4,8 @@
 // derivatives, and a per-sample loop that allocates nothing.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 #include <string>
 
 #include "generated/biped_kernels.h"
@@ -16,20 +14,8 @@
 #include "runtime/analysis.h"
 #include "runtime/gait_io.h"
 #include "runtime/sensitivity.h"
+#include "tests/support/counting_allocator.h"
 
-// Counting allocator: every global operator new in this test binary goes
-// through here. GCC cannot see that the replaced new and delete pair up.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace bipedgen::runtime {
 namespace {
@@ -191,10 +177,10 @@ TEST_F(DefaultGait, ZmpSensitivitiesMatchFiniteDifferences) {
 TEST_F(DefaultGait, PerSampleLoopAllocatesNothing) {
   Workspace ws(*plan_);
   SensitivityWorkspace sens(*plan_);
-  const long before = g_allocations.load();
+  const long before = bipedgen::test_support::AllocationCount();
   Analyze(*plan_, sway_, ZmpForm::kPointMasses, ws);
   AnalyzeSensitivity(*plan_, sway_, ZmpForm::kPointMasses, sens);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(bipedgen::test_support::AllocationCount() - before, 0);
 }
 
 TEST_F(DefaultGait, EveryOutputIsFiniteAndInTheKernelsDomain) {
