@@ -159,8 +159,19 @@ class Reader {
   Reader(std::string path, Format format, const GaitReadOptions& options)
       : path_(std::move(path)), format_(format), options_(options) {}
 
-  GaitRecording Read() {
+  GaitRecording ReadFile() {
     LoadText();
+    return Parse();
+  }
+
+  GaitRecording ReadText(std::string_view text) {
+    text_ = text;
+    SkipBom();
+    return Parse();
+  }
+
+ private:
+  GaitRecording Parse() {
     lines_ = SplitLines(text_);
     if (std::all_of(lines_.begin(), lines_.end(), IsBlank)) {
       Fail({.what = "empty file",
@@ -180,7 +191,6 @@ class Reader {
     return rec;
   }
 
- private:
   [[noreturn]] void Fail(InputError::Parts parts) const { throw InputError(std::move(parts)); }
 
   std::string Where(std::size_t index) const { return fmt::format("{}:{}", path_, index + 1); }
@@ -225,7 +235,11 @@ class Reader {
             .hint = "check the file's permissions"});
     }
     text_ = std::move(buffer).str();
-    // Spreadsheet programs start CSV files with a UTF-8 byte-order mark.
+    SkipBom();
+  }
+
+  // Spreadsheet programs start CSV files with a UTF-8 byte-order mark.
+  void SkipBom() {
     constexpr std::string_view kBom = "\xEF\xBB\xBF";
     if (std::string_view(text_).starts_with(kBom)) text_.erase(0, kBom.size());
   }
@@ -544,24 +558,28 @@ class Reader {
   std::array<std::size_t, 4> angle_order_{};  // AngleColumns() entries by field index
 };
 
+// The extension picks the reader, for a file and for text alike.
+Format FormatOf(const std::string& path) {
+  const std::string ext = ToLower(std::filesystem::path(path).extension().string());
+  if (ext == ".mot" || ext == ".sto") return Format::kOpenSim;
+  if (ext == ".csv") return Format::kCsv;
+  throw InputError({.what = "unknown gait file type",
+                    .where = path,
+                    .expected = "a .mot, .sto (OpenSim) or .csv file",
+                    .got = ext.empty() ? "no extension" : Quote(ext),
+                    .hint = "the extension picks the reader: .mot or .sto for OpenSim coordinate "
+                            "files, .csv for comma-separated values"});
+}
+
 }  // namespace
 
 GaitRecording ReadGait(const std::string& path, const GaitReadOptions& options) {
-  const std::string ext = ToLower(std::filesystem::path(path).extension().string());
-  Format format;
-  if (ext == ".mot" || ext == ".sto") {
-    format = Format::kOpenSim;
-  } else if (ext == ".csv") {
-    format = Format::kCsv;
-  } else {
-    throw InputError({.what = "unknown gait file type",
-                      .where = path,
-                      .expected = "a .mot, .sto (OpenSim) or .csv file",
-                      .got = ext.empty() ? "no extension" : Quote(ext),
-                      .hint = "the extension picks the reader: .mot or .sto for OpenSim coordinate "
-                              "files, .csv for comma-separated values"});
-  }
-  return Reader(path, format, options).Read();
+  return Reader(path, FormatOf(path), options).ReadFile();
+}
+
+GaitRecording ParseGait(std::string_view text, const std::string& source,
+                        const GaitReadOptions& options) {
+  return Reader(source, FormatOf(source), options).ReadText(text);
 }
 
 }  // namespace bipedgen::runtime

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace bipedgen::runtime {
@@ -53,5 +54,11 @@ struct GaitRecording {
 // increasing, fewer samples or a shorter duration than the options require, an
 // angle outside +-180 degrees, an unknown extension.
 GaitRecording ReadGait(const std::string& path, const GaitReadOptions& options = {});
+
+// The same checks on a recording already in memory (ReadGait reads the file,
+// then does this). `source` stands for the path: its extension picks the
+// format and it names the input in messages and in GaitRecording::source.
+GaitRecording ParseGait(std::string_view text, const std::string& source,
+                        const GaitReadOptions& options = {});
 
 }  // namespace bipedgen::runtime

@@ -145,6 +145,29 @@ TEST_F(GaitIoTest, ReadsTheRealRecording) {
   }
 }
 
+// ParseGait is ReadGait without the file: the same recording, named as told,
+// the format picked by that name's extension, a byte-order mark skipped.
+TEST_F(GaitIoTest, ParseGaitReadsTextAsReadGaitReadsTheFile) {
+  const GaitRecording file = ReadGait(RealMotPath());
+  const GaitRecording text = ParseGait("\xEF\xBB\xBF" + ReadText(RealMotPath()), "walk.sto");
+  EXPECT_EQ(text.source, "walk.sto");
+  EXPECT_EQ(text.format, "opensim");
+  ExpectSameRecording(text, file, 0.0);
+
+  try {
+    ParseGait(ReadText(RealMotPath()), "walk.csv");
+    ADD_FAILURE() << "an OpenSim file read as CSV";
+  } catch (const InputError& e) {
+    ExpectMessage(e, "walk.csv:1:1", "\"Coordinates\"");
+  }
+  try {
+    ParseGait("time\n", "walk.txt");
+    ADD_FAILURE() << "no InputError for .txt";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.parts().what, "unknown gait file type");
+  }
+}
+
 // A CSV written from the parsed .mot (as a user would export it) reads back.
 TEST_F(GaitIoTest, CsvRoundTripInDegreesAndRadians) {
   const GaitRecording mot = ReadGait(RealMotPath());
