@@ -2,6 +2,7 @@
 
 #include <console_bridge/console.h>
 #include <fmt/format.h>
+#include <tinyxml.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -577,33 +578,118 @@ class Builder {
   std::map<std::string, std::string> used_joints_;  // joint name -> role key
 };
 
+// urdfdom links each joint's parent link to its child with a shared pointer and
+// never checks that the joints form a tree: a link with two parent joints is
+// kept with one of them, and a loop of joints (a link its own parent, say)
+// leaks every link of the loop, whether urdfdom then rejects the URDF for
+// something else or returns it. So the joints are checked here first, read
+// from the XML with TinyXml as urdfdom reads them (the first <parent link> and
+// <child link> of each <joint> of the <robot>). Whatever cannot be read this
+// way is left for urdfdom to report.
+void CheckJointsFormATree(const std::string& xml, const std::string& urdf_name) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  const TiXmlElement* robot = doc.Error() ? nullptr : doc.FirstChildElement("robot");
+  if (!robot) return;
+  struct Edge {
+    std::string joint, parent;
+  };
+  std::map<std::string, Edge> parent_of;  // child link -> its parent joint and link
+  std::vector<std::string> children;      // in the file's order, for the first loop
+  const auto link_of = [](const TiXmlElement& joint, const char* tag) -> const char* {
+    const TiXmlElement* e = joint.FirstChildElement(tag);
+    return e ? e->Attribute("link") : nullptr;
+  };
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j;
+       j = j->NextSiblingElement("joint")) {
+    const char* name = j->Attribute("name");
+    const char* parent = link_of(*j, "parent");
+    const char* child = link_of(*j, "child");
+    if (!name || !parent || !child) continue;
+    const auto [it, inserted] = parent_of.emplace(child, Edge{name, parent});
+    if (!inserted)
+      Fail(urdf_name + ": link " + Quote(child), "link with two parent joints",
+           "each link the child of one joint at most (a URDF is a tree)",
+           fmt::format("the child of joints {} and {}", Quote(it->second.joint), Quote(name)),
+           "remove one of the joints, or give it a link of its own");
+    children.push_back(child);
+  }
+  // With one parent each, walking up from a link ends at a root, at a link an
+  // earlier walk went through, or at a link of this walk: a loop. Each link is
+  // walked through once.
+  std::map<std::string, std::size_t> walked;  // link -> the walk that went through it
+  for (std::size_t walk = 0; walk < children.size(); ++walk) {
+    std::string at = children[walk];
+    while (!walked.contains(at)) {
+      walked.emplace(at, walk);
+      const auto it = parent_of.find(at);
+      if (it == parent_of.end()) break;
+      at = it->second.parent;
+    }
+    if (walked.at(at) != walk || !parent_of.contains(at)) continue;
+    // `at` is on the loop: go round it once for the message.
+    std::string chain = Quote(at), joints;
+    int count = 0;
+    std::string link = at;
+    do {
+      const Edge& up = parent_of.at(link);
+      joints = Quote(up.joint) + (count++ ? ", " : "") + joints;
+      link = up.parent;
+      chain = Quote(link) + " -> " + chain;
+    } while (link != at);
+    Fail(urdf_name + ": joint " + Quote(parent_of.at(at).joint), "joints form a loop",
+         "a tree of links, none below itself",
+         fmt::format("the links {} ({} {})", chain, count == 1 ? "joint" : "joints", joints),
+         "a URDF is a tree from one root link; remove the joint that closes the loop");
+  }
+}
+
+// The URDF as urdfdom reads it, or an InputError naming `urdf_name`.
+urdf::ModelInterfaceSharedPtr CheckedUrdf(const std::string& xml, const std::string& urdf_name) {
+  CheckJointsFormATree(xml, urdf_name);
+  std::vector<std::string> errors;
+  urdf::ModelInterfaceSharedPtr urdf = ParseUrdf(xml, &errors);
+  std::string got;
+  for (const std::string& e : errors) got += (got.empty() ? "" : "; ") + e;
+  if (!urdf)
+    Fail(urdf_name, "urdfdom rejected the URDF", "a valid URDF <robot>",
+         got.empty() ? "a parse failure" : got,
+         "check that the file is well-formed XML and that every joint names existing links");
+  // urdfdom logs some bad values (a mass of "nan") and goes on with 0 in their place.
+  if (!errors.empty())
+    Fail(urdf_name, "urdfdom reported errors", "a URDF urdfdom reads without errors", got,
+         "urdfdom replaces a value it cannot read by 0; fix the values it names");
+  return urdf;
+}
+
+RobotModel Assemble(const urdf::ModelInterface& urdf, const Roles& roles,
+                    const std::string& urdf_name, const std::string& roles_name) {
+  RobotModel m = Builder(urdf, roles, urdf_name, roles_name).Build();
+  m.urdf_path = urdf_name;
+  m.roles_path = roles_name;
+  return m;
+}
+
 }  // namespace
 
 std::string DefaultRolesPath(const std::string& urdf_path) {
   return std::filesystem::path(urdf_path).replace_extension(".roles.json").string();
 }
 
+// The role map is read only once the URDF has parsed, so a broken URDF is the
+// error reported even when the role map is missing too.
 RobotModel LoadRobot(const std::string& urdf_path, const std::string& roles_path) {
   const std::string roles_file = roles_path.empty() ? DefaultRolesPath(urdf_path) : roles_path;
-  const std::string xml = ReadFile(urdf_path, "URDF");
-  std::vector<std::string> errors;
-  const urdf::ModelInterfaceSharedPtr urdf = ParseUrdf(xml, &errors);
-  std::string got;
-  for (const std::string& e : errors) got += (got.empty() ? "" : "; ") + e;
-  if (!urdf)
-    Fail(urdf_path, "urdfdom rejected the URDF", "a valid URDF <robot>",
-         got.empty() ? "a parse failure" : got,
-         "check that the file is well-formed XML and that every joint names existing links");
-  // urdfdom logs some bad values (a mass of "nan") and goes on with 0 in their place.
-  if (!errors.empty())
-    Fail(urdf_path, "urdfdom reported errors", "a URDF urdfdom reads without errors", got,
-         "urdfdom replaces a value it cannot read by 0; fix the values it names");
-
+  const urdf::ModelInterfaceSharedPtr urdf = CheckedUrdf(ReadFile(urdf_path, "URDF"), urdf_path);
   const Roles roles = ParseRoles(roles_file, ReadFile(roles_file, "role map"));
-  RobotModel m = Builder(*urdf, roles, urdf_path, roles_file).Build();
-  m.urdf_path = urdf_path;
-  m.roles_path = roles_file;
-  return m;
+  return Assemble(*urdf, roles, urdf_path, roles_file);
+}
+
+RobotModel ParseRobot(std::string_view urdf_xml, std::string_view roles_json,
+                      const std::string& urdf_name, const std::string& roles_name) {
+  const urdf::ModelInterfaceSharedPtr urdf = CheckedUrdf(std::string(urdf_xml), urdf_name);
+  const Roles roles = ParseRoles(roles_name, std::string(roles_json));
+  return Assemble(*urdf, roles, urdf_name, roles_name);
 }
 
 }  // namespace bipedgen::model

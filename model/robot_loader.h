@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "model/robot_model.h"
 
@@ -22,5 +23,11 @@ std::string DefaultRolesPath(const std::string& urdf_path);
 // empty joint limits, a non-positive mass, length, foot size, spring constant or
 // speed limit, h_min >= h_max.
 RobotModel LoadRobot(const std::string& urdf_path, const std::string& roles_path = "");
+
+// The same checks on the two files' contents already in memory (LoadRobot reads
+// the files, then does this). The names stand for the paths: they start every
+// message's `where` and become RobotModel::urdf_path and roles_path.
+RobotModel ParseRobot(std::string_view urdf_xml, std::string_view roles_json,
+                      const std::string& urdf_name, const std::string& roles_name);
 
 }  // namespace bipedgen::model

@@ -281,6 +281,29 @@ const ErrorCase kCases[] = {
     {"JointNamesMissingLink",
      {Urdf(kLKnee, "<parent link=\"L_thigh\"/>", "<parent link=\"L_thigh_typo\"/>")},
      File::kUrdf, "", "urdfdom rejected", "L_thigh_typo"},
+
+    // The joints form a tree, which urdfdom does not check (found by fuzz/robot_fuzzer.cc:
+    // urdfdom accepted these and leaked the links of a loop; run under scripts/test-sanitize
+    // LeakSanitizer checks that they no longer leak).
+    {"FixedJointLoop",
+     {Urdf("", "</robot>",
+           "<link name=\"imu\"/><joint name=\"imu_mount\" type=\"fixed\">"
+           "<parent link=\"imu\"/><child link=\"imu\"/></joint></robot>")},
+     File::kUrdf, ": joint 'imu_mount'", "joints form a loop", "'imu' -> 'imu' (joint 'imu_mount')"},
+    {"LoopBesideAJointNamingAMissingLink",
+     {Urdf("", "</robot>",
+           "<link name=\"a\"/><link name=\"b\"/>"
+           "<joint name=\"a_to_b\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>"
+           "<joint name=\"b_to_a\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint>"
+           "<joint name=\"z\" type=\"fixed\"><parent link=\"body\"/><child link=\"none\"/></joint>"
+           "</robot>")},
+     File::kUrdf, ": joint 'a_to_b'", "joints form a loop",
+     "'b' -> 'a' -> 'b' (joints 'b_to_a', 'a_to_b')"},
+    {"LinkWithTwoParentJoints",
+     {Urdf("", "</robot>",
+           "<joint name=\"feet_bar\" type=\"fixed\"><parent link=\"L_foot\"/>"
+           "<child link=\"R_foot\"/></joint></robot>")},
+     File::kUrdf, ": link 'R_foot'", "two parent joints", "'R_ankle_roll' and 'feet_bar'"},
 };
 // clang-format on
 
@@ -288,6 +311,29 @@ INSTANTIATE_TEST_SUITE_P(Malformed, LoadRobotRejects, testing::ValuesIn(kCases),
                          [](const testing::TestParamInfo<ErrorCase>& info) {
                            return info.param.name;
                          });
+
+// ParseRobot's messages name the inputs by the names it was given, the URDF's
+// problems first.
+TEST(ParseRobotText, NamesTheInputsAsTold) {
+  const std::string urdf = ReadText(kSourceDir + "/robots/trojnacki2011.urdf");
+  const std::string roles = ReadText(kSourceDir + "/robots/trojnacki2011.roles.json");
+  const auto parts = [](const std::string& u, const std::string& r) {
+    try {
+      ParseRobot(u, r, "in.urdf", "in.roles.json");
+    } catch (const InputError& e) {
+      return e.parts();
+    }
+    ADD_FAILURE() << "no InputError";
+    return InputError::Parts{};
+  };
+  EXPECT_EQ(parts("not xml", "").where, "in.urdf");
+  EXPECT_THAT(parts(urdf, "{").where, StartsWith("in.roles.json:1:"));
+  EXPECT_EQ(parts(urdf, "{\"format\": \"bipedgen-roles/1\"}").where, "in.roles.json: key body_link");
+  std::string knee = urdf;
+  const std::string axis = "<axis xyz=\"0 1 0\"/>";
+  knee.replace(knee.find(axis, knee.find(kLKnee)), axis.size(), "<axis xyz=\"0 -1 0\"/>");
+  EXPECT_EQ(parts(knee, roles).where, "in.urdf: joint 'L_knee'");
+}
 
 TEST(LoadRobotFiles, MissingUrdf) {
   const std::string path = "/nonexistent/bipedgen/robot.urdf";

@@ -8,8 +8,10 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <fstream>
 #include <map>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 namespace bipedgen::model {
@@ -115,6 +117,46 @@ TEST(LoadRobot, ExplicitRolesPathGivesTheSameModel) {
   EXPECT_EQ(a.TotalMass(), b.TotalMass());
   EXPECT_EQ(a.joint(Side::kRight, JointRole::kKnee).name,
             b.joint(Side::kRight, JointRole::kKnee).name);
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// ParseRobot is LoadRobot without the files: the same model, named as told.
+TEST(ParseRobot, GivesWhatLoadRobotGivesFromTheFiles) {
+  for (const std::string& urdf : {kDefaultUrdf, kBipedBUrdf}) {
+    const RobotModel a = LoadRobot(urdf);
+    const RobotModel b =
+        ParseRobot(ReadText(urdf), ReadText(DefaultRolesPath(urdf)), "r.urdf", "r.roles.json");
+    EXPECT_EQ(b.urdf_path, "r.urdf");
+    EXPECT_EQ(b.roles_path, "r.roles.json");
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.body.link, b.body.link);
+    EXPECT_EQ(a.body.mass, b.body.mass);
+    for (const Side s : kSides) {
+      for (int i = 0; i < kJointsPerLeg; ++i) {
+        const JointModel &ja = a.leg(s).joints[i], &jb = b.leg(s).joints[i];
+        EXPECT_EQ(ja.name, jb.name);
+        EXPECT_EQ(ja.origin_xyz, jb.origin_xyz) << ja.name;
+        EXPECT_EQ(ja.lower, jb.lower) << ja.name;
+        EXPECT_EQ(ja.upper, jb.upper) << ja.name;
+        EXPECT_EQ(ja.velocity_limit, jb.velocity_limit) << ja.name;
+        EXPECT_EQ(a.leg(s).segments[i].mass, b.leg(s).segments[i].mass) << ja.name;
+        EXPECT_EQ(a.leg(s).segments[i].com, b.leg(s).segments[i].com) << ja.name;
+      }
+      EXPECT_EQ(a.leg(s).foot.sole_center, b.leg(s).foot.sole_center);
+      EXPECT_EQ(a.leg(s).foot.length_x, b.leg(s).foot.length_x);
+      EXPECT_EQ(a.leg(s).foot.width_y, b.leg(s).foot.width_y);
+    }
+    EXPECT_EQ(a.spring.k_S, b.spring.k_S);
+    EXPECT_EQ(a.spring.h_min, b.spring.h_min);
+    EXPECT_EQ(a.spring.h_max, b.spring.h_max);
+    EXPECT_EQ(a.drive_speed_limit, b.drive_speed_limit);
+  }
 }
 
 TEST(LoadRobot, BipedB) {
