@@ -578,6 +578,57 @@ class Builder {
   std::map<std::string, std::string> used_joints_;  // joint name -> role key
 };
 
+// XML text is UTF-8 unless it says otherwise, and TinyXml (urdfdom's parser)
+// steps over a character by the length its first byte announces: a URDF that
+// ends in the middle of a character (a file cut off, or in another encoding)
+// makes it read past the end of the text (AddressSanitizer, fuzz/). So the
+// text is checked to be UTF-8, without NUL bytes, before any XML parser sees it.
+void CheckUtf8Text(std::string_view text, const std::string& urdf_name) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const unsigned char lead = byte(i);
+    // Bytes after the lead byte, and the range of the first of them (which
+    // excludes overlong forms, surrogates and code points beyond U+10FFFF).
+    std::size_t more = 0;
+    unsigned char low = 0x80, high = 0xBF;
+    if (lead >= 0x01 && lead <= 0x7F) {
+      more = 0;
+    } else if (lead >= 0xC2 && lead <= 0xDF) {
+      more = 1;
+    } else if (lead >= 0xE0 && lead <= 0xEF) {
+      more = 2;
+      if (lead == 0xE0) low = 0xA0;
+      if (lead == 0xED) high = 0x9F;
+    } else if (lead >= 0xF0 && lead <= 0xF4) {
+      more = 3;
+      if (lead == 0xF0) low = 0x90;
+      if (lead == 0xF4) high = 0x8F;
+    } else {
+      more = std::string::npos;  // NUL, a continuation byte, or never in UTF-8
+    }
+    bool ok = more != std::string::npos && i + more < text.size();
+    for (std::size_t k = 1; ok && k <= more; ++k) {
+      ok = byte(i + k) >= (k == 1 ? low : 0x80) && byte(i + k) <= (k == 1 ? high : 0xBF);
+    }
+    if (!ok) {
+      const std::size_t line = 1 + std::count(text.begin(), text.begin() + i, '\n');
+      const std::size_t line_start = text.rfind('\n', i == 0 ? 0 : i - 1);
+      const std::size_t column =
+          line_start == std::string_view::npos || i == 0 ? i + 1 : i - line_start;
+      Fail(fmt::format("{}:{}:{} (byte {})", urdf_name, line, column, i + 1), "not UTF-8 text",
+           "a URDF in UTF-8, the encoding of XML, without NUL bytes",
+           lead == 0 ? "a NUL byte"
+                     : fmt::format("byte 0x{:02X}{}", lead,
+                                   more != std::string::npos && i + more >= text.size()
+                                       ? ", a character cut off by the end of the file"
+                                       : ""),
+           "save the URDF as UTF-8 text; a file that was cut off ends in a partial character");
+    }
+    i += more + 1;
+  }
+}
+
 // urdfdom links each joint's parent link to its child with a shared pointer and
 // never checks that the joints form a tree: a link with two parent joints is
 // kept with one of them, and a loop of joints (a link its own parent, say)
@@ -646,6 +697,7 @@ void CheckJointsFormATree(const std::string& xml, const std::string& urdf_name) 
 
 // The URDF as urdfdom reads it, or an InputError naming `urdf_name`.
 urdf::ModelInterfaceSharedPtr CheckedUrdf(const std::string& xml, const std::string& urdf_name) {
+  CheckUtf8Text(xml, urdf_name);
   CheckJointsFormATree(xml, urdf_name);
   std::vector<std::string> errors;
   urdf::ModelInterfaceSharedPtr urdf = ParseUrdf(xml, &errors);

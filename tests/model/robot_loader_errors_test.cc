@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -304,6 +305,11 @@ const ErrorCase kCases[] = {
            "<joint name=\"feet_bar\" type=\"fixed\"><parent link=\"L_foot\"/>"
            "<child link=\"R_foot\"/></joint></robot>")},
      File::kUrdf, ": link 'R_foot'", "two parent joints", "'R_ankle_roll' and 'feet_bar'"},
+
+    // Text TinyXml can read (found by fuzz/robot_fuzzer.cc: a character cut off by the end of
+    // the text made it read past the end, UrdfCutOffInACharacter below).
+    {"UrdfInLatin1", {Urdf("<link name=\"body\">", "<inertial>", "<!-- caf\xE9 --><inertial>")},
+     File::kUrdf, ":", "not UTF-8 text", "byte 0xE9"},
 };
 // clang-format on
 
@@ -374,6 +380,21 @@ TEST(LoadRobotFiles, UrdfThatIsNotXml) {
   EXPECT_EQ(p.where, path);
   EXPECT_THAT(p.what, HasSubstr("urdfdom rejected"));
   EXPECT_FALSE(p.got.empty());
+}
+
+TEST(LoadRobotFiles, UrdfCutOffInACharacter) {
+  TempRobot robot;
+  robot.Write();
+  std::string urdf = ReadText(robot.UrdfPath());
+  urdf.erase(urdf.find_last_not_of('\n') + 1);
+  const std::size_t lines = std::count(urdf.begin(), urdf.end(), '\n') + 1;
+  const std::size_t column = urdf.size() - urdf.rfind('\n');
+  WriteText(robot.UrdfPath(), urdf + "\xC3");  // the first of the two bytes of an e-acute
+  const InputError::Parts p = LoadExpectingError(robot.UrdfPath());
+  EXPECT_EQ(p.where, robot.UrdfPath() + ":" + std::to_string(lines) + ":" + std::to_string(column) +
+                         " (byte " + std::to_string(urdf.size() + 1) + ")");
+  EXPECT_EQ(p.what, "not UTF-8 text");
+  EXPECT_EQ(p.got, "byte 0xC3, a character cut off by the end of the file");
 }
 
 TEST(LoadRobotFiles, EmptyUrdf) {
