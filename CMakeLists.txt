@@ -13,8 +13,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(BIPEDGEN_BUILD_TESTS "Build the test suite" ON)
 option(BIPEDGEN_BUILD_BENCH "Build the benchmarks" ON)
+# scripts/test-sanitize: e.g. address,undefined, for every target of the project.
+set(BIPEDGEN_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), empty for none")
 
 include(cmake/BipedgenWarnings.cmake)
+include(cmake/BipedgenSanitize.cmake)
 include(cmake/BipedgenDependencies.cmake)
 
 # Data flows one way (docs/architecture.md): model -> symbolic -> derive -> generated
