@@ -13,12 +13,33 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(BIPEDGEN_BUILD_TESTS "Build the test suite" ON)
 option(BIPEDGEN_BUILD_BENCH "Build the benchmarks" ON)
+# scripts/fuzz: only the libFuzzer targets of fuzz/ and the libraries they read with.
+option(BIPEDGEN_FUZZ "Build only the libFuzzer targets (fuzz/); needs clang" OFF)
 # scripts/test-sanitize: e.g. address,undefined, for every target of the project.
 set(BIPEDGEN_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), empty for none")
+
+if(BIPEDGEN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BIPEDGEN_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure with -DCMAKE_CXX_COMPILER=clang++-14 (scripts/fuzz does)")
+  endif()
+  if(NOT BIPEDGEN_SANITIZE)
+    set(BIPEDGEN_SANITIZE address,undefined)
+  endif()
+endif()
 
 include(cmake/BipedgenWarnings.cmake)
 include(cmake/BipedgenSanitize.cmake)
 include(cmake/BipedgenDependencies.cmake)
+
+if(BIPEDGEN_FUZZ)
+  # The readers under test and nothing else: no kernels, derivation, tests or
+  # install. All of it instrumented for libFuzzer's coverage feedback.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_subdirectory(model)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 # Data flows one way (docs/architecture.md): model -> symbolic -> derive -> generated
 # (kernels) -> runtime -> optimize -> app. Each folder defines its own target.

@@ -2,9 +2,13 @@
 # found through its own CMake config or its pkg-config file. Nothing is downloaded.
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(urdfdom REQUIRED CONFIG)
-find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
+# The fuzz build has the model and the gait reader only: the above is all they use.
+if(BIPEDGEN_FUZZ)
+  return()
+endif()
+find_package(CLI11 REQUIRED CONFIG)
 find_package(NLopt REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)

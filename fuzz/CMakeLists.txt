@@ -1,0 +1,25 @@
+# libFuzzer targets for the three readers of outside input (docs/reliability.md):
+# the OpenSim and CSV gait readers and the robot loader. Configured only with
+# -DBIPEDGEN_FUZZ=ON (clang), which builds nothing else. BIPEDGEN_SANITIZE
+# (address,undefined unless set) and coverage instrumentation apply to
+# everything (top-level CMakeLists.txt); the fuzz targets link libFuzzer's main.
+
+# The gait reader is one file of runtime/ that needs none of the rest of it
+# (the kernels above all), so it is compiled here on its own.
+add_library(bipedgen_fuzz_gait_io STATIC ${PROJECT_SOURCE_DIR}/runtime/gait_io.cc)
+target_include_directories(bipedgen_fuzz_gait_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(bipedgen_fuzz_gait_io PUBLIC bipedgen::model PRIVATE fmt::fmt)
+bipedgen_target(bipedgen_fuzz_gait_io)
+
+# bipedgen_fuzzer(<name> <libs...>): <name>_fuzzer from <name>_fuzzer.cc; its
+# seed corpus is fuzz/corpus/<name>/ and its dictionary fuzz/<name>.dict.
+function(bipedgen_fuzzer name)
+  add_executable(${name}_fuzzer ${name}_fuzzer.cc)
+  target_link_libraries(${name}_fuzzer PRIVATE ${ARGN})
+  target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
+  bipedgen_target(${name}_fuzzer)
+endfunction()
+
+bipedgen_fuzzer(gait_mot bipedgen_fuzz_gait_io)
+bipedgen_fuzzer(gait_csv bipedgen_fuzz_gait_io)
+bipedgen_fuzzer(robot bipedgen::model)
