@@ -547,6 +547,18 @@ class Reader {
                                rec.time.back()),
             .hint = "a gait cycle of human walking takes about a second; record a longer trial"});
     }
+    // Finite times can still span more than a double holds (-1e308 to 1e308), and a
+    // span of a few subnormals gives an infinite rate: neither is a recording.
+    const double rate = (rec.size() - 1) / rec.duration();
+    if (!std::isfinite(rec.duration()) || !std::isfinite(rate)) {
+      Fail({.what = "time span out of range",
+            .where = path_,
+            .expected = "a span from the first to the last time, and a sample rate, that a "
+                        "double can hold",
+            .got = fmt::format("t = {} to {} s, {} samples", rec.time.front(), rec.time.back(),
+                               rec.size()),
+            .hint = "the times are corrupt or not in seconds"});
+    }
   }
 
   std::string path_;

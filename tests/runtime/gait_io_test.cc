@@ -462,6 +462,27 @@ TEST_F(GaitIoTest, TooShortDuration) {
   EXPECT_THAT(e.parts().expected, HasSubstr("at least 0.8 s"));
 }
 
+// Every time finite and increasing, but their span beyond a double: the duration was
+// infinite and the rate 0 (found while checking the fuzzers' promises, fuzz/gait_check.h).
+TEST_F(GaitIoTest, TimeSpanBeyondADouble) {
+  std::string text = std::string(kMotHeader);
+  for (int i = 0; i <= 30; ++i)
+    text += fmt::format("{:.17g}\t1\t2\t3\t4\t5\n", (-1.5 + 0.1 * i) * 1e308);
+  const InputError e = ExpectError(Write("huge.mot", text), GaitReadOptions{});
+  EXPECT_EQ(e.parts().what, "time span out of range");
+  ExpectMessage(e, "huge.mot", "31 samples");
+  EXPECT_THAT(e.parts().got, HasSubstr("t = -1.5e+308 to 1.5"));
+}
+
+// A span of subnormals with the options' minimum duration at 0: the rate was infinite.
+TEST_F(GaitIoTest, SampleRateBeyondADouble) {
+  const std::string text = std::string(kMotHeader) + "0\t1\t2\t3\t4\t5\n" +
+                           "4.9e-324\t1\t2\t3\t4\t5\n";
+  const InputError e = ExpectError(Write("tiny.mot", text));
+  EXPECT_EQ(e.parts().what, "time span out of range");
+  ExpectMessage(e, "tiny.mot", "2 samples");
+}
+
 TEST_F(GaitIoTest, AngleBeyond180Degrees) {
   const std::string text = std::string(kMotHeader) + kRow0 + "0.10\t1.1\t21.0\t-11.0\t-6.0\t181\n";
   const InputError e = ExpectError(Write("wrap.mot", text));
