@@ -3,6 +3,10 @@
 #pragma once
 
 #include <array>
+#include <optional>
+#include <utility>
+
+#include "derive/symbolic/expr.h"
 
 #include "derive/biped/spatial.h"
 
@@ -27,7 +31,8 @@ struct LegPoints {
   std::array<Vec3<T>, kJoints> joint;  // joint origins; joint[5] is F (ankle roll axis)
   std::array<Vec3<T>, kJoints> com;    // segment centres of mass
   Vec3<T> S;                           // sole point under F
-  Rot3<T> foot;                        // orientation of the foot frame in R
+  std::array<Rot3<T>, kJoints> frame;  // orientation of segment k in R
+  const Rot3<T>& foot() const { return frame[kJoints - 1]; }
   const Vec3<T>& F() const { return joint[kJoints - 1]; }
 };
 
@@ -42,10 +47,79 @@ LegPoints<T> LegForwardKinematics(const LegGeometry<T>& g, const std::array<T, k
     p = p + r * g.joint_origin[k];
     out.joint[k] = p;
     r = RotateAbout(r, g.axis[k], th[k]);
+    out.frame[k] = r;
     out.com[k] = p + r * g.com[k];
   }
   out.S = out.joint[kJoints - 1] + r * g.sole;
-  out.foot = r;
+  return out;
+}
+
+// A leg's velocities and accelerations relative to R (which does not rotate).
+template <typename T>
+struct LegRates {
+  std::array<Vec3<T>, kJoints> com_velocity, com_acceleration;
+  Vec3<T> F_velocity, F_acceleration;
+};
+
+// s with e = s d for a constant s, when that shows in the expressions (a CoM
+// on the line to the next joint); nothing otherwise, which is always correct.
+template <typename T>
+std::optional<T> ConstantRatio(const Vec3<T>&, const Vec3<T>&) {
+  return std::nullopt;
+}
+inline std::optional<symbolic::Expr> ConstantRatio(const Vec3<symbolic::Expr>& e, const Vec3<symbolic::Expr>& d) {
+  std::optional<symbolic::Expr> s;
+  for (const auto& [ec, dc] : {std::pair{e.x, d.x}, std::pair{e.y, d.y}, std::pair{e.z, d.z}}) {
+    if (dc.IsZero()) {
+      if (!ec.IsZero()) return std::nullopt;
+      continue;
+    }
+    const symbolic::Expr r = ec / dc;
+    if (!r.is_constant() || (s && !(*s == r))) return std::nullopt;
+    s = r;
+  }
+  return s;
+}
+
+// The rates link by link, outward from R: with u_k joint k's axis in R,
+//   w_k = w_{k-1} + u_k thd_k,   al_k = al_{k-1} + u_k thdd_k + (w_{k-1} x u_k) thd_k,
+// and a point at e from a joint origin of segment k moving with
+//   v + w_k x e,   a + al_k x e + w_k x (w_k x e).
+// These are J thd and J thdd + dJ/dt thd of the positions, but every segment
+// reuses its parent's motion, so the kernels carry a few vectors per link
+// instead of each point's expanded time derivatives. A CoM at s times the
+// offset to the next joint moves by s times that joint's relative motion.
+template <typename T>
+LegRates<T> LegRatesLinkByLink(const LegGeometry<T>& g, const LegPoints<T>& points,
+                               const std::array<T, kJoints>& thd, const std::array<T, kJoints>& thdd) {
+  const Vec3<T> zero{T(0.0), T(0.0), T(0.0)};
+  // The motion of a point at e from the joint origin, relative to it.
+  struct Relative {
+    Vec3<T> v, a;
+  };
+  const auto relative = [](const Vec3<T>& w, const Vec3<T>& al, const Vec3<T>& e) {
+    const Vec3<T> we = Cross(w, e);
+    return Relative{we, Cross(al, e) + Cross(w, we)};
+  };
+  LegRates<T> out;
+  Vec3<T> w = zero, al = zero;                                  // of segment k-1 (R: at rest)
+  const Relative to_hip = relative(w, al, g.joint_origin[0]);   // R does not move
+  Vec3<T> v = to_hip.v, a = to_hip.a;                           // of joint k's origin
+  for (int k = 0; k < kJoints; ++k) {
+    const Vec3<T> u = Column(points.frame[k], g.axis[k]);
+    al += thdd[k] * u + thd[k] * Cross(w, u);
+    w += thd[k] * u;
+    const bool last = k + 1 == kJoints;
+    const Relative next = last ? Relative{zero, zero} : relative(w, al, points.frame[k] * g.joint_origin[k + 1]);
+    const std::optional<T> s = last ? std::nullopt : ConstantRatio(g.com[k], g.joint_origin[k + 1]);
+    const Relative com = s ? Relative{*s * next.v, *s * next.a} : relative(w, al, points.frame[k] * g.com[k]);
+    out.com_velocity[k] = v + com.v;
+    out.com_acceleration[k] = a + com.a;
+    v += next.v;
+    a += next.a;
+  }
+  out.F_velocity = v;
+  out.F_acceleration = a;
   return out;
 }
 

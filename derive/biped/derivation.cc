@@ -11,17 +11,6 @@ namespace {
 
 using model::Side;
 
-// Applies one shared-memo time derivative to a list of points.
-template <std::size_t N>
-std::array<Vec3<Expr>, N> Rates(const std::array<Vec3<Expr>, N>& points, const symbolic::RateMap& rates) {
-  std::vector<Expr> flat;
-  for (const Vec3<Expr>& p : points) flat.insert(flat.end(), {p.x, p.y, p.z});
-  const std::vector<Expr> d = symbolic::TimeDerivative(flat, rates);
-  std::array<Vec3<Expr>, N> out;
-  for (std::size_t i = 0; i < N; ++i) out[i] = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
-  return out;
-}
-
 }  // namespace
 
 BipedSymbols BipedSymbols::Make() {
@@ -52,23 +41,21 @@ BipedDerivation DeriveBiped(const model::RobotModel& robot) {
   d.geometry = MakeGeometry<Expr>(d.parameters.map, std::span<const Expr>(s.params));
   const BipedGeometry<Expr>& g = d.geometry;
 
-  // Kinematics (eq. 2) and its chain-rule rates: velocities and accelerations
-  // are total time derivatives with q -> qd -> qdd, i.e. J qd and J qdd + dJ/dt qd.
+  // Kinematics (eq. 2) and its rates, J qd and J qdd + dJ/dt qd, computed
+  // link by link (chain.h) rather than as total time derivatives of each point.
   for (int j = 0; j < 2; ++j) {
-    std::array<Expr, kJoints> th;
-    for (int k = 0; k < kJoints; ++k) th[k] = s.q[j * kJoints + k];
-    d.points[j] = LegForwardKinematics(g.legs[j], th);
-    std::array<Vec3<Expr>, kJoints + 1> pts;
-    for (int k = 0; k < kJoints; ++k) pts[k] = d.points[j].com[k];
-    pts[kJoints] = d.points[j].F();
-    const auto vel = Rates(pts, s.rates);
-    const auto acc = Rates(vel, s.rates);
+    std::array<Expr, kJoints> th, thd, thdd;
     for (int k = 0; k < kJoints; ++k) {
-      d.com_velocity[j][k] = vel[k];
-      d.com_acceleration[j][k] = acc[k];
+      th[k] = s.q[j * kJoints + k];
+      thd[k] = s.qd[j * kJoints + k];
+      thdd[k] = s.qdd[j * kJoints + k];
     }
-    d.F_velocity[j] = vel[kJoints];
-    d.F_acceleration[j] = acc[kJoints];
+    d.points[j] = LegForwardKinematics(g.legs[j], th);
+    const LegRates<Expr> rates = LegRatesLinkByLink(g.legs[j], d.points[j], thd, thdd);
+    d.com_velocity[j] = rates.com_velocity;
+    d.com_acceleration[j] = rates.com_acceleration;
+    d.F_velocity[j] = rates.F_velocity;
+    d.F_acceleration[j] = rates.F_acceleration;
   }
 
   // CG (eq. 4), and its velocity and acceleration relative to R.

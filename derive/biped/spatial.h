@@ -50,6 +50,13 @@ struct Rot3 {
 
 enum class Axis3 { kX, kY, kZ };
 
+// The axis's direction in the frame r is turned to: r's column for it.
+template <typename T>
+Vec3<T> Column(const Rot3<T>& r, Axis3 axis) {
+  const int c = axis == Axis3::kX ? 0 : axis == Axis3::kY ? 1 : 2;
+  return {r.m[0][c], r.m[1][c], r.m[2][c]};
+}
+
 // R * Rot_axis(angle), touching only the two columns the rotation mixes, so a
 // symbolic chain stays as small as the hand-written eq. (2).
 template <typename T>

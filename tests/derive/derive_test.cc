@@ -11,6 +11,7 @@
 #include "derive/biped/dynamics.h"
 #include "derive/biped/kernels.h"
 #include "derive/symbolic/evaluate.h"
+#include "derive/symbolic/zero_test.h"
 #include "model/robot_loader.h"
 #include "tests/derive/reference_kinematics.h"
 
@@ -96,6 +97,59 @@ TEST_P(Derivation, KinematicsMatchEigenTransformsOfTheUrdf) {
         EXPECT_LT((Eigen::Vector3d(num.com[k].x, num.com[k].y, num.com[k].z) - ref.com[k]).norm(), 1e-12);
       }
       EXPECT_LT((Eval(d_.points[j].S, env) - ref.S).norm(), 1e-12);
+    }
+  }
+}
+
+// The link-by-link rates (chain.h) against the other way to them: total time
+// derivatives of the flattened positions, q -> qd -> qdd (J qd, J qdd + dJ/dt qd).
+TEST_P(Derivation, LinkByLinkRatesEqualTotalTimeDerivatives) {
+  const symbolic::RateMap& rates = d_.symbols.rates;
+  for (int j = 0; j < 2; ++j) {
+    std::vector<std::pair<Vec3<Expr>, Vec3<Expr>>> pairs;  // (position, velocity) and (velocity, acceleration)
+    for (int k = 0; k < kJoints; ++k) {
+      pairs.push_back({d_.points[j].com[k], d_.com_velocity[j][k]});
+      pairs.push_back({d_.com_velocity[j][k], d_.com_acceleration[j][k]});
+    }
+    pairs.push_back({d_.points[j].F(), d_.F_velocity[j]});
+    pairs.push_back({d_.F_velocity[j], d_.F_acceleration[j]});
+    for (const auto& [x, xd] : pairs)
+      for (const auto& [c, cd] : {std::pair{x.x, xd.x}, std::pair{x.y, xd.y}, std::pair{x.z, xd.z}})
+        EXPECT_TRUE(symbolic::TestZero(symbolic::TimeDerivative(c, rates) - cd).identically_zero)
+            << "leg " << j << ": d/dt " << c.ToString() << " != " << cd.ToString();
+  }
+}
+
+// The numeric twin of the link-by-link rates agrees with the derived ones.
+TEST_P(Derivation, LinkByLinkRatesInDoublesMatchTheDerivation) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const BipedGeometry<double> g = MakeGeometry<double>(d_.parameters.map, std::span<const double>(
+                                                           d_.parameters.defaults.data(), kNumParams));
+  for (int trial = 0; trial < 20; ++trial) {
+    Environment<double> env;
+    for (int p = 0; p < kNumParams; ++p) env[d_.symbols.params[p]] = d_.parameters.defaults[p];
+    std::array<std::array<double, kJoints>, 3> x[2];
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < kJoints; ++k) {
+        const int i = j * kJoints + k;
+        env[d_.symbols.q[i]] = x[j][0][k] = 0.8 * u(rng);
+        env[d_.symbols.qd[i]] = x[j][1][k] = 3.0 * u(rng);
+        env[d_.symbols.qdd[i]] = x[j][2][k] = 20.0 * u(rng);
+      }
+    for (int j = 0; j < 2; ++j) {
+      const LegPoints<double> pts = LegForwardKinematics(g.legs[j], x[j][0]);
+      const LegRates<double> r = LegRatesLinkByLink(g.legs[j], pts, x[j][1], x[j][2]);
+      const auto near = [&](const Vec3<double>& a, const Vec3<Expr>& b, const char* what, int k) {
+        const Eigen::Vector3d e = Eval(b, env);
+        EXPECT_LT((Eigen::Vector3d(a.x, a.y, a.z) - e).norm(), 1e-12 * (1.0 + e.norm())) << what << " " << j << "/" << k;
+      };
+      for (int k = 0; k < kJoints; ++k) {
+        near(r.com_velocity[k], d_.com_velocity[j][k], "com velocity", k);
+        near(r.com_acceleration[k], d_.com_acceleration[j][k], "com acceleration", k);
+      }
+      near(r.F_velocity, d_.F_velocity[j], "F velocity", kJoints);
+      near(r.F_acceleration, d_.F_acceleration[j], "F acceleration", kJoints);
     }
   }
 }
