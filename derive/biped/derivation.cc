@@ -90,13 +90,14 @@ BipedDerivation DeriveBiped(const model::RobotModel& robot) {
     sq.zdd_cg_minus_gZ = sq.a_cg.z - g.gZ;
     sq.vertical_load = g.total_mass * sq.zdd_cg_minus_gZ;
 
-    // (eq. 5): the body at R and every segment, with absolute accelerations.
-    std::vector<PointMassState<Expr>> masses;
-    masses.push_back({g.body_mass, g.body_com, sq.a_R});
+    // (eq. 5): every segment with its acceleration relative to R (the body's
+    // is zero), the rest through the CG's sums (dynamics.h).
+    std::vector<PointMassState<Expr>> segments;
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < kJoints; ++k)
-        masses.push_back({g.legs[j].mass[k], d.points[j].com[k], sq.a_R + d.com_acceleration[j][k]});
-    sq.zmp5 = ZmpFromPointMasses(masses, sq.Oz_R, g.gZ, sq.vertical_load);
+        segments.push_back({g.legs[j].mass[k], d.points[j].com[k], d.com_acceleration[j][k]});
+    const Vec3<Expr> m_a_cg = ma + g.total_mass * sq.a_R;
+    sq.zmp5 = ZmpFromPointMassMoments(segments, mr, m_a_cg, sq.a_R, sq.Oz_R, g.gZ, sq.vertical_load);
     sq.zmp6 = ZmpFromCg(d.r_cg, sq.a_cg, sq.Oz_R + d.r_cg.z, sq.zdd_cg_minus_gZ);
     sq.single_support_reaction = SingleSupportReaction(g.total_mass, sq.a_cg, g.gZ);
 

@@ -35,6 +35,27 @@ std::array<T, 2> ZmpFromPointMasses(const std::vector<PointMassState<T>>& masses
   return {num_x / den, num_y / den};
 }
 
+// (eq. 5) rearranged for the kernels, the same value: with a_i = a_R + r_i
+// (r_i relative to R) and the CG's sums m r_CG = sum m_i p_i and
+// m a_CG = sum m_i a_i, the numerator of x is
+//   sum m_i (r_iz p_ix - r_ix p_iz) + (a_Rz - g_Z) m x_CG - a_Rx m z_CG - Oz_R m a_CGx
+// (y likewise), so that per mass only its relative acceleration's moment is
+// summed. relative: the masses with r_i in place of a_i.
+template <typename T>
+std::array<T, 2> ZmpFromPointMassMoments(const std::vector<PointMassState<T>>& relative, const Vec3<T>& m_r_cg,
+                                         const Vec3<T>& m_a_cg, const Vec3<T>& a_R, const T& Oz_R, const T& gZ,
+                                         const T& den) {
+  T num_x{}, num_y{};
+  for (const PointMassState<T>& pm : relative) {
+    num_x = num_x + pm.m * (pm.a.z * pm.p.x - pm.a.x * pm.p.z);
+    num_y = num_y + pm.m * (pm.a.z * pm.p.y - pm.a.y * pm.p.z);
+  }
+  const T lift = a_R.z - gZ;
+  num_x = num_x + lift * m_r_cg.x - a_R.x * m_r_cg.z - Oz_R * m_a_cg.x;
+  num_y = num_y + lift * m_r_cg.y - a_R.y * m_r_cg.z - Oz_R * m_a_cg.y;
+  return {num_x / den, num_y / den};
+}
+
 // (eq. 6) The CG-only form; it drops the point masses' angular momentum about
 // the CG. den: zdd_CG - g_Z.
 template <typename T>

@@ -830,6 +830,48 @@ class Printer {
       max_operand_ = std::max(max_operand_, constant_text_.back().size() + 10);
     }
     for (const KernelArgument& arg : spec.arguments) max_operand_ = std::max(max_operand_, arg.name.size() + 12);
+    if (tmpl_) return;
+    // The inputs whose sine or cosine is taken, in order of first use: the
+    // source computes them together (kMathPrologue).
+    angle_slot_.assign(program.inputs.size(), -1);
+    for (const Instr& in : program.instructions) {
+      if ((in.op != OpCode::kSin && in.op != OpCode::kCos) || CodeKind(in.a) != 1) continue;
+      int& slot = angle_slot_[CodeIndex(in.a)];
+      if (slot >= 0) continue;
+      slot = static_cast<int>(angles_.size());
+      angles_.push_back(in.a);
+    }
+  }
+
+  // The slot of a sine's or cosine's input in the batch, or -1.
+  int AngleSlot(const Instr& in) const {
+    if (tmpl_ || (in.op != OpCode::kSin && in.op != OpCode::kCos) || CodeKind(in.a) != 1) return -1;
+    return angle_slot_[CodeIndex(in.a)];
+  }
+
+  // The batch: the angles, and their sines and cosines in one call.
+  void AngleBatch(Writer& out, std::string_view indent) const {
+    if (angles_.empty()) return;
+    out.Reserve(3 * indent.size() + 192 + 3 * Digits(angles_.size()) + angles_.size() * (max_operand_ + 2));
+    out.Put(indent);
+    out.Put("const double bipedgen_angle[");
+    out.Int(angles_.size());
+    out.Put("] = {");
+    for (std::size_t i = 0; i < angles_.size(); ++i) {
+      if (i > 0) out.Put(", ");
+      Operand(out, angles_[i], true);
+    }
+    out.Put("};\n");
+    out.Put(indent);
+    out.Put("double bipedgen_sin[");
+    out.Int(angles_.size());
+    out.Put("], bipedgen_cos[");
+    out.Int(angles_.size());
+    out.Put("];\n");
+    out.Put(indent);
+    out.Put("bipedgen_kernel_sincos<");
+    out.Int(angles_.size());
+    out.Put(">(bipedgen_angle, bipedgen_sin, bipedgen_cos);\n");
   }
 
   // Exact lengths of what Operand and Instruction write (for reserving).
@@ -862,6 +904,7 @@ class Printer {
         return 1 + OperandLength(in.a, false);
       case OpCode::kSin:
       case OpCode::kCos:
+        if (const int slot = AngleSlot(in); slot >= 0) return 14 + Digits(static_cast<std::uint64_t>(slot));  // "bipedgen_sin[" k "]"
         return call + 3 + OperandLength(in.a, true);
       case OpCode::kAbs:  // fabs in a source
         return call + (tmpl_ ? 3 : 4) + OperandLength(in.a, true);
@@ -945,8 +988,16 @@ class Printer {
         out.Put('-');
         Operand(out, in.a, false);
         return;
-      case OpCode::kSin: call("sin"); return;
-      case OpCode::kCos: call("cos"); return;
+      case OpCode::kSin:
+      case OpCode::kCos:
+        if (const int slot = AngleSlot(in); slot >= 0) {
+          out.Put(in.op == OpCode::kSin ? "bipedgen_sin[" : "bipedgen_cos[");
+          out.Int(static_cast<std::uint64_t>(slot));
+          out.Put(']');
+        } else {
+          call(in.op == OpCode::kSin ? "sin" : "cos");
+        }
+        return;
       case OpCode::kSqrt: call("sqrt"); return;
       case OpCode::kAbs: call("abs"); return;
       case OpCode::kLess:
@@ -976,21 +1027,120 @@ class Printer {
   bool tmpl_;
   std::vector<std::string> constant_text_;
   std::size_t max_operand_ = 24;  // "t" and 20 digits, with room
+  std::vector<int> angle_slot_;   // per input: its slot in the batch, or -1
+  std::vector<Code> angles_;      // the batch's inputs
 };
 
 // Appends the banner with a placeholder digest; returns where the digest's
 // 16 hex digits are, to be filled by PatchDigest once the body follows.
-// How a source calls sin, cos, sqrt and fabs. gcc's and clang's built-ins are
-// the same libm calls (or folded), and spare the compiler the parse of
-// <cmath>: a third of a kernel's compile time (docs/benchmarks.md).
-constexpr std::string_view kMathPrologue =
-    "// gcc and clang: built-ins, the same libm calls without parsing <cmath>.\n"
-    "#if defined(__GNUC__)\n"
-    "#define BIPEDGEN_MATH(fn) __builtin_##fn\n"
-    "#else\n"
-    "#include <cmath>\n"
-    "#define BIPEDGEN_MATH(fn) std::fn\n"
-    "#endif\n\n";
+// How a source calls sin, cos, sqrt and fabs. The sines and cosines of the
+// kernel's inputs (the joint angles) are computed together at the top by
+// bipedgen_kernel_sincos: every step for all of them at once, which the
+// compiler vectorises, and one range reduction for both functions of an
+// angle, where the C library's sincos calls ran one after the other (a third
+// of a kernel's time, docs/benchmarks.md). fdlibm's method and coefficients,
+// under 1 ulp; arguments beyond 2^19 pi/2, infinities and NaN go to the C
+// library, as do sin and cos of intermediate values. BIPEDGEN_KERNEL_LIBM
+// selects the C library's throughout. gcc's and clang's built-ins spare the
+// compiler the parse of <cmath>.
+constexpr std::string_view kMathPrologue = R"(#if defined(__GNUC__)
+#define BIPEDGEN_MATH(fn) __builtin_##fn
+#define BIPEDGEN_MEMCPY __builtin_memcpy
+#else
+#include <cmath>
+#include <cstring>
+#define BIPEDGEN_MATH(fn) std::fn
+#define BIPEDGEN_MEMCPY std::memcpy
+#endif
+namespace {
+
+#if defined(BIPEDGEN_KERNEL_LIBM)
+template <int N>
+inline void bipedgen_kernel_sincos(const double* x, double* s, double* c) noexcept {
+  for (int i = 0; i < N; ++i) {
+    s[i] = BIPEDGEN_MATH(sin)(x[i]);
+    c[i] = BIPEDGEN_MATH(cos)(x[i]);
+  }
+}
+#else
+// After fdlibm (e_rem_pio2.c, k_sin.c, k_cos.c):
+// Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
+// Developed at SunSoft, a Sun Microsystems, Inc. business.
+// Permission to use, copy, modify, and distribute this software is freely
+// granted, provided that this notice is preserved.
+inline unsigned long long bipedgen_bits(double x) noexcept {
+  unsigned long long b;
+  BIPEDGEN_MEMCPY(&b, &x, sizeof b);
+  return b;
+}
+inline double bipedgen_double(unsigned long long b) noexcept {
+  double x;
+  BIPEDGEN_MEMCPY(&x, &b, sizeof x);
+  return x;
+}
+
+// sin and cos of y0 + y1, |y0| <= pi/4 (fdlibm's __kernel_sin, __kernel_cos).
+inline double bipedgen_sin_kernel(double x, double y) noexcept {
+  const double z = x * x, v = z * x;
+  const double r = 8.33333333332248946124e-03 +
+                   z * (-1.98412698298579493134e-04 +
+                        z * (2.75573137070700676789e-06 +
+                             z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)));
+  return x - ((z * (0.5 * y - v * r) - y) - v * -1.66666666666666324348e-01);
+}
+inline double bipedgen_cos_kernel(double x, double y) noexcept {
+  const double z = x * x;
+  const double r = z * (4.16666666666666019037e-02 +
+                        z * (-1.38888888888741095749e-03 +
+                             z * (2.48015872894767294178e-05 +
+                                  z * (-2.75573143513906633035e-07 +
+                                       z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+  const double hz = 0.5 * z, w = 1.0 - hz;
+  return w + (((1.0 - w) - hz) + (z * r - x * y));
+}
+
+// s[i] = sin(x[i]), c[i] = cos(x[i]). Each step runs over all N arguments,
+// without branches, so that the compiler vectorises it. x - k pi/2 = y0 + y1
+// with pi/2 in 33-bit parts (exact products for |k| < 2^20, x - k p1 exact)
+// and the rounding error of the next subtraction carried (TwoSum): accurate
+// also next to a multiple of pi/2.
+template <int N>
+inline void bipedgen_kernel_sincos(const double* x, double* s, double* c) noexcept {
+  const double kMedium = 8.23549666335736e+05;  // 2^19 pi/2
+  double y0[N], y1[N];
+  int k[N];
+  for (int i = 0; i < N; ++i) {
+    const double xi = BIPEDGEN_MATH(fabs)(x[i]) <= kMedium ? x[i] : 0.0;  // false for inf and NaN
+    k[i] = static_cast<int>(xi * 6.36619772367581382433e-01 + BIPEDGEN_MATH(copysign)(0.5, xi));
+    const double fk = k[i];
+    const double r = xi - fk * 1.57079632673412561417e+00;
+    const double a = fk * 6.07710050630396597660e-11;
+    const double d = r - a;
+    const double b = d - r;
+    const double e = ((r - (d - b)) - (a + b)) - (fk * 2.02226624871116645580e-21 + fk * 8.47842766036889956997e-32);
+    y0[i] = d + e;
+    y1[i] = e - (y0[i] - d);
+  }
+  for (int i = 0; i < N; ++i) {  // by the quadrant k mod 4: (s, c), (c, -s), (-s, -c), (-c, s)
+    const unsigned long long sk = bipedgen_bits(bipedgen_sin_kernel(y0[i], y1[i]));
+    const unsigned long long ck = bipedgen_bits(bipedgen_cos_kernel(y0[i], y1[i]));
+    const unsigned long long odd = 0ULL - static_cast<unsigned long long>(k[i] & 1);
+    s[i] = bipedgen_double(((sk & ~odd) | (ck & odd)) ^ (static_cast<unsigned long long>(k[i] & 2) << 62));
+    c[i] = bipedgen_double(((ck & ~odd) | (sk & odd)) ^ (static_cast<unsigned long long>((k[i] + 1) & 2) << 62));
+  }
+  for (int i = 0; i < N; ++i) {
+    if (x[i] == 0.0) s[i] = x[i];  // sin(-0) = -0 (the reduction gives +0)
+    if (!(BIPEDGEN_MATH(fabs)(x[i]) <= kMedium)) {
+      s[i] = BIPEDGEN_MATH(sin)(x[i]);
+      c[i] = BIPEDGEN_MATH(cos)(x[i]);
+    }
+  }
+}
+#endif
+
+}  // namespace
+
+)";
 
 std::size_t AppendBanner(std::string& out, const KernelSpec& spec) {
   const std::string& regenerate = spec.regenerate.empty() ? spec.generator : spec.regenerate;
@@ -1083,6 +1233,7 @@ void AppendBody(std::string& text, const KernelSpec& spec, const CompactProgram&
     out.Put(spec.arguments[a].name);
     out.Put(";\n");
   }
+  printer.AngleBatch(out, indent);
   const std::size_t line = indent.size() + printer.MaxInstruction() + 48;
   for (std::size_t i = 0; i < program.instructions.size(); ++i) {
     out.Reserve(line);
@@ -1408,7 +1559,7 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
   char source_digest[16];
   if (!options.header_only_template) {
     std::string& source = k.source;
-    source.reserve(2048 + 2 * spec.name.size() + 2 * spec.ns.size() + spec.generator.size() + spec.regenerate.size() +
+    source.reserve(2048 + kMathPrologue.size() + 2 * spec.name.size() + 2 * spec.ns.size() + spec.generator.size() + spec.regenerate.size() +
                    options.include_prefix.size() + 32 * spec.arguments.size() + BodyLength(spec, program, false, "  "));
     std::size_t digest_at = AppendBanner(source, spec);
     const std::size_t begin = source.size();
@@ -1424,7 +1575,7 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
     AppendBody(source, spec, program, false, "  ");
     source += "}\n\n";
     source += close;
-    source += "\n#undef BIPEDGEN_MATH\n";
+    source += "\n#undef BIPEDGEN_MATH\n#undef BIPEDGEN_MEMCPY\n";
     AppendHex16(source_digest, PatchDigest(source, digest_at, begin));
   }
 

@@ -15,6 +15,13 @@ set_target_properties(kernels_cxx17_double PROPERTIES CXX_STANDARD 17 CXX_STANDA
 target_include_directories(kernels_cxx17_double PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(kernels_cxx17_double PRIVATE ${_strict} -fstack-usage)
 
+# The same with BIPEDGEN_KERNEL_LIBM (the C library's sin and cos), which must keep compiling.
+add_library(kernels_cxx17_double_libm OBJECT ${_gen_cc})
+set_target_properties(kernels_cxx17_double_libm PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_include_directories(kernels_cxx17_double_libm PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(kernels_cxx17_double_libm PRIVATE ${_strict})
+target_compile_definitions(kernels_cxx17_double_libm PRIVATE BIPEDGEN_KERNEL_LIBM)
+
 set(_float_root ${CMAKE_CURRENT_BINARY_DIR}/float_kernels)
 set(_float_cc)
 foreach(_f IN LISTS _gen_cc _gen_h)
@@ -43,6 +50,8 @@ add_library(kernels_cxx17_float STATIC ${_float_cc})
 set_target_properties(kernels_cxx17_float PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 target_include_directories(kernels_cxx17_float PUBLIC ${_float_root})
 target_compile_options(kernels_cxx17_float PRIVATE ${_strict} -fstack-usage)
+# The kernels' own sin and cos are double; float uses the C library's sinf, cosf.
+target_compile_definitions(kernels_cxx17_float PRIVATE BIPEDGEN_KERNEL_LIBM)
 
 bipedgen_add_test(controller_tests
   SOURCES controller_test.cc ${PROJECT_SOURCE_DIR}/tests/support/counting_allocator.cc
@@ -51,7 +60,7 @@ bipedgen_add_test(controller_tests
 bipedgen_add_test(eigen_reference_tests
   SOURCES eigen_reference_test.cc ${PROJECT_SOURCE_DIR}/bench/eigen_reference.cc
   LIBS bipedgen::kernels kernels_cxx17_float Eigen3::Eigen)
-add_dependencies(eigen_reference_tests kernels_cxx17_double)
+add_dependencies(eigen_reference_tests kernels_cxx17_double kernels_cxx17_double_libm)
 
 # ---- what the kernels' objects call: sin, cos, sqrt and nothing that allocates.
 add_test(NAME kernels_call_no_allocator

@@ -120,6 +120,23 @@ TEST_P(Derivation, LinkByLinkRatesEqualTotalTimeDerivatives) {
   }
 }
 
+// The kernels' eq. (5) (ZmpFromPointMassMoments) is the paper's form: the body
+// and every segment with absolute accelerations.
+TEST_P(Derivation, RearrangedZmpEqualsThePapersForm) {
+  const BipedGeometry<Expr>& g = d_.geometry;
+  for (const SupportQuantities& sq : d_.support) {
+    std::vector<PointMassState<Expr>> masses;
+    masses.push_back({g.body_mass, g.body_com, sq.a_R});
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < kJoints; ++k)
+        masses.push_back({g.legs[j].mass[k], d_.points[j].com[k], sq.a_R + d_.com_acceleration[j][k]});
+    const std::array<Expr, 2> paper = ZmpFromPointMasses(masses, sq.Oz_R, g.gZ, sq.vertical_load);
+    for (int i = 0; i < 2; ++i)
+      EXPECT_TRUE(symbolic::TestZero((paper[i] - sq.zmp5[i]) * sq.vertical_load).identically_zero)
+          << "support " << static_cast<int>(sq.s1) << ", axis " << i;
+  }
+}
+
 // The numeric twin of the link-by-link rates agrees with the derived ones.
 TEST_P(Derivation, LinkByLinkRatesInDoublesMatchTheDerivation) {
   std::mt19937_64 rng(5);

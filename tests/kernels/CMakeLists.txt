@@ -6,6 +6,11 @@ bipedgen_add_test(kernels_tests
           freshness_test.cc
   LIBS bipedgen::kernels bipedgen::derive bipedgen::runtime bipedgen::model)
 
+# The kernels' own sin and cos, reached by compiling a generated source into
+# the test (so without bipedgen::kernels, which defines the same kernel).
+bipedgen_add_test(kernel_sincos_tests SOURCES kernel_sincos_test.cc LIBS)
+target_include_directories(kernel_sincos_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
 # Emitted kernels are plain C++17 without exceptions or RTTI and compile
 # warning-free: an object library, so a regression breaks the build.
 add_library(kernels_plain_cxx17 OBJECT

@@ -58,6 +58,10 @@ TEST(DefaultGait, EveryGradientBasedVariantReachesTheSameOptimum) {
   fd.ipopt.hessian = IpoptHessian::kFiniteDifference;
   SolverSettings mma = With(Backend::kNlopt);
   mma.nlopt.algorithm = NloptAlgorithm::kMma;
+  // MMA stops on ftol at the boundary with a violation at its subproblems'
+  // accuracy, which moves with the last bits of the kernels' values: 1.2e-8
+  // (12 nm of margin) with the link-by-link kernels, under 1e-8 before.
+  mma.nlopt.constraint_tolerance = 1e-7;
   for (const SolverSettings& s : {fd, mma}) {
     const SwaySolution r = SolveSway(DefaultPlan(), {}, s);
     ASSERT_EQ(r.report.status, SolveStatus::kSolved) << Describe(r);

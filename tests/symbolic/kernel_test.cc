@@ -236,13 +236,15 @@ TEST(symbolic_kernel, PrintedFormsAndOpCounts) {
   EXPECT_NE(src.find("#include \"gen/sym_test_trig.h\""), std::string::npos);
   EXPECT_EQ(src.find("pow("), std::string::npos);
   EXPECT_EQ(src.find("iostream"), std::string::npos);
-  EXPECT_EQ(CountOf(src, "BIPEDGEN_MATH(sin)(q[0])"), 1);
-  EXPECT_EQ(CountOf(src, "BIPEDGEN_MATH(cos)(q[0])"), 1);
-  // Built-ins under gcc and clang, <cmath> elsewhere; the macro ends with the file.
-  EXPECT_NE(src.find("#if defined(__GNUC__)\n#define BIPEDGEN_MATH(fn) __builtin_##fn\n#else\n#include <cmath>\n"
-                     "#define BIPEDGEN_MATH(fn) std::fn\n#endif\n"),
+  // The inputs' sines and cosines in one batch, each input once; taken from it by slot.
+  EXPECT_EQ(CountOf(src, "bipedgen_kernel_sincos<4>(bipedgen_angle, bipedgen_sin, bipedgen_cos);"), 1);
+  EXPECT_EQ(CountOf(src, "const double bipedgen_angle[4] = {q[0], q[1], q[2], p[0]};"), 1);
+  EXPECT_EQ(CountOf(src, "BIPEDGEN_MATH(sin)(q["), 0);
+  // Built-ins under gcc and clang, <cmath> elsewhere; the macros end with the file.
+  EXPECT_NE(src.find("#if defined(__GNUC__)\n#define BIPEDGEN_MATH(fn) __builtin_##fn\n"), std::string::npos);
+  EXPECT_NE(src.find("#else\n#include <cmath>\n#include <cstring>\n#define BIPEDGEN_MATH(fn) std::fn\n"),
             std::string::npos);
-  EXPECT_EQ(src.rfind("#undef BIPEDGEN_MATH\n"), src.size() - 21);
+  EXPECT_EQ(src.rfind("#undef BIPEDGEN_MATH\n#undef BIPEDGEN_MEMCPY\n"), src.size() - 44);
   EXPECT_EQ(CountOf(src, "q[0] * q[0]"), 1);  // x^2 once, shared by x^3, x^4, x^5
   EXPECT_NE(src.find("0.1 * "), std::string::npos);
   EXPECT_NE(src.find("out[6] = 2.5;"), std::string::npos);
@@ -257,8 +259,8 @@ TEST(symbolic_kernel, PrintedFormsAndOpCounts) {
     std::string rhs = (*it)[1];
     if (rhs.find(" != ") != std::string::npos) ++printed.select;
     else if (rhs.find(" < ") != std::string::npos) ++printed.compare;
-    else if (rhs.find("BIPEDGEN_MATH(sin)(") == 0) ++printed.sin;
-    else if (rhs.find("BIPEDGEN_MATH(cos)(") == 0) ++printed.cos;
+    else if (rhs.find("BIPEDGEN_MATH(sin)(") == 0 || rhs.find("bipedgen_sin[") == 0) ++printed.sin;
+    else if (rhs.find("BIPEDGEN_MATH(cos)(") == 0 || rhs.find("bipedgen_cos[") == 0) ++printed.cos;
     else if (rhs.find("BIPEDGEN_MATH(sqrt)(") == 0) ++printed.sqrt;
     else if (rhs.find("BIPEDGEN_MATH(fabs)(") == 0) ++printed.abs;
     else if (rhs.find(" + ") != std::string::npos) ++printed.add;

@@ -1,0 +1,109 @@
+// The emitted kernels' own sine and cosine (kMathPrologue in
+// derive/symbolic/kernel.cc) against long double sinl/cosl: under 1 ulp on
+// every range the fast path takes, next to multiples of pi/2 included, and the
+// C library's results exactly where it hands over (huge, infinite, NaN).
+// The prologue is reached by compiling a generated source into this test.
+#include "generated/skeleton.cc"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace {
+
+constexpr int kBatch = 64;
+
+// |got - exact| in units of the last place of the double nearest exact.
+double UlpError(double got, long double exact) {
+  const double nearest = static_cast<double>(exact);
+  const double ulp = std::nextafter(std::fabs(nearest), INFINITY) - std::fabs(nearest);
+  return static_cast<double>(std::fabs(static_cast<long double>(got) - exact)) / ulp;
+}
+
+struct Worst {
+  double sin = 0, cos = 0, sin_at = 0, cos_at = 0;
+};
+
+// Runs the batch over xs (padded to whole batches) and tracks the worst errors.
+Worst Measure(const std::vector<double>& xs) {
+  Worst w;
+  for (std::size_t i = 0; i < xs.size(); i += kBatch) {
+    double x[kBatch], s[kBatch], c[kBatch];
+    for (int j = 0; j < kBatch; ++j) x[j] = i + j < xs.size() ? xs[i + j] : 0.0;
+    bipedgen_kernel_sincos<kBatch>(x, s, c);
+    for (int j = 0; j < kBatch; ++j) {
+      const double es = UlpError(s[j], sinl(static_cast<long double>(x[j])));
+      const double ec = UlpError(c[j], cosl(static_cast<long double>(x[j])));
+      if (es > w.sin) w.sin = es, w.sin_at = x[j];
+      if (ec > w.cos) w.cos = ec, w.cos_at = x[j];
+    }
+  }
+  return w;
+}
+
+TEST(KernelSinCos, UnderOneUlpOnRandomArguments) {
+  std::mt19937_64 rng(3);
+  for (double range : {0.5, 0.8, 2.0, 7.0, 100.0, 1e4, 8.2e5}) {
+    std::uniform_real_distribution<double> u(-range, range);
+    std::vector<double> xs(200000);
+    for (double& x : xs) x = u(rng);
+    const Worst w = Measure(xs);
+    EXPECT_LT(w.sin, 1.0) << "range " << range << ": sin at " << w.sin_at;
+    EXPECT_LT(w.cos, 1.0) << "range " << range << ": cos at " << w.cos_at;
+  }
+}
+
+// Where x - k pi/2 cancels: the doubles next to k pi/2 for |k| <= 20000.
+TEST(KernelSinCos, UnderOneUlpNextToMultiplesOfHalfPi) {
+  std::vector<double> xs;
+  for (int k = -20000; k <= 20000; ++k) {
+    const double x = k * (M_PI / 2);
+    double below = x, above = x;
+    xs.push_back(x);
+    for (int d = 0; d < 4; ++d) {
+      below = std::nextafter(below, -INFINITY);
+      above = std::nextafter(above, INFINITY);
+      xs.push_back(below);
+      xs.push_back(above);
+    }
+  }
+  const Worst w = Measure(xs);
+  EXPECT_LT(w.sin, 1.0) << "sin at " << w.sin_at;
+  EXPECT_LT(w.cos, 1.0) << "cos at " << w.cos_at;
+}
+
+TEST(KernelSinCos, SmallArgumentsAndZeros) {
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  const std::vector<double> xs = {0.0, -0.0, tiny, -tiny, 1e-300, 1e-20, 1e-8, -1e-8, M_PI / 4, -M_PI / 4};
+  const Worst w = Measure(xs);
+  EXPECT_LT(w.sin, 1.0) << "sin at " << w.sin_at;
+  EXPECT_LT(w.cos, 1.0) << "cos at " << w.cos_at;
+  double x[2] = {0.0, -0.0}, s[2], c[2];
+  bipedgen_kernel_sincos<2>(x, s, c);
+  EXPECT_EQ(s[0], 0.0);
+  EXPECT_TRUE(std::signbit(s[1])) << "sin(-0) is -0";
+  EXPECT_EQ(c[0], 1.0);
+  EXPECT_EQ(c[1], 1.0);
+}
+
+// Beyond 2^19 pi/2, and for infinities and NaN, the C library's values.
+TEST(KernelSinCos, HandsOverToTheCLibraryOutsideTheMediumRange) {
+  const double inf = std::numeric_limits<double>::infinity();
+  double x[8] = {8.3e5, -8.3e5, 1e10, -1e300, inf, -inf, std::nan(""), 8.2e5};
+  double s[8], c[8];
+  bipedgen_kernel_sincos<8>(x, s, c);
+  for (int i = 0; i < 7; ++i) {
+    if (std::isnan(std::sin(x[i]))) {
+      EXPECT_TRUE(std::isnan(s[i]) && std::isnan(c[i])) << x[i];
+      continue;
+    }
+    EXPECT_EQ(s[i], std::sin(x[i])) << x[i];
+    EXPECT_EQ(c[i], std::cos(x[i])) << x[i];
+  }
+  EXPECT_LT(UlpError(s[7], sinl(8.2e5L)), 1.0);  // still the fast path
+}
+
+}  // namespace
