@@ -21,8 +21,9 @@ bipedgen_target(runtime_bench)
 # folder bench/run_anchors.sh ran ../shared/anchors in) also the SymPy and GiNaC
 # kernels it emitted, and our core and full kernels compiled with the same
 # compiler flags as those. Off by default: the normal build never needs them.
-add_executable(kernel_bench kernel_bench.cc eigen_reference.cc)
+add_executable(kernel_bench kernel_bench.cc eigen_reference.cc kernel_sincos.cc)
 target_link_libraries(kernel_bench PRIVATE bipedgen::runtime Eigen3::Eigen benchmark::benchmark)
+target_include_directories(kernel_bench PRIVATE ${PROJECT_SOURCE_DIR})  # kernel_sincos.cc includes a generated source
 bipedgen_target(kernel_bench)
 set(BIPEDGEN_ANCHOR_DIR "" CACHE PATH "Folder the anchors ran in (bench/run_anchors.sh); empty: not benchmarked")
 set(BIPEDGEN_ANCHOR_CFLAGS "-O2" CACHE STRING "gcc flags for the anchors' kernels and the copies compared with them")

@@ -101,6 +101,13 @@ void TickLeft(const double* q, const double* qd, const double* qdd, const double
   }
 }
 
+}  // namespace
+namespace bipedgen::bench {
+// bench/kernel_sincos.cc: the kernels' own batch of the 12 sines and cosines.
+void KernelSincos12(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+}  // namespace bipedgen::bench
+namespace {
+
 struct Kernel {
   const char* name;
   KernelFn fn;
@@ -115,6 +122,7 @@ std::vector<Kernel> Kernels() {
       {"BalanceLeft", k::BalanceLeft, k::BalanceOut::kCount},
       {"Tick", TickLeft, 1},
       {"Sincos12", Sincos12, 24},
+      {"Sincos12Kernels", bipedgen::bench::KernelSincos12, 24},
   };
 #ifdef BIPEDGEN_HAVE_O2_COPIES
   ks.push_back({"CoreLeft_anchorflags", bipedgen::kernels_o2::CoreLeft, k::CoreOut::kCount});

@@ -59,6 +59,7 @@ template <typename T>
 struct LegRates {
   std::array<Vec3<T>, kJoints> com_velocity, com_acceleration;
   Vec3<T> F_velocity, F_acceleration;
+  Vec3<T> momentum;  // sum_k m_k com_velocity[k]
 };
 
 // s with e = s d for a constant s, when that shows in the expressions (a CoM
@@ -89,6 +90,8 @@ inline std::optional<symbolic::Expr> ConstantRatio(const Vec3<symbolic::Expr>& e
 // reuses its parent's motion, so the kernels carry a few vectors per link
 // instead of each point's expanded time derivatives. A CoM at s times the
 // offset to the next joint moves by s times that joint's relative motion.
+// The momentum gathers each link's relative velocity once, weighted by the
+// mass beyond it (and its own CoM's share), not each CoM's velocity.
 template <typename T>
 LegRates<T> LegRatesLinkByLink(const LegGeometry<T>& g, const LegPoints<T>& points,
                                const std::array<T, kJoints>& thd, const std::array<T, kJoints>& thdd) {
@@ -102,6 +105,9 @@ LegRates<T> LegRatesLinkByLink(const LegGeometry<T>& g, const LegPoints<T>& poin
     return Relative{we, Cross(al, e) + Cross(w, we)};
   };
   LegRates<T> out;
+  std::array<T, kJoints> beyond{};  // the mass of the segments after k
+  for (int k = kJoints - 1; k-- > 0;) beyond[k] = beyond[k + 1] + g.mass[k + 1];
+  out.momentum = zero;
   Vec3<T> w = zero, al = zero;                                  // of segment k-1 (R: at rest)
   const Relative to_hip = relative(w, al, g.joint_origin[0]);   // R does not move
   Vec3<T> v = to_hip.v, a = to_hip.a;                           // of joint k's origin
@@ -115,6 +121,12 @@ LegRates<T> LegRatesLinkByLink(const LegGeometry<T>& g, const LegPoints<T>& poin
     const Relative com = s ? Relative{*s * next.v, *s * next.a} : relative(w, al, points.frame[k] * g.com[k]);
     out.com_velocity[k] = v + com.v;
     out.com_acceleration[k] = a + com.a;
+    if (s) {
+      out.momentum += (beyond[k] + *s * g.mass[k]) * next.v;
+    } else {
+      out.momentum += beyond[k] * next.v;
+      out.momentum += g.mass[k] * com.v;
+    }
     v += next.v;
     a += next.a;
   }

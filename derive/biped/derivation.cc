@@ -43,6 +43,7 @@ BipedDerivation DeriveBiped(const model::RobotModel& robot) {
 
   // Kinematics (eq. 2) and its rates, J qd and J qdd + dJ/dt qd, computed
   // link by link (chain.h) rather than as total time derivatives of each point.
+  std::array<Vec3<Expr>, 2> momentum;  // relative to R, per leg
   for (int j = 0; j < 2; ++j) {
     std::array<Expr, kJoints> th, thd, thdd;
     for (int k = 0; k < kJoints; ++k) {
@@ -56,15 +57,15 @@ BipedDerivation DeriveBiped(const model::RobotModel& robot) {
     d.com_acceleration[j] = rates.com_acceleration;
     d.F_velocity[j] = rates.F_velocity;
     d.F_acceleration[j] = rates.F_acceleration;
+    momentum[j] = rates.momentum;
   }
 
   // CG (eq. 4), and its velocity and acceleration relative to R.
-  Vec3<Expr> mr = g.body_mass * g.body_com, mv, ma;
+  Vec3<Expr> mr = g.body_mass * g.body_com, mv = momentum[0] + momentum[1], ma;
   for (int j = 0; j < 2; ++j)
     for (int k = 0; k < kJoints; ++k) {
       const Expr& m = g.legs[j].mass[k];
       mr += m * d.points[j].com[k];
-      mv += m * d.com_velocity[j][k];
       ma += m * d.com_acceleration[j][k];
     }
   const Expr inv_m = Expr(1.0) / g.total_mass;

@@ -289,6 +289,16 @@ class Lowering {
         input_[ranker_.rank(inputs.symbols[i])] = kInputCode | static_cast<Code>(i);
       }
     }
+    // How many products divide by each negative power: a power that several
+    // divide by is inverted once and multiplied (Divide).
+    divisors_.assign(n, 0);
+    for (std::uint32_t r = 0; r < n; ++r) {
+      if (ranker_.node(r).kind() != Kind::kMul) continue;
+      for (std::uint32_t f : ranker_.kids(r)) {
+        const Expr x = ranker_.node(f);
+        if (x.kind() == Kind::kPow && x.exponent() < 0 && divisors_[f] < 2) ++divisors_[f];
+      }
+    }
     // About two instructions a node; the table grows when 3/4 full.
     instructions_.reserve(3 * ranker_.size() + 16);
     table_.assign(std::bit_ceil(4 * ranker_.size() + 16), -1);
@@ -457,17 +467,22 @@ class Lowering {
   struct Base {
     Expr base;
     int power;
+    bool shared;  // several products divide by this power
   };
+  // numerator / (product of the bases' powers); numerator kNone for 1. A lone
+  // shared power becomes one reciprocal and a product per use: x/m, y/m,
+  // z/m -> r = 1/m, x*r, y*r, z*r (a division costs several products).
   Code Divide(Code numerator, std::span<const Base> bases) {
     Code den = kNone;
     for (const Base& b : bases) {
       Code p = PowChain(Value(b.base), b.power);
       den = den == kNone ? p : Emit(OpCode::kMul, den, p);
     }
-    std::size_t before = instructions_.size();
-    Code result = Emit(OpCode::kDiv, numerator, den);
-    if (instructions_.size() > before) {  // a new division: record what it divides by
-      Division division{static_cast<int>(CodeIndex(result)), Expr(1), {}, {}};
+    const bool reciprocal = numerator == kNone || (bases.size() == 1 && bases[0].shared);
+    const std::size_t before = instructions_.size();
+    const Code quotient = Emit(OpCode::kDiv, reciprocal ? Constant(1.0) : numerator, den);
+    if (CodeIndex(quotient) >= before) {  // a new division: record what it divides by
+      Division division{static_cast<int>(CodeIndex(quotient)), Expr(1), {}, {}};
       detail::SmallVec<Expr, 8> parts;
       for (const Base& b : bases) {
         division.factors.push_back(b.base);
@@ -477,7 +492,7 @@ class Lowering {
       division.denominator = Product(parts.span());
       divisions_.push_back(std::move(division));
     }
-    return result;
+    return reciprocal && numerator != kNone ? Emit(OpCode::kMul, numerator, quotient) : quotient;
   }
 
   // The product node r: its value, its magnitude |c|*rest (for subtraction),
@@ -492,7 +507,7 @@ class Lowering {
       Expr f = ranker_.node(fr);
       if (f.is_constant()) continue;  // the coefficient
       if (f.kind() == Kind::kPow && f.exponent() < 0) {
-        dens.push_back({f.args()[0], -f.exponent()});
+        dens.push_back({f.args()[0], -f.exponent(), divisors_[fr] > 1});
       } else {
         num = num == kNone ? value_[fr] : Emit(OpCode::kMul, num, value_[fr]);
       }
@@ -503,8 +518,8 @@ class Lowering {
     if (k != 1.0) num = num != kNone ? Emit(OpCode::kMul, Constant(k), num) : Constant(k);
     Code result;
     if (!dens.empty()) {
-      if (num == kNone) {
-        num = Constant(negate ? -1.0 : 1.0);
+      if (num == kNone && negate) {
+        num = Constant(-1.0);
         negate = false;
       }
       result = Divide(num, dens.span());
@@ -645,8 +660,8 @@ class Lowering {
       case Kind::kPow:
         if (e.exponent() > 0) return PowChain(Value(args[0]), e.exponent());
         {
-          Base base{args[0], -e.exponent()};
-          return Divide(Constant(1.0), std::span<const Base>(&base, 1));
+          Base base{args[0], -e.exponent(), true};
+          return Divide(kNone, std::span<const Base>(&base, 1));
         }
       case Kind::kSin:
         return Emit(OpCode::kSin, Value(args[0]));
@@ -675,6 +690,7 @@ class Lowering {
   std::vector<InputElement> inputs_;  // by input code index
   std::vector<Code> value_;           // by rank
   std::vector<Code> magnitude_;       // by rank
+  std::vector<std::uint8_t> divisors_;  // by rank: products dividing by a negative power, up to 2
   std::vector<Code> input_;           // by rank: the symbol's input code
   std::vector<std::uint8_t> entered_;
   std::vector<Frame> stack_;

@@ -166,6 +166,10 @@ TEST_P(Derivation, LinkByLinkRatesInDoublesMatchTheDerivation) {
         near(r.com_acceleration[k], d_.com_acceleration[j][k], "com acceleration", k);
       }
       near(r.F_velocity, d_.F_velocity[j], "F velocity", kJoints);
+      Vec3<double> momentum{};
+      for (int k = 0; k < kJoints; ++k) momentum += g.legs[j].mass[k] * r.com_velocity[k];
+      const Eigen::Vector3d p(r.momentum.x, r.momentum.y, r.momentum.z), q(momentum.x, momentum.y, momentum.z);
+      EXPECT_LT((p - q).norm(), 1e-12 * (1.0 + q.norm())) << "momentum " << j;
       near(r.F_acceleration, d_.F_acceleration[j], "F acceleration", kJoints);
     }
   }
