@@ -147,6 +147,29 @@ TEST(symbolic_kernel, SharedNodesAndPowersAreComputedOnce) {
   EXPECT_NEAR(Interpret(q, args)[0], 0.4 * 0.3 + 0.4 * 1.1 + 3, 1e-15);
 }
 
+// A denominator several products share is inverted once: x/m, y/m, -z/m ->
+// r = 1/m and three products; a lone one stays a division.
+TEST(symbolic_kernel, SharedDenominatorsAreInvertedOnce) {
+  Expr x = Expr::Symbol("rcp_x"), y = Expr::Symbol("rcp_y"), z = Expr::Symbol("rcp_z"), m = Expr::Symbol("rcp_m"),
+       d = Expr::Symbol("rcp_d");
+  KernelSpec spec;
+  spec.name = "Reciprocal";
+  spec.arguments = {{"v", {x, y, z, m, d}, {}, ""}};
+  spec.outputs = {{"a", x / m, ""}, {"b", y / m, ""}, {"c", -z / m, ""}, {"e", x / d, ""}};
+  spec.denominators[m] = {DivisionReason::Kind::kBounded, "m > 0"};
+  spec.denominators[d] = {DivisionReason::Kind::kBounded, "d > 0"};
+  Program p = Schedule(spec);
+  EXPECT_EQ(p.ops.div, 2);  // 1/m and x/d
+  EXPECT_EQ(p.ops.mul, 3);
+  ASSERT_EQ(p.divisions.size(), 2u);
+  const std::vector<std::vector<double>> args = {{0.3, -1.1, 2.5, 0.7, 1.9}};
+  const std::vector<double> out = Interpret(p, args);
+  EXPECT_NEAR(out[0], 0.3 / 0.7, 1e-15);
+  EXPECT_NEAR(out[1], -1.1 / 0.7, 1e-15);
+  EXPECT_NEAR(out[2], -2.5 / 0.7, 1e-15);
+  EXPECT_DOUBLE_EQ(out[3], 0.3 / 1.9);
+}
+
 TEST(symbolic_kernel, CompiledKernelsAgreeWithInterpreter) {
   std::mt19937_64 rng(3);
   KernelSpec trig = testing::MakeTrigKernel(false);
