@@ -233,6 +233,9 @@ PaperComparison ComparePaper(const BipedDerivation& d, const model::RobotModel& 
   m += "(5) is the point on the ground where the horizontal moment of gravity and inertia of all point masses\n";
   m += "vanishes, with absolute accelerations `a_R + d²/dt² (R r_i)` and heights `O z_i = h6 - R z_Fs1 + R z_i`;\n";
   m += "bipedgen divides by `m (zdd_CG - g_Z)`, which equals the printed denominator `Σ m_i (zdd_i - g_Z)`.\n";
+  m += "The kernels form the same numerator from the segments' accelerations relative to R and the CG's sums\n";
+  m += "(`Σ m_i (r̈_iz x_i - r̈_ix z_i) + (a_Rz - g_Z) m x_CG - a_Rx m z_CG - O z_R m ẍ_CG`, dynamics.h), which\n";
+  m += "the row above compares with the printed form.\n";
   m += "(6) keeps the CG only and drops the point masses' angular momentum about the CG.\n";
   if (!walk.q.empty())
     m += fmt::format(

@@ -1062,11 +1062,13 @@ class Printer {
 constexpr std::string_view kMathPrologue = R"(#if defined(__GNUC__)
 #define BIPEDGEN_MATH(fn) __builtin_##fn
 #define BIPEDGEN_MEMCPY __builtin_memcpy
+#define BIPEDGEN_NOINLINE __attribute__((noinline))
 #else
 #include <cmath>
 #include <cstring>
 #define BIPEDGEN_MATH(fn) std::fn
 #define BIPEDGEN_MEMCPY std::memcpy
+#define BIPEDGEN_NOINLINE
 #endif
 namespace {
 
@@ -1120,8 +1122,10 @@ inline double bipedgen_cos_kernel(double x, double y) noexcept {
 // with pi/2 in 33-bit parts (exact products for |k| < 2^20, x - k p1 exact)
 // and the rounding error of the next subtraction carried (TwoSum): accurate
 // also next to a multiple of pi/2.
+// Not inlined: inside a kernel's body, gcc's basic-block vectoriser spends a
+// third of the compile on the kernel's loads from the batch's arrays.
 template <int N>
-inline void bipedgen_kernel_sincos(const double* x, double* s, double* c) noexcept {
+BIPEDGEN_NOINLINE void bipedgen_kernel_sincos(const double* x, double* s, double* c) noexcept {
   const double kMedium = 8.23549666335736e+05;  // 2^19 pi/2
   double y0[N], y1[N];
   int k[N];
@@ -1591,7 +1595,7 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
     AppendBody(source, spec, program, false, "  ");
     source += "}\n\n";
     source += close;
-    source += "\n#undef BIPEDGEN_MATH\n#undef BIPEDGEN_MEMCPY\n";
+    source += "\n#undef BIPEDGEN_MATH\n#undef BIPEDGEN_MEMCPY\n#undef BIPEDGEN_NOINLINE\n";
     AppendHex16(source_digest, PatchDigest(source, digest_at, begin));
   }
 
