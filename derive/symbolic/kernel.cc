@@ -1119,9 +1119,9 @@ inline double bipedgen_cos_kernel(double x, double y) noexcept {
 
 // s[i] = sin(x[i]), c[i] = cos(x[i]). Each step runs over all N arguments,
 // without branches, so that the compiler vectorises it. x - k pi/2 = y0 + y1
-// with pi/2 in 33-bit parts (exact products for |k| < 2^20, x - k p1 exact)
-// and the rounding error of the next subtraction carried (TwoSum): accurate
-// also next to a multiple of pi/2.
+// with pi/2 as three 33-bit parts and a tail (exact products for |k| < 2^20,
+// x - k p1 exact) and the rounding errors of the next two subtractions
+// carried (TwoSum): accurate also next to a multiple of pi/2.
 // Not inlined: inside a kernel's body, gcc's basic-block vectoriser spends a
 // third of the compile on the kernel's loads from the batch's arrays.
 template <int N>
@@ -1134,12 +1134,17 @@ BIPEDGEN_NOINLINE void bipedgen_kernel_sincos(const double* x, double* s, double
     k[i] = static_cast<int>(xi * 6.36619772367581382433e-01 + BIPEDGEN_MATH(copysign)(0.5, xi));
     const double fk = k[i];
     const double r = xi - fk * 1.57079632673412561417e+00;
-    const double a = fk * 6.07710050630396597660e-11;
-    const double d = r - a;
-    const double b = d - r;
-    const double e = ((r - (d - b)) - (a + b)) - (fk * 2.02226624871116645580e-21 + fk * 8.47842766036889956997e-32);
-    y0[i] = d + e;
-    y1[i] = e - (y0[i] - d);
+    const double a2 = fk * 6.07710050630396597660e-11;
+    const double d2 = r - a2;
+    const double b2 = d2 - r;
+    const double e2 = (r - (d2 - b2)) - (a2 + b2);  // r - a2 = d2 + e2 exactly (TwoSum)
+    const double a3 = fk * 2.02226624871116645580e-21;
+    const double d3 = d2 - a3;
+    const double b3 = d3 - d2;
+    const double e3 = (d2 - (d3 - b3)) - (a3 + b3);  // d2 - a3 = d3 + e3 exactly
+    const double low = (e2 + e3) - fk * 8.47842766036889956997e-32;
+    y0[i] = d3 + low;
+    y1[i] = low - (y0[i] - d3);
   }
   for (int i = 0; i < N; ++i) {  // by the quadrant k mod 4: (s, c), (c, -s), (-s, -c), (-c, s)
     const unsigned long long sk = bipedgen_bits(bipedgen_sin_kernel(y0[i], y1[i]));

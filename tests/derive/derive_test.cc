@@ -118,6 +118,10 @@ TEST_P(Derivation, LinkByLinkRatesEqualTotalTimeDerivatives) {
         EXPECT_TRUE(symbolic::TestZero(symbolic::TimeDerivative(c, rates) - cd).identically_zero)
             << "leg " << j << ": d/dt " << c.ToString() << " != " << cd.ToString();
   }
+  // The CG's, whose velocity comes from the legs' momentum.
+  for (const auto& [x, xd] : {std::pair{d_.r_cg, d_.v_cg_rel}, std::pair{d_.v_cg_rel, d_.a_cg_rel}})
+    for (const auto& [c, cd] : {std::pair{x.x, xd.x}, std::pair{x.y, xd.y}, std::pair{x.z, xd.z}})
+      EXPECT_TRUE(symbolic::TestZero(symbolic::TimeDerivative(c, rates) - cd).identically_zero) << "CG";
 }
 
 // The kernels' eq. (5) (ZmpFromPointMassMoments) is the paper's form: the body

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <random>
 #include <vector>
@@ -56,23 +57,27 @@ TEST(KernelSinCos, UnderOneUlpOnRandomArguments) {
   }
 }
 
-// Where x - k pi/2 cancels: the doubles next to k pi/2 for |k| <= 20000.
+// Where x - k pi/2 cancels: the double nearest k pi/2 and its neighbours, for
+// every k of the fast path (|k| < 2^19; four neighbours each side up to 20000).
 TEST(KernelSinCos, UnderOneUlpNextToMultiplesOfHalfPi) {
   std::vector<double> xs;
-  for (int k = -20000; k <= 20000; ++k) {
-    const double x = k * (M_PI / 2);
+  for (int k = -524287; k <= 524287; ++k) {
+    const double x = static_cast<double>(k * (3.14159265358979323846264338327950288L / 2));
     double below = x, above = x;
     xs.push_back(x);
-    for (int d = 0; d < 4; ++d) {
+    for (int d = 0; d < (std::abs(k) <= 20000 ? 4 : 1); ++d) {
       below = std::nextafter(below, -INFINITY);
       above = std::nextafter(above, INFINITY);
       xs.push_back(below);
       xs.push_back(above);
     }
   }
+  // There the reduced argument is tiny, so the polynomials add nothing: what
+  // shows is the reduction's error (0.94 ulp with pi/2's last two parts summed
+  // before subtracting them).
   const Worst w = Measure(xs);
-  EXPECT_LT(w.sin, 1.0) << "sin at " << w.sin_at;
-  EXPECT_LT(w.cos, 1.0) << "cos at " << w.cos_at;
+  EXPECT_LT(w.sin, 0.75) << "sin at " << w.sin_at;
+  EXPECT_LT(w.cos, 0.75) << "cos at " << w.cos_at;
 }
 
 TEST(KernelSinCos, SmallArgumentsAndZeros) {
