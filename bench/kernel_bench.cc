@@ -39,6 +39,10 @@ void CoreLeft(const double* q, const double* qd, const double* qdd, const double
 void FullLeft(const double* q, const double* qd, const double* qdd, const double* params, double* out) noexcept;
 }  // namespace bipedgen::kernels_o2
 #endif
+// bench/kernel_sincos.cc: the kernels' own batch of the 12 sines and cosines.
+namespace bipedgen::bench {
+void KernelSincos12(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+}  // namespace bipedgen::bench
 extern "C" {
 #ifdef BIPEDGEN_HAVE_SYMPY_CORE
 void bipedgen_anchor_sympy_core(const double* q, const double* qd, const double* qdd, const double* params,
@@ -100,13 +104,6 @@ void TickLeft(const double* q, const double* qd, const double* qdd, const double
     out[12 + i] = std::cos(a);
   }
 }
-
-}  // namespace
-namespace bipedgen::bench {
-// bench/kernel_sincos.cc: the kernels' own batch of the 12 sines and cosines.
-void KernelSincos12(const double* q, const double* qd, const double* qdd, const double* p, double* out);
-}  // namespace bipedgen::bench
-namespace {
 
 struct Kernel {
   const char* name;

@@ -108,9 +108,8 @@ LegRates<T> LegRatesLinkByLink(const LegGeometry<T>& g, const LegPoints<T>& poin
   std::array<T, kJoints> beyond{};  // the mass of the segments after k
   for (int k = kJoints - 1; k-- > 0;) beyond[k] = beyond[k + 1] + g.mass[k + 1];
   out.momentum = zero;
-  Vec3<T> w = zero, al = zero;                                  // of segment k-1 (R: at rest)
-  const Relative to_hip = relative(w, al, g.joint_origin[0]);   // R does not move
-  Vec3<T> v = to_hip.v, a = to_hip.a;                           // of joint k's origin
+  Vec3<T> w = zero, al = zero;  // of segment k-1 (R: at rest)
+  Vec3<T> v = zero, a = zero;   // of joint k's origin (the first is fixed in R)
   for (int k = 0; k < kJoints; ++k) {
     const Vec3<T> u = Column(points.frame[k], g.axis[k]);
     al += thdd[k] * u + thd[k] * Cross(w, u);

@@ -3,7 +3,6 @@
 #include <string>
 
 #include "derive/biped/dynamics.h"
-#include "derive/symbolic/differentiate.h"
 #include "derive/symbolic/substitute.h"
 
 namespace bipedgen::biped {
