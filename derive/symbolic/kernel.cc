@@ -1062,12 +1062,14 @@ constexpr std::string_view kMathPrologue = R"(#if defined(__GNUC__)
 #define BIPEDGEN_MATH(fn) __builtin_##fn
 #define BIPEDGEN_MEMCPY __builtin_memcpy
 #define BIPEDGEN_NOINLINE __attribute__((noinline))
+#define BIPEDGEN_RESTRICT __restrict__
 #else
 #include <cmath>
 #include <cstring>
 #define BIPEDGEN_MATH(fn) std::fn
 #define BIPEDGEN_MEMCPY std::memcpy
 #define BIPEDGEN_NOINLINE
+#define BIPEDGEN_RESTRICT
 #endif
 namespace {
 
@@ -1116,22 +1118,27 @@ inline double bipedgen_cos_kernel(double x, double y) noexcept {
   return w + (((1.0 - w) - hz) + (z * r - x * y));
 }
 
-// s[i] = sin(x[i]), c[i] = cos(x[i]). Each step runs over all N arguments,
-// without branches, so that the compiler vectorises it. x - k pi/2 = y0 + y1
-// with pi/2 as three 33-bit parts and a tail (exact products for |k| < 2^20,
-// x - k p1 exact) and the rounding errors of the next two subtractions
-// carried (TwoSum): accurate also next to a multiple of pi/2.
-// Not inlined: inside a kernel's body, gcc's basic-block vectoriser spends a
-// third of the compile on the kernel's loads from the batch's arrays.
+// s[i] = sin(x[i]), c[i] = cos(x[i]) in one loop without branches, so that
+// the compiler vectorises it. k = x 2/pi rounded to nearest by adding 1.5 2^52
+// (k's low bits, the quadrant, are then the sum's); x - k pi/2 = y0 + y1 with
+// pi/2 as three 33-bit parts and a tail (exact products for |k| < 2^20, x - k
+// p1 exact) and the rounding errors of the next two subtractions carried
+// (TwoSum): accurate also next to a multiple of pi/2. Beyond the fast path the
+// loop's results are overwritten by the C library's. Not inlined: inside a
+// kernel's body, gcc's basic-block vectoriser spends a third of the compile on
+// the kernel's loads from the batch's arrays.
 template <int N>
-BIPEDGEN_NOINLINE void bipedgen_kernel_sincos(const double* x, double* s, double* c) noexcept {
+BIPEDGEN_NOINLINE void bipedgen_kernel_sincos(const double* BIPEDGEN_RESTRICT x, double* BIPEDGEN_RESTRICT s,
+                                              double* BIPEDGEN_RESTRICT c) noexcept {
   const double kMedium = 8.23549666335736e+05;  // 2^19 pi/2
-  double y0[N], y1[N];
-  int k[N];
+  const double kRound = 6.755399441055744e+15;  // 1.5 2^52
+  unsigned long long below = ~0ULL;             // its sign bit: every |x| < kMedium (a bool flag stops gcc's vectoriser)
   for (int i = 0; i < N; ++i) {
-    const double xi = BIPEDGEN_MATH(fabs)(x[i]) <= kMedium ? x[i] : 0.0;  // false for inf and NaN
-    k[i] = static_cast<int>(xi * 6.36619772367581382433e-01 + BIPEDGEN_MATH(copysign)(0.5, xi));
-    const double fk = k[i];
+    const double xi = x[i];
+    below &= bipedgen_bits(BIPEDGEN_MATH(fabs)(xi) - kMedium);
+    const double shifted = xi * 6.36619772367581382433e-01 + kRound;
+    const unsigned long long k = bipedgen_bits(shifted);
+    const double fk = shifted - kRound;
     const double r = xi - fk * 1.57079632673412561417e+00;
     const double a2 = fk * 6.07710050630396597660e-11;
     const double d2 = r - a2;
@@ -1142,21 +1149,22 @@ BIPEDGEN_NOINLINE void bipedgen_kernel_sincos(const double* x, double* s, double
     const double b3 = d3 - d2;
     const double e3 = (d2 - (d3 - b3)) - (a3 + b3);  // d2 - a3 = d3 + e3 exactly
     const double low = (e2 + e3) - fk * 8.47842766036889956997e-32;
-    y0[i] = d3 + low;
-    y1[i] = low - (y0[i] - d3);
+    const double y0 = d3 + low;
+    const double y1 = low - (y0 - d3);
+    // By the quadrant k mod 4: (s, c), (c, -s), (-s, -c), (-c, s).
+    const unsigned long long sk = bipedgen_bits(bipedgen_sin_kernel(y0, y1));
+    const unsigned long long ck = bipedgen_bits(bipedgen_cos_kernel(y0, y1));
+    const unsigned long long odd = 0ULL - (k & 1);
+    const double si = bipedgen_double(((sk & ~odd) | (ck & odd)) ^ ((k & 2) << 62));
+    s[i] = xi == 0.0 ? xi : si;  // sin(-0) = -0 (the reduction gives +0)
+    c[i] = bipedgen_double(((ck & ~odd) | (sk & odd)) ^ (((k + 1) & 2) << 62));
   }
-  for (int i = 0; i < N; ++i) {  // by the quadrant k mod 4: (s, c), (c, -s), (-s, -c), (-c, s)
-    const unsigned long long sk = bipedgen_bits(bipedgen_sin_kernel(y0[i], y1[i]));
-    const unsigned long long ck = bipedgen_bits(bipedgen_cos_kernel(y0[i], y1[i]));
-    const unsigned long long odd = 0ULL - static_cast<unsigned long long>(k[i] & 1);
-    s[i] = bipedgen_double(((sk & ~odd) | (ck & odd)) ^ (static_cast<unsigned long long>(k[i] & 2) << 62));
-    c[i] = bipedgen_double(((ck & ~odd) | (sk & odd)) ^ (static_cast<unsigned long long>((k[i] + 1) & 2) << 62));
-  }
-  for (int i = 0; i < N; ++i) {
-    if (x[i] == 0.0) s[i] = x[i];  // sin(-0) = -0 (the reduction gives +0)
-    if (!(BIPEDGEN_MATH(fabs)(x[i]) <= kMedium)) {
-      s[i] = BIPEDGEN_MATH(sin)(x[i]);
-      c[i] = BIPEDGEN_MATH(cos)(x[i]);
+  if (!(below >> 63)) {
+    for (int i = 0; i < N; ++i) {
+      if (!(BIPEDGEN_MATH(fabs)(x[i]) < kMedium)) {  // true for inf and NaN
+        s[i] = BIPEDGEN_MATH(sin)(x[i]);
+        c[i] = BIPEDGEN_MATH(cos)(x[i]);
+      }
     }
   }
 }
@@ -1601,7 +1609,7 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
     AppendBody(source, spec, program, false, "  ");
     source += "}\n\n";
     source += close;
-    source += "\n#undef BIPEDGEN_MATH\n#undef BIPEDGEN_MEMCPY\n#undef BIPEDGEN_NOINLINE\n";
+    source += "\n#undef BIPEDGEN_MATH\n#undef BIPEDGEN_MEMCPY\n#undef BIPEDGEN_NOINLINE\n#undef BIPEDGEN_RESTRICT\n";
     AppendHex16(source_digest, PatchDigest(source, digest_at, begin));
   }
 

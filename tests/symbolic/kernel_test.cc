@@ -267,7 +267,8 @@ TEST(symbolic_kernel, PrintedFormsAndOpCounts) {
   EXPECT_NE(src.find("#if defined(__GNUC__)\n#define BIPEDGEN_MATH(fn) __builtin_##fn\n"), std::string::npos);
   EXPECT_NE(src.find("#else\n#include <cmath>\n#include <cstring>\n#define BIPEDGEN_MATH(fn) std::fn\n"),
             std::string::npos);
-  const std::string tail = "#undef BIPEDGEN_MATH\n#undef BIPEDGEN_MEMCPY\n#undef BIPEDGEN_NOINLINE\n";
+  const std::string tail =
+      "#undef BIPEDGEN_MATH\n#undef BIPEDGEN_MEMCPY\n#undef BIPEDGEN_NOINLINE\n#undef BIPEDGEN_RESTRICT\n";
   EXPECT_EQ(src.rfind(tail), src.size() - tail.size());
   EXPECT_EQ(CountOf(src, "q[0] * q[0]"), 1);  // x^2 once, shared by x^3, x^4, x^5
   EXPECT_NE(src.find("0.1 * "), std::string::npos);
