@@ -857,6 +857,16 @@ class Printer {
       slot = static_cast<int>(angles_.size());
       angles_.push_back(in.a);
     }
+    // All of one argument's elements: the batch reads the argument in place.
+    const int first = angles_.empty() ? -1 : program.inputs[CodeIndex(angles_[0])].argument;
+    const bool whole = first >= 0 && spec.arguments[static_cast<std::size_t>(first)].symbols.size() == angles_.size() &&
+                       std::all_of(angles_.begin(), angles_.end(), [&](Code a) {
+                         return program.inputs[CodeIndex(a)].argument == first;
+                       });
+    if (whole) {
+      in_place_ = spec.arguments[static_cast<std::size_t>(first)].name;
+      for (Code a : angles_) angle_slot_[CodeIndex(a)] = program.inputs[CodeIndex(a)].element;
+    }
   }
 
   // A sine or cosine of a kernel input: the source's batch computes those.
@@ -870,15 +880,17 @@ class Printer {
   void AngleBatch(Writer& out, std::string_view indent) const {
     if (angles_.empty()) return;
     out.Reserve(3 * indent.size() + 192 + 3 * Digits(angles_.size()) + angles_.size() * (max_operand_ + 2));
-    out.Put(indent);
-    out.Put("const double bipedgen_angle[");
-    out.Int(angles_.size());
-    out.Put("] = {");
-    for (std::size_t i = 0; i < angles_.size(); ++i) {
-      if (i > 0) out.Put(", ");
-      Operand(out, angles_[i], true);
+    if (in_place_.empty()) {
+      out.Put(indent);
+      out.Put("const double bipedgen_angle[");
+      out.Int(angles_.size());
+      out.Put("] = {");
+      for (std::size_t i = 0; i < angles_.size(); ++i) {
+        if (i > 0) out.Put(", ");
+        Operand(out, angles_[i], true);
+      }
+      out.Put("};\n");
     }
-    out.Put("};\n");
     out.Put(indent);
     out.Put("double bipedgen_sin[");
     out.Int(angles_.size());
@@ -888,7 +900,9 @@ class Printer {
     out.Put(indent);
     out.Put("bipedgen_kernel_sincos<");
     out.Int(angles_.size());
-    out.Put(">(bipedgen_angle, bipedgen_sin, bipedgen_cos);\n");
+    out.Put(">(");
+    out.Put(in_place_.empty() ? std::string_view("bipedgen_angle") : std::string_view(in_place_));
+    out.Put(", bipedgen_sin, bipedgen_cos);\n");
   }
 
   // Exact lengths of what Operand and Instruction write (for reserving).
@@ -1046,6 +1060,7 @@ class Printer {
   std::size_t max_operand_ = 24;  // "t" and 20 digits, with room
   std::vector<int> angle_slot_;   // per input: its slot in the batch, or -1
   std::vector<Code> angles_;      // the batch's inputs
+  std::string_view in_place_;     // the argument the batch reads in place, or empty
 };
 
 // How a source calls sin, cos, sqrt and fabs. The sines and cosines of the

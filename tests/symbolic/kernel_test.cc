@@ -307,6 +307,27 @@ TEST(symbolic_kernel, PrintedFormsAndOpCounts) {
   EXPECT_EQ(CountOf(k.manifest_json, "\"temporary\": \"t"), k.ops.div);
 }
 
+// When the angles are every element of one argument, the batch reads that
+// argument in place, each sine by its element's index.
+TEST(symbolic_kernel, AnglesOfAWholeArgumentAreReadInPlace) {
+  const Expr a = Expr::Symbol("inplace_a"), b = Expr::Symbol("inplace_b"), c = Expr::Symbol("inplace_c");
+  KernelSpec spec;
+  spec.name = "InPlace";
+  spec.ns = "bipedgen::symbolic_test";
+  spec.generator = "kernel_test";
+  spec.arguments = {{"q", {a, b}, {}, ""}, {"p", {c}, {}, ""}};
+  spec.outputs = {{"y", sin(b) + c * cos(a), ""}};
+  const std::string src = Emit(spec, {}).source;
+  EXPECT_EQ(CountOf(src, "bipedgen_kernel_sincos<2>(q, bipedgen_sin, bipedgen_cos);"), 1);
+  EXPECT_EQ(CountOf(src, "bipedgen_angle"), 0);
+  EXPECT_EQ(CountOf(src, "= bipedgen_sin[1];"), 1);  // sin(q[1])
+  EXPECT_EQ(CountOf(src, "= bipedgen_cos[0];"), 1);  // cos(q[0])
+  // An angle of another argument too: the batch gets its own copy, slots in order of first use.
+  spec.outputs = {{"y", sin(b) + cos(a) * sin(c), ""}};
+  const std::string mixed = Emit(spec, {}).source;
+  EXPECT_EQ(CountOf(mixed, "bipedgen_kernel_sincos<3>(bipedgen_angle, bipedgen_sin, bipedgen_cos);"), 1);
+}
+
 TEST(symbolic_kernel, TemplateFormUsesScalarConstants) {
   EmitOptions options;
   options.header_only_template = true;
