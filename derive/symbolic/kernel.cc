@@ -1088,7 +1088,9 @@ constexpr std::string_view kMathPrologue = R"(#if defined(__GNUC__)
 #endif
 namespace {
 
-#if defined(BIPEDGEN_KERNEL_LIBM)
+// The batch's own reduction needs IEEE double arithmetic as written: under
+// -ffast-math (or x87's extended precision) it would be folded away.
+#if defined(BIPEDGEN_KERNEL_LIBM) || defined(__FAST_MATH__) || (defined(__FLT_EVAL_METHOD__) && __FLT_EVAL_METHOD__ != 0)
 template <int N>
 inline void bipedgen_kernel_sincos(const double* x, double* s, double* c) noexcept {
   for (int i = 0; i < N; ++i) {
@@ -1283,8 +1285,31 @@ void AppendBody(std::string& text, const KernelSpec& spec, const CompactProgram&
     out.Put(";\n");
   }
   printer.AngleBatch(out, indent);
+  // Each output is stored as soon as it is computed, so that it need not stay
+  // live to the end (out must not overlap an input: the signature's contract).
+  const std::size_t n = program.instructions.size();
+  std::vector<std::uint32_t> stores(program.outputs.size());  // output indices by defining instruction
+  auto defined_at = [&](std::uint32_t k) {
+    const Code o = program.outputs[k];
+    return IsTemporary(o) ? CodeIndex(o) : static_cast<std::uint32_t>(n);  // inputs and constants: at the end
+  };
+  for (std::uint32_t k = 0; k < stores.size(); ++k) stores[k] = k;
+  std::stable_sort(stores.begin(), stores.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return defined_at(a) < defined_at(b); });
+  std::size_t next_store = 0;
+  auto store_outputs_of = [&](std::size_t i) {
+    for (; next_store < stores.size() && defined_at(stores[next_store]) == i; ++next_store) {
+      out.Reserve(indent.size() + printer.MaxOperand() + 48);
+      out.Put(indent);
+      out.Put("out[");
+      out.Int(stores[next_store]);
+      out.Put("] = ");
+      printer.Operand(out, program.outputs[stores[next_store]], true);
+      out.Put(";\n");
+    }
+  };
   const std::size_t line = indent.size() + printer.MaxInstruction() + 48;
-  for (std::size_t i = 0; i < program.instructions.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     out.Reserve(line);
     out.Put(indent);
     out.Put("const ");
@@ -1294,16 +1319,9 @@ void AppendBody(std::string& text, const KernelSpec& spec, const CompactProgram&
     out.Put(" = ");
     printer.Instruction(out, program.instructions[i]);
     out.Put(";\n");
+    store_outputs_of(i);
   }
-  for (std::size_t i = 0; i < program.outputs.size(); ++i) {
-    out.Reserve(indent.size() + printer.MaxOperand() + 48);
-    out.Put(indent);
-    out.Put("out[");
-    out.Int(i);
-    out.Put("] = ");
-    printer.Operand(out, program.outputs[i], true);
-    out.Put(";\n");
-  }
+  store_outputs_of(n);
 }
 
 void AppendDeclarations(std::string& out, const KernelSpec& spec, const CompactProgram& program) {
@@ -1331,6 +1349,7 @@ void AppendDeclarations(std::string& out, const KernelSpec& spec, const CompactP
                  c.total_arithmetic(), c.add, c.sub, c.mul, c.div, c.neg, c.sin, c.cos, c.sqrt, c.abs, c.compare,
                  c.select, program.instructions.size());
   out += "// Unchecked and noexcept: every pointer must hold its Dims size; no allocation.\n";
+  out += "// out must not overlap an input: each output is stored as soon as it is computed.\n";
   fmt::format_to(it, "struct {}Dims {{\n", spec.name);
   for (const KernelArgument& arg : spec.arguments) {
     fmt::format_to(it, "  static constexpr int k{} = {};\n", UpperCamel(arg.name), arg.symbols.size());
@@ -1364,8 +1383,8 @@ int MaxLive(const CompactProgram& p) {
   for (std::size_t i = 0; i < n; ++i)
     for (Code c : {p.instructions[i].a, p.instructions[i].b, p.instructions[i].c})
       if (IsTemporary(c)) last[CodeIndex(c)] = static_cast<std::uint32_t>(i);
-  for (Code o : p.outputs)
-    if (IsTemporary(o)) last[CodeIndex(o)] = static_cast<std::uint32_t>(n);
+  // Outputs are stored as soon as they are computed (AppendBody): only later
+  // reads keep a value live.
   std::vector<std::uint32_t> ending(n + 1, 0);  // values whose last read is instruction i
   for (std::size_t i = 0; i < n; ++i)
     if (last[i] != kUnused) ++ending[last[i]];

@@ -124,9 +124,9 @@ struct Program {
   std::vector<Division> divisions;
   OpCounts ops;
   int temporaries = 0;
-  // The most temporaries live at once (computed and still to be read; the
-  // outputs are stored at the end): what the compiler must hold in registers
-  // or spill to the stack.
+  // The most temporaries live at once (computed and still to be read by a
+  // later instruction; each output is stored as soon as it is computed): what
+  // the compiler must hold in registers or spill to the stack.
   int max_live = 0;
 };
 

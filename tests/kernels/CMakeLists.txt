@@ -10,6 +10,9 @@ bipedgen_add_test(kernels_tests
 # the test (so without bipedgen::kernels, which defines the same kernel).
 bipedgen_add_test(kernel_sincos_tests SOURCES kernel_sincos_test.cc LIBS)
 target_include_directories(kernel_sincos_tests PRIVATE ${PROJECT_SOURCE_DIR})
+bipedgen_add_test(kernel_sincos_fast_math_tests SOURCES kernel_sincos_fast_math_test.cc LIBS)
+target_include_directories(kernel_sincos_fast_math_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(kernel_sincos_fast_math_tests PRIVATE -ffast-math)
 
 # Emitted kernels are plain C++17 without exceptions or RTTI and compile
 # warning-free: an object library, so a regression breaks the build.

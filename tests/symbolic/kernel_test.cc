@@ -99,12 +99,11 @@ TEST(symbolic_kernel, ScheduleOfRandomExpressionsAgreesWithEvaluate) {
     }
   }
   // max_live against a direct simulation: the set of values computed and
-  // still to be read (by a later instruction or an output) after each one.
+  // still to be read by a later instruction after each one (an output is
+  // stored as soon as it is computed).
   std::set<int> live;
   std::size_t most = 0;
   auto read_later = [&](int t, std::size_t after) {
-    for (Operand o : program.outputs)
-      if (o.kind == Operand::Kind::kTemporary && o.index == t) return true;
     for (std::size_t j = after + 1; j < program.instructions.size(); ++j)
       for (int k = 0; k < OperandCount(program.instructions[j].op); ++k) {
         const Operand& o = program.instructions[j].operands[static_cast<std::size_t>(k)];
