@@ -7,6 +7,7 @@
 #include <cstring>
 #include <iterator>
 #include <stdexcept>
+#include <unordered_map>
 #include <unordered_set>
 
 #include <fmt/format.h>
@@ -571,10 +572,18 @@ class Lowering {
   // Terms sharing a coefficient magnitude |c| != 1 are summed first and
   // multiplied once: 0.4*a - 0.4*b -> 0.4*(a - b). Each group is lowered at
   // its first term, its terms in rank order.
+  //
+  // A sum whose terms include all of a sum lowered before starts from that
+  // one's value: flattening makes a chain's points p_k = p_(k-1) + d_k flat
+  // sums of every link, which would otherwise be added up anew for each point.
   Code LowerSum(std::uint32_t r) {
+    const auto kids = ranker_.kids(r);
+    const std::uint32_t part = LargestLoweredPart(r);
+    const auto reused = part == kNoSum ? decltype(kids){} : ranker_.kids(part);
     double constant = 0;
     detail::SmallVec<std::uint32_t, 16> terms;  // ranks, in rank order
-    for (std::uint32_t t : ranker_.kids(r)) {
+    for (std::uint32_t t : kids) {
+      if (std::binary_search(reused.begin(), reused.end(), t)) continue;
       Expr x = ranker_.node(t);
       if (x.is_constant()) {
         constant = x.constant_value();
@@ -582,6 +591,7 @@ class Lowering {
         terms.push_back(t);
       }
     }
+    sums_by_first_kid_[kids[0]].push_back(r);
     const std::size_t n = terms.size();
     // Groups of equal magnitude != 1: sorted by (magnitude, position), each
     // group is a run of `order`; it is lowered at its first term.
@@ -612,9 +622,18 @@ class Lowering {
       k = end;
     }
     detail::SmallVec<Signed, 16> parts;
+    if (part != kNoSum) parts.push_back({false, value_[part]});
+    // Terms of magnitude 1 first, in rank order, then the others: sums of a
+    // chain's points then share their leading partial sums (value numbering).
+    for (std::size_t i = 0; i < n; ++i) {
+      if (magnitude[i] != 1.0) continue;
+      std::uint32_t t = terms[i];
+      bool negative = CoefficientOf(ranker_.node(t)) < 0;
+      parts.push_back({negative, negative ? Magnitude(t) : value_[t]});
+    }
     detail::SmallVec<Signed, 16> inner;
     for (std::size_t i = 0; i < n; ++i) {
-      if (run_end[i] == 0) continue;  // lowered with its group
+      if (run_end[i] == 0 || magnitude[i] == 1.0) continue;  // lowered with its group, or above
       std::uint32_t t = terms[i];
       bool negative = CoefficientOf(ranker_.node(t)) < 0;
       if (run_end[i] - run_begin[i] == 1) {
@@ -636,6 +655,29 @@ class Lowering {
       parts.push_back({!any_positive, Emit(OpCode::kMul, Constant(magnitude[i]), sum)});
     }
     return Accumulate(parts.span(), constant);
+  }
+
+  static constexpr std::uint32_t kNoSum = 0xffffffffu;
+
+  // The lowered sum with the most terms, all of them terms of sum r (kNoSum if
+  // none). Candidates are found by their first (lowest-rank) term, one of r's.
+  std::uint32_t LargestLoweredPart(std::uint32_t r) const {
+    const auto kids = ranker_.kids(r);
+    std::uint32_t best = kNoSum;
+    std::size_t best_size = 1;
+    for (std::uint32_t k : kids) {
+      auto it = sums_by_first_kid_.find(k);
+      if (it == sums_by_first_kid_.end()) continue;
+      for (std::uint32_t candidate : it->second) {
+        const auto part = ranker_.kids(candidate);
+        if (part.size() <= best_size || part.size() >= kids.size()) continue;
+        if (std::includes(kids.begin(), kids.end(), part.begin(), part.end())) {
+          best = candidate;
+          best_size = part.size();
+        }
+      }
+    }
+    return best;
   }
 
   Code LowerNode(std::uint32_t r) {
@@ -692,6 +734,7 @@ class Lowering {
   std::vector<Code> magnitude_;       // by rank
   std::vector<std::uint8_t> divisors_;  // by rank: products dividing by a negative power, up to 2
   std::vector<Code> input_;           // by rank: the symbol's input code
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> sums_by_first_kid_;  // lowered sums, by rank
   std::vector<std::uint8_t> entered_;
   std::vector<Frame> stack_;
   std::vector<Instr> instructions_;

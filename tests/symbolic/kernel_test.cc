@@ -169,6 +169,34 @@ TEST(symbolic_kernel, SharedDenominatorsAreInvertedOnce) {
   EXPECT_DOUBLE_EQ(out[3], 0.3 / 1.9);
 }
 
+// Flattened sums of a chain's points: a sum containing all of an earlier one's
+// terms starts from its value, and terms of magnitude 1 come first so that
+// leading partial sums are shared. Heights (hence ranks) are set by the terms'
+// depth: x, y are symbols; u, v products; w a product of a sine.
+TEST(symbolic_kernel, SumsShareTheirCommonParts) {
+  const Expr x = Expr::Symbol("ssp_x"), y = Expr::Symbol("ssp_y"), z = Expr::Symbol("ssp_z");
+  const Expr u = x * y, v = y * z, w = z * sin(x * z);
+  KernelSpec spec;
+  spec.name = "SharedSums";
+  spec.arguments = {{"q", {x, y, z}, {}, ""}};
+  // v + w lowered first; x + v + w ranks x first, so only reuse shares v + w.
+  spec.outputs = {{"a", v + w, ""}, {"b", x + v + w, ""}};
+  Program p = Schedule(spec);
+  EXPECT_EQ(p.ops.add, 2);
+  const std::vector<std::vector<double>> args = {{0.3, -1.1, 2.5}};
+  const double vv = -1.1 * 2.5, ww = 2.5 * std::sin(0.3 * 2.5);
+  std::vector<double> out = Interpret(p, args);
+  EXPECT_NEAR(out[0], vv + ww, 1e-15);
+  EXPECT_NEAR(out[1], 0.3 + vv + ww, 1e-15);
+  // u + v + w, then 0.5 x + 0.5 y + u + v: u + v first (shared), then 0.5 (x + y).
+  spec.outputs = {{"a", u + v + w, ""}, {"b", 0.5 * x + 0.5 * y + u + v, ""}};
+  p = Schedule(spec);
+  EXPECT_EQ(p.ops.add, 4);
+  EXPECT_EQ(p.ops.mul, 5);  // u, v, x z, z sin(x z), 0.5 (x + y)
+  out = Interpret(p, args);
+  EXPECT_NEAR(out[1], 0.5 * (0.3 - 1.1) + 0.3 * -1.1 + vv, 1e-15);
+}
+
 TEST(symbolic_kernel, CompiledKernelsAgreeWithInterpreter) {
   std::mt19937_64 rng(3);
   KernelSpec trig = testing::MakeTrigKernel(false);
