@@ -570,12 +570,14 @@ class Lowering {
   static double CoefficientOf(Expr t) { return HasCoefficient(t) ? t.args()[0].constant_value() : 1.0; }
 
   // Terms sharing a coefficient magnitude |c| != 1 are summed first and
-  // multiplied once: 0.4*a - 0.4*b -> 0.4*(a - b). Each group is lowered at
-  // its first term, its terms in rank order.
+  // multiplied once: 0.4*a - 0.4*b -> 0.4*(a - b). The terms of magnitude 1
+  // are added first, in rank order, then the others, each group at its first
+  // term, its terms in rank order.
   //
-  // A sum whose terms include all of a sum lowered before starts from that
-  // one's value: flattening makes a chain's points p_k = p_(k-1) + d_k flat
-  // sums of every link, which would otherwise be added up anew for each point.
+  // Flattening makes a chain's points p_k = p_(k-1) + d_k sums of every link,
+  // which would otherwise be added up anew for each point: a sum whose terms
+  // include all of a sum lowered before starts from that one's value, and
+  // sums with the same leading unit terms share those partial sums.
   Code LowerSum(std::uint32_t r) {
     const auto kids = ranker_.kids(r);
     const std::uint32_t part = LargestLoweredPart(r);
@@ -623,8 +625,6 @@ class Lowering {
     }
     detail::SmallVec<Signed, 16> parts;
     if (part != kNoSum) parts.push_back({false, value_[part]});
-    // Terms of magnitude 1 first, in rank order, then the others: sums of a
-    // chain's points then share their leading partial sums (value numbering).
     for (std::size_t i = 0; i < n; ++i) {
       if (magnitude[i] != 1.0) continue;
       std::uint32_t t = terms[i];
