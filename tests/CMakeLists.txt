@@ -2,11 +2,13 @@ include(GoogleTest)
 
 # bipedgen_add_test(<name> SOURCES <files...> LIBS <targets...>): one GoogleTest
 # binary, its tests registered with ctest one by one. Tests find the shipped
-# robot and gait through BIPEDGEN_SOURCE_DIR.
+# robot and gait through BIPEDGEN_SOURCE_DIR, and include tests/support/ from
+# the project's root.
 function(bipedgen_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BIPEDGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -4,11 +4,9 @@
 // planning with an InputError that says why (exit 2, nothing written); one it
 // can must give finite, sensible results.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -26,6 +24,7 @@
 #include "optimize/sway_optimizer.h"
 #include "runtime/analysis.h"
 #include "runtime/gait_io.h"
+#include "tests/support/command.h"
 
 namespace bipedgen {
 namespace {
@@ -383,21 +382,8 @@ TEST(AdversarialGait, TimeScaleBeyondDoublePrecisionIsNamed) {
 
 // --- through the bipedgen command ------------------------------------------------
 
-struct CliRun {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CliRun Bipedgen(const std::string& args) {
-  const std::string cmd = std::string(BIPEDGEN_EXE) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (p && fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int status = p ? pclose(p) : -1;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using CliRun = test_support::CommandResult;
+using test_support::Bipedgen;
 
 class AdversarialCli : public ::testing::Test {
  protected:

@@ -1,11 +1,8 @@
 // The bipedgen command as a user meets it: exit codes, messages, and no
 // half-written results when a run fails.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -13,25 +10,15 @@
 #include <vector>
 #include <string>
 
+#include "tests/support/command.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CliRun Bipedgen(const std::string& args) {
-  const std::string cmd = std::string(BIPEDGEN_EXE) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (p && fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int status = p ? pclose(p) : -1;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using CliRun = bipedgen::test_support::CommandResult;
+using bipedgen::test_support::Bipedgen;
+using bipedgen::test_support::ReadText;
 
 fs::path TempDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("bipedgen_cli_" + name + "_" + std::to_string(::getpid()));
@@ -149,11 +136,6 @@ TEST(Cli, SolverThatStopsAtItsLimitExitsFiveAndWritesNothing) {
   fs::remove_all(dir);
 }
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
 // The shipped robot copied to dir, with the first `from` after `anchor` in
 // `file` replaced by `to`; returns the URDF's path.
 fs::path EditedRobot(const fs::path& dir, const std::string& file = "", const std::string& anchor = "",
@@ -245,14 +227,9 @@ TEST(Cli, OutputThatCannotBeWrittenExitsTwoAndLeavesNothing) {
   if (fs::is_directory("/proc/self"))
     expect_refused(Bipedgen("analyze -q --out /proc/self"), "cannot create a temporary output file");
   // Writes beyond a 512-byte file size limit fail (EFBIG; SIGXFSZ ignored).
-  const std::string limited = "trap '' XFSZ; ulimit -f 1; " + std::string(BIPEDGEN_EXE) + " analyze -q --out " +
-                              (dir / "limited").string() + " 2>&1";
-  FILE* p = popen(limited.c_str(), "r");
-  CliRun r;
-  std::array<char, 4096> buf;
-  while (p && fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int status = p ? pclose(p) : -1;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const CliRun r = bipedgen::test_support::Shell("trap '' XFSZ; ulimit -f 1; " +
+                                                 bipedgen::test_support::Quote(BIPEDGEN_EXE) + " analyze -q --out " +
+                                                 (dir / "limited").string());
   expect_refused(r, "cannot write a temporary output file");
   EXPECT_TRUE(!fs::exists(dir / "limited") || fs::is_empty(dir / "limited")) << "a temporary was left behind";
   fs::remove_all(dir);

@@ -2,27 +2,21 @@
 // through them, and exit 3 with nothing written when no sway works.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
+
+#include "tests/support/command.h"
 
 namespace bipedgen::optimize {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_support::ReadText;
 
 class OptimizeCommand : public ::testing::Test {
  protected:
@@ -34,14 +28,12 @@ class OptimizeCommand : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // Runs bipedgen optimize with args; returns its exit code, stderr in err_.
+  // Runs bipedgen optimize with args; returns its exit code, its output in err_.
   int Run(const std::string& args, const fs::path& out) {
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(BIPEDGEN_EXECUTABLE) + " optimize -q --out " + out.string() + " " + args +
-                            " 2> " + err.string();
-    const int rc = std::system(cmd.c_str());
-    err_ = ReadText(err);
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    const test_support::CommandResult r =
+        test_support::Bipedgen("optimize -q --out " + test_support::Quote(out.string()) + " " + args);
+    err_ = r.output;
+    return r.code;
   }
 
   fs::path dir_;

@@ -2,6 +2,7 @@
 # headless Chromium (browser_test.cc). Both run the bipedgen executable.
 add_executable(report_tests report_page_test.cc browser_test.cc)
 target_link_libraries(report_tests PRIVATE bipedgen_report nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(report_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(report_tests PRIVATE
   BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BIPEDGEN_EXE="$<TARGET_FILE:bipedgen>"

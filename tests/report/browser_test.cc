@@ -25,8 +25,8 @@ std::string FindChromium() {
   if (const char* e = std::getenv("BIPEDGEN_CHROMIUM"); e && *e) names.push_back(e);
   names.insert(names.end(), {"chromium", "chromium-browser"});
   for (const std::string& n : names) {
-    const ShellResult r = Shell("command -v " + Quote(n));
-    if (r.exit_code == 0 && !r.output.empty()) return r.output.substr(0, r.output.find('\n'));
+    const CommandResult r = Shell("command -v " + Quote(n));
+    if (r.code == 0 && !r.output.empty()) return r.output.substr(0, r.output.find('\n'));
   }
   return {};
 }
@@ -59,17 +59,17 @@ TEST(ReportBrowser, PageRendersPlaysAndPlotsTheCsvNumbers) {
   const RemoveOnExit cleanup{dir};
   // What scripts/run does: an optimize run, then its report (with the
   // optimizer's progress figures from solver.json's history).
-  const ShellResult optimize = Bipedgen("optimize -q --out " + Quote(dir.string()));
-  ASSERT_EQ(optimize.exit_code, 0) << optimize.output;
-  const ShellResult report = Bipedgen("report -q --from " + Quote(dir.string()) + " --out " + Quote(dir.string()));
-  ASSERT_EQ(report.exit_code, 0) << report.output;
+  const CommandResult optimize = Bipedgen("optimize -q --out " + Quote(dir.string()));
+  ASSERT_EQ(optimize.code, 0) << optimize.output;
+  const CommandResult report = Bipedgen("report -q --from " + Quote(dir.string()) + " --out " + Quote(dir.string()));
+  ASSERT_EQ(report.code, 0) << report.output;
   const std::string url = "file://" + (dir / "report.html").string() + "#selftest";
 
   // The verdict, from the DOM after the page has run its self-test.
   const fs::path dom = dir / "dom.html";
-  const ShellResult dump = Shell("timeout 180 " + ChromiumCommand(chromium, dir / "profile-dom") +
+  const CommandResult dump = Shell("timeout 180 " + ChromiumCommand(chromium, dir / "profile-dom") +
                          " --enable-logging=stderr --v=0 --dump-dom " + Quote(url) + " > " + Quote(dom.string()));
-  ASSERT_EQ(dump.exit_code, 0) << dump.output;
+  ASSERT_EQ(dump.code, 0) << dump.output;
   // The browser's own log of the page's console: no uncaught exception.
   EXPECT_EQ(dump.output.find("Uncaught"), std::string::npos) << dump.output;
   const std::string html = ReadText(dom);
@@ -136,9 +136,9 @@ TEST(ReportBrowser, PageRendersPlaysAndPlotsTheCsvNumbers) {
   const fs::path shot = fs::path(BIPEDGEN_REPORT_ARTIFACT_DIR) / "report_screenshot.png";
   std::error_code ec;
   fs::remove(shot, ec);
-  const ShellResult screenshot = Shell("timeout 180 " + ChromiumCommand(chromium, dir / "profile-shot") +
+  const CommandResult screenshot = Shell("timeout 180 " + ChromiumCommand(chromium, dir / "profile-shot") +
                                " --hide-scrollbars --screenshot=" + Quote(shot.string()) + " " + Quote(url));
-  EXPECT_EQ(screenshot.exit_code, 0) << screenshot.output;
+  EXPECT_EQ(screenshot.code, 0) << screenshot.output;
   ASSERT_TRUE(fs::is_regular_file(shot)) << screenshot.output;
   EXPECT_GT(fs::file_size(shot), 50000u);
   std::printf("screenshot: %s\n", shot.string().c_str());

@@ -23,7 +23,7 @@ class ReportPage : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(TempDir("bipedgen-report"));
-    run_ = new ShellResult(Bipedgen("report -q --amplitude 0.2 --phase 1.5708 --out " + Quote(dir_->string())));
+    run_ = new CommandResult(Bipedgen("report -q --amplitude 0.2 --phase 1.5708 --out " + Quote(dir_->string())));
   }
   static void TearDownTestSuite() {
     std::error_code ec;
@@ -31,15 +31,15 @@ class ReportPage : public ::testing::Test {
     delete dir_;
     delete run_;
   }
-  void SetUp() override { ASSERT_EQ(run_->exit_code, 0) << run_->output; }
+  void SetUp() override { ASSERT_EQ(run_->code, 0) << run_->output; }
   static const fs::path& Dir() { return *dir_; }
   static std::string Html() { return ReadText(Dir() / "report.html"); }
 
   static fs::path* dir_;
-  static ShellResult* run_;
+  static CommandResult* run_;
 };
 fs::path* ReportPage::dir_ = nullptr;
-ShellResult* ReportPage::run_ = nullptr;
+CommandResult* ReportPage::run_ = nullptr;
 
 const json& Figure(const json& data, const std::string& id) {
   for (const json& f : data["figures"])
@@ -224,8 +224,8 @@ TEST_F(ReportPage, FromARunsFolderWithASolverHistory) {
   std::ofstream(from / "solver.json") << solver.dump(2);
   const fs::path out = TempDir("bipedgen-report-out");
   const RemoveOnExit clean_out{out};
-  const ShellResult r = Bipedgen("report -q --from " + Quote(from.string()) + " --out " + Quote(out.string()));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const CommandResult r = Bipedgen("report -q --from " + Quote(from.string()) + " --out " + Quote(out.string()));
+  ASSERT_EQ(r.code, 0) << r.output;
   const json data = PageData(ReadText(out / "report.html"));
   EXPECT_TRUE(data["meta"]["has_history"].get<bool>());
   EXPECT_NO_THROW(Figure(data, "opt_margin"));
@@ -244,8 +244,8 @@ TEST_F(ReportPage, MissingChartJsIsABadInputNamingThePackage) {
   const fs::path empty = TempDir("bipedgen-report-nojs");
   const fs::path out = TempDir("bipedgen-report-nojs-out");
   const RemoveOnExit clean_empty{empty}, clean_out{out};
-  const ShellResult r = Bipedgen("report -q --js-dir " + Quote(empty.string()) + " --out " + Quote(out.string()));
-  EXPECT_EQ(r.exit_code, 2) << r.output;
+  const CommandResult r = Bipedgen("report -q --js-dir " + Quote(empty.string()) + " --out " + Quote(out.string()));
+  EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("libjs-chart.js"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out / "report.html"));
 }
@@ -253,8 +253,8 @@ TEST_F(ReportPage, MissingChartJsIsABadInputNamingThePackage) {
 TEST_F(ReportPage, FromAFolderWithoutARunIsABadInput) {
   const fs::path empty = TempDir("bipedgen-report-empty");
   const RemoveOnExit cleanup{empty};
-  const ShellResult r = Bipedgen("report -q --from " + Quote(empty.string()) + " --out " + Quote((empty / "out").string()));
-  EXPECT_EQ(r.exit_code, 2) << r.output;
+  const CommandResult r = Bipedgen("report -q --from " + Quote(empty.string()) + " --out " + Quote((empty / "out").string()));
+  EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("analysis.csv"), std::string::npos) << r.output;
 }
 

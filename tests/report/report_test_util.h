@@ -1,14 +1,11 @@
-// Shared by the report tests: running the bipedgen executable, reading files,
-// a small CSV reader independent of the code under test, and the page's
-// embedded data block.
+// Shared by the report tests: temporary folders, a small CSV reader
+// independent of the code under test, and the page's embedded data block
+// (running commands and reading files: tests/support/command.h).
 #pragma once
 
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -21,42 +18,17 @@
 #error "BIPEDGEN_EXE must name the bipedgen executable"
 #endif
 
+#include "tests/support/command.h"
+
 namespace bipedgen::report_test {
 
 namespace fs = std::filesystem;
 
-struct ShellResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-inline std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// Runs a shell command, capturing its output.
-inline ShellResult Shell(const std::string& command) {
-  ShellResult r;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = ::pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-inline ShellResult Bipedgen(const std::string& args) { return Shell(Quote(BIPEDGEN_EXE) + " " + args); }
-
-inline std::string ReadText(const fs::path& p) {
-  std::ifstream is(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+using test_support::CommandResult;
+using test_support::Bipedgen;
+using test_support::Quote;
+using test_support::ReadText;
+using test_support::Shell;
 
 // A fresh folder under the system's temporary directory.
 inline fs::path TempDir(const std::string& stem) {
