@@ -133,18 +133,21 @@ PolygonMargin SupportMargin(const Vec2& p, const std::array<Point3, 2>& soles, b
     hull[h++] = pts[i];
   }
   --h;  // the last point repeats the first
-  double max_out = -1e300, min_seg = 1e300;
+  // Edges are a sole's (centimetres: sqrt cannot overflow); the distance to p,
+  // which can be far off, is compared squared and taken with hypot once.
+  double max_out = -1e300, nearest_squared = INFINITY, nearest_x = 0.0, nearest_y = 0.0;
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (int i = 0; i < h; ++i) {
     const Vec2 a = hull[i], b = hull[(i + 1) % h];
     xmin = std::min(xmin, a.x), xmax = std::max(xmax, a.x), ymin = std::min(ymin, a.y), ymax = std::max(ymax, a.y);
-    const double ex = b.x - a.x, ey = b.y - a.y, len = std::hypot(ex, ey);
-    const double outward = (ex * (p.y - a.y) - ey * (p.x - a.x)) / len;  // > 0 right of a->b: outside a CCW hull
+    const double ex = b.x - a.x, ey = b.y - a.y, len2 = ex * ex + ey * ey;
+    const double outward = (ex * (p.y - a.y) - ey * (p.x - a.x)) / std::sqrt(len2);  // > 0 right of a->b: outside a CCW hull
     max_out = std::max(max_out, -outward);
-    const double u = std::clamp(((p.x - a.x) * ex + (p.y - a.y) * ey) / (len * len), 0.0, 1.0);
-    min_seg = std::min(min_seg, std::hypot(p.x - (a.x + u * ex), p.y - (a.y + u * ey)));
+    const double u = std::clamp(((p.x - a.x) * ex + (p.y - a.y) * ey) / len2, 0.0, 1.0);
+    const double dx = p.x - (a.x + u * ex), dy = p.y - (a.y + u * ey), d2 = dx * dx + dy * dy;
+    if (i == 0 || d2 < nearest_squared) nearest_squared = d2, nearest_x = dx, nearest_y = dy;
   }
-  m.signed_distance = max_out <= 0.0 ? -max_out : -min_seg;
+  m.signed_distance = max_out <= 0.0 ? -max_out : -std::hypot(nearest_x, nearest_y);
   m.lateral = std::min(p.y - ymin, ymax - p.y);
   m.sagittal = std::min(p.x - xmin, xmax - p.x);
   return m;
