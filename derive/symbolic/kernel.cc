@@ -293,6 +293,7 @@ class Lowering {
     // How many products divide by each negative power: a power that several
     // divide by is inverted once and multiplied (Divide).
     divisors_.assign(n, 0);
+    sums_by_first_kid_.resize(n);
     for (std::uint32_t r = 0; r < n; ++r) {
       if (ranker_.node(r).kind() != Kind::kMul) continue;
       for (std::uint32_t f : ranker_.kids(r)) {
@@ -623,21 +624,19 @@ class Lowering {
       run_end[order[k]] = static_cast<std::uint32_t>(end);
       k = end;
     }
+    auto single = [&](std::uint32_t t) {  // a term in no group: subtracted by its magnitude if negative
+      const bool negative = CoefficientOf(ranker_.node(t)) < 0;
+      return Signed{negative, negative ? Magnitude(t) : value_[t]};
+    };
     detail::SmallVec<Signed, 16> parts;
     if (part != kNoSum) parts.push_back({false, value_[part]});
-    for (std::size_t i = 0; i < n; ++i) {
-      if (magnitude[i] != 1.0) continue;
-      std::uint32_t t = terms[i];
-      bool negative = CoefficientOf(ranker_.node(t)) < 0;
-      parts.push_back({negative, negative ? Magnitude(t) : value_[t]});
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (magnitude[i] == 1.0) parts.push_back(single(terms[i]));
     detail::SmallVec<Signed, 16> inner;
     for (std::size_t i = 0; i < n; ++i) {
       if (run_end[i] == 0 || magnitude[i] == 1.0) continue;  // lowered with its group, or above
-      std::uint32_t t = terms[i];
-      bool negative = CoefficientOf(ranker_.node(t)) < 0;
       if (run_end[i] - run_begin[i] == 1) {
-        parts.push_back({negative, negative ? Magnitude(t) : value_[t]});
+        parts.push_back(single(terms[i]));
         continue;
       }
       inner.clear();
@@ -666,9 +665,7 @@ class Lowering {
     std::uint32_t best = kNoSum;
     std::size_t best_size = 1;
     for (std::uint32_t k : kids) {
-      auto it = sums_by_first_kid_.find(k);
-      if (it == sums_by_first_kid_.end()) continue;
-      for (std::uint32_t candidate : it->second) {
+      for (std::uint32_t candidate : sums_by_first_kid_[k]) {
         const auto part = ranker_.kids(candidate);
         if (part.size() <= best_size || part.size() >= kids.size()) continue;
         if (std::includes(kids.begin(), kids.end(), part.begin(), part.end())) {
@@ -734,7 +731,7 @@ class Lowering {
   std::vector<Code> magnitude_;       // by rank
   std::vector<std::uint8_t> divisors_;  // by rank: products dividing by a negative power, up to 2
   std::vector<Code> input_;           // by rank: the symbol's input code
-  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> sums_by_first_kid_;  // lowered sums, by rank
+  std::vector<std::vector<std::uint32_t>> sums_by_first_kid_;  // by rank: the lowered sums it is the first term of
   std::vector<std::uint8_t> entered_;
   std::vector<Frame> stack_;
   std::vector<Instr> instructions_;
@@ -1108,7 +1105,7 @@ class Printer {
 
 // How a source calls sin, cos, sqrt and fabs. The sines and cosines of the
 // kernel's inputs (the joint angles) are computed together at the top by
-// bipedgen_kernel_sincos: every step for all of them at once, which the
+// bipedgen_kernel_sincos: one branch-free loop over all of them, which the
 // compiler vectorises, and one range reduction for both functions of an
 // angle, where the C library's sincos calls ran one after the other (a third
 // of a kernel's time, docs/benchmarks.md). fdlibm's method and coefficients,
