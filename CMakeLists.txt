@@ -48,6 +48,7 @@ add_subdirectory(derive)
 add_subdirectory(generated)
 add_subdirectory(runtime)
 add_subdirectory(optimize)
+add_subdirectory(simulate)
 add_subdirectory(app)
 
 if(BIPEDGEN_BUILD_TESTS)

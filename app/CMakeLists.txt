@@ -22,10 +22,12 @@ add_executable(bipedgen
   analyze_command.cc
   optimize_command.cc
   report_command.cc
+  simulate_command.cc
+  run_folder.cc
   input_summary.cc
   pipeline.cc)
 target_compile_definitions(bipedgen PRIVATE BIPEDGEN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bipedgen PRIVATE
-  bipedgen_app_common bipedgen::runtime bipedgen::optimize nlohmann_json::nlohmann_json)
+  bipedgen_app_common bipedgen::runtime bipedgen::optimize bipedgen::simulate nlohmann_json::nlohmann_json)
 target_link_libraries(bipedgen PRIVATE bipedgen_report)
 bipedgen_target(bipedgen)

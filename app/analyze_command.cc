@@ -17,7 +17,7 @@ ExitCode RunAnalyze(const CommonOptions& common, const PipelineOptions& pipeline
   runtime::Workspace ws(in.plan);
   runtime::Analyze(in.plan, sway, in.form, ws);
 
-  nlohmann::ordered_json inputs = {{"robot", SummariseRobot(in.robot)}, {"gait", SummariseGait(in.gait)}};
+  const nlohmann::ordered_json inputs = InputsJson(in, pipeline);
   const std::string summary = runtime::AnalysisSummaryJson({in.plan, ws, sway, in.form});
   OutputSet out(common.out, {in.robot.urdf_path, in.robot.roles_path, in.gait.source});
   out.Add("inputs.json", inputs.dump(2) + "\n");

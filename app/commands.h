@@ -70,9 +70,21 @@ struct OptimizeOptions {
   int max_iterations = 1000;                // Ipopt iterations; NLopt evaluations
 };
 
+// bipedgen simulate (docs/simulate.md): the planned walk in MuJoCo.
+struct SimulateOptions {
+  std::string from = "out";            // a run's output folder
+  std::vector<double> amplitude;       // instead of --from: analyse here with this sway
+  double phase = 0.0;
+  std::string export_mjcf;             // write the MJCF model with keyframes here, and do not simulate
+  double timestep = 1e-4;              // [s]
+  double friction = 1.0;
+  double fall_tilt_deg = 30.0;
+};
+
 ExitCode RunAnalyze(const CommonOptions& common, const PipelineOptions& pipeline, const AnalyzeOptions& options);
 ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& pipeline, const OptimizeOptions& options);
 ExitCode RunReport(const CommonOptions& common, const PipelineOptions& pipeline, const ReportOptions& options);
 ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options);
+ExitCode RunSimulate(const CommonOptions& common, const PipelineOptions& pipeline, const SimulateOptions& options);
 
 }  // namespace bipedgen::app

@@ -10,6 +10,7 @@ enum class ExitCode : int {
   kInfeasible = 3,     // the problem has no solution (for example no sway keeps the ZMP in the foot)
   kStale = 4,          // derive --check: generated/ differs from the derivation
   kNotConverged = 5,   // the solver stopped without an answer: iteration limit, stall or failure
+  kFalls = 6,          // simulate: the walk falls in the physics engine
 };
 
 constexpr int ToInt(ExitCode c) noexcept { return static_cast<int>(c); }

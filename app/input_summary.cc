@@ -34,6 +34,16 @@ ordered_json RangeDeg(const std::vector<double>& v) {
 
 }  // namespace
 
+ordered_json InputsJson(const Inputs& in, const PipelineOptions& pipeline) {
+  return {{"robot", SummariseRobot(in.robot)},
+          {"gait", SummariseGait(in.gait)},
+          {"pipeline",
+           {{"time_scale", pipeline.time_scale},
+            {"seconds_per_sample", pipeline.seconds_per_sample},
+            {"zmp", pipeline.zmp},
+            {"oversample", pipeline.oversample}}}};
+}
+
 ordered_json SummariseRobot(const model::RobotModel& robot) {
   ordered_json legs = ordered_json::object();
   for (const model::LegModel& leg : robot.legs) {

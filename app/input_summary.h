@@ -15,10 +15,15 @@ namespace bipedgen::app {
 nlohmann::ordered_json SummariseRobot(const model::RobotModel& robot);
 nlohmann::ordered_json SummariseGait(const runtime::GaitRecording& gait);
 
+struct PipelineOptions;
+struct Inputs;
+// inputs.json: the robot, the gait and the pipeline's options, so that a later
+// command (report, simulate) can rebuild the same plan from the run's folder.
+nlohmann::ordered_json InputsJson(const Inputs& in, const PipelineOptions& pipeline);
+
 // A few lines for the terminal.
 std::string FormatInputSummary(const model::RobotModel& robot, const runtime::GaitRecording& gait);
 
-struct Inputs;
 // The walk in a few lines: time scale, steps, margins, forces.
 std::string FormatAnalysisSummary(const Inputs& in, const runtime::Workspace& ws);
 

@@ -23,7 +23,7 @@ int Main(int argc, char** argv) {
   CLI::App app{"bipedgen: a biped's balance equations, derived symbolically, emitted as "
                "singularity-free C++ kernels, and its lateral sway optimized so the ZMP stays "
                "in the foot.\nExit codes: 0 ok, 1 internal error, 2 bad input, 3 infeasible, "
-               "4 generated code stale, 5 the solver did not converge."};
+               "4 generated code stale, 5 the solver did not converge, 6 the walk falls in simulation."};
   app.set_version_flag("--version", std::string("bipedgen ") + BIPEDGEN_VERSION);
   app.require_subcommand(1);
 
@@ -109,6 +109,40 @@ int Main(int argc, char** argv) {
                      "where the Debian packages libjs-chart.js and libjs-three put their files "
                      "(default /usr/share/javascript, or $BIPEDGEN_JS_DIR)");
 
+  CommonOptions simulate_opts;
+  PipelineOptions simulate_pipeline;
+  SimulateOptions simulate_flags;
+  CLI::App* simulate = app.add_subcommand(
+      "simulate", "replay a run's planned walk in MuJoCo (position servos, a floating robot on a flat floor); write "
+                  "sim.csv and sim.json (the verdict: stands, or falls with when, where and why) beside the run");
+  AddCommonOptions(*simulate, simulate_opts, "");
+  AddPipelineOptions(*simulate, simulate_pipeline);
+  CLI::Option* simulate_from =
+      simulate->add_option("--from", simulate_flags.from,
+                           "a run's output folder (inputs.json, analysis.json): its robot, gait and sway; the results "
+                           "go there unless --out says otherwise")
+          ->capture_default_str();
+  simulate->add_option("--amplitude", simulate_flags.amplitude,
+                       "instead of --from: analyse here with this sway amplitude [rad], one or one per double-support "
+                       "window")
+      ->excludes(simulate_from);
+  simulate->add_option("--phase", simulate_flags.phase, "with --amplitude: the sway phase [rad]")
+      ->capture_default_str()
+      ->excludes(simulate_from);
+  simulate->add_option("--export-mjcf", simulate_flags.export_mjcf,
+                       "write the MuJoCo model (MJCF) with a keyframe per plan sample to this file instead of "
+                       "simulating, for MuJoCo's own viewer");
+  simulate->add_option("--timestep", simulate_flags.timestep, "simulation time step [s], at most 5e-4")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  simulate->add_option("--friction", simulate_flags.friction, "friction coefficient of the soles on the floor")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  simulate->add_option("--fall-tilt", simulate_flags.fall_tilt_deg,
+                       "the trunk tilted this far from upright has fallen [deg]")
+      ->check(CLI::Range(1.0, 89.0))
+      ->capture_default_str();
+
   CommonOptions derive_opts;
   DeriveOptions derive_flags;
   CLI::App* derive = app.add_subcommand(
@@ -129,6 +163,7 @@ int Main(int argc, char** argv) {
     if (*analyze) return RunAnalyze(analyze_opts, analyze_pipeline, analyze_flags);
     if (*optimize) return RunOptimize(optimize_opts, optimize_pipeline, optimize_flags);
     if (*report) return RunReport(report_opts, report_pipeline, report_flags);
+    if (*simulate) return RunSimulate(simulate_opts, simulate_pipeline, simulate_flags);
     return RunDerive(derive_opts, derive_flags);
   });
 }

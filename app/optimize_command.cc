@@ -171,7 +171,7 @@ ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& pipelin
       names[runtime::JointIndex(static_cast<model::Side>(side), static_cast<model::JointRole>(role))] =
           in.robot.joint(static_cast<model::Side>(side), static_cast<model::JointRole>(role)).name;
 
-  nlohmann::ordered_json inputs = {{"robot", SummariseRobot(in.robot)}, {"gait", SummariseGait(in.gait)}};
+  const nlohmann::ordered_json inputs = InputsJson(in, pipeline);
   OutputSet out(common.out, {in.robot.urdf_path, in.robot.roles_path, in.gait.source});
   out.Add("inputs.json", inputs.dump(2) + "\n");
   out.Add("trajectory.csv", opt::TrajectoryCsv(ws, names));

@@ -7,9 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <optional>
-#include <sstream>
 
 #include "app/commands.h"
 #include "app/input_summary.h"
@@ -18,6 +16,7 @@
 #include "app/report/column_table.h"
 #include "app/report/report_data.h"
 #include "app/report/report_page.h"
+#include "app/run_folder.h"
 #include "model/input_error.h"
 #include "model/robot_loader.h"
 #include "runtime/analysis_output.h"
@@ -32,41 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 using report::ColumnTable;
-
-std::string ReadFile(const fs::path& p, const char* hint) {
-  std::ifstream is(p, std::ios::binary);
-  if (!is)
-    throw InputError({.what = "cannot read the file",
-                      .where = p.string(),
-                      .expected = "a readable file",
-                      .got = "it is missing or unreadable",
-                      .hint = hint});
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
-
-ordered_json ReadJson(const fs::path& p, const char* hint) {
-  const std::string text = ReadFile(p, hint);
-  try {
-    return ordered_json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError({.what = "not valid JSON",
-                      .where = p.string(),
-                      .expected = "the JSON that bipedgen wrote",
-                      .got = e.what(),
-                      .hint = hint});
-  }
-}
-
-std::string JsonString(const ordered_json& j, std::initializer_list<const char*> path) {
-  const ordered_json* p = &j;
-  for (const char* k : path) {
-    if (!p->is_object() || !p->contains(k)) return {};
-    p = &(*p)[k];
-  }
-  return p->is_string() ? p->get<std::string>() : std::string();
-}
 
 report::RobotInfo Describe(const model::RobotModel& robot) {
   report::RobotInfo r;
@@ -219,7 +183,7 @@ ExitCode RunReport(const CommonOptions& common, const PipelineOptions& pipeline,
     for (double a : options.amplitude) amplitudes += (amplitudes.empty() ? "" : ", ") + fmt::format("{}", a);
     rep.origin = fmt::format("analysed in this process: gait {}, sway amplitude {} rad, phase {} rad", in.gait.source,
                              amplitudes, options.phase);
-    ordered_json inputs = {{"robot", SummariseRobot(in.robot)}, {"gait", SummariseGait(in.gait)}};
+    const ordered_json inputs = InputsJson(in, pipeline);
     files.emplace_back("inputs.json", inputs.dump(2) + "\n");
     files.emplace_back("analysis.csv", std::move(csv));
     files.emplace_back("analysis.json", std::move(summary));

@@ -10,6 +10,8 @@ if(BIPEDGEN_FUZZ)
 endif()
 find_package(CLI11 REQUIRED CONFIG)
 find_package(NLopt REQUIRED CONFIG)
+# MuJoCo 2.2 (libmujoco-dev); its config names /usr/include/libqhull_r (libqhull-dev).
+find_package(mujoco 2.2 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 if(BIPEDGEN_BUILD_TESTS)

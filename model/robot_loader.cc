@@ -3,6 +3,7 @@
 #include <console_bridge/console.h>
 #include <fmt/format.h>
 #include <tinyxml.h>
+#include <Eigen/Geometry>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -17,6 +18,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string_view>
@@ -197,6 +199,7 @@ struct Roles {
   std::array<LegRoles, 2> legs;
   SpringModel spring;
   double drive_speed_limit = 0.0;  // [rad/s]
+  std::optional<ServoModel> servo;  // the role map's, for every joint
 };
 
 std::string RoleKey(int side, const char* key) {
@@ -294,7 +297,7 @@ Roles ParseRoles(const std::string& path, const std::string& text) {
     Fail(r.Where("format"), "wrong format tag", fmt::format("\"{}\"", kRolesFormat),
          format_it == root.end() ? "no such key" : format_it->dump(),
          "this loader reads role maps of format bipedgen-roles/1");
-  r.OnlyKeys(root, {"format", "body_link", "legs", "spring", "drive_speed_limit_deg_s"}, "");
+  r.OnlyKeys(root, {"format", "body_link", "legs", "spring", "drive_speed_limit_deg_s", "servo"}, "");
 
   Roles roles;
   roles.body_link = r.String(root, "body_link", "body_link", "the name of the body (trunk) link");
@@ -340,6 +343,21 @@ Roles ParseRoles(const std::string& path, const std::string& text) {
     Fail(r.Where("drive_speed_limit_deg_s"), "non-positive speed limit", "a speed > 0 [deg/s]",
          fmt::format("{}", deg_s), "");
   roles.drive_speed_limit = deg_s * std::numbers::pi / 180.0;
+
+  // Optional: the simulation's servo gains (docs/simulate.md has the defaults).
+  if (root.contains("servo")) {
+    const Json& servo = r.Object(root, "servo", "servo");
+    r.OnlyKeys(servo, {"kp_Nm_rad", "kd_Nm_s_rad"}, "servo.");
+    ServoModel g;
+    g.kp = r.Number(servo, "kp_Nm_rad", "servo.kp_Nm_rad", "the servos' stiffness kp [N m/rad]");
+    g.kd = r.Number(servo, "kd_Nm_s_rad", "servo.kd_Nm_s_rad", "the servos' damping kd [N m s/rad]");
+    if (!(g.kp > 0.0))
+      Fail(r.Where("servo.kp_Nm_rad"), "non-positive servo stiffness", "kp > 0 [N m/rad]", fmt::format("{}", g.kp),
+           "a position servo needs a stiffness; leave \"servo\" out for gains scaled to each joint's effort");
+    if (!(g.kd >= 0.0))
+      Fail(r.Where("servo.kd_Nm_s_rad"), "negative servo damping", "kd >= 0 [N m s/rad]", fmt::format("{}", g.kd), "");
+    roles.servo = g;
+  }
   return roles;
 }
 
@@ -385,7 +403,7 @@ class Builder {
       Fail(LinkWhere(link_name), "link has no inertial",
            fmt::format("an <inertial> with mass > 0 ({})", what_for), "no <inertial>",
            "add <inertial><origin xyz=\"<CoM>\"/><mass value=\"<kg>\"/>...; the inertia tensor "
-           "is not used, the segment is a point mass");
+           "is used only by simulate, the derivation takes a point mass");
     const urdf::Inertial& in = *link->inertial;
     if (!std::isfinite(in.mass))
       Fail(LinkWhere(link_name), "mass is not finite", "a finite mass > 0 [kg]",
@@ -397,7 +415,21 @@ class Builder {
     if (!Finite(in.origin.position))
       Fail(LinkWhere(link_name), "centre of mass is not finite", "a finite inertial origin xyz",
            Xyz(in.origin.position), "");
-    return {.link = link_name, .mass = in.mass, .com = ToEigen(in.origin.position)};
+    Eigen::Matrix3d inertia;
+    inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    if (!inertia.allFinite())
+      Fail(LinkWhere(link_name), "inertia is not finite", "finite ixx..izz [kg m^2]",
+           fmt::format("ixx={} iyy={} izz={} ixy={} ixz={} iyz={}", in.ixx, in.iyy, in.izz, in.ixy,
+                       in.ixz, in.iyz),
+           "write 0 for a point mass");
+    // The tensor is given in the inertial origin's axes; the model keeps the link's.
+    double qx, qy, qz, qw;
+    in.origin.rotation.getQuaternion(qx, qy, qz, qw);
+    const Eigen::Matrix3d axes = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+    return {.link = link_name,
+            .mass = in.mass,
+            .com = ToEigen(in.origin.position),
+            .inertia = axes * inertia * axes.transpose()};
   }
 
   PointMass Body() const {
@@ -471,13 +503,20 @@ class Builder {
       Fail(JointWhere(name), "non-positive velocity limit", "velocity > 0 [rad/s]",
            fmt::format("velocity=\"{}\"", lim.velocity), "");
 
+    const double effort = std::isfinite(lim.effort) && lim.effort > 0.0 ? lim.effort : 0.0;
     return {.name = name,
             .role = spec.role,
             .axis = spec.axis,
             .origin_xyz = ToEigen(origin.position),
             .lower = lim.lower,
             .upper = lim.upper,
-            .velocity_limit = lim.velocity};
+            .velocity_limit = lim.velocity,
+            .effort_limit = effort,
+            .servo = roles_.servo ? *roles_.servo
+                     : effort > 0.0
+                         ? ServoModel{.kp = effort / kServoFullEffortError,
+                                      .kd = effort / kServoFullEffortError * kServoDampingTime}
+                         : kFallbackServo};
   }
 
   FootModel Foot(const std::string& link_name) const {

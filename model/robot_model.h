@@ -23,6 +23,18 @@ inline constexpr int kJointsPerLeg = 6;
 // The elementary axis each role must turn about: yaw z, roll x, pitch y.
 enum class Axis { kX, kY, kZ };
 
+// A position servo of simulate/: tau = kp (q_ref - q) + kd (qd_ref - qd),
+// clamped to the joint's effort limit. From the role map's "servo", else
+// scaled to the joint's effort: full effort at kServoFullEffortError, damping
+// kd = kp kServoDampingTime; a joint without an effort limit gets kFallbackServo.
+struct ServoModel {
+  double kp = 0.0;  // [N m / rad]
+  double kd = 0.0;  // [N m s / rad]
+};
+inline constexpr double kServoFullEffortError = 0.015;  // [rad], 0.86 deg
+inline constexpr double kServoDampingTime = 0.01;       // [s]
+inline constexpr ServoModel kFallbackServo{.kp = 100.0, .kd = 1.0};
+
 struct JointModel {
   std::string name;               // URDF joint name
   JointRole role = JointRole::kHipYaw;
@@ -30,13 +42,18 @@ struct JointModel {
   Eigen::Vector3d origin_xyz = Eigen::Vector3d::Zero();  // in the parent link frame [m]
   double lower = 0.0, upper = 0.0;  // position limits [rad]
   double velocity_limit = 0.0;      // URDF velocity limit [rad/s]
+  double effort_limit = 0.0;        // URDF effort limit [N m]; 0: none given
+  ServoModel servo;                 // the simulation's position servo on this joint
 };
 
-// A point mass: the paper's segments carry no rotational inertia.
+// A point mass: the paper's segments carry no rotational inertia. The URDF's
+// inertia tensor is kept for the physics engine (simulate/), which needs one.
 struct PointMass {
   std::string link;  // URDF link name
   double mass = 0.0;                            // [kg]
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  // in the link's frame [m]
+  // About the centre of mass, in the link's axes [kg m^2]; zero for a point mass.
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
 };
 
 // The foot sole: a rectangle (URDF box collision) whose lower face carries S.

@@ -19,19 +19,6 @@ using model::Side;
 constexpr int kHipRoll = static_cast<int>(JointRole::kHipRoll);
 constexpr int kAnkleRoll = static_cast<int>(JointRole::kAnkleRoll);
 
-// th2L = th2R = th2 and th6j = -th2j (eq. 3), added to the recorded joints.
-void AddSway(const SwayValue& s, double* q, double* qd, double* qdd) noexcept {
-  for (int leg = 0; leg < 2; ++leg) {
-    const int roll = leg * model::kJointsPerLeg + kHipRoll, ankle = leg * model::kJointsPerLeg + kAnkleRoll;
-    q[roll] += s.q;
-    qd[roll] += s.qd;
-    qdd[roll] += s.qdd;
-    q[ankle] -= s.q;
-    qd[ankle] -= s.qd;
-    qdd[ankle] -= s.qdd;
-  }
-}
-
 Point3 At(const double* out, int i) { return {out[i], out[i + 1], out[i + 2]}; }
 
 // Double precision has a range: a time scale far from 1 overflows the joint
@@ -56,6 +43,18 @@ double Cross(const Vec2& o, const Vec2& a, const Vec2& b) {
 }
 
 }  // namespace
+
+void AddSway(const SwayValue& s, double* q, double* qd, double* qdd) noexcept {
+  for (int leg = 0; leg < 2; ++leg) {
+    const int roll = leg * model::kJointsPerLeg + kHipRoll, ankle = leg * model::kJointsPerLeg + kAnkleRoll;
+    q[roll] += s.q;
+    qd[roll] += s.qd;
+    qdd[roll] += s.qdd;
+    q[ankle] -= s.q;
+    qd[ankle] -= s.qd;
+    qdd[ankle] -= s.qdd;
+  }
+}
 
 GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options) {
   if (options.oversample < 1)

@@ -44,6 +44,10 @@ struct GaitPlan {
 // double support, no step, too short).
 GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options);
 
+// th2L = th2R = th2 and th6j = -th2j (eq. 3), added to the recorded joints
+// (q, qd, qdd each kJointCount long).
+void AddSway(const SwayValue& s, double* q, double* qd, double* qdd) noexcept;
+
 struct Vec2 {
   double x = 0, y = 0;
 };

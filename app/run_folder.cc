@@ -1,0 +1,131 @@
+#include "app/run_folder.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "model/input_error.h"
+
+namespace bipedgen::app {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+std::string ReadFile(const fs::path& p, const char* hint) {
+  std::ifstream is(p, std::ios::binary);
+  if (!is)
+    throw InputError({.what = "cannot read the file",
+                      .where = p.string(),
+                      .expected = "a readable file",
+                      .got = "it is missing or unreadable",
+                      .hint = hint});
+  std::ostringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
+ordered_json ReadJson(const fs::path& p, const char* hint) {
+  const std::string text = ReadFile(p, hint);
+  try {
+    return ordered_json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError({.what = "not valid JSON",
+                      .where = p.string(),
+                      .expected = "the JSON that bipedgen wrote",
+                      .got = e.what(),
+                      .hint = hint});
+  }
+}
+
+std::string JsonString(const ordered_json& j, std::initializer_list<const char*> path) {
+  const ordered_json* p = &j;
+  for (const char* k : path) {
+    if (!p->is_object() || !p->contains(k)) return {};
+    p = &(*p)[k];
+  }
+  return p->is_string() ? p->get<std::string>() : std::string();
+}
+
+namespace {
+
+[[noreturn]] void Bad(const fs::path& file, const std::string& key, const std::string& expected, const ordered_json& got) {
+  throw InputError({.what = "not a file of bipedgen's",
+                    .where = fmt::format("{}: key {}", file.string(), key),
+                    .expected = expected,
+                    .got = got.is_null() ? std::string("no such key") : got.dump(),
+                    .hint = "give --from the folder a bipedgen analyze or optimize run wrote"});
+}
+
+const ordered_json& At(const ordered_json& j, std::initializer_list<const char*> path) {
+  static const ordered_json kNull;
+  const ordered_json* p = &j;
+  for (const char* k : path) {
+    if (!p->is_object() || !p->contains(k)) return kNull;
+    p = &(*p)[k];
+  }
+  return *p;
+}
+
+}  // namespace
+
+RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const PipelineOptions& pipeline) {
+  const char* hint = "give --from the folder a bipedgen analyze or optimize run wrote (inputs.json, analysis.json)";
+  if (!fs::is_directory(dir))
+    throw InputError({.what = "not a folder", .where = dir.string(), .expected = "a run's output folder",
+                      .got = fs::exists(dir) ? "a file" : "nothing there", .hint = hint});
+  RunInputs r;
+  const fs::path inputs_path = dir / "inputs.json", analysis_path = dir / "analysis.json";
+  const ordered_json inputs = ReadJson(inputs_path, hint);
+  const ordered_json analysis = ReadJson(analysis_path, hint);
+  r.read = {inputs_path, analysis_path};
+
+  r.common = common;
+  const std::string urdf = JsonString(inputs, {"robot", "urdf"});
+  const std::string roles = JsonString(inputs, {"robot", "roles"});
+  const std::string gait = JsonString(inputs, {"gait", "source"});
+  if (urdf.empty()) Bad(inputs_path, "robot.urdf", "the URDF's path", At(inputs, {"robot", "urdf"}));
+  if (gait.empty()) Bad(inputs_path, "gait.source", "the recording's path", At(inputs, {"gait", "source"}));
+  if (common.robot == DefaultRobotPath()) r.common.robot = urdf, r.common.roles = common.roles.empty() ? roles : common.roles;
+  if (common.gait == DefaultGaitPath()) r.common.gait = gait;
+
+  // The pipeline as the run had it; runs written before inputs.json carried it
+  // have the default pipeline.
+  r.pipeline = pipeline;
+  const PipelineOptions defaults;
+  const ordered_json& p = At(inputs, {"pipeline"});
+  if (p.is_object()) {
+    if (pipeline.time_scale == defaults.time_scale && p.value("time_scale", "").size())
+      r.pipeline.time_scale = p.value("time_scale", defaults.time_scale);
+    if (pipeline.seconds_per_sample == defaults.seconds_per_sample && p.contains("seconds_per_sample") &&
+        p["seconds_per_sample"].is_number())
+      r.pipeline.seconds_per_sample = p["seconds_per_sample"].get<double>();
+    if (pipeline.zmp == defaults.zmp && p.value("zmp", "").size()) r.pipeline.zmp = p.value("zmp", defaults.zmp);
+    if (pipeline.oversample == defaults.oversample && p.contains("oversample") && p["oversample"].is_number_integer())
+      r.pipeline.oversample = p["oversample"].get<int>();
+  } else {
+    if (pipeline.time_scale == defaults.time_scale && JsonString(analysis, {"time_scale", "mode"}) == "fixed_per_sample") {
+      r.pipeline.time_scale = "fixed";
+      const ordered_json& sps = At(analysis, {"time_scale", "seconds_per_recorded_sample"});
+      if (sps.is_number()) r.pipeline.seconds_per_sample = sps.get<double>();
+    }
+    if (pipeline.zmp == defaults.zmp && JsonString(analysis, {"sway", "zmp_form"}).rfind("eq6", 0) == 0)
+      r.pipeline.zmp = "eq6";
+  }
+
+  const ordered_json& amplitude = At(analysis, {"sway", "amplitude_rad"});
+  const ordered_json& phase = At(analysis, {"sway", "phase_rad"});
+  if (!amplitude.is_array() || amplitude.empty())
+    Bad(analysis_path, "sway.amplitude_rad", "a list of amplitudes [rad]", amplitude);
+  for (const ordered_json& a : amplitude)
+    if (!a.is_number()) Bad(analysis_path, "sway.amplitude_rad", "numbers [rad]", amplitude);
+  if (!phase.is_number()) Bad(analysis_path, "sway.phase_rad", "a phase [rad]", phase);
+  r.sway.amplitude = amplitude.get<std::vector<double>>();
+  r.sway.phase = phase.get<double>();
+  const ordered_json& count = At(analysis, {"samples", "count"});
+  if (!count.is_number_unsigned()) Bad(analysis_path, "samples.count", "the run's sample count", count);
+  r.samples = count.get<std::size_t>();
+  return r;
+}
+
+}  // namespace bipedgen::app

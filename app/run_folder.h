@@ -1,0 +1,37 @@
+// Reading back a run's folder (what analyze or optimize wrote): its files as
+// text and JSON, and the inputs that rebuild the run's plan and sway.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "runtime/sway.h"
+
+namespace bipedgen::app {
+
+// Throws InputError (with the hint) when the file is missing or unreadable.
+std::string ReadFile(const std::filesystem::path& p, const char* hint);
+// Throws InputError when the file is not valid JSON.
+nlohmann::ordered_json ReadJson(const std::filesystem::path& p, const char* hint);
+// The string at a path of keys, or "" where there is none.
+std::string JsonString(const nlohmann::ordered_json& j, std::initializer_list<const char*> path);
+
+struct RunInputs {
+  CommonOptions common;      // robot, roles and gait as the run had them (options given here win)
+  PipelineOptions pipeline;  // the run's time scale, ZMP form and oversampling
+  runtime::SwayParameters sway;
+  std::size_t samples = 0;   // the run's sample count (analysis.json)
+  std::vector<std::filesystem::path> read;  // the files read
+};
+
+// From dir's inputs.json and analysis.json. A --robot or --gait other than
+// the default overrides the run's; pipeline options other than the defaults
+// override the run's. Throws InputError for a folder without those files.
+RunInputs ReadRunInputs(const std::filesystem::path& dir, const CommonOptions& common, const PipelineOptions& pipeline);
+
+}  // namespace bipedgen::app

@@ -1,0 +1,14 @@
+# The planned walk in MuJoCo (Debian libmujoco-dev): downstream of runtime, beside optimize.
+add_library(bipedgen_simulate
+  mjcf.cc
+  engine.cc
+  simulation.cc
+  verdict.cc
+  sim_output.cc)
+add_library(bipedgen::simulate ALIAS bipedgen_simulate)
+target_include_directories(bipedgen_simulate PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(bipedgen_simulate
+  PUBLIC bipedgen::runtime bipedgen::model mujoco::mujoco
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+bipedgen_target(bipedgen_simulate)

@@ -1,0 +1,140 @@
+// The MuJoCo model against the robot it is built from: the same kinematics as
+// the kernels at every sample of the default walk, the URDF's masses, inertias
+// and effort limits, and an exported model that MuJoCo loads with its keyframes.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "model/robot_loader.h"
+#include "runtime/gait_io.h"
+#include "simulate/engine.h"
+#include "simulate/mjcf.h"
+#include "simulate/simulation.h"
+#include "tests/simulate/synthetic_plan.h"
+
+namespace bipedgen::simulate {
+namespace {
+
+using testing::DefaultRobot;
+using testing::Source;
+
+const runtime::Workspace& DefaultWalk(runtime::GaitPlan& plan_out) {
+  static runtime::GaitPlan plan = runtime::PlanGait(
+      DefaultRobot(), runtime::ReadGait(Source("data/gait/subject01_walk1_ik.mot")), {});
+  static runtime::Workspace ws = [] {
+    runtime::Workspace w(plan);
+    runtime::Analyze(plan, {{0.2}, 1.5707963267948966}, runtime::ZmpForm::kPointMasses, w);
+    return w;
+  }();
+  plan_out = plan;
+  return ws;
+}
+
+double Distance(const mjtNum* p, const runtime::Point3& q) {
+  return std::hypot(p[0] - q.x, p[1] - q.y, p[2] - q.z);
+}
+
+TEST(MujocoModel, KinematicsEqualTheKernelsAtEverySampleOfTheDefaultWalk) {
+  runtime::GaitPlan plan;
+  const runtime::Workspace& ws = DefaultWalk(plan);
+  const Engine e(DefaultRobot(), BuildMjcf(DefaultRobot(), {}));
+  double worst = 0;
+  for (const runtime::SampleResult& s : ws.samples) {
+    SetPlannedState(e, DefaultRobot(), s, SpringState::kCompressed);
+    const mjData* d = e.data();
+    for (int j = 0; j < 2; ++j) {
+      const Engine::Foot& f = e.foot(static_cast<model::Side>(j));
+      worst = std::max(worst, Distance(d->site_xpos + 3 * f.f_site, s.O_F[j]));
+      const runtime::Point3 O_S{s.O_R.x + s.S[j].x, s.O_R.y + s.S[j].y, s.O_R.z + s.S[j].z};
+      worst = std::max(worst, Distance(d->site_xpos + 3 * f.s_site, O_S));
+    }
+    worst = std::max(worst, Distance(d->subtree_com + 3 * e.trunk_body(), s.O_cg));
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(ws.samples.size(), 100u);
+}
+
+TEST(MujocoModel, TheStandingFootIsStillInThePlannedState) {
+  runtime::GaitPlan plan;
+  const runtime::Workspace& ws = DefaultWalk(plan);
+  const Engine e(DefaultRobot(), BuildMjcf(DefaultRobot(), {}));
+  for (std::size_t i = 0; i < ws.samples.size(); i += 10) {
+    const runtime::SampleResult& s = ws.samples[i];
+    SetPlannedState(e, DefaultRobot(), s, SpringState::kCompressed);
+    mjtNum v[6];
+    mj_objectVelocity(e.model(), e.data(), mjOBJ_SITE, e.foot(static_cast<model::Side>(s.support)).f_site, v, 0);
+    EXPECT_LT(std::hypot(v[3], v[4], v[5]), 1e-9) << "sample " << i;
+  }
+}
+
+TEST(MujocoModel, MassesAndEffortLimitsAreTheUrdfs) {
+  const model::RobotModel& robot = DefaultRobot();
+  const Engine e(robot, BuildMjcf(robot, {}));
+  const mjModel* m = e.model();
+  double total = 0;
+  for (int b = 0; b < m->nbody; ++b) total += m->body_mass[b];
+  EXPECT_NEAR(total, robot.TotalMass(), 1e-12);
+  for (int j = 0; j < runtime::kJointCount; ++j) {
+    const double effort = robot.legs[j / 6].joints[j % 6].effort_limit;
+    ASSERT_GT(effort, 0.0);
+    EXPECT_EQ(m->actuator_forcelimited[e.actuator(j)], 1);
+    EXPECT_EQ(m->actuator_forcerange[2 * e.actuator(j) + 1], effort);
+    EXPECT_EQ(m->actuator_forcerange[2 * e.actuator(j)], -effort);
+  }
+}
+
+TEST(MujocoModel, KeepsTheUrdfsInertiaWhereItHasOne) {
+  std::ifstream is(Source("robots/trojnacki2011.urdf"));
+  std::string urdf((std::istreambuf_iterator<char>(is)), {});
+  const std::string zero = R"(<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>)";
+  const std::size_t at = urdf.find(zero);  // the body's
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, zero.size(), R"(<inertia ixx="0.004" ixy="0.0005" ixz="0" iyy="0.003" iyz="0.0002" izz="0.002"/>)");
+  std::ifstream rs(Source("robots/trojnacki2011.roles.json"));
+  const std::string roles((std::istreambuf_iterator<char>(rs)), {});
+  const model::RobotModel robot = model::ParseRobot(urdf, roles, "inertia.urdf", "inertia.roles.json");
+  const Engine e(robot, BuildMjcf(robot, {}));
+  Eigen::Matrix3d I;
+  I << 0.004, 0.0005, 0, 0.0005, 0.003, 0.0002, 0, 0.0002, 0.002;
+  Eigen::Vector3d want = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+  const mjtNum* got = e.model()->body_inertia + 3 * e.trunk_body();
+  Eigen::Vector3d have(got[0], got[1], got[2]);
+  std::sort(have.data(), have.data() + 3);
+  EXPECT_LT((have - want).cwiseAbs().maxCoeff(), 1e-12) << have.transpose() << " vs " << want.transpose();
+  // A point mass gets the documented sphere.
+  const int shin = mj_name2id(e.model(), mjOBJ_BODY, "L_shin");
+  EXPECT_DOUBLE_EQ(e.model()->body_inertia[3 * shin], 0.4 * 0.103 * kPointMassRadius * kPointMassRadius);
+}
+
+TEST(MujocoModel, TheExportLoadsInMujocoWithAKeyframePerSample) {
+  runtime::GaitPlan plan;
+  const runtime::Workspace& ws = DefaultWalk(plan);
+  PlannedMotion motion;
+  motion.samples = ws.samples;
+  motion.reference = [&](double t, double* q, double* qd) {
+    double qdd[runtime::kJointCount];
+    plan.joints.Evaluate(t, q, qd, qdd);
+    runtime::AddSway(plan.sway.Evaluate(t, {{0.2}, 1.5707963267948966}), q, qd, qdd);
+  };
+  const std::string xml = ExportMjcf(DefaultRobot(), motion, {});
+  EXPECT_EQ(xml, ExportMjcf(DefaultRobot(), motion, {}));  // deterministic
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "bipedgen_export_test.xml";
+  std::ofstream(file) << xml;
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(file.string().c_str(), nullptr, error, sizeof error);
+  std::filesystem::remove(file);
+  ASSERT_NE(m, nullptr) << error;
+  EXPECT_EQ(m->nkey, static_cast<int>(ws.samples.size()));
+  const Engine e(DefaultRobot(), BuildMjcf(DefaultRobot(), {}));
+  SetPlannedState(e, DefaultRobot(), ws.samples[5], SpringState::kAsPlanned);
+  for (int k = 0; k < m->nq; ++k) EXPECT_DOUBLE_EQ(m->key_qpos[5 * m->nq + k], e.data()->qpos[k]);
+  EXPECT_DOUBLE_EQ(m->key_time[5], ws.samples[5].t);
+  mj_deleteModel(m);
+}
+
+}  // namespace
+}  // namespace bipedgen::simulate
