@@ -31,7 +31,7 @@ sim::JointNames Names(const model::RobotModel& robot) {
 
 std::string Mm(double m) { return fmt::format("{:.2f} mm", m * 1e3); }
 
-std::string Summary(const sim::SimulationResult& r, double duration) {
+std::string Summary(const sim::SimulationResult& r, const sim::JointNames& names, double duration) {
   const sim::Verdict& v = r.verdict;
   std::string s;
   if (v.stands) {
@@ -50,9 +50,9 @@ std::string Summary(const sim::SimulationResult& r, double duration) {
   for (int j = 0; j < runtime::kJointCount; ++j)
     if (r.joints[j].effort > 0 && r.joints[j].max_torque / r.joints[j].effort > share)
       share = r.joints[j].max_torque / r.joints[j].effort, worst = j;
-  s += fmt::format("  largest torque {:.0f}% of its effort limit (joint {}); trunk drift {} max, loaded sole tilt "
+  s += fmt::format("  largest torque {:.0f}% of its effort limit ({}); trunk drift {} max, loaded sole tilt "
                    "{:.2f} deg max\n",
-                   share * 100, worst, Mm(r.drift_max), r.max_foot_tilt / sim::kDeg);
+                   share * 100, names[worst], Mm(r.drift_max), r.max_foot_tilt / sim::kDeg);
   s += fmt::format("  {} steps of {:.2g} s, {:.2f} s simulated in {:.2f} s\n", r.steps, r.timestep, r.simulated_time,
                    r.wall_time);
   return s;
@@ -118,7 +118,7 @@ ExitCode RunSimulate(const CommonOptions& common, const PipelineOptions& pipelin
   out.Add("sim.json", sim::SimJson({r, o, in.robot, names, duration, ws.samples.size()}));
   const auto written = out.Commit();
   if (!common.quiet) {
-    std::fputs(Summary(r, duration).c_str(), stdout);
+    std::fputs(Summary(r, names, duration).c_str(), stdout);
     for (const auto& w : written) std::printf("wrote  %s\n", w.string().c_str());
   }
   return r.verdict.stands ? ExitCode::kOk : ExitCode::kFalls;

@@ -71,7 +71,8 @@ struct Verdict {
   bool stands = true;
   double fall_time = 0;       // when the trunk passed the fall tilt [s]
   std::string direction;      // "backward", "forward", "left", "right"
-  std::string edge;           // the sole edge it tipped over, e.g. "right heel"; empty if none
+  std::string edge;           // the sole edge it tipped over (of the first tipping since the robot was
+                              // last quiet), e.g. "right heel"; empty if no sole tipped
   bool has_cause = false;
   SimEvent cause;             // the first event since the robot was last quiet (verdict.h)
 };

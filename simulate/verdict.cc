@@ -113,8 +113,9 @@ Verdict VerdictTracker::Result() const {
   v.direction = direction_;
   for (const SimEvent& ev : events_) {
     if (ev.t > fall_time_) break;
-    if (ev.kind == SimEvent::Kind::kTip) v.edge = ev.edge;
-    if (!v.has_cause && ev.t > last_quiet_) v.has_cause = true, v.cause = ev;
+    if (ev.t <= last_quiet_) continue;
+    if (!v.has_cause) v.has_cause = true, v.cause = ev;
+    if (ev.kind == SimEvent::Kind::kTip && v.edge.empty()) v.edge = ev.edge;
   }
   return v;
 }

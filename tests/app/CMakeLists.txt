@@ -4,3 +4,8 @@ add_dependencies(app_cli_tests bipedgen)
 
 # The mapping of errors to exit codes and messages, without the binary.
 bipedgen_add_test(app_reporting_tests SOURCES reporting_test.cc LIBS bipedgen_app_common)
+
+# bipedgen simulate end to end (MuJoCo).
+bipedgen_add_test(app_simulate_tests SOURCES simulate_cli_test.cc LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(app_simulate_tests PRIVATE BIPEDGEN_EXE="$<TARGET_FILE:bipedgen>")
+add_dependencies(app_simulate_tests bipedgen)

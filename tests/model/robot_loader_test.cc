@@ -126,6 +126,43 @@ std::string ReadText(const std::string& path) {
   return s.str();
 }
 
+// Servo gains: scaled to each joint's URDF effort unless the role map gives them.
+TEST(LoadRobot, ServoGainsFromTheEffortLimitOrTheRoleMap) {
+  const RobotModel a = LoadRobot(kDefaultUrdf);
+  for (const Side s : kSides)
+    for (const JointModel& j : a.leg(s).joints) {
+      EXPECT_EQ(j.effort_limit, 1.5) << j.name;
+      EXPECT_DOUBLE_EQ(j.servo.kp, 1.5 / kServoFullEffortError) << j.name;
+      EXPECT_DOUBLE_EQ(j.servo.kd, j.servo.kp * kServoDampingTime) << j.name;
+    }
+  std::string roles = ReadText(kSourceDir + "/robots/trojnacki2011.roles.json");
+  const std::string key = "\"drive_speed_limit_deg_s\": 200.0";
+  roles.replace(roles.find(key), key.size(), key + R"(, "servo": {"kp_Nm_rad": 42, "kd_Nm_s_rad": 0.5})");
+  const RobotModel b = ParseRobot(ReadText(kDefaultUrdf), roles, "r.urdf", "r.roles.json");
+  EXPECT_EQ(b.joint(Side::kRight, JointRole::kKnee).servo.kp, 42.0);
+  EXPECT_EQ(b.joint(Side::kLeft, JointRole::kHipYaw).servo.kd, 0.5);
+}
+
+// The inertia tensor is kept, turned from the inertial frame into the link's.
+TEST(LoadRobot, InertiaInTheLinksAxes) {
+  std::string urdf = ReadText(kDefaultUrdf);
+  const std::string body = R"(<origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0.363"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>)";
+  ASSERT_NE(urdf.find(body), std::string::npos);
+  // Principal moments 1, 2, 3 (x 1e-3) about axes turned 90 deg about z: x' = y, y' = -x.
+  urdf.replace(urdf.find(body), body.size(), R"(<origin xyz="0 0 0" rpy="0 0 1.5707963267948966"/>
+      <mass value="0.363"/>
+      <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.003"/>)");
+  const RobotModel m =
+      ParseRobot(urdf, ReadText(kSourceDir + "/robots/trojnacki2011.roles.json"), "r.urdf", "r.roles.json");
+  EXPECT_NEAR(m.body.inertia(0, 0), 0.002, 1e-15);
+  EXPECT_NEAR(m.body.inertia(1, 1), 0.001, 1e-15);
+  EXPECT_NEAR(m.body.inertia(2, 2), 0.003, 1e-15);
+  EXPECT_NEAR(m.body.inertia(0, 1), 0.0, 1e-15);
+  EXPECT_TRUE(m.leg(Side::kLeft).segments[0].inertia.isZero());
+}
+
 // ParseRobot is LoadRobot without the files: the same model, named as told.
 TEST(ParseRobot, GivesWhatLoadRobotGivesFromTheFiles) {
   for (const std::string& urdf : {kDefaultUrdf, kBipedBUrdf}) {

@@ -136,5 +136,16 @@ TEST(MujocoModel, TheExportLoadsInMujocoWithAKeyframePerSample) {
   mj_deleteModel(m);
 }
 
+TEST(MujocoModel, MujocoErrorsAreEngineErrors) {
+  std::string xml = BuildMjcf(DefaultRobot(), {});
+  xml.replace(xml.find("<worldbody>"), 11, "<worldbody><bogus/>");
+  try {
+    const Engine e(DefaultRobot(), xml);
+    FAIL() << "no error";
+  } catch (const EngineError& e) {
+    EXPECT_NE(std::string(e.what()).find("MuJoCo refused the model"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace bipedgen::simulate

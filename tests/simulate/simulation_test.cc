@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "model/input_error.h"
+#include "simulate/engine.h"
 #include "simulate/simulation.h"
 #include "tests/simulate/synthetic_plan.h"
 
@@ -125,14 +126,60 @@ TEST(Simulate, SlowSingleSupportCopFollowsThePlannedZmp) {
   EXPECT_TRUE(r.events.empty());
 }
 
-TEST(Simulate, RefusesATimeStepAboveTheLimitAndNoFriction) {
-  const auto plan = MakePlan(DefaultRobot(), Lean(0.0), 1, true, 0.1, 0.02);
+std::string MessageOf(const testing::SyntheticPlan& plan, const SimulationOptions& o) {
+  try {
+    Simulate(DefaultRobot(), plan.Planned(), o);
+  } catch (const InputError& e) {
+    return e.parts().what;
+  }
+  return "no error";
+}
+
+// The same stance swayed the wrong way: the CG beside the right sole, on the
+// lifted foot's side, and the robot tips toward it over the sole's inner edge.
+TEST(Simulate, FallsSidewaysOverTheInnerEdgeWithTheCgBesideTheSole) {
+  const auto plan = MakePlan(DefaultRobot(), OneFoot(-0.05, 0.0, 0.0, 4.0), 1, false, 2.0, 0.02);
+  ASSERT_GT(plan.samples[0].O_zmp5.y - plan.samples[0].O_F[1].y, 0.035);  // beyond the 0.030 half-width
+  const SimulationResult r = Replay(plan);
+  ASSERT_FALSE(r.verdict.stands);
+  EXPECT_EQ(r.verdict.direction, "left");
+  EXPECT_EQ(r.verdict.edge, "right inner edge");
+  EXPECT_EQ(r.verdict.cause.kind, SimEvent::Kind::kTip);
+}
+
+TEST(Simulate, RefusesOptionsAndPlansItCannotRun) {
+  auto plan = MakePlan(DefaultRobot(), Lean(0.0), 1, true, 0.1, 0.02);
   SimulationOptions o;
   o.engine.timestep = 1e-3;
-  EXPECT_THROW(Simulate(DefaultRobot(), plan.Planned(), o), InputError);
+  EXPECT_EQ(MessageOf(plan, o), "invalid simulation time step");
   o = {};
   o.engine.friction = 0.0;
-  EXPECT_THROW(Simulate(DefaultRobot(), plan.Planned(), o), InputError);
+  EXPECT_EQ(MessageOf(plan, o), "invalid friction coefficient");
+  o = {};
+  o.engine.contact_time_constant = 1e-4;
+  EXPECT_EQ(MessageOf(plan, o), "contact time constant below two time steps");
+  auto shuffled = plan;
+  std::swap(shuffled.samples[1], shuffled.samples[2]);
+  EXPECT_EQ(MessageOf(shuffled, {}), "plan sample times not increasing");
+  plan.samples.resize(1);
+  EXPECT_EQ(MessageOf(plan, {}), "too short a plan to simulate");
+}
+
+// Servos far too stiff for the step: MuJoCo's state blows up, and the
+// replay reports it instead of a verdict.
+TEST(Simulate, ADivergingSimulationIsAnEngineError) {
+  model::RobotModel robot = DefaultRobot();
+  for (model::LegModel& leg : robot.legs)
+    for (model::JointModel& j : leg.joints) j.servo = {.kp = 1e9, .kd = 0.0}, j.effort_limit = 0.0;
+  const auto plan = MakePlan(robot, Lean(0.0), 1, true, 0.5, 0.02);
+  SimulationOptions o;
+  o.engine.timestep = 5e-4;
+  try {
+    Simulate(robot, plan.Planned(), o);
+    FAIL() << "no error";
+  } catch (const EngineError& e) {
+    EXPECT_NE(std::string(e.what()).find("diverged"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

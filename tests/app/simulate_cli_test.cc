@@ -1,0 +1,126 @@
+// bipedgen simulate as a user meets it: the default main job's verdict, a
+// walk planned here, the exported model, and runs' folders that cannot be
+// simulated (exit 2, nothing written).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "tests/support/command.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using bipedgen::test_support::Bipedgen;
+using bipedgen::test_support::Quote;
+using bipedgen::test_support::ReadText;
+using nlohmann::json;
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("bipedgen_sim_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// The default optimized walk, made once per process.
+const fs::path& OptimizedRun() {
+  static const fs::path dir = [] {
+    const fs::path d = TempDir("optimized");
+    const auto r = Bipedgen("optimize -q --out " + Quote(d.string()));
+    EXPECT_EQ(r.code, 0) << r.output;
+    return d;
+  }();
+  return dir;
+}
+
+// docs/simulate.md records the default main job's verdict on a line of its
+// own: "Verdict of the default main job: **<verdict>**, <direction> over the <edge>".
+TEST(SimulateCli, TheDefaultOptimizedWalkGivesTheVerdictTheDocsRecord) {
+  const fs::path out = TempDir("default");
+  const auto r = Bipedgen("simulate --from " + Quote(OptimizedRun().string()) + " --out " + Quote(out.string()));
+  const json j = json::parse(ReadText(out / "sim.json"));
+  const std::string doc = ReadText(fs::path(BIPEDGEN_SOURCE_DIR) / "docs/simulate.md");
+  const std::string marker = "Verdict of the default main job: **";
+  const std::size_t at = doc.find(marker);
+  ASSERT_NE(at, std::string::npos);
+  const std::string line = doc.substr(at, doc.find('\n', at) - at);
+  EXPECT_NE(line.find("**" + j["verdict"].get<std::string>() + "**"), std::string::npos) << line;
+  if (j["verdict"] == "falls") {
+    EXPECT_EQ(r.code, 6) << r.output;
+    EXPECT_NE(line.find(j["fall"]["direction"].get<std::string>() + " over the " + j["fall"]["edge"].get<std::string>()),
+              std::string::npos)
+        << line << "\n" << j["fall"].dump();
+    EXPECT_NE(r.output.find("FALLS"), std::string::npos);
+  } else {
+    EXPECT_EQ(r.code, 0) << r.output;
+  }
+  // One row per simulated sample, and the CoP - ZMP figures that the verdict rests on.
+  const std::string csv = ReadText(out / "sim.csv");
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) - 1,
+            j["plan"]["simulated_samples"].get<std::size_t>());
+  EXPECT_TRUE(j["cop_minus_zmp_m"]["single_support"]["x"]["rms"].is_number());
+  EXPECT_EQ(j["joints"].size(), 12u);
+}
+
+// Without --from the plan is made here with the given sway, as analyze would.
+TEST(SimulateCli, SimulatesAWalkPlannedHereWithAGivenSway) {
+  const fs::path out = TempDir("here");
+  const auto r = Bipedgen("simulate -q --amplitude 0 --out " + Quote(out.string()));
+  EXPECT_TRUE(r.code == 0 || r.code == 6) << r.output;
+  const json j = json::parse(ReadText(out / "sim.json"));
+  EXPECT_EQ(j["verdict"] == "stands", r.code == 0);
+  EXPECT_TRUE(r.output.empty()) << r.output;
+}
+
+TEST(SimulateCli, ExportsTheModelWithAKeyframePerSampleAndSimulatesNothing) {
+  const fs::path out = TempDir("export");
+  const auto r = Bipedgen("simulate --from " + Quote(OptimizedRun().string()) + " --export-mjcf " +
+                          Quote((out / "walk.xml").string()));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string xml = ReadText(out / "walk.xml");
+  const json analysis = json::parse(ReadText(OptimizedRun() / "analysis.json"));
+  std::size_t keys = 0;
+  for (std::size_t at = 0; (at = xml.find("<key ", at)) != std::string::npos; ++at) ++keys;
+  EXPECT_EQ(keys, analysis["samples"]["count"].get<std::size_t>());
+  EXPECT_FALSE(fs::exists(out / "sim.json"));
+}
+
+TEST(SimulateCli, BrokenRunFoldersExitTwoAndWriteNothing) {
+  const fs::path out = TempDir("broken_out");
+  auto r = Bipedgen("simulate --from /nonexistent/run --out " + Quote(out.string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("not a folder"), std::string::npos) << r.output;
+
+  const fs::path run = TempDir("broken_run");
+  r = Bipedgen("simulate --from " + Quote(run.string()) + " --out " + Quote(out.string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("cannot read the file"), std::string::npos) << r.output;
+
+  fs::copy_file(OptimizedRun() / "inputs.json", run / "inputs.json");
+  json analysis = json::parse(ReadText(OptimizedRun() / "analysis.json"));
+  json broken = analysis;
+  broken["sway"].erase("phase_rad");
+  std::ofstream(run / "analysis.json") << broken.dump();
+  r = Bipedgen("simulate --from " + Quote(run.string()) + " --out " + Quote(out.string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("not a file of bipedgen's"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("sway.phase_rad"), std::string::npos) << r.output;
+
+  broken = analysis;
+  broken["samples"]["count"] = 12;
+  std::ofstream(run / "analysis.json") << broken.dump();
+  r = Bipedgen("simulate --from " + Quote(run.string()) + " --out " + Quote(out.string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("does not match the inputs it names"), std::string::npos) << r.output;
+
+  r = Bipedgen("simulate --from " + Quote(OptimizedRun().string()) + " --timestep 0.001 --out " + Quote(out.string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("invalid simulation time step"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::is_empty(out));
+}
+
+}  // namespace
