@@ -68,3 +68,10 @@ add_executable(optimize_bench optimize_bench.cc)
 target_link_libraries(optimize_bench PRIVATE bipedgen::optimize benchmark::benchmark)
 target_compile_definitions(optimize_bench PRIVATE BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 bipedgen_target(optimize_bench)
+
+# bipedgen simulate (MuJoCo): the default walk and a walk-long stand.
+add_executable(simulate_bench simulate_bench.cc)
+target_link_libraries(simulate_bench PRIVATE bipedgen::simulate bipedgen::optimize benchmark::benchmark)
+target_include_directories(simulate_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(simulate_bench PRIVATE BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+bipedgen_target(simulate_bench)

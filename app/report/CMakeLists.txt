@@ -19,6 +19,7 @@ add_library(bipedgen_report STATIC
   column_table.cc
   report_data.cc
   report_page.cc
+  simulation_data.cc
   ${_assets_cc})
 target_include_directories(bipedgen_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bipedgen_report
