@@ -12,6 +12,7 @@ add_library(bipedgen_kernels
   newton_euler_right.cc
   zmp_sensitivity_right.cc
   skeleton.cc
+  leg_kinematics.cc
 )
 add_library(bipedgen::kernels ALIAS bipedgen_kernels)
 target_include_directories(bipedgen_kernels PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

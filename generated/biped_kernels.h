@@ -13,6 +13,7 @@
 #include "generated/newton_euler_right.h"
 #include "generated/zmp_sensitivity_right.h"
 #include "generated/skeleton.h"
+#include "generated/leg_kinematics.h"
 
 namespace bipedgen::kernels {
 
@@ -258,7 +259,110 @@ struct SkeletonOut {
   };
 };
 
+// Output indices of LegKinematicsLeft and LegKinematicsRight.
+struct LegKinematicsOut {
+  enum : int {
+    kF_L_x = 0,
+    kF_L_y = 1,
+    kF_L_z = 2,
+    kfoot_L_00 = 3,
+    kfoot_L_01 = 4,
+    kfoot_L_02 = 5,
+    kfoot_L_10 = 6,
+    kfoot_L_11 = 7,
+    kfoot_L_12 = 8,
+    kfoot_L_20 = 9,
+    kfoot_L_21 = 10,
+    kfoot_L_22 = 11,
+    kdF_L_x_dthL1 = 12,
+    kdF_L_y_dthL1 = 13,
+    kdF_L_z_dthL1 = 14,
+    kaxis_thL1_x = 15,
+    kaxis_thL1_y = 16,
+    kaxis_thL1_z = 17,
+    kdF_L_x_dthL2 = 18,
+    kdF_L_y_dthL2 = 19,
+    kdF_L_z_dthL2 = 20,
+    kaxis_thL2_x = 21,
+    kaxis_thL2_y = 22,
+    kaxis_thL2_z = 23,
+    kdF_L_x_dthL3 = 24,
+    kdF_L_y_dthL3 = 25,
+    kdF_L_z_dthL3 = 26,
+    kaxis_thL3_x = 27,
+    kaxis_thL3_y = 28,
+    kaxis_thL3_z = 29,
+    kdF_L_x_dthL4 = 30,
+    kdF_L_y_dthL4 = 31,
+    kdF_L_z_dthL4 = 32,
+    kaxis_thL4_x = 33,
+    kaxis_thL4_y = 34,
+    kaxis_thL4_z = 35,
+    kdF_L_x_dthL5 = 36,
+    kdF_L_y_dthL5 = 37,
+    kdF_L_z_dthL5 = 38,
+    kaxis_thL5_x = 39,
+    kaxis_thL5_y = 40,
+    kaxis_thL5_z = 41,
+    kdF_L_x_dthL6 = 42,
+    kdF_L_y_dthL6 = 43,
+    kdF_L_z_dthL6 = 44,
+    kaxis_thL6_x = 45,
+    kaxis_thL6_y = 46,
+    kaxis_thL6_z = 47,
+    kF_R_x = 48,
+    kF_R_y = 49,
+    kF_R_z = 50,
+    kfoot_R_00 = 51,
+    kfoot_R_01 = 52,
+    kfoot_R_02 = 53,
+    kfoot_R_10 = 54,
+    kfoot_R_11 = 55,
+    kfoot_R_12 = 56,
+    kfoot_R_20 = 57,
+    kfoot_R_21 = 58,
+    kfoot_R_22 = 59,
+    kdF_R_x_dthR1 = 60,
+    kdF_R_y_dthR1 = 61,
+    kdF_R_z_dthR1 = 62,
+    kaxis_thR1_x = 63,
+    kaxis_thR1_y = 64,
+    kaxis_thR1_z = 65,
+    kdF_R_x_dthR2 = 66,
+    kdF_R_y_dthR2 = 67,
+    kdF_R_z_dthR2 = 68,
+    kaxis_thR2_x = 69,
+    kaxis_thR2_y = 70,
+    kaxis_thR2_z = 71,
+    kdF_R_x_dthR3 = 72,
+    kdF_R_y_dthR3 = 73,
+    kdF_R_z_dthR3 = 74,
+    kaxis_thR3_x = 75,
+    kaxis_thR3_y = 76,
+    kaxis_thR3_z = 77,
+    kdF_R_x_dthR4 = 78,
+    kdF_R_y_dthR4 = 79,
+    kdF_R_z_dthR4 = 80,
+    kaxis_thR4_x = 81,
+    kaxis_thR4_y = 82,
+    kaxis_thR4_z = 83,
+    kdF_R_x_dthR5 = 84,
+    kdF_R_y_dthR5 = 85,
+    kdF_R_z_dthR5 = 86,
+    kaxis_thR5_x = 87,
+    kaxis_thR5_y = 88,
+    kaxis_thR5_z = 89,
+    kdF_R_x_dthR6 = 90,
+    kdF_R_y_dthR6 = 91,
+    kdF_R_z_dthR6 = 92,
+    kaxis_thR6_x = 93,
+    kaxis_thR6_y = 94,
+    kaxis_thR6_z = 95,
+    kCount = 96
+  };
+};
+
 // Every kernel of this folder.
-inline constexpr const char* kKernelNames[] = {"CoreLeft", "FullLeft", "BalanceLeft", "NewtonEulerLeft", "ZmpSensitivityLeft", "CoreRight", "FullRight", "BalanceRight", "NewtonEulerRight", "ZmpSensitivityRight", "Skeleton"};
+inline constexpr const char* kKernelNames[] = {"CoreLeft", "FullLeft", "BalanceLeft", "NewtonEulerLeft", "ZmpSensitivityLeft", "CoreRight", "FullRight", "BalanceRight", "NewtonEulerRight", "ZmpSensitivityRight", "Skeleton", "LegKinematics"};
 
 }  // namespace bipedgen::kernels

@@ -6,6 +6,7 @@ add_library(bipedgen_runtime
   sway.cc
   analysis.cc
   analysis_output.cc
+  leg_ik.cc
   sensitivity.cc
   controller.cc)
 add_library(bipedgen::runtime ALIAS bipedgen_runtime)

@@ -259,6 +259,39 @@ KernelSpec SkeletonKernelSpec(const BipedDerivation& d) {
               std::move(args), std::move(out), d.support[0]);
 }
 
+// Each leg's F and foot orientation in R, with the geometric Jacobian of the
+// foot's motion with respect to that leg's six joints: dF/dth (linear) and the
+// joint axes in R (angular). What the leg IK's Newton steps solve with.
+KernelSpec LegKinematicsKernelSpec(const BipedDerivation& d) {
+  std::vector<KernelOutput> out;
+  for (int j = 0; j < 2; ++j) {
+    const char* leg = LegName(j);
+    const LegPoints<Expr>& p = d.points[j];
+    AddVec(out, fmt::format("F_{}", leg), p.F(), fmt::format("F_{} in R [m] (eq. 2)", leg));
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        out.push_back({fmt::format("foot_{}_{}{}", leg, r, c), p.foot().m[r][c],
+                       fmt::format("foot {} orientation in R, row {} column {}", leg, r, c)});
+    const std::vector<Expr> f = {p.F().x, p.F().y, p.F().z};
+    const std::vector<Expr> th(d.symbols.q.begin() + j * kJoints, d.symbols.q.begin() + (j + 1) * kJoints);
+    const std::vector<std::vector<Expr>> jac = symbolic::Jacobian(f, th);
+    for (int k = 0; k < kJoints; ++k) {
+      const std::string q(th[k].symbol_name());
+      for (int c = 0; c < 3; ++c)
+        out.push_back({fmt::format("dF_{}_{}_d{}", leg, "xyz"[c], q), jac[c][k],
+                       fmt::format("partial derivative of F_{} {} with respect to {} [m/rad]", leg, "xyz"[c], q)});
+      AddVec(out, fmt::format("axis_{}", q), Column(p.frame[k], d.geometry.legs[j].axis[k]),
+             fmt::format("axis of {} in R (the foot's angular velocity per unit speed of {})", q, q));
+    }
+  }
+  std::vector<KernelArgument> args = {Argument("q", d.symbols.q, "joint angles thL1..thL6, thR1..thR6 [rad]"),
+                                      ParamsArgument(d.symbols)};
+  return Spec(d, "LegKinematics",
+              "Each leg's F and foot orientation in R with the geometric Jacobian of the foot with respect to "
+              "that leg's joints (linear: dF/dth; angular: the joint axes in R).",
+              std::move(args), std::move(out), d.support[0]);
+}
+
 }  // namespace
 
 KernelSpec CoreKernelSpec(const BipedDerivation& d, Side s1) {
@@ -289,6 +322,7 @@ std::vector<KernelSpec> BuildKernelSpecs(const BipedDerivation& d) {
     specs.push_back(SensitivityKernelSpec(d, s1));
   }
   specs.push_back(SkeletonKernelSpec(d));
+  specs.push_back(LegKinematicsKernelSpec(d));
   return specs;
 }
 

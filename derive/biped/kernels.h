@@ -18,7 +18,8 @@ inline constexpr double kMinVerticalLoadFraction = 0.2;  // (zdd_CG - g_Z) / |g_
 // Every kernel, in emission order: core and full (the benchmark kernels of
 // ../shared/BENCHMARK.md), balance (what the runtime evaluates per sample),
 // Newton-Euler residuals, ZMP sensitivities for the optimizer, each for both
-// support legs (suffix Left / Right: s1); and the skeleton, for drawing.
+// support legs (suffix Left / Right: s1); the skeleton, for drawing; and the
+// legs' kinematics with their Jacobians, for the leg IK.
 std::vector<symbolic::KernelSpec> BuildKernelSpecs(const BipedDerivation& d);
 
 // Only the two kernels of one support leg that BENCHMARK.md defines.

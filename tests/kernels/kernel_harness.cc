@@ -70,6 +70,8 @@ const CompiledKernel kKernels[] = {
     // Positions only: the same for either support; listed under the left.
     {"Skeleton", Family::kSkeleton, Side::kLeft, k::SkeletonDims::kOut, k::kSkeletonOutputNames,
      [](const KernelInputs& in, double* out) { k::Skeleton(in.q.data(), in.params.data(), out); }},
+    {"LegKinematics", Family::kLegKinematics, Side::kLeft, k::LegKinematicsDims::kOut, k::kLegKinematicsOutputNames,
+     [](const KernelInputs& in, double* out) { k::LegKinematics(in.q.data(), in.params.data(), out); }},
 };
 
 #undef BIPEDGEN_STATE_KERNEL

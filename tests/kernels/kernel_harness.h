@@ -35,7 +35,7 @@ struct KernelInputs {
   std::span<const double> Argument(const std::string& name) const;
 };
 
-enum class Family { kCore, kFull, kBalance, kNewtonEuler, kZmpSensitivity, kSkeleton };
+enum class Family { kCore, kFull, kBalance, kNewtonEuler, kZmpSensitivity, kSkeleton, kLegKinematics };
 
 struct CompiledKernel {
   const char* name;

@@ -12,3 +12,8 @@ bipedgen_add_test(runtime_analysis_tests
 bipedgen_add_test(runtime_property_tests
   SOURCES property_test.cc
   LIBS bipedgen::runtime fmt::fmt)
+
+# The leg IK and the LegKinematics kernel's Jacobian.
+bipedgen_add_test(runtime_leg_ik_tests
+  SOURCES leg_ik_test.cc
+  LIBS bipedgen::runtime)
