@@ -120,6 +120,65 @@ ErrorStats Stats(const std::vector<double>& v) {
   return s;
 }
 
+// The engine's state at a plan sample's time: pose, tilts, tracking and the
+// torques of the forward pass the coming step starts with.
+SimSample Snapshot(const Engine& e, const model::RobotModel& robot, const PlannedMotion& plan,
+                   const runtime::SampleResult& planned) {
+  const mjData* d = e.data();
+  SetControls(e, robot, plan, planned.t);
+  mj_forward(e.model(), e.data());
+  SimSample s;
+  s.t = planned.t;
+  const mjtNum* base = d->qpos + e.base_qpos();
+  s.base = {base[0], base[1], base[2]};
+  s.base_quat = {base[3], base[4], base[5], base[6]};
+  s.trunk_tilt = Tilt(d->xmat + 9 * e.trunk_body());
+  double q_ref[kJointCount], qd_ref[kJointCount];
+  plan.reference(s.t, q_ref, qd_ref);
+  for (int j = 0; j < kJointCount; ++j) {
+    s.tracking_error[j] = q_ref[j] - d->qpos[e.qpos(j)];
+    s.torque[j] = d->actuator_force[e.actuator(j)];
+  }
+  for (int j : kSides) {
+    const Engine::Foot& foot = e.foot(static_cast<Side>(j));
+    const mjtNum* xm = d->xmat + 9 * foot.sole_body;
+    s.foot_tilt_x[j] = TiltX(xm);
+    s.foot_tilt_y[j] = TiltY(xm);
+    const mjtNum* p = d->site_xpos + 3 * foot.s_site;
+    s.sole[j] = {p[0], p[1], p[2]};
+  }
+  const Point3& zmp = plan.form == runtime::ZmpForm::kPointMasses ? planned.O_zmp5 : planned.O_zmp6;
+  s.zmp_plan = {zmp.x, zmp.y};
+  return s;
+}
+
+// Plan against engine, over the samples simulated: CoP - ZMP by phase, the
+// trunk's drift, tracking, and the joints' loads.
+void Compare(const model::RobotModel& robot, std::span<const runtime::SampleResult> P, SimulationResult& r) {
+  std::vector<double> sx, sy, dx, dy;
+  std::array<std::vector<double>, kJointCount> track;
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    const SimSample& s = r.samples[i];
+    if (s.cop_valid) {
+      (P[i].double_support ? dx : sx).push_back(s.cop.x - s.zmp_plan.x);
+      (P[i].double_support ? dy : sy).push_back(s.cop.y - s.zmp_plan.y);
+    }
+    const double drift = std::hypot(s.base.x - P[i].O_R.x, s.base.y - P[i].O_R.y);
+    r.drift_max = std::max(r.drift_max, drift);
+    r.drift_end = drift;
+    r.drift_z_max = std::max(r.drift_z_max, std::abs(s.base.z - P[i].O_R.z));
+    for (int j = 0; j < kJointCount; ++j) track[j].push_back(s.tracking_error[j]);
+  }
+  r.cop_single_x = Stats(sx), r.cop_single_y = Stats(sy), r.cop_double_x = Stats(dx), r.cop_double_y = Stats(dy);
+  for (int j = 0; j < kJointCount; ++j) {
+    const ErrorStats t = Stats(track[j]);
+    r.joints[j].rms_tracking = t.rms;
+    r.joints[j].max_tracking = t.max;
+    r.joints[j].effort = JointAt(robot, j).effort_limit;
+    if (r.steps > 0) r.joints[j].saturated /= static_cast<double>(r.steps);
+  }
+}
+
 }  // namespace
 
 void SetPlannedState(const Engine& e, const model::RobotModel& robot, const runtime::SampleResult& s,
@@ -170,7 +229,6 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
   SimulationResult r;
   r.samples.reserve(n);
   VerdictTracker verdict(robot, options);
-  std::array<long, kJointCount> saturated{};
   const auto start = std::chrono::steady_clock::now();
   double dt_used = 0;
 
@@ -179,31 +237,8 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
   int count = 0;
   bool fell = false;
   for (std::size_t i = 0; i < n && !fell; ++i) {
-    SimSample s;
-    s.t = P[i].t;
-    // Instantaneous state at t_i: controls and forces of the coming step's forward pass.
-    SetControls(e, robot, plan, d->time);
-    mj_forward(m, d);
-    const mjtNum* base = d->qpos + e.base_qpos();
-    s.base = {base[0], base[1], base[2]};
-    s.base_quat = {base[3], base[4], base[5], base[6]};
-    s.trunk_tilt = Tilt(d->xmat + 9 * e.trunk_body());
-    double q_ref[kJointCount], qd_ref[kJointCount];
-    plan.reference(s.t, q_ref, qd_ref);
-    for (int j = 0; j < kJointCount; ++j) {
-      s.tracking_error[j] = q_ref[j] - d->qpos[e.qpos(j)];
-      s.torque[j] = d->actuator_force[e.actuator(j)];
-    }
-    for (int j : kSides) {
-      const Engine::Foot& foot = e.foot(static_cast<Side>(j));
-      const mjtNum* xm = d->xmat + 9 * foot.sole_body;
-      s.foot_tilt_x[j] = TiltX(xm);
-      s.foot_tilt_y[j] = TiltY(xm);
-      const mjtNum* p = d->site_xpos + 3 * foot.s_site;
-      s.sole[j] = {p[0], p[1], p[2]};
-    }
-    const Point3& zmp = plan.form == runtime::ZmpForm::kPointMasses ? P[i].O_zmp5 : P[i].O_zmp6;
-    s.zmp_plan = {zmp.x, zmp.y};
+    d->time = P[i].t;  // no drift from summing the steps
+    SimSample s = Snapshot(e, robot, plan, P[i]);
 
     // Steps until the middle of the next interval (or the end) go to this
     // sample's force window, the rest of the interval to the next one.
@@ -228,7 +263,7 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
         const double effort = JointAt(robot, j).effort_limit;
         const double tq = std::abs(d->actuator_force[e.actuator(j)]);
         r.joints[j].max_torque = std::max(r.joints[j].max_torque, tq);
-        if (effort > 0 && tq >= effort * (1.0 - 1e-9)) ++saturated[j];
+        if (effort > 0 && tq >= effort * (1.0 - 1e-9)) r.joints[j].saturated += 1;  // steps; a share in Compare
       }
       const ContactSum c = Contacts(e);
       if (tau < 0.5 * (P[i].t + t_next)) window.Add(c), ++count;
@@ -259,29 +294,7 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
   r.verdict = verdict.Result();
   r.max_foot_tilt = verdict.max_loaded_tilt();
 
-  // Plan against engine, over the samples simulated.
-  std::vector<double> sx, sy, dx, dy;
-  std::array<std::vector<double>, kJointCount> track;
-  for (std::size_t i = 0; i < r.samples.size(); ++i) {
-    const SimSample& s = r.samples[i];
-    if (s.cop_valid) {
-      (P[i].double_support ? dx : sx).push_back(s.cop.x - s.zmp_plan.x);
-      (P[i].double_support ? dy : sy).push_back(s.cop.y - s.zmp_plan.y);
-    }
-    const double drift = std::hypot(s.base.x - P[i].O_R.x, s.base.y - P[i].O_R.y);
-    r.drift_max = std::max(r.drift_max, drift);
-    r.drift_end = drift;
-    r.drift_z_max = std::max(r.drift_z_max, std::abs(s.base.z - P[i].O_R.z));
-    for (int j = 0; j < kJointCount; ++j) track[j].push_back(s.tracking_error[j]);
-  }
-  r.cop_single_x = Stats(sx), r.cop_single_y = Stats(sy), r.cop_double_x = Stats(dx), r.cop_double_y = Stats(dy);
-  for (int j = 0; j < kJointCount; ++j) {
-    const ErrorStats t = Stats(track[j]);
-    r.joints[j].rms_tracking = t.rms;
-    r.joints[j].max_tracking = t.max;
-    r.joints[j].effort = JointAt(robot, j).effort_limit;
-    r.joints[j].saturated = r.steps > 0 ? static_cast<double>(saturated[j]) / r.steps : 0.0;
-  }
+  Compare(robot, P, r);
   return r;
 }
 
