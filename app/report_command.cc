@@ -127,6 +127,21 @@ std::optional<ColumnTable> UnbalancedForRun(const fs::path& dir, const CommonOpt
   }
 }
 
+// bipedgen simulate's sim.csv and sim.json in the run's folder, if it ran
+// there; both or neither (it writes them together), so one alone is a bad input.
+std::optional<report::SimulationRun> SimulationOfRun(const fs::path& dir, std::vector<fs::path>& read) {
+  const fs::path csv = dir / "sim.csv", json = dir / "sim.json";
+  if (!fs::exists(csv) && !fs::exists(json)) return std::nullopt;
+  const char* hint = "bipedgen simulate writes sim.csv and sim.json together: run it again, or remove both";
+  report::SimulationRun sim;
+  sim.table = report::ParseColumnTable(ReadFile(csv, hint), csv.string());
+  sim.summary = ReadJson(json, hint);
+  sim.summary_source = json.string();
+  read.push_back(csv);
+  read.push_back(json);
+  return sim;
+}
+
 }  // namespace
 
 ExitCode RunReport(const CommonOptions& common, const PipelineOptions& pipeline, const ReportOptions& options) {
@@ -151,6 +166,8 @@ ExitCode RunReport(const CommonOptions& common, const PipelineOptions& pipeline,
       read.push_back(dir / "solver.json");
       origin += ", solver.json";
     }
+    rep.sim = SimulationOfRun(dir, read);
+    if (rep.sim) origin += ", sim.csv, sim.json";
     std::optional<ordered_json> inputs;
     if (fs::is_regular_file(dir / "inputs.json")) inputs = ReadJson(dir / "inputs.json", hint), read.push_back(dir / "inputs.json");
     rep.origin = origin + ")";
@@ -195,6 +212,19 @@ ExitCode RunReport(const CommonOptions& common, const PipelineOptions& pipeline,
   }
   CheckTables(rep);
   rep.robot = Describe(robot);
+  if (rep.sim) {
+    report::CheckSimulation(*rep.sim, rep.robot);
+    // A simulation of an earlier run in the same folder: shown, it would
+    // compare the plan with another plan's physics.
+    if (const std::string why = report::SimulationMismatch(*rep.sim, rep.run, rep.summary); !why.empty()) {
+      const std::string note = fmt::format("{} is not of this run ({}): the physics section is left out; run "
+                                           "bipedgen simulate --from {} again.",
+                                           rep.sim->table.source, why, options.from);
+      rep.notes.push_back(note);
+      if (!common.quiet) std::fprintf(stderr, "bipedgen: warning: %s\n", note.c_str());
+      rep.sim.reset();
+    }
+  }
 
   const report::Libraries libs = report::LoadLibraries(
       options.js_dir.empty() ? report::DefaultJavaScriptDir() : options.js_dir, !options.no_3d);
@@ -213,8 +243,9 @@ ExitCode RunReport(const CommonOptions& common, const PipelineOptions& pipeline,
   out.Add(urdf.filename().string(), ReadFile(urdf, "the robot's URDF"));
   const auto written = out.Commit();
   if (!common.quiet) {
-    std::printf("report %zu figures, %zu samples%s; open %s\n", report::FigureSpecs(rep).size(), rep.run.rows(),
-                rep.unbalanced ? " (and the unbalanced case)" : "", (out.dir() / "report.html").string().c_str());
+    std::printf("report %zu figures, %zu samples%s%s; open %s\n", report::FigureSpecs(rep).size(), rep.run.rows(),
+                rep.unbalanced ? " (and the unbalanced case)" : "", rep.sim ? ", the simulation" : "",
+                (out.dir() / "report.html").string().c_str());
     for (const auto& p : written) std::printf("wrote  %s\n", p.string().c_str());
   }
   return ExitCode::kOk;

@@ -115,7 +115,8 @@ ColumnTable ReadColumnTable(const std::string& path) {
   return ParseColumnTable(ss.str(), path);
 }
 
-void RequireColumns(const ColumnTable& table, const std::vector<std::string>& required, const std::string& what) {
+void RequireColumns(const ColumnTable& table, const std::vector<std::string>& required, const std::string& what,
+                    const std::string& hint) {
   std::string missing;
   int count = 0;
   for (const std::string& n : required)
@@ -128,7 +129,7 @@ void RequireColumns(const ColumnTable& table, const std::vector<std::string>& re
                     .where = table.source,
                     .expected = what,
                     .got = fmt::format("{} missing: {}{}", count, missing, count > 8 ? ", ..." : ""),
-                    .hint = "use the files of a bipedgen analyze or optimize run of this version"});
+                    .hint = hint});
 }
 
 }  // namespace bipedgen::app::report

@@ -31,7 +31,9 @@ ColumnTable ParseColumnTable(std::string_view text, const std::string& where);
 ColumnTable ReadColumnTable(const std::string& path);
 
 // Throws InputError listing every name of required the table lacks; what says
-// which kind of file was expected (for example "bipedgen analyze's analysis.csv").
-void RequireColumns(const ColumnTable& table, const std::vector<std::string>& required, const std::string& what);
+// which kind of file was expected (for example "bipedgen analyze's analysis.csv"),
+// hint which command writes it.
+void RequireColumns(const ColumnTable& table, const std::vector<std::string>& required, const std::string& what,
+                    const std::string& hint = "use the files of a bipedgen analyze or optimize run of this version");
 
 }  // namespace bipedgen::app::report

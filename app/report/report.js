@@ -1,10 +1,11 @@
 // bipedgen report: draws the run's figures with Chart.js and animates the
 // robot from the embedded data (window data block "bipedgen-data"). The
 // figures are specified by bipedgen (app/report/report_data.cc): each dataset
-// names the CSV columns it plots and the unit conversion, so every number on
-// the page is one of the run's own. With "#selftest" in the URL the page
-// checks itself and writes a verdict into document.title ("REPORT-OK {...}"
-// or "REPORT-FAIL {...}") for the headless-browser test.
+// names the CSV columns it plots and the unit conversion (and, with "mask", a
+// column whose zero rows are left out), so every number on the page is one of
+// the run's own. With "#selftest" in the URL the page checks itself and writes
+// a verdict into document.title ("REPORT-OK {...}" or "REPORT-FAIL {...}") for
+// the headless-browser test.
 (function () {
   'use strict';
 
@@ -98,7 +99,8 @@
   document.getElementById('footer').textContent =
     'Written by ' + D.meta.generator + '. Plots: Chart.js (Debian libjs-chart.js)' +
     (typeof THREE !== 'undefined' ? '; 3D view: three.js r' + THREE.REVISION + ' (Debian libjs-three)' : '') +
-    '. Data: ' + D.tables.run.source + (D.tables.unbalanced ? ', ' + D.tables.unbalanced.source : '') + '.';
+    '. Data: ' + D.tables.run.source + (D.tables.unbalanced ? ', ' + D.tables.unbalanced.source : '') +
+    (D.tables.sim ? ', ' + D.tables.sim.source : '') + '.';
 
   // ---------------------------------------------------------------- player state
   const player = { t: T0, playing: false, speed: 1, last: null, frames: 0, timer: null };
@@ -112,20 +114,43 @@
   // ---------------------------------------------------------------- figures
   const charts = [];  // {spec, chart, overlay}
 
-  // Chart.js plugin: shade the double-support windows behind the data, and
-  // keep the time cursor overlay in step with every re-render (resize, legend).
+  // Chart.js plugin: shade the double-support windows behind the data (and,
+  // for a simulated walk that fell, the time after the fall), and keep the
+  // time cursor overlay in step with every re-render (resize, legend).
   Chart.register({
     id: 'bipedgenDecor',
     beforeDatasetsDraw(chart) {
       const st = chart.$bipedgen;
-      if (!st || !st.spec.shade || !D.double_support[st.spec.shade]) return;
+      if (!st) return;
       const { ctx, chartArea: a, scales } = chart;
       ctx.save();
-      ctx.fillStyle = 'rgba(0, 0, 0, 0.06)';
-      for (const [lo, hi] of D.double_support[st.spec.shade]) {
-        const x0 = Math.max(a.left, scales.x.getPixelForValue(lo));
-        const x1 = Math.min(a.right, scales.x.getPixelForValue(hi));
-        if (x1 > x0) ctx.fillRect(x0, a.top, x1 - x0, a.bottom - a.top);
+      if (st.spec.shade && D.double_support[st.spec.shade]) {
+        ctx.fillStyle = 'rgba(0, 0, 0, 0.06)';
+        for (const [lo, hi] of D.double_support[st.spec.shade]) {
+          const x0 = Math.max(a.left, scales.x.getPixelForValue(lo));
+          const x1 = Math.min(a.right, scales.x.getPixelForValue(hi));
+          if (x1 > x0) ctx.fillRect(x0, a.top, x1 - x0, a.bottom - a.top);
+        }
+      }
+      if (typeof st.spec.fall_s === 'number') {
+        const x = scales.x.getPixelForValue(st.spec.fall_s);
+        if (x < a.right) {
+          ctx.fillStyle = 'rgba(208, 49, 45, 0.07)';
+          ctx.fillRect(Math.max(a.left, x), a.top, a.right - Math.max(a.left, x), a.bottom - a.top);
+        }
+        if (x >= a.left && x <= a.right) {
+          ctx.strokeStyle = '#d0312d';
+          ctx.lineWidth = 1.5;
+          ctx.setLineDash([5, 3]);
+          ctx.beginPath();
+          ctx.moveTo(x, a.top);
+          ctx.lineTo(x, a.bottom);
+          ctx.stroke();
+          ctx.setLineDash([]);
+          ctx.fillStyle = '#d0312d';
+          ctx.font = '11px sans-serif';
+          ctx.fillText('falls', Math.min(x + 4, a.right - 30), a.top + 12);
+        }
       }
       ctx.restore();
     },
@@ -138,8 +163,11 @@
       data = spec.points.map(p => (p === null ? { x: null, y: null } : { x: p[0], y: p[1] }));
     } else {
       const xs = col(spec.table, spec.x), ys = col(spec.table, spec.y);
+      const mask = spec.mask ? col(spec.table, spec.mask) : null;
+      // A masked row stays as a gap, so point i is still row i of the table.
       data = new Array(xs.length);
-      for (let i = 0; i < xs.length; ++i) data[i] = { x: spec.sx * xs[i], y: spec.oy + spec.sy * ys[i] };
+      for (let i = 0; i < xs.length; ++i)
+        data[i] = mask && !mask[i] ? { x: null, y: null } : { x: spec.sx * xs[i], y: spec.oy + spec.sy * ys[i] };
     }
     return {
       label: spec.label,
@@ -185,7 +213,11 @@
       return;
     }
     for (const m of st.spec.markers) {
-      const at = locate(col(m.table, 't_s'), player.t);
+      const times = col(m.table, 't_s');
+      // No marker past the end of a table that ends early (a simulation that fell).
+      if (player.t > times[times.length - 1] + 1e-9) continue;
+      const at = locate(times, player.t);
+      if (m.mask && !col(m.table, m.mask)[at.a < 0.5 ? at.i : Math.min(at.i + 1, times.length - 1)]) continue;
       const px = chart.scales.x.getPixelForValue(m.sx * value(col(m.table, m.x), at));
       const py = chart.scales.y.getPixelForValue(m.oy + m.sy * value(col(m.table, m.y), at));
       if (!isFinite(px) || !isFinite(py)) continue;
@@ -252,7 +284,11 @@
       x: { type: 'linear', title: { display: true, text: spec.x_label } },
       y: { type: 'linear', position: 'left', title: { display: true, text: spec.y_label } },
     };
-    if (time) { scales.x.min = T0; scales.x.max = T1; scales.x.ticks = { includeBounds: false }; }
+    if (time) {
+      scales.x.min = T0;
+      scales.x.max = typeof spec.x_max === 'number' ? spec.x_max : T1;
+      scales.x.ticks = { includeBounds: false };
+    }
     if (spec.equal_aspect) { scales.x.ticks = { includeBounds: false }; scales.y.ticks = { includeBounds: false }; }
     if (spec.id === 'fig6') { scales.y.min = -0.1; scales.y.max = 1.1; scales.y.ticks = { stepSize: 1, includeBounds: false }; }
     if (spec.y2_label) scales.y2 = { type: 'linear', position: 'right', grid: { drawOnChartArea: false }, title: { display: true, text: spec.y2_label } };
@@ -284,6 +320,17 @@
     return st;
   }
 
+  // The simulation's verdict leads its group: the groups are laid out in the
+  // figures' order first, so the card can go in before the group's figures.
+  if (D.sim) {
+    for (const spec of D.figures) group(spec.group);
+    const table = el('table', { class: 'kv' });
+    for (const [k, v] of D.sim.rows) table.appendChild(el('tr', null, [el('td', { text: k }), el('td', { text: v })]));
+    group(D.sim.group).appendChild(el('div', { class: 'card wide verdict-card', id: 'sim-verdict' }, [
+      el('h3', { class: 'verdict ' + D.sim.verdict, text: D.sim.headline }),
+      el('p', { class: 'caption', text: D.sim.title }),
+      table]));
+  }
   for (const spec of D.figures) figure(spec);
   if (!D.meta.has_history) {
     const text = D.meta.has_solver
@@ -627,15 +674,16 @@
       const meta = c.getDatasetMeta(k);
       const drawn = meta.data.filter(e => isFinite(e.x) && isFinite(e.y)).length;
       const n = ds.data.length;
+      const plotted = ds.data.filter(p => p.x !== null && p.y !== null).length;  // not gaps or masked rows
       const pick = [0, Math.floor(n / 3), Math.floor((2 * n) / 3), n - 1].filter((v, i, a) => v >= 0 && a.indexOf(v) === i);
       const s = ds.bipedgen;
       return {
-        label: ds.label, n: n, drawn: drawn,
-        source: s.points ? null : { table: s.table, x: s.x, y: s.y, sx: s.sx, sy: s.sy, oy: s.oy },
+        label: ds.label, n: n, plotted: plotted, drawn: drawn,
+        source: s.points ? null : { table: s.table, x: s.x, y: s.y, sx: s.sx, sy: s.sy, oy: s.oy, mask: s.mask || null },
         samples: pick.map(i => ({ i: i, x: ds.data[i].x, y: ds.data[i].y })),
       };
     });
-    const ok = sets.length > 0 && sets.every(s => s.drawn >= 2 || s.n === 0) && sets.some(s => s.drawn >= 2);
+    const ok = sets.length > 0 && sets.every(s => s.drawn >= Math.min(2, s.plotted)) && sets.some(s => s.drawn >= 2);
     return { id: st.spec.id, title: st.spec.title, painted: painted(c.canvas), ok: ok, datasets: sets };
   }
   window.setTimeout(() => {

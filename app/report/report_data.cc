@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 
 namespace bipedgen::app::report {
@@ -42,12 +43,14 @@ struct Series {
   bool stepped = false;
   std::string axis = "y";
   double width = 1.5;
+  std::string mask{};  // a column of the table: rows where it is 0 are not plotted ("" all rows)
 };
 
 ordered_json ToJson(const Series& s) {
   ordered_json j = {{"label", s.label}, {"table", s.table}, {"x", s.x}, {"y", s.y},
                     {"sx", s.sx},       {"sy", s.sy},       {"oy", s.oy}, {"axis", s.axis},
                     {"color", s.color}, {"dash", s.dash},   {"stepped", s.stepped}, {"width", s.width}};
+  if (!s.mask.empty()) j["mask"] = s.mask;  // only where used: the specs without one stay as they were
   return j;
 }
 
@@ -60,6 +63,8 @@ struct Figure {
   bool equal_aspect = false;
   std::string shade = "run";  // the table whose double-support windows are shaded ("" none)
   std::string caption{};
+  std::optional<double> fall_s{};  // time plots: the simulated walk fell here (marked, later times shaded)
+  std::optional<double> x_max{};   // time plots: the axis ends here rather than at the run's end
 };
 
 ordered_json ToJson(const Figure& f) {
@@ -72,6 +77,8 @@ ordered_json ToJson(const Figure& f) {
                     {"kind", f.kind},       {"x_label", f.x_label}, {"y_label", f.y_label},
                     {"y2_label", f.y2_label}, {"datasets", sets},   {"markers", markers},
                     {"equal_aspect", f.equal_aspect}, {"shade", f.shade}, {"caption", f.caption}};
+  if (f.fall_s) j["fall_s"] = *f.fall_s;
+  if (f.x_max) j["x_max"] = *f.x_max;
   return j;
 }
 
@@ -89,15 +96,6 @@ std::vector<Series> Legs(const std::string& what, const std::function<std::strin
     s.push_back(x);
   }
   return s;
-}
-
-std::string ZmpForm(const ordered_json& summary) {
-  const auto sway = summary.find("sway");
-  if (sway != summary.end() && sway->is_object()) {
-    const auto f = sway->find("zmp_form");
-    if (f != sway->end() && f->is_string() && f->get<std::string>().rfind("eq6", 0) == 0) return "eq6";
-  }
-  return "eq5";
 }
 
 // A value from the summary for a table cell: numbers with their significant
@@ -249,6 +247,116 @@ ordered_json FootholdOutlines(const std::vector<Foothold>& holds, const RobotInf
           {"fill", true}};
 }
 
+// The physics section: bipedgen simulate's sim.csv beside the plan. The time
+// plots mark the fall, after which the simulation has no rows.
+std::vector<Figure> SimFigures(const ReportInputs& in) {
+  const SimulationRun& sim = *in.sim;
+  const ordered_json& s = sim.summary;
+  const std::vector<double>& t = in.run.At("t_s");
+  std::optional<double> fall, x_max;
+  std::string fell;
+  if (s["verdict"] == "falls") {
+    fall = s["fall"]["time_s"].get<double>();
+    // The time axes end a quarter of the simulated time after the fall, not
+    // at the plan's end, where the few simulated samples would be squeezed.
+    x_max = std::min(t.back(), *fall + 0.25 * std::max(*fall - t.front(), (t.back() - t.front()) / 100));
+    fell = fmt::format(" The walk falls at t = {:.3f} s (red line): the simulation ends there, the plan goes on to "
+                       "{:.2f} s.",
+                       *fall, t.back());
+  }
+  std::vector<Figure> f;
+  for (int a = 0; a < 2; ++a) {
+    Figure g{.id = fmt::format("sim_zmp_{}", kAxis[a]), .group = kSimGroup,
+             .title = fmt::format("Planned ZMP and simulated CoP: {} in O", kAxis[a]),
+             .y_label = fmt::format("{} in O [mm]", kAxis[a])};
+    g.series.push_back({.label = fmt::format("{}_ZMP planned", kAxis[a]), .y = fmt::format("zmp_plan_{}_m", kAxis[a]),
+                        .sy = kMm, .color = "#c0399b", .table = "sim", .width = 2.0});
+    g.series.push_back({.label = fmt::format("{}_CoP simulated", kAxis[a]), .y = fmt::format("cop_{}_m", kAxis[a]),
+                        .sy = kMm, .color = "#000000", .table = "sim", .mask = "cop_valid"});
+    g.fall_s = fall;
+    g.x_max = x_max;
+    g.caption = "CoP: the centre of pressure of the soles' contact forces in MuJoCo, where a sole carries load; "
+                "planned ZMP: the plan's, in the margins' form." + fell + " Grey bands: planned double support.";
+    f.push_back(g);
+  }
+  {
+    Figure g{.id = "sim_top", .group = kSimGroup, .title = "Top view in O: planned ZMP, simulated CoP and soles",
+             .kind = "plane", .x_label = "x in O [m]", .y_label = "y in O [m]"};
+    // Only the footholds the simulation reached, so the view is the simulated part of the walk.
+    const double end = sim.table.At("t_s").back();
+    std::vector<Foothold> reached;
+    for (const Foothold& h : Footholds(in.run))
+      if (h.t_begin <= end) reached.push_back(h);
+    for (int j = 0; j < 2; ++j) g.inline_sets.push_back(FootholdOutlines(reached, in.robot, j));
+    g.series.push_back({.label = "ZMP planned", .y = "zmp_plan_y_m", .color = "#c0399b", .table = "sim",
+                        .x = "zmp_plan_x_m", .width = 2.0});
+    g.series.push_back({.label = "CoP simulated", .y = "cop_y_m", .color = "#000000", .table = "sim", .x = "cop_x_m",
+                        .mask = "cop_valid"});
+    for (int j = 0; j < 2; ++j)
+      g.series.push_back({.label = fmt::format("sole point S_{} simulated", kLeg[j]),
+                          .y = fmt::format("sole_{}_y_m", kLeg[j]), .color = kLegColor[j], .dash = true,
+                          .table = "sim", .x = fmt::format("sole_{}_x_m", kLeg[j]), .width = 1.0});
+    g.markers.push_back({.label = "ZMP planned at t", .y = "zmp_plan_y_m", .color = "#c0399b", .table = "sim",
+                         .x = "zmp_plan_x_m"});
+    g.markers.push_back({.label = "CoP at t", .y = "cop_y_m", .color = "#000000", .table = "sim", .x = "cop_x_m",
+                         .mask = "cop_valid"});
+    g.equal_aspect = true;
+    g.shade = "";
+    g.caption = "Planned footholds the simulation reached, the plan's ZMP, the simulated CoP and the simulated sole "
+                "points (dashed)." + fell;
+    f.push_back(g);
+  }
+  {
+    Figure g{.id = "sim_tilt", .group = kSimGroup, .title = "Tilt of the soles about x and y in MuJoCo",
+             .y_label = "sole tilt [deg]", .y2_label = "trunk tilt from upright [deg]"};
+    for (int j = 0; j < 2; ++j)
+      for (int a = 0; a < 2; ++a)
+        g.series.push_back({.label = fmt::format("sole {} about {} ({})", kLeg[j], kAxis[a], a ? "pitch" : "roll"),
+                            .y = fmt::format("foot_tilt_{}_{}_rad", kLeg[j], kAxis[a]), .sy = kDeg,
+                            .color = kLegColor[j], .dash = a == 1, .table = "sim"});
+    g.series.push_back({.label = "trunk tilt (right axis)", .y = "trunk_tilt_rad", .sy = kDeg, .color = "#7f7f7f",
+                        .table = "sim", .axis = "y2", .width = 1.0});
+    g.fall_s = fall;
+    g.x_max = x_max;
+    g.caption = "Roll (about x) solid, pitch (about y) dashed; a flat sole reads 0." + fell;
+    f.push_back(g);
+  }
+  const ordered_json& joints = s["joints"];
+  for (int j = 0; j < 2; ++j) {
+    Figure g{.id = fmt::format("sim_torque_{}", kLeg[j]), .group = kSimGroup,
+             .title = fmt::format("Joint torques of the {} leg against their effort limits", j ? "right" : "left"),
+             .y_label = "torque / effort limit [%]"};
+    for (int k = 0; k < 6; ++k) {
+      const std::string& name = in.robot.joint_names[6 * j + k];
+      const ordered_json& effort = joints[6 * j + k]["effort_Nm"];
+      Series x{.label = name, .y = name + "_torque_Nm", .color = kJointColor[k], .table = "sim"};
+      if (effort.is_number()) {
+        x.sy = 100.0 / effort.get<double>();
+        x.label += fmt::format(" (limit {:.3g} N m)", effort.get<double>());
+      } else {  // no limit to share: in N m on the right axis
+        x.label += " [N m] (no effort limit; right axis)";
+        x.dash = true;
+        x.axis = "y2";
+        g.y2_label = "torque [N m]";
+      }
+      g.series.push_back(x);
+    }
+    ordered_json limits = ordered_json::array();
+    for (double level : {100.0, -100.0}) {
+      if (!limits.empty()) limits.push_back(nullptr);
+      limits.push_back(ordered_json::array({t.front(), level}));
+      limits.push_back(ordered_json::array({t.back(), level}));
+    }
+    g.inline_sets.push_back(
+        {{"label", "effort limit ±100 %"}, {"points", limits}, {"color", "#000000"}, {"dash", true}, {"width", 1.0}});
+    g.fall_s = fall;
+    g.x_max = x_max;
+    g.caption = "Actuator torque in MuJoCo over the URDF's effort limit: the servos saturate at ±100 %." + fell;
+    f.push_back(g);
+  }
+  return f;
+}
+
 std::vector<Figure> Figures(const ReportInputs& in) {
   std::vector<Figure> f;
   const bool unbalanced = in.unbalanced.has_value();
@@ -388,12 +496,23 @@ std::vector<Figure> Figures(const ReportInputs& in) {
     m.caption = "0 for a foot off the ground.";
     f.push_back(m);
   }
+  if (in.sim)
+    for (Figure& g : SimFigures(in)) f.push_back(g);
   if (in.solver)
     for (Figure& h : HistoryFigures(*in.solver)) f.push_back(h);
   return f;
 }
 
 }  // namespace
+
+std::string ZmpForm(const ordered_json& summary) {
+  const auto sway = summary.find("sway");
+  if (sway != summary.end() && sway->is_object()) {
+    const auto f = sway->find("zmp_form");
+    if (f != sway->end() && f->is_string() && f->get<std::string>().rfind("eq6", 0) == 0) return "eq6";
+  }
+  return "eq5";
+}
 
 std::vector<std::string> RequiredRunColumns() {
   std::vector<std::string> c = {"t_s", "support_leg_0L_1R", "double_support", "contact_L", "contact_R"};
@@ -523,7 +642,9 @@ nlohmann::ordered_json PageData(const ReportInputs& in) {
   };
   j["tables"] = {{"run", table(in.run)}};
   if (in.unbalanced) j["tables"]["unbalanced"] = table(*in.unbalanced);
+  if (in.sim) j["tables"]["sim"] = table(in.sim->table);
   j["figures"] = FigureSpecs(in);
+  if (in.sim) j["sim"] = SimulationCard(*in.sim);
   return j;
 }
 

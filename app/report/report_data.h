@@ -90,9 +90,10 @@ std::vector<Foothold> Footholds(const ColumnTable& run);
 std::vector<std::pair<double, double>> DoubleSupportIntervals(const ColumnTable& table);
 
 // The figures, in page order. Each: {id, group, title, kind ("time", "path",
-// "plane", "iterations"), x/y (and y2) axis labels, datasets, markers}; a
-// dataset either references columns ({table, x, y, sx, sy, oy}: plotted
-// point = (sx * x, oy + sy * y)) or carries its points.
+// "plane", "iterations"), x/y (and y2) axis labels, datasets, markers, and for
+// the simulation's time plots fall_s and x_max}; a dataset either references
+// columns ({table, x, y, sx, sy, oy}: plotted point = (sx * x, oy + sy * y);
+// with mask, none where that column is 0) or carries its points.
 nlohmann::ordered_json FigureSpecs(const ReportInputs& in);
 
 // Everything the page's script reads: meta, summary rows, robot, footholds,

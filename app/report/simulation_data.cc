@@ -112,7 +112,8 @@ std::vector<std::string> RequiredSimColumns(const RobotInfo& robot) {
 }
 
 void CheckSimulation(const SimulationRun& sim, const RobotInfo& robot) {
-  RequireColumns(sim.table, RequiredSimColumns(robot), "the columns of bipedgen simulate's sim.csv for this robot");
+  RequireColumns(sim.table, RequiredSimColumns(robot), "the columns of bipedgen simulate's sim.csv for this robot",
+                 "run bipedgen simulate --from <the run's folder> again");
   for (const char* flag : {"cop_valid", "contact_L", "contact_R"}) CheckFlags(sim.table, flag);
 
   const JsonReader r(sim.summary_source);
@@ -159,7 +160,8 @@ void CheckSimulation(const SimulationRun& sim, const RobotInfo& robot) {
   }
   const ordered_json& saturated = r.Get(s, "", "saturated_joints", Type::kArray);
   for (std::size_t k = 0; k < saturated.size(); ++k)
-    if (!saturated[k].is_string()) NotSimulate(r.Where(fmt::format("saturated_joints[{}]", k)), "a joint name", saturated[k].dump());
+    if (!saturated[k].is_string())
+      NotSimulate(r.Where(fmt::format("saturated_joints[{}]", k)), "a joint name", saturated[k].dump());
   const ordered_json& drift = r.Get(s, "", "drift_m", Type::kObject);
   for (const char* k : {"max_xy", "end_xy", "max_z"}) r.Get(drift, "drift_m", k, Type::kNumber);
   r.Get(s, "", "max_loaded_sole_tilt_deg", Type::kNumber);
@@ -205,7 +207,7 @@ ordered_json SimulationCard(const SimulationRun& sim) {
                            f["time_s"].get<double>(), duration);
     if (f["edge"].is_string()) headline += ", over the " + f["edge"].get<std::string>();
     const ordered_json& c = f["first_cause"];
-    row("first cause", c.is_null() ? std::string("none recorded (the trunk tipped with every loaded sole level)")
+    row("first cause", c.is_null() ? std::string("none recorded")
                                    : fmt::format("{} of the {} foot at t = {:.3f} s: {}", c["kind"].get<std::string>(),
                                                  c["foot"].get<std::string>(), c["time_s"].get<double>(),
                                                  c["detail"].get<std::string>()));
@@ -225,9 +227,10 @@ ordered_json SimulationCard(const SimulationRun& sim) {
                                100 * j["saturated_share_of_steps"].get<double>());
     if (!j["effort_Nm"].is_number()) continue;
     const double effort = j["effort_Nm"].get<double>(), torque = j["max_torque_Nm"].get<double>();
-    if (torque / effort > share)
-      share = torque / effort,
+    if (torque / effort > share) {
+      share = torque / effort;
       largest = fmt::format("{}: {:.3g} N m, {:.0f} % of its {:.3g} N m effort limit", name, torque, 100 * share, effort);
+    }
   }
   row("saturated joints (torque at the effort limit)", saturated.empty() ? std::string("none") : saturated);
   row("largest torque", largest);
@@ -237,10 +240,12 @@ ordered_json SimulationCard(const SimulationRun& sim) {
   row("largest tilt of a loaded sole", fmt::format("{:.2f}°", s["max_loaded_sole_tilt_deg"].get<double>()));
   std::map<std::string, int> kinds;
   for (const ordered_json& e : s["events"]) ++kinds[e["kind"].get<std::string>()];
-  std::string events = fmt::format("{:.0f}", s["events_total"].get<double>());
+  const double total = s["events_total"].get<double>();
   std::string listed;
   for (const auto& [kind, count] : kinds) listed += fmt::format("{}{} {}", listed.empty() ? "" : ", ", count, kind);
-  if (!listed.empty()) events += (s["events_total"].get<double>() > static_cast<double>(s["events"].size()) ? ", of them listed: " : ": ") + listed;
+  std::string events = fmt::format("{:.0f}", total);
+  // sim.json lists the first events only: then the kinds are of those.
+  if (!listed.empty()) events += (total > static_cast<double>(s["events"].size()) ? ", of them listed: " : ": ") + listed;
   row("events (tipping, slipping, early strike)", events);
   row("engine", fmt::format("MuJoCo {}, time step {} s, friction {}", EngineDetail(s, "mujoco", "{}"),
                             EngineDetail(s, "timestep_s", "{:.2g}"), EngineDetail(s, "friction", "{:g}")));

@@ -1,6 +1,7 @@
-# bipedgen report: the page's content (report_page_test.cc) and the page in
-# headless Chromium (browser_test.cc). Both run the bipedgen executable.
-add_executable(report_tests report_page_test.cc browser_test.cc)
+# bipedgen report: the page's content (report_page_test.cc), its physics
+# section from bipedgen simulate's files (report_physics_test.cc) and the page
+# in headless Chromium (browser_test.cc). All run the bipedgen executable.
+add_executable(report_tests report_page_test.cc report_physics_test.cc browser_test.cc)
 target_link_libraries(report_tests PRIVATE bipedgen_report nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(report_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(report_tests PRIVATE

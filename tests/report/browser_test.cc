@@ -1,8 +1,8 @@
 // bipedgen report in headless Chromium: the page, opened with "#selftest",
 // renders every figure, plays the animation, checks itself and writes its
 // verdict into document.title ("REPORT-OK {json}"); this test reads it with
-// --dump-dom, compares the points the charts plot with the CSV, and saves a
-// screenshot. Chromium is installed by this test's fixture only
+// --dump-dom, compares the points the charts plot with the CSV (sim.csv's
+// masked rows as gaps), and saves a screenshot. Chromium is installed by this test's fixture only
 // (setup_chromium.sh); without it the test is skipped, never passed.
 #include <gtest/gtest.h>
 
@@ -10,6 +10,7 @@
 #include <set>
 
 #include "tests/report/report_test_util.h"
+#include "tests/report/sim_fixture.h"
 
 #ifndef BIPEDGEN_REPORT_ARTIFACT_DIR
 #error "BIPEDGEN_REPORT_ARTIFACT_DIR must name the folder for the screenshot"
@@ -58,9 +59,12 @@ TEST(ReportBrowser, PageRendersPlaysAndPlotsTheCsvNumbers) {
   const fs::path dir = TempDir("bipedgen-report-browser");
   const RemoveOnExit cleanup{dir};
   // What scripts/run does: an optimize run, then its report (with the
-  // optimizer's progress figures from solver.json's history).
+  // optimizer's progress figures from solver.json's history); and a
+  // simulation of it for the physics figures, the hand-made one, which has
+  // samples without a loaded sole (its CoP is masked).
   const CommandResult optimize = Bipedgen("optimize -q --out " + Quote(dir.string()));
   ASSERT_EQ(optimize.code, 0) << optimize.output;
+  MakeSimFixture(dir).Write(dir);
   const CommandResult report = Bipedgen("report -q --from " + Quote(dir.string()) + " --out " + Quote(dir.string()));
   ASSERT_EQ(report.code, 0) << report.output;
   const std::string url = "file://" + (dir / "report.html").string() + "#selftest";
@@ -94,7 +98,9 @@ TEST(ReportBrowser, PageRendersPlaysAndPlotsTheCsvNumbers) {
   std::set<std::string> ids;
   for (const json& f : v["figures"]) ids.insert(f["id"].get<std::string>());
   for (const std::string& id : ExpectedFigures()) EXPECT_TRUE(ids.count(id)) << "figure " << id << " not rendered";
-  for (const char* id : {"opt_margin", "opt_sway"}) EXPECT_TRUE(ids.count(id)) << "figure " << id << " not rendered";
+  for (const char* id : {"opt_margin", "opt_sway", "sim_zmp_x", "sim_zmp_y", "sim_top", "sim_tilt", "sim_torque_L",
+                         "sim_torque_R"})
+    EXPECT_TRUE(ids.count(id)) << "figure " << id << " not rendered";
   // The progress figure plots solver.json's history: the margin per iteration.
   const json solver = json::parse(ReadText(dir / "solver.json"));
   const json page = PageData(ReadText(dir / "report.html"));
@@ -109,19 +115,25 @@ TEST(ReportBrowser, PageRendersPlaysAndPlotsTheCsvNumbers) {
   }
   const Csv run = ReadCsv(dir / "analysis.csv");
   const Csv unbalanced = ReadCsv(dir / "analysis_unbalanced.csv");
-  int compared = 0;
+  const Csv sim = ReadCsv(dir / "sim.csv");
+  int compared = 0, masked = 0;
   for (const json& f : v["figures"]) {
     EXPECT_TRUE(f["ok"].get<bool>()) << f["id"];
     EXPECT_GT(f["painted"].get<int>(), 0) << f["id"];
     for (const json& d : f["datasets"]) {
       if (d["source"].is_null()) continue;
       const json& s = d["source"];
-      const Csv& csv = s["table"] == "unbalanced" ? unbalanced : run;
+      const Csv& csv = s["table"] == "unbalanced" ? unbalanced : s["table"] == "sim" ? sim : run;
       const auto& xs = csv.at(s["x"].get<std::string>());
       const auto& ys = csv.at(s["y"].get<std::string>());
       EXPECT_EQ(d["n"].get<std::size_t>(), xs.size()) << f["id"] << " " << d["label"];
       for (const json& p : d["samples"]) {
         const std::size_t i = p["i"];
+        if (!s["mask"].is_null() && csv.at(s["mask"].get<std::string>()).at(i) == 0) {
+          EXPECT_TRUE(p["x"].is_null() && p["y"].is_null()) << f["id"] << " " << d["label"] << " plots masked row " << i;
+          ++masked;
+          continue;
+        }
         const double x = s["sx"].get<double>() * xs.at(i);
         const double y = s["oy"].get<double>() + s["sy"].get<double>() * ys.at(i);
         EXPECT_NEAR(p["x"].get<double>(), x, 1e-12 * std::max(1.0, std::abs(x))) << f["id"] << " " << d["label"] << " i=" << i;
@@ -131,6 +143,7 @@ TEST(ReportBrowser, PageRendersPlaysAndPlotsTheCsvNumbers) {
     }
   }
   EXPECT_GT(compared, 200);
+  EXPECT_GT(masked, 0) << "no masked CoP row among the points compared";
 
   // A screenshot to look at (kept in the build tree).
   const fs::path shot = fs::path(BIPEDGEN_REPORT_ARTIFACT_DIR) / "report_screenshot.png";
