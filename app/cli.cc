@@ -52,6 +52,11 @@ void AddPipelineOptions(CLI::App& cmd, PipelineOptions& o) {
   cmd.add_option("--oversample", o.oversample, "analysis samples per recorded sample")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+  cmd.add_option("--floor", o.floor,
+                 "recorded: the recording's world frame (the standing foot still, the floor stepping at each change "
+                 "of support; the paper's); flat: every contact a footprint on z = 0, the legs by exact IK")
+      ->check(CLI::IsMember({"recorded", "flat"}))
+      ->capture_default_str();
 }
 
 

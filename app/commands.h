@@ -39,6 +39,7 @@ struct PipelineOptions {
   double seconds_per_sample = 0.08;        // for "fixed"
   std::string zmp = "eq5";                 // or "eq6"
   int oversample = 1;
+  std::string floor = "recorded";          // or "flat" (runtime/flat_floor.h)
 };
 
 struct AnalyzeOptions {

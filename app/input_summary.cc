@@ -41,7 +41,8 @@ ordered_json InputsJson(const Inputs& in, const PipelineOptions& pipeline) {
            {{"time_scale", pipeline.time_scale},
             {"seconds_per_sample", pipeline.seconds_per_sample},
             {"zmp", pipeline.zmp},
-            {"oversample", pipeline.oversample}}}};
+            {"oversample", pipeline.oversample},
+            {"floor", pipeline.floor}}}};
 }
 
 ordered_json SummariseRobot(const model::RobotModel& robot) {

@@ -22,6 +22,7 @@ Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) 
   plan.time_scale.seconds_per_sample = pipeline.seconds_per_sample;
   plan.time_scale.speed_limit = in.robot.drive_speed_limit;
   plan.oversample = pipeline.oversample;
+  plan.floor = pipeline.floor == "flat" ? runtime::Floor::kFlat : runtime::Floor::kRecorded;
   in.plan = runtime::PlanGait(in.robot, in.gait, plan);
   in.form = pipeline.zmp == "eq6" ? runtime::ZmpForm::kCgOnly : runtime::ZmpForm::kPointMasses;
   return in;

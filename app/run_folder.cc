@@ -103,6 +103,8 @@ RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const 
     if (pipeline.zmp == defaults.zmp && p.value("zmp", "").size()) r.pipeline.zmp = p.value("zmp", defaults.zmp);
     if (pipeline.oversample == defaults.oversample && p.contains("oversample") && p["oversample"].is_number_integer())
       r.pipeline.oversample = p["oversample"].get<int>();
+    if (pipeline.floor == defaults.floor && (p.value("floor", "") == "flat" || p.value("floor", "") == "recorded"))
+      r.pipeline.floor = p.value("floor", defaults.floor);
   } else {
     if (pipeline.time_scale == defaults.time_scale && JsonString(analysis, {"time_scale", "mode"}) == "fixed_per_sample") {
       r.pipeline.time_scale = "fixed";

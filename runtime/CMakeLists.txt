@@ -7,6 +7,7 @@ add_library(bipedgen_runtime
   analysis.cc
   analysis_output.cc
   leg_ik.cc
+  flat_floor.cc
   sensitivity.cc
   controller.cc)
 add_library(bipedgen::runtime ALIAS bipedgen_runtime)

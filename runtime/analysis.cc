@@ -90,16 +90,27 @@ GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, con
   for (int i = 0; i < n; ++i) plan.t[i] = std::min(plan.joints.t_end, i * dt);
 
   // Phases of the recorded motion, from the F points' heights in R.
-  std::vector<double> zL(n), zR(n);
-  double q[kJointCount], qd[kJointCount], qdd[kJointCount], out[k::BalanceOut::kCount];
-  for (int i = 0; i < n; ++i) {
-    plan.joints.Evaluate(plan.t[i], q, qd, qdd);
-    CheckFiniteMotion(plan, i, q, qd, qdd);
-    k::BalanceLeft(q, qd, qdd, plan.params.data(), out);
-    zL[i] = out[k::BalanceOut::kF_L_z];
-    zR[i] = out[k::BalanceOut::kF_R_z];
+  {
+    std::vector<double> zL(n), zR(n);
+    double q[kJointCount], qd[kJointCount], qdd[kJointCount], out[k::BalanceOut::kCount];
+    for (int i = 0; i < n; ++i) {
+      plan.joints.Evaluate(plan.t[i], q, qd, qdd);
+      CheckFiniteMotion(plan, i, q, qd, qdd);
+      k::BalanceLeft(q, qd, qdd, plan.params.data(), out);
+      zL[i] = out[k::BalanceOut::kF_L_z];
+      zR[i] = out[k::BalanceOut::kF_R_z];
+    }
+    plan.phases = DetectPhases(plan.t, zL, zR, robot.spring.h_max - robot.spring.h_min);
   }
-  plan.phases = DetectPhases(plan.t, zL, zR, robot.spring.h_max - robot.spring.h_min);
+  plan.floor = options.floor;
+  if (options.floor == Floor::kFlat) {
+    // The contacts of the recorded motion become the footprints, so the
+    // phases stay the recording's: a foot is in contact exactly while it
+    // stands on its footprint.
+    FlatFloorWalk walk = PutOnFlatFloor(plan.joints, plan.phases, plan.t, plan.params);
+    plan.joints = std::move(walk.joints);
+    plan.footprints = std::move(walk.footprints);
+  }
   const std::vector<SwayEvent> events = plan.phases.SwayEvents();
   plan.sway = Sway::Build(events);
   return plan;

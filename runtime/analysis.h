@@ -11,6 +11,7 @@
 
 #include "model/paper_parameters.h"
 #include "model/robot_model.h"
+#include "runtime/flat_floor.h"
 #include "runtime/gait_io.h"
 #include "runtime/motion.h"
 #include "runtime/phases.h"
@@ -20,9 +21,15 @@ namespace bipedgen::runtime {
 
 enum class ZmpForm { kPointMasses /* eq. 5 */, kCgOnly /* eq. 6 */ };
 
+// The floor the plan walks on: the recording's own world frame (section 4.5:
+// the standing foot still, the other free, the floor stepping at each change
+// of support), or a flat floor with the feet on their paths (flat_floor.h).
+enum class Floor { kRecorded, kFlat };
+
 struct PlanOptions {
   TimeScaleOptions time_scale;  // speed_limit 0: the robot file's drive limit
   int oversample = 1;           // analysis samples per recorded sample interval
+  Floor floor = Floor::kRecorded;
 };
 
 // What stays fixed while the sway is tuned.
@@ -38,6 +45,8 @@ struct GaitPlan {
   std::vector<double> t;     // analysis sample times [s]
   Phases phases;             // from the recorded motion; the sway keeps z_FL - z_FR's sign (th2L = th2R)
   Sway sway;
+  Floor floor = Floor::kRecorded;
+  std::vector<Footprint> footprints;  // Floor::kFlat: the feet's places on the floor
 };
 
 // Throws InputError for a robot or recording the method cannot balance (no

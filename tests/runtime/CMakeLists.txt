@@ -17,3 +17,8 @@ bipedgen_add_test(runtime_property_tests
 bipedgen_add_test(runtime_leg_ik_tests
   SOURCES leg_ik_test.cc
   LIBS bipedgen::runtime)
+
+# The walk on a flat floor.
+bipedgen_add_test(runtime_flat_floor_tests
+  SOURCES flat_floor_test.cc
+  LIBS bipedgen::runtime)

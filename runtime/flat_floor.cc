@@ -1,0 +1,304 @@
+#include "runtime/flat_floor.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "model/input_error.h"
+#include "runtime/leg_ik.h"
+
+namespace bipedgen::runtime {
+namespace {
+
+using model::JointRole;
+using model::Side;
+
+constexpr Side kSides[2] = {Side::kLeft, Side::kRight};
+constexpr double kDifferenceStep = 1e-5;  // [s], for the swing ends' rates
+constexpr double kMinKnee = 0.1;          // [rad]: the legs never fully straight on the floor
+constexpr double kMaxLowering = 0.25;     // of l3 + l4: beyond, the walk would be a crouch
+constexpr double kRateBlend = 0.1;        // [s]: a swing foot brought to rest within this of its ends
+
+double Smoothstep(double u) { return u * u * u * (10.0 + u * (-15.0 + 6.0 * u)); }
+
+// The quintic with value, rate and second rate p0, v0, a0 at t0 and p1, v1, a1 at t1.
+struct Hermite {
+  double t0 = 0, t1 = 1;
+  Eigen::Vector3d p0, v0, a0, p1, v1, a1;
+  Eigen::Vector3d operator()(double t) const {
+    const double T = t1 - t0, u = std::clamp((t - t0) / T, 0.0, 1.0), u2 = u * u, u3 = u2 * u, u4 = u3 * u,
+                 u5 = u4 * u;
+    const double h0 = 1 - 10 * u3 + 15 * u4 - 6 * u5, h1 = u - 6 * u3 + 8 * u4 - 3 * u5,
+                 h2 = 0.5 * u2 - 1.5 * u3 + 1.5 * u4 - 0.5 * u5, h3 = 10 * u3 - 15 * u4 + 6 * u5,
+                 h4 = -4 * u3 + 7 * u4 - 3 * u5, h5 = 0.5 * u3 - u4 + 0.5 * u5;
+    return h0 * p0 + T * h1 * v0 + T * T * h2 * a0 + h3 * p1 + T * h4 * v1 + T * T * h5 * a1;
+  }
+};
+
+class Builder {
+ public:
+  Builder(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
+          const model::ParameterVector& params)
+      : rec_(recorded), ph_(phases), t_(t), p_(params) {}
+
+  FlatFloorWalk Build() {
+    const std::size_t n = t_.size();
+    FindFootprints();
+    FlatFloorWalk walk;
+    walk.footprints = prints_;
+    // Every sample's body and foot targets, then the body lowered (once, for
+    // the whole walk) so that each leg reaches its footprint with the knee
+    // bent at least kMinKnee: a level foot cannot roll onto its toes as the
+    // recorded human foot does.
+    std::vector<Eigen::Vector3d> body(n);
+    std::vector<std::array<Eigen::Vector3d, 2>> target(n);
+    double lowering = 0.0;
+    std::size_t worst = 0;
+    Side worst_side = Side::kLeft;
+    for (std::size_t i = 0; i < n; ++i) {
+      body[i] = Body(t_[i]);
+      for (const Side s : kSides) {
+        target[i][static_cast<int>(s)] = Target(s, static_cast<int>(i));
+        const double need = RequiredLowering(s, target[i][static_cast<int>(s)] - body[i]);
+        if (need > lowering) lowering = need, worst = i, worst_side = s;
+      }
+    }
+    const double most = kMaxLowering * (p_[model::kL3] + p_[model::kL4]);
+    if (lowering > most)
+      throw InputError({.what = "a foot on the flat floor is beyond its leg's reach",
+                        .where = fmt::format("gait plan, {} foot, t = {} s (sample {})",
+                                             worst_side == Side::kLeft ? "left" : "right", t_[worst], worst),
+                        .expected = fmt::format("footprints the legs reach with the body lowered by at most {:.3f} m "
+                                                "({:.0f}% of thigh and shin)",
+                                                most, 100 * kMaxLowering),
+                        .got = fmt::format("the body lowered by {:.3f} m", lowering),
+                        .hint = "the recording moves this foot far while it counts as in contact, or its steps are "
+                                "too long for this robot's legs; use --floor recorded"});
+    walk.body_lowering = lowering;
+    std::array<std::vector<double>, kJointCount> q;
+    for (auto& v : q) v.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ti = t_[i];
+      double qr[kJointCount], qd[kJointCount], qdd[kJointCount];
+      rec_.Evaluate(ti, qr, qd, qdd);
+      const Eigen::Vector3d R = body[i] - Eigen::Vector3d(0, 0, lowering);
+      for (const Side s : kSides) {
+        const int leg = static_cast<int>(s);
+        LegAngles start;
+        std::copy(qr + leg * model::kJointsPerLeg, qr + (leg + 1) * model::kJointsPerLeg, start.begin());
+        const LegTarget goal{target[i][leg] - R, start[0]};
+        const LegIkResult r = SolveLegIk(p_, s, goal);
+        if (!r.converged)
+          throw InputError({.what = "a foot on the flat floor is beyond its leg's reach",
+                            .where = fmt::format("gait plan, {} foot, t = {} s (sample {})",
+                                                 s == Side::kLeft ? "left" : "right", ti, i),
+                            .expected = "the foot's place on the floor within the leg's reach",
+                            .got = fmt::format("{:.4f} m from the target after {} IK steps", r.position_error,
+                                               r.iterations),
+                            .hint = "the recording's steps are too long for this robot's legs; take a robot with "
+                                    "longer legs or a recording with shorter steps"});
+        walk.max_ik_error = std::max(walk.max_ik_error, r.position_error);
+        for (int k = 0; k < model::kJointsPerLeg; ++k) {
+          q[leg * model::kJointsPerLeg + k][i] = r.th[k];
+          walk.max_joint_change =
+              std::max(walk.max_joint_change, std::abs(r.th[k] - qr[leg * model::kJointsPerLeg + k]));
+        }
+      }
+    }
+    walk.joints = rec_;
+    for (const Side s : kSides) {
+      const auto at = [s](JointRole r) { return JointIndex(s, r); };
+      for (const JointRole r : {JointRole::kHipYaw, JointRole::kHipRoll, JointRole::kHipPitch, JointRole::kKnee})
+        walk.joints.joint[at(r)] = SmoothingSpline::Fit(t_, q[at(r)], 0.0);
+      // The feet level at every time, not only at the samples.
+      walk.joints.joint[at(JointRole::kAnklePitch)] =
+          SmoothingSpline::Combination(walk.joints.joint[at(JointRole::kHipPitch)], -1.0,
+                                       walk.joints.joint[at(JointRole::kKnee)], -1.0, q[at(JointRole::kAnklePitch)]);
+      walk.joints.joint[at(JointRole::kAnkleRoll)] =
+          SmoothingSpline::Combination(walk.joints.joint[at(JointRole::kHipRoll)], -1.0,
+                                       walk.joints.joint[at(JointRole::kHipRoll)], 0.0, q[at(JointRole::kAnkleRoll)]);
+    }
+    return walk;
+  }
+
+ private:
+  Eigen::Vector3d RecordedF(Side s, double t) const {
+    double q[kJointCount], qd[kJointCount], qdd[kJointCount];
+    rec_.Evaluate(t, q, qd, qdd);
+    const int leg = static_cast<int>(s);
+    LegAngles th;
+    std::copy(q + leg * model::kJointsPerLeg, q + (leg + 1) * model::kJointsPerLeg, th.begin());
+    return EvaluateLegKinematics(p_, s, th).F;
+  }
+
+  // How far the body must come down for the leg to reach F_rel (in R) with
+  // the knee bent at least kMinKnee: bisection on the closed-form IK.
+  double RequiredLowering(Side s, const Eigen::Vector3d& F_rel) const {
+    const auto knee = [&](double down) {
+      bool reachable = false;
+      const LegAngles th = ClosedFormLegIk(p_, s, {F_rel + Eigen::Vector3d(0, 0, down), 0.0}, &reachable);
+      return reachable ? th[3] : -1.0;
+    };
+    if (knee(0.0) >= kMinKnee) return 0.0;
+    double lo = 0.0, hi = p_[model::kL3] + p_[model::kL4];
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (knee(mid) >= kMinKnee ? hi : lo) = mid;
+    }
+    return hi;
+  }
+
+  Eigen::Vector3d OnFloor(const Footprint& f) const { return {f.xy.x(), f.xy.y(), p_[model::kH6]}; }
+
+  // Each foot's contacts, placed where the recording's world frame (4.5) has
+  // the foot when it first supports the robot (there it stands still).
+  void FindFootprints() {
+    const std::size_t n = t_.size();
+    std::vector<Eigen::Vector2d> body(n);
+    Eigen::Vector2d O_Fs1 = Eigen::Vector2d::Zero();
+    std::array<std::vector<Eigen::Vector2d>, 2> F;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (const Side s : kSides) F[static_cast<int>(s)].push_back(RecordedF(s, t_[i]).head<2>());
+      const int s1 = static_cast<int>(ph_.samples[i].support);
+      if (i == 0) O_Fs1 = F[s1][0];
+      else if (ph_.samples[i].support != ph_.samples[i - 1].support) O_Fs1 = body[i - 1] + F[s1][i - 1];
+      body[i] = O_Fs1 - F[s1][i];
+    }
+    for (const Side s : kSides) {
+      const int j = static_cast<int>(s);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!InContact(s, i)) continue;
+        Footprint f;
+        f.side = s;
+        f.first = static_cast<int>(i);
+        while (i + 1 < n && InContact(s, i + 1)) ++i;
+        f.last = static_cast<int>(i);
+        f.t_begin = t_[f.first];
+        f.t_end = t_[f.last];
+        // A contact in which the foot never supports runs into the recording's
+        // start or end: the foot is placed where the recording has it there.
+        int at = f.first == 0 ? 0 : f.last + 1 == static_cast<int>(n) ? f.last : (f.first + f.last) / 2;
+        for (int k = f.first; k <= f.last; ++k)
+          if (ph_.samples[k].support == s) {
+            at = k;
+            break;
+          }
+        f.xy = body[at] + F[j][at];
+        prints_.push_back(f);
+      }
+    }
+    std::sort(prints_.begin(), prints_.end(), [](const Footprint& a, const Footprint& b) { return a.first < b.first; });
+  }
+
+  bool InContact(Side s, std::size_t i) const {
+    return s == Side::kLeft ? ph_.samples[i].contact_left : ph_.samples[i].contact_right;
+  }
+
+  // The footprint of foot s nearest in time to t (the one t lies in, else
+  // the next, else the last).
+  const Footprint* FootprintOf(Side s, double t) const {
+    const Footprint* last = nullptr;
+    for (const Footprint& f : prints_) {
+      if (f.side != s) continue;
+      if (t <= f.t_end) return last && t - last->t_end < f.t_begin - t ? last : &f;
+      last = &f;
+    }
+    return last;
+  }
+
+  // The weight of each foot in the body's motion: 1 on the standing foot,
+  // blended across a double-support window toward the leg that supports next.
+  std::array<double, 2> Weights(double t) const {
+    const auto& w = ph_.windows;
+    Side standing = w.empty() ? ph_.samples.front().support
+                              : (w.front().next == Side::kLeft ? Side::kRight : Side::kLeft);
+    for (const DoubleSupportWindow& win : w) {
+      if (t >= win.t_end) {
+        standing = win.next;
+        continue;
+      }
+      if (t > win.t_begin) {
+        const double s = Smoothstep((t - win.t_begin) / (win.t_end - win.t_begin));
+        std::array<double, 2> weight{};
+        weight[static_cast<int>(win.next)] = s;
+        weight[1 - static_cast<int>(win.next)] = 1.0 - s;
+        return weight;
+      }
+      break;
+    }
+    std::array<double, 2> weight{};
+    weight[static_cast<int>(standing)] = 1.0;
+    return weight;
+  }
+
+  // R in O: each foot's footprint less its recorded F in R, weighted.
+  Eigen::Vector3d Body(double t) const {
+    const std::array<double, 2> w = Weights(t);
+    Eigen::Vector3d r = Eigen::Vector3d::Zero();
+    for (const Side s : kSides) {
+      const double wj = w[static_cast<int>(s)];
+      if (wj == 0.0) continue;
+      const Footprint* f = FootprintOf(s, t);
+      r += wj * (OnFloor(*f) - RecordedF(s, t));
+    }
+    return r;
+  }
+
+  // Where the recording has foot s in O at t: the body plus its F in R.
+  Eigen::Vector3d Swing(Side s, double t) const { return Body(t) + RecordedF(s, t); }
+
+  // The foot's place at sample i: on its footprint in contact; in the air its
+  // recorded path, corrected to leave and reach its footprints at rest.
+  Eigen::Vector3d Target(Side s, int i) const {
+    const double t = t_[i];
+    const Footprint* before = nullptr;
+    const Footprint* after = nullptr;
+    for (const Footprint& f : prints_) {
+      if (f.side != s) continue;
+      if (i >= f.first && i <= f.last) return OnFloor(f);
+      if (f.last < i) before = &f;
+      if (f.first > i && !after) after = &f;
+    }
+    // The place mismatch of each end is blended across the whole swing
+    // (smoothstep: no rate at the ends); the rate mismatches are cancelled
+    // within kRateBlend of each end, so the foot leaves and lands at rest.
+    const double ta = before ? before->t_end : t_.front(), tb = after ? after->t_begin : t_.back();
+    const double blend = std::min(kRateBlend, 0.25 * (tb - ta));
+    Eigen::Vector3d correction = Eigen::Vector3d::Zero();
+    const auto end = [&](const Footprint* f, double te, double sign, double weight) {
+      if (!f) return;  // the recording starts or ends in the air: no correction there
+      const double h1 = kDifferenceStep;
+      const Eigen::Vector3d g0 = Swing(s, te - h1), g1 = Swing(s, te), g2 = Swing(s, te + h1);
+      correction += weight * (OnFloor(*f) - g1);
+      Hermite rate;  // from the recorded rates, negated, at te to nothing a blend away
+      rate.t0 = te;
+      rate.t1 = te + sign * blend;
+      rate.p0 = rate.p1 = rate.v1 = rate.a1 = Eigen::Vector3d::Zero();
+      rate.v0 = -(g2 - g0) / (2 * h1);
+      rate.a0 = -(g2 - 2 * g1 + g0) / (h1 * h1);
+      if (sign < 0) std::swap(rate.t0, rate.t1), std::swap(rate.v0, rate.v1), std::swap(rate.a0, rate.a1);
+      correction += rate(t);
+    };
+    const double u = Smoothstep(std::clamp((t - ta) / (tb - ta), 0.0, 1.0));
+    end(before, ta, +1.0, 1.0 - u);
+    end(after, tb, -1.0, u);
+    return Swing(s, t) + correction;
+  }
+
+  const JointTrajectories& rec_;
+  const Phases& ph_;
+  std::span<const double> t_;
+  const model::ParameterVector& p_;
+  std::vector<Footprint> prints_;
+};
+
+}  // namespace
+
+FlatFloorWalk PutOnFlatFloor(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
+                             const model::ParameterVector& params) {
+  return Builder(recorded, phases, t, params).Build();
+}
+
+}  // namespace bipedgen::runtime

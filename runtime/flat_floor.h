@@ -1,0 +1,54 @@
+// The recorded walk put on a flat floor with its feet on their paths. The
+// recording's own world frame (section 4.5) keeps each standing foot still but
+// lets the other slide while it counts as in contact, and steps the floor down
+// at every change of support. Here instead:
+//  - each contact of a foot (a run of samples where the phases have it in
+//    contact) is a footprint: the foot still, level, its F point h6 above z = 0,
+//    at the place the recording puts it when it first supports the robot;
+//  - the body moves with the standing leg's recorded motion, blended from one
+//    footprint to the next across each double support (quintic smoothstep: C2);
+//  - a swing foot follows its recorded path relative to the body, corrected by
+//    a quintic Hermite term that starts and ends it on its footprints with zero
+//    velocity and acceleration;
+//  - the body lowered once, for the whole walk, as far as the legs need to
+//    reach every footprint with the knee bent (a level foot cannot roll onto
+//    its toes as the human foot of the recording does);
+//  - the joints come from the exact leg IK (runtime/leg_ik.h) at every sample,
+//    interpolated by C2 splines with th5 = -th3 - th4 and th6 = -th2 exact at
+//    every time, so the feet stay level between samples too.
+// docs/motion.md, "A flat floor".
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <vector>
+
+#include "model/paper_parameters.h"
+#include "model/robot_model.h"
+#include "runtime/motion.h"
+#include "runtime/phases.h"
+
+namespace bipedgen::runtime {
+
+struct Footprint {
+  model::Side side = model::Side::kLeft;
+  int first = 0, last = 0;          // the contact's samples, inclusive
+  double t_begin = 0, t_end = 0;    // their times [s]
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();  // F in O [m]; z = h6
+};
+
+struct FlatFloorWalk {
+  JointTrajectories joints;           // in robot time, as the recorded ones
+  std::vector<Footprint> footprints;  // in time order of their starts
+  double body_lowering = 0;           // how far the body is lowered for the legs to reach [m]
+  double max_ik_error = 0;            // largest |F(IK) - target| over the samples [m]
+  double max_joint_change = 0;        // largest |q - q_recorded| over joints and samples [rad]
+};
+
+// Throws InputError when a foot target is beyond its leg's reach, naming the
+// sample and the foot.
+FlatFloorWalk PutOnFlatFloor(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
+                             const model::ParameterVector& params);
+
+}  // namespace bipedgen::runtime

@@ -1,0 +1,197 @@
+// The walk on a flat floor (runtime/flat_floor.h): every contact a still,
+// level footprint on z = 0; the body and the swing feet smooth; the legs'
+// joints exact IK of it; over the default recording and a 100-step one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "model/input_error.h"
+#include "model/paper_parameters.h"
+#include "model/robot_loader.h"
+#include "runtime/analysis.h"
+#include "runtime/gait_io.h"
+#include "runtime/leg_ik.h"
+
+namespace bipedgen::runtime {
+namespace {
+
+using model::Side;
+
+std::string Source(const std::string& rel) { return std::string(BIPEDGEN_SOURCE_DIR) + "/" + rel; }
+
+const model::RobotModel& Robot() {
+  static const model::RobotModel r = model::LoadRobot(Source("robots/trojnacki2011.urdf"));
+  return r;
+}
+
+// One gait cycle of the default recording (between two double supports that
+// hand the support to the left leg) played `times` times: a long walk whose
+// seams are as smooth as the recording's steps.
+GaitRecording Cycles(int times) {
+  const GaitRecording g = ReadGait(Source("data/gait/subject01_walk1_ik.mot"));
+  const GaitPlan plan = PlanGait(Robot(), g, {});
+  std::vector<int> to_left;
+  for (const DoubleSupportWindow& w : plan.phases.windows)
+    if (w.next == Side::kLeft) to_left.push_back(w.first);
+  const int a = to_left.at(0), b = to_left.at(1);
+  GaitRecording r = g;
+  r.time.clear(), r.hip_flexion_left.clear(), r.hip_flexion_right.clear(), r.knee_angle_left.clear(),
+      r.knee_angle_right.clear();
+  const double dt = 1.0 / g.sample_rate_hz;
+  for (int k = 0; k < times; ++k)
+    for (int i = a; i < b; ++i) {
+      r.time.push_back(static_cast<double>(r.time.size()) * dt);
+      r.hip_flexion_left.push_back(g.hip_flexion_left[i]);
+      r.hip_flexion_right.push_back(g.hip_flexion_right[i]);
+      r.knee_angle_left.push_back(g.knee_angle_left[i]);
+      r.knee_angle_right.push_back(g.knee_angle_right[i]);
+    }
+  return r;
+}
+
+GaitPlan Plan(const GaitRecording& g, Floor floor) {
+  PlanOptions o;
+  o.floor = floor;
+  return PlanGait(Robot(), g, o);
+}
+
+const GaitRecording& Default() {
+  static const GaitRecording g = ReadGait(Source("data/gait/subject01_walk1_ik.mot"));
+  return g;
+}
+
+Workspace Analysed(const GaitPlan& plan) {
+  Workspace ws(plan);
+  Analyze(plan, {{0.0}, 0.0}, ZmpForm::kPointMasses, ws);
+  return ws;
+}
+
+bool InContact(const SampleResult& r, int j) { return r.contact[j]; }
+
+// At the samples: a foot in contact is on its footprint, F h6 above z = 0; a
+// foot in the air is above the floor; the support changes without a step.
+TEST(FlatFloor, EveryContactIsAStillFootprintOnTheFloor) {
+  const GaitPlan plan = Plan(Default(), Floor::kFlat);
+  const Workspace ws = Analysed(plan);
+  const double h6 = plan.params[model::kH6];
+  ASSERT_GE(plan.footprints.size(), 6u);
+  int checked = 0;
+  for (std::size_t i = 0; i < ws.samples.size(); ++i) {
+    const SampleResult& r = ws.samples[i];
+    for (int j = 0; j < 2; ++j) {
+      if (!InContact(r, j)) {
+        EXPECT_GT(r.O_F[j].z, h6) << "sample " << i;
+        continue;
+      }
+      const Footprint* f = nullptr;
+      for (const Footprint& p : plan.footprints)
+        if (static_cast<int>(p.side) == j && static_cast<int>(i) >= p.first && static_cast<int>(i) <= p.last) f = &p;
+      ASSERT_NE(f, nullptr) << "sample " << i << " foot " << j;
+      EXPECT_NEAR(r.O_F[j].z, h6, 1e-9) << "sample " << i;
+      EXPECT_NEAR(r.O_F[j].x, f->xy.x(), 1e-9) << "sample " << i;
+      EXPECT_NEAR(r.O_F[j].y, f->xy.y(), 1e-9) << "sample " << i;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 250);
+}
+
+// Between the samples the joints are splines: the feet stay level exactly
+// (th5 = -th3 - th4, th6 = -th2), and in double support the two feet keep
+// their footprints' distance within a fraction of a millimetre.
+TEST(FlatFloor, BetweenSamplesTheFeetStayLevelAndNearlyStill) {
+  const GaitPlan plan = Plan(Default(), Floor::kFlat);
+  const auto feet = [&](double t) {
+    double q[12], qd[12], qdd[12];
+    plan.joints.Evaluate(t, q, qd, qdd);
+    std::array<LegKinematicsValue, 2> v;
+    for (const Side s : {Side::kLeft, Side::kRight}) {
+      LegAngles a;
+      std::copy(q + 6 * static_cast<int>(s), q + 6 * static_cast<int>(s) + 6, a.begin());
+      v[static_cast<int>(s)] = EvaluateLegKinematics(plan.params, s, a);
+    }
+    return v;
+  };
+  double worst_tilt = 0, worst_slide = 0;
+  int double_support = 0;
+  for (std::size_t i = 0; i + 1 < plan.t.size(); ++i) {
+    const auto v = feet(0.5 * (plan.t[i] + plan.t[i + 1]));
+    for (const auto& leg : v) worst_tilt = std::max(worst_tilt, std::abs(leg.foot(2, 2) - 1.0));
+    const PhaseSample &a = plan.phases.samples[i], &b = plan.phases.samples[i + 1];
+    if (!(a.double_support() && b.double_support())) continue;
+    const Footprint *l = nullptr, *r = nullptr;
+    for (const Footprint& f : plan.footprints)
+      if (static_cast<int>(i) >= f.first && static_cast<int>(i) + 1 <= f.last) (f.side == Side::kLeft ? l : r) = &f;
+    ASSERT_TRUE(l && r) << i;
+    const Eigen::Vector2d apart = (v[1].F - v[0].F).head<2>(), want = r->xy - l->xy;
+    worst_slide = std::max(worst_slide, (apart - want).norm());
+    ++double_support;
+  }
+  EXPECT_LT(worst_tilt, 1e-14);
+  EXPECT_GT(double_support, 30);
+  EXPECT_LT(worst_slide, 5e-4);
+  RecordProperty("worst_slide_mm", std::to_string(worst_slide * 1e3));
+}
+
+// The recorded world frame steps the floor down at each change of support
+// and drifts over a long recording; the flat floor stays at z = 0.
+TEST(FlatFloor, StaysFlatOverAHundredStepRecording) {
+  const GaitRecording g = Cycles(51);
+  const auto standing_heights = [](const GaitPlan& plan) {
+    const Workspace ws = Analysed(plan);
+    double lo = 1e300, hi = -1e300;
+    int changes = 0;
+    for (std::size_t i = 0; i < ws.samples.size(); ++i) {
+      const SampleResult& r = ws.samples[i];
+      lo = std::min(lo, r.O_F[r.support].z), hi = std::max(hi, r.O_F[r.support].z);
+      if (i > 0 && r.support != ws.samples[i - 1].support) ++changes;
+    }
+    return std::array<double, 3>{lo, hi, static_cast<double>(changes)};
+  };
+  const auto flat = standing_heights(Plan(g, Floor::kFlat));
+  EXPECT_GE(flat[2], 100);
+  const double h6 = model::PaperParameters(Robot())[model::kH6];
+  EXPECT_NEAR(flat[0], h6, 1e-9);
+  EXPECT_NEAR(flat[1], h6, 1e-9);
+  // The same check fails on the recording's own world frame.
+  const auto recorded = standing_heights(Plan(g, Floor::kRecorded));
+  EXPECT_GT(recorded[1] - recorded[0], 0.05);
+  RecordProperty("recorded_floor_span_m", std::to_string(recorded[1] - recorded[0]));
+  RecordProperty("steps", std::to_string(flat[2]));
+}
+
+// Both feet in contact throughout, the left one a step ahead, while the
+// standing right leg tilts the body back over its heel: the pinned left foot
+// ends beyond its leg's reach, however far the body came down.
+TEST(FlatFloor, AFootBeyondItsLegsReachIsABadInput) {
+  RecordedJoints rj;
+  const int n = 21;
+  for (auto& q : rj.q) q.assign(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    rj.time.push_back(0.05 * i);
+    rj.q[JointIndex(Side::kLeft, model::JointRole::kHipPitch)][i] = -0.5;
+    rj.q[JointIndex(Side::kLeft, model::JointRole::kKnee)][i] = 0.5;
+    const double lean = 0.8 * i / (n - 1);
+    rj.q[JointIndex(Side::kRight, model::JointRole::kHipPitch)][i] = -lean;
+    rj.q[JointIndex(Side::kRight, model::JointRole::kAnklePitch)][i] = lean;
+  }
+  TimeScaleOptions ts;
+  ts.mode = TimeScaleMode::kFixedPerSample;
+  ts.seconds_per_sample = 0.05;
+  ts.smoothing_rms = 0.0;
+  const JointTrajectories joints = BuildJointTrajectories(rj, ts);
+  Phases phases;
+  phases.samples.assign(n, PhaseSample{Side::kRight, true, true});
+  const model::ParameterVector params = model::PaperParameters(Robot());
+  try {
+    PutOnFlatFloor(joints, phases, rj.time, params);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.parts().what, "a foot on the flat floor is beyond its leg's reach");
+    EXPECT_NE(e.parts().got.find("the body lowered by"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace bipedgen::runtime
