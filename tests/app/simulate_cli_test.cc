@@ -76,6 +76,22 @@ TEST(SimulateCli, SimulatesAWalkPlannedHereWithAGivenSway) {
   EXPECT_TRUE(r.output.empty()) << r.output;
 }
 
+// A run on the flat floor is simulated on it: the pipeline's floor travels in
+// inputs.json, and the walk lasts longer than the recorded floor's.
+TEST(SimulateCli, ARunOnTheFlatFloorIsSimulatedOnIt) {
+  const fs::path run = TempDir("flat");
+  auto r = Bipedgen("analyze -q --floor flat --amplitude 0.2289 --phase 1.566 --out " + Quote(run.string()));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(json::parse(ReadText(run / "inputs.json"))["pipeline"]["floor"], "flat");
+  r = Bipedgen("simulate -q --from " + Quote(run.string()));
+  EXPECT_TRUE(r.code == 0 || r.code == 6) << r.output;
+  const json flat = json::parse(ReadText(run / "sim.json"));
+  const fs::path recorded = TempDir("recorded");
+  r = Bipedgen("simulate -q --amplitude 0.2289 --phase 1.566 --out " + Quote(recorded.string()));
+  const json rec = json::parse(ReadText(recorded / "sim.json"));
+  EXPECT_GT(flat["plan"]["simulated_samples"].get<int>(), rec["plan"]["simulated_samples"].get<int>());
+}
+
 TEST(SimulateCli, ExportsTheModelWithAKeyframePerSampleAndSimulatesNothing) {
   const fs::path out = TempDir("export");
   const auto r = Bipedgen("simulate --from " + Quote(OptimizedRun().string()) + " --export-mjcf " +
