@@ -52,7 +52,7 @@ std::string Summary(const sim::SimulationResult& r, const sim::JointNames& names
       share = r.joints[j].max_torque / r.joints[j].effort, worst = j;
   s += fmt::format("  largest torque {:.0f}% of its effort limit ({}); trunk drift {} max, loaded sole tilt "
                    "{:.2f} deg max\n",
-                   share * 100, names[worst], Mm(r.drift_max), r.max_foot_tilt / sim::kDeg);
+                   share * 100, names[worst], Mm(r.drift_max), r.max_foot_tilt / sim::kRadPerDeg);
   s += fmt::format("  {} steps of {:.2g} s, {:.2f} s simulated in {:.2f} s\n", r.steps, r.timestep, r.simulated_time,
                    r.wall_time);
   return s;
@@ -89,7 +89,7 @@ ExitCode RunSimulate(const CommonOptions& common, const PipelineOptions& pipelin
   sim::SimulationOptions o;
   o.engine.timestep = options.timestep;
   o.engine.friction = options.friction;
-  o.fall_tilt = options.fall_tilt_deg * sim::kDeg;
+  o.fall_tilt = options.fall_tilt_deg * sim::kRadPerDeg;
   const runtime::GaitPlan& plan = in.plan;
   sim::PlannedMotion motion;
   motion.samples = ws.samples;

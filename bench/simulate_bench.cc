@@ -46,7 +46,16 @@ const DefaultWalk& Walk() {
   return w;
 }
 
-void Report(benchmark::State& state, const SimulationResult& r) {
+// Replays m every iteration at the time step state.range(0) x 1e-5 s, and
+// reports the last replay's counters.
+void Replay(benchmark::State& state, const PlannedMotion& m) {
+  SimulationOptions o;
+  o.engine.timestep = state.range(0) * 1e-5;
+  SimulationResult r;
+  for (auto _ : state) {
+    r = Simulate(DefaultRobot(), m, o);
+    benchmark::DoNotOptimize(r.samples.data());
+  }
   state.counters["simulated_s"] = r.simulated_time;
   state.counters["steps"] = static_cast<double>(r.steps);
   state.counters["sim_per_wall"] = r.wall_time > 0 ? r.simulated_time / r.wall_time : 0.0;
@@ -54,35 +63,17 @@ void Report(benchmark::State& state, const SimulationResult& r) {
   state.counters["stands"] = r.verdict.stands ? 1.0 : 0.0;
 }
 
-void BM_SimulateDefaultWalk(benchmark::State& state) {
-  SimulationOptions o;
-  o.engine.timestep = state.range(0) * 1e-5;
-  const PlannedMotion m = Walk().Motion();
-  SimulationResult r;
-  for (auto _ : state) {
-    r = Simulate(DefaultRobot(), m, o);
-    benchmark::DoNotOptimize(r.samples.data());
-  }
-  Report(state, r);
-}
+void BM_SimulateDefaultWalk(benchmark::State& state) { Replay(state, Walk().Motion()); }
 BENCHMARK(BM_SimulateDefaultWalk)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond);
 
 // Standing still, as long as the default walk, sampled as often.
 void BM_SimulateStandingForTheWalksLength(benchmark::State& state) {
-  SimulationOptions o;
-  o.engine.timestep = state.range(0) * 1e-5;
   const auto& w = Walk().ws.samples;
   const double duration = w.back().t, dt = w[1].t - w[0].t;
   const auto plan = testing::MakePlan(
       DefaultRobot(), [](double, testing::Joints& q, testing::Joints& qd) { q.fill(0.0), qd.fill(0.0); }, 1, true,
       duration, dt);
-  const PlannedMotion m = plan.Planned();
-  SimulationResult r;
-  for (auto _ : state) {
-    r = Simulate(DefaultRobot(), m, o);
-    benchmark::DoNotOptimize(r.samples.data());
-  }
-  Report(state, r);
+  Replay(state, plan.Planned());
 }
 BENCHMARK(BM_SimulateStandingForTheWalksLength)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond);
 

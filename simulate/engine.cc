@@ -36,15 +36,19 @@ int Id(const mjModel* m, int type, const std::string& name) {
 Engine::Engine(const model::RobotModel& robot, const std::string& mjcf) {
   InstallHandlers();
   static constexpr const char* kFile = "bipedgen.xml";
-  // mjVFS holds 2,000 file names of 1,000 bytes: on the heap, not the stack.
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  if (mj_makeEmptyFileVFS(vfs.get(), kFile, static_cast<int>(mjcf.size())) != 0)
+  // mjVFS holds 2,000 file names of 1,000 bytes: on the heap, not the stack;
+  // its file buffers are freed by mj_deleteVFS, also when MuJoCo throws.
+  struct Vfs {
+    mjVFS v;
+    Vfs() { mj_defaultVFS(&v); }
+    ~Vfs() { mj_deleteVFS(&v); }
+  };
+  const auto vfs = std::make_unique<Vfs>();
+  if (mj_makeEmptyFileVFS(&vfs->v, kFile, static_cast<int>(mjcf.size())) != 0)
     throw EngineError("MuJoCo: cannot make the in-memory model file");
-  std::memcpy(vfs->filedata[vfs->nfile - 1], mjcf.data(), mjcf.size());
+  std::memcpy(vfs->v.filedata[vfs->v.nfile - 1], mjcf.data(), mjcf.size());
   char error[1000] = "";
-  m_.reset(mj_loadXML(kFile, vfs.get(), error, sizeof error));
-  mj_deleteVFS(vfs.get());
+  m_.reset(mj_loadXML(kFile, &vfs->v, error, sizeof error));
   if (!m_) throw EngineError(std::string("MuJoCo refused the model: ") + error);
   d_.reset(mj_makeData(m_.get()));
   if (!d_) throw EngineError("MuJoCo: cannot allocate the simulation data");

@@ -84,7 +84,7 @@ std::string SimJson(const SimReportInputs& in) {
   j["joints"] = joints;
   j["saturated_joints"] = saturated;
   j["drift_m"] = {{"max_xy", r.drift_max}, {"end_xy", r.drift_end}, {"max_z", r.drift_z_max}};
-  j["max_loaded_sole_tilt_deg"] = r.max_foot_tilt / kDeg;
+  j["max_loaded_sole_tilt_deg"] = r.max_foot_tilt / kRadPerDeg;
   ordered_json events = ordered_json::array();
   for (std::size_t k = 0; k < std::min(r.events.size(), kMaxListedEvents); ++k) events.push_back(Event(r.events[k]));
   j["events"] = events;
@@ -99,8 +99,8 @@ std::string SimJson(const SimReportInputs& in) {
                  {"simulated_per_wall_second", r.wall_time > 0 ? r.simulated_time / r.wall_time : 0.0},
                  {"friction", o.engine.friction},
                  {"contact_solref", {o.engine.contact_time_constant, o.engine.contact_damping_ratio}},
-                 {"fall_tilt_deg", o.fall_tilt / kDeg},
-                 {"tip_angle_deg", o.tip_angle / kDeg},
+                 {"fall_tilt_deg", o.fall_tilt / kRadPerDeg},
+                 {"tip_angle_deg", o.tip_angle / kRadPerDeg},
                  {"slip_distance_m", o.slip_distance},
                  {"strike_height_m", o.strike_height},
                  {"sole_mass_fraction", kSoleMassFraction},

@@ -17,13 +17,13 @@
 
 namespace bipedgen::simulate {
 
-inline constexpr double kDeg = std::numbers::pi / 180.0;
+inline constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 struct SimulationOptions {
   MjcfOptions engine;                // time step, friction, contact softness
   double max_timestep = 5e-4;        // the step may not exceed this [s]
-  double fall_tilt = 30.0 * kDeg;    // the trunk tilted this far from upright has fallen [rad]
-  double tip_angle = 2.0 * kDeg;     // a loaded sole tilted this far is tipping over an edge [rad]
+  double fall_tilt = 30.0 * kRadPerDeg;    // the trunk tilted this far from upright has fallen [rad]
+  double tip_angle = 2.0 * kRadPerDeg;     // a loaded sole tilted this far is tipping over an edge [rad]
   double slip_distance = 0.005;      // a loaded sole that slides this far has slipped [m]
   double strike_height = 0.005;      // a sole that touches down while the plan has it this far
                                      // beyond its spring's reach strikes early [m]

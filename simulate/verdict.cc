@@ -82,7 +82,7 @@ void VerdictTracker::Observe(const runtime::SampleResult& plan, const SimSample&
         tipping_[j] = true;
         const std::string edge = Edge(robot_.leg(side).foot, side, s.foot_tilt_x[j], s.foot_tilt_y[j]);
         events_.push_back(
-            {SimEvent::Kind::kTip, s.t, side, fmt::format("tilted {:.1f} deg, over the {}", tilt / kDeg, edge), edge});
+            {SimEvent::Kind::kTip, s.t, side, fmt::format("tilted {:.1f} deg, over the {}", tilt / kRadPerDeg, edge), edge});
       } else if (tilt < 0.5 * options_.tip_angle) {
         tipping_[j] = false;
       }

@@ -39,7 +39,7 @@ TEST(Simulate, StandsWithTheCgOverTheSoles) {
   const SimulationResult r = Replay(plan);
   EXPECT_TRUE(r.verdict.stands);
   EXPECT_EQ(r.samples.size(), plan.samples.size());
-  EXPECT_LT(r.max_foot_tilt, 0.2 * kDeg);
+  EXPECT_LT(r.max_foot_tilt, 0.2 * kRadPerDeg);
   EXPECT_LT(r.drift_max, 1e-3);
   // Standing still, the soles carry the weight.
   const SimSample& last = r.samples.back();
