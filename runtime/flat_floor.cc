@@ -40,8 +40,8 @@ struct Hermite {
 class Builder {
  public:
   Builder(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-          const model::ParameterVector& params)
-      : rec_(recorded), ph_(phases), t_(t), p_(params) {}
+          const model::ParameterVector& params, const BodyOffset& offset)
+      : rec_(recorded), ph_(phases), t_(t), p_(params), offset_(offset) {}
 
   FlatFloorWalk Build() {
     const std::size_t n = t_.size();
@@ -58,9 +58,10 @@ class Builder {
     std::size_t worst = 0;
     Side worst_side = Side::kLeft;
     for (std::size_t i = 0; i < n; ++i) {
-      body[i] = Body(t_[i]);
+      body[i] = Body(t_[i]);  // the feet's targets follow the body's own path,
+      for (const Side s : kSides) target[i][static_cast<int>(s)] = Target(s, static_cast<int>(i));
+      if (offset_) body[i] += offset_(t_[i]);  // the legs' IK the displaced body
       for (const Side s : kSides) {
-        target[i][static_cast<int>(s)] = Target(s, static_cast<int>(i));
         const double need = RequiredLowering(s, target[i][static_cast<int>(s)] - body[i]);
         if (need > lowering) lowering = need, worst = i, worst_side = s;
       }
@@ -291,14 +292,15 @@ class Builder {
   const Phases& ph_;
   std::span<const double> t_;
   const model::ParameterVector& p_;
+  const BodyOffset& offset_;
   std::vector<Footprint> prints_;
 };
 
 }  // namespace
 
 FlatFloorWalk PutOnFlatFloor(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-                             const model::ParameterVector& params) {
-  return Builder(recorded, phases, t, params).Build();
+                             const model::ParameterVector& params, const BodyOffset& offset) {
+  return Builder(recorded, phases, t, params, offset).Build();
 }
 
 }  // namespace bipedgen::runtime

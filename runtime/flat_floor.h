@@ -22,6 +22,8 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <functional>
+#include <span>
 #include <vector>
 
 #include "model/paper_parameters.h"
@@ -46,9 +48,14 @@ struct FlatFloorWalk {
   double max_joint_change = 0;        // largest |q - q_recorded| over joints and samples [rad]
 };
 
+// A displacement of the body from its path at robot time t [m], for a balance
+// that moves the body while the feet keep their paths (C2 in t, or the joints
+// are not).
+using BodyOffset = std::function<Eigen::Vector3d(double t)>;
+
 // Throws InputError when a foot target is beyond its leg's reach, naming the
 // sample and the foot.
 FlatFloorWalk PutOnFlatFloor(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-                             const model::ParameterVector& params);
+                             const model::ParameterVector& params, const BodyOffset& offset = nullptr);
 
 }  // namespace bipedgen::runtime

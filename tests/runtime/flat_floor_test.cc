@@ -134,6 +134,36 @@ TEST(FlatFloor, BetweenSamplesTheFeetStayLevelAndNearlyStill) {
   RecordProperty("worst_slide_mm", std::to_string(worst_slide * 1e3));
 }
 
+// A balance moves the body while the feet keep their footprints: the body's
+// place in O moves by the offset, every foot in contact stays where it was.
+TEST(FlatFloor, ABodyOffsetMovesTheBodyAndNotTheFeet) {
+  const GaitPlan rec = Plan(Default(), Floor::kRecorded);
+  const auto on_floor = [&](const BodyOffset& offset) {
+    GaitPlan p = rec;
+    FlatFloorWalk w = PutOnFlatFloor(rec.joints, rec.phases, rec.t, rec.params, offset);
+    p.joints = std::move(w.joints);
+    p.footprints = std::move(w.footprints);
+    return std::make_pair(p, Analysed(p));
+  };
+  const auto [plain, a] = on_floor(nullptr);
+  const auto [moved, b] = on_floor([](double t) { return Eigen::Vector3d(0.01 * std::sin(2 * t), 0.004, 0.0); });
+  // Analyze's O starts at the first standing foot: compare in that foot's frame.
+  const SampleResult &a0 = a.samples[0], &b0 = b.samples[0];
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    const SampleResult &ra = a.samples[i], &rb = b.samples[i];
+    const double t = ra.t;
+    EXPECT_NEAR((rb.O_R.x - rb.O_F[rb.support].x) - (ra.O_R.x - ra.O_F[ra.support].x), 0.01 * std::sin(2 * t), 1e-9)
+        << i;
+    EXPECT_NEAR((rb.O_R.y - rb.O_F[rb.support].y) - (ra.O_R.y - ra.O_F[ra.support].y), 0.004, 1e-9) << i;
+    for (int j = 0; j < 2; ++j)
+      if (InContact(ra, j)) {
+        EXPECT_NEAR(rb.O_F[j].x - b0.O_F[b0.support].x, ra.O_F[j].x - a0.O_F[a0.support].x, 1e-9) << i;
+        EXPECT_NEAR(rb.O_F[j].y - b0.O_F[b0.support].y, ra.O_F[j].y - a0.O_F[a0.support].y, 1e-9) << i;
+        EXPECT_NEAR(rb.O_F[j].z, ra.O_F[j].z, 1e-9) << i;
+      }
+  }
+}
+
 // The recorded world frame steps the floor down at each change of support
 // and drifts over a long recording; the flat floor stays at z = 0.
 TEST(FlatFloor, StaysFlatOverAHundredStepRecording) {
