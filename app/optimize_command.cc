@@ -165,11 +165,7 @@ ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& pipelin
   runtime::Workspace ws(in.plan);
   runtime::Analyze(in.plan, sway, in.form, ws);
 
-  opt::JointNames names;
-  for (int side = 0; side < 2; ++side)
-    for (int role = 0; role < model::kJointsPerLeg; ++role)
-      names[runtime::JointIndex(static_cast<model::Side>(side), static_cast<model::JointRole>(role))] =
-          in.robot.joint(static_cast<model::Side>(side), static_cast<model::JointRole>(role)).name;
+  const runtime::JointNames names = runtime::JointNamesOf(in.robot);
 
   const nlohmann::ordered_json inputs = InputsJson(in, pipeline);
   OutputSet out(common.out, {in.robot.urdf_path, in.robot.roles_path, in.gait.source});

@@ -20,6 +20,7 @@
 #include "model/input_error.h"
 #include "model/robot_loader.h"
 #include "runtime/analysis_output.h"
+#include "runtime/motion.h"
 
 #ifndef BIPEDGEN_VERSION
 #error "BIPEDGEN_VERSION must be defined by the build"
@@ -36,11 +37,8 @@ report::RobotInfo Describe(const model::RobotModel& robot) {
   report::RobotInfo r;
   r.name = robot.name;
   r.urdf_path = robot.urdf_path;
-  for (int j = 0; j < 2; ++j) {
-    const model::LegModel& leg = robot.legs[j];
-    for (int k = 0; k < model::kJointsPerLeg; ++k) r.joint_names[6 * j + k] = leg.joints[k].name;
-    r.foot[j] = {leg.foot.length_x, leg.foot.width_y};
-  }
+  r.joint_names = runtime::JointNamesOf(robot);
+  for (int j = 0; j < 2; ++j) r.foot[j] = {robot.legs[j].foot.length_x, robot.legs[j].foot.width_y};
   return r;
 }
 

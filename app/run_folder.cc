@@ -38,25 +38,9 @@ ordered_json ReadJson(const fs::path& p, const char* hint) {
   }
 }
 
-std::string JsonString(const ordered_json& j, std::initializer_list<const char*> path) {
-  const ordered_json* p = &j;
-  for (const char* k : path) {
-    if (!p->is_object() || !p->contains(k)) return {};
-    p = &(*p)[k];
-  }
-  return p->is_string() ? p->get<std::string>() : std::string();
-}
-
 namespace {
 
-[[noreturn]] void Bad(const fs::path& file, const std::string& key, const std::string& expected, const ordered_json& got) {
-  throw InputError({.what = "not a file of bipedgen's",
-                    .where = fmt::format("{}: key {}", file.string(), key),
-                    .expected = expected,
-                    .got = got.is_null() ? std::string("no such key") : got.dump(),
-                    .hint = "give --from the folder a bipedgen analyze or optimize run wrote"});
-}
-
+// The value at a path of keys, or null where there is none.
 const ordered_json& At(const ordered_json& j, std::initializer_list<const char*> path) {
   static const ordered_json kNull;
   const ordered_json* p = &j;
@@ -67,7 +51,20 @@ const ordered_json& At(const ordered_json& j, std::initializer_list<const char*>
   return *p;
 }
 
+[[noreturn]] void Bad(const fs::path& file, const std::string& key, const std::string& expected, const ordered_json& got) {
+  throw InputError({.what = "not a file of bipedgen's",
+                    .where = fmt::format("{}: key {}", file.string(), key),
+                    .expected = expected,
+                    .got = got.is_null() ? std::string("no such key") : got.dump(),
+                    .hint = "give --from the folder a bipedgen analyze or optimize run wrote"});
+}
+
 }  // namespace
+
+std::string JsonString(const ordered_json& j, std::initializer_list<const char*> path) {
+  const ordered_json& v = At(j, path);
+  return v.is_string() ? v.get<std::string>() : std::string();
+}
 
 RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const PipelineOptions& pipeline) {
   const char* hint = "give --from the folder a bipedgen analyze or optimize run wrote (inputs.json, analysis.json)";

@@ -21,17 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 namespace sim = bipedgen::simulate;
 
-sim::JointNames Names(const model::RobotModel& robot) {
-  sim::JointNames names;
-  for (const model::LegModel& leg : robot.legs)
-    for (int r = 0; r < model::kJointsPerLeg; ++r)
-      names[runtime::JointIndex(leg.side, static_cast<model::JointRole>(r))] = leg.joints[r].name;
-  return names;
-}
-
 std::string Mm(double m) { return fmt::format("{:.2f} mm", m * 1e3); }
 
-std::string Summary(const sim::SimulationResult& r, const sim::JointNames& names, double duration) {
+std::string Summary(const sim::SimulationResult& r, const runtime::JointNames& names, double duration) {
   const sim::Verdict& v = r.verdict;
   std::string s;
   if (v.stands) {
@@ -111,7 +103,7 @@ ExitCode RunSimulate(const CommonOptions& common, const PipelineOptions& pipelin
   }
 
   const sim::SimulationResult r = sim::Simulate(in.robot, motion, o);
-  const sim::JointNames names = Names(in.robot);
+  const runtime::JointNames names = runtime::JointNamesOf(in.robot);
   const double duration = ws.samples.back().t - ws.samples.front().t;
   OutputSet out(common.out.empty() ? fs::path(here ? "out" : options.from) : fs::path(common.out), read);
   out.Add("sim.csv", sim::SimCsv(r, names));

@@ -11,8 +11,7 @@
 
 namespace bipedgen::optimize {
 
-// Joint names in q order (thL1..thL6, thR1..thR6): the URDF's.
-using JointNames = std::array<std::string, runtime::kJointCount>;
+using runtime::JointNames;
 
 // t_s, then <joint>_rad for the 12 joints, then <joint>_rad_s.
 std::string TrajectoryCsv(const runtime::Workspace& ws, const JointNames& names);

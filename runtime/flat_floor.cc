@@ -191,6 +191,10 @@ class Builder {
       }
     }
     std::sort(prints_.begin(), prints_.end(), [](const Footprint& a, const Footprint& b) { return a.first < b.first; });
+    for (const Footprint& f : prints_) {
+      lift_.push_back(MismatchAt(f, f.t_end));
+      land_.push_back(MismatchAt(f, f.t_begin));
+    }
   }
 
   bool InContact(Side s, std::size_t i) const {
@@ -250,41 +254,55 @@ class Builder {
   // Where the recording has foot s in O at t: the body plus its F in R.
   Eigen::Vector3d Swing(Side s, double t) const { return Body(t) + RecordedF(s, t); }
 
+  // How the recording's path of a foot misses its footprint at time te (the
+  // contact's end or start): in place, rate and second rate (central
+  // differences). The same for every swing sample, so found once a footprint.
+  struct Mismatch {
+    Eigen::Vector3d p, v, a;
+  };
+  Mismatch MismatchAt(const Footprint& f, double te) const {
+    const double h = kDifferenceStep;
+    const Eigen::Vector3d g0 = Swing(f.side, te - h), g1 = Swing(f.side, te), g2 = Swing(f.side, te + h);
+    return {OnFloor(f) - g1, (g2 - g0) / (2 * h), (g2 - 2 * g1 + g0) / (h * h)};
+  }
+
   // The foot's place at sample i: on its footprint in contact; in the air its
   // recorded path, corrected to leave and reach its footprints at rest.
   Eigen::Vector3d Target(Side s, int i) const {
     const double t = t_[i];
-    const Footprint* before = nullptr;
-    const Footprint* after = nullptr;
-    for (const Footprint& f : prints_) {
+    int before = -1, after = -1;
+    for (std::size_t k = 0; k < prints_.size(); ++k) {
+      const Footprint& f = prints_[k];
       if (f.side != s) continue;
       if (i >= f.first && i <= f.last) return OnFloor(f);
-      if (f.last < i) before = &f;
-      if (f.first > i && !after) after = &f;
+      if (f.last < i) before = static_cast<int>(k);
+      if (f.first > i && after < 0) after = static_cast<int>(k);
     }
     // The place mismatch of each end is blended across the whole swing
     // (smoothstep: no rate at the ends); the rate mismatches are cancelled
     // within kRateBlend of each end, so the foot leaves and lands at rest.
-    const double ta = before ? before->t_end : t_.front(), tb = after ? after->t_begin : t_.back();
+    // The recording starts or ends in the air: no correction at that end.
+    const double ta = before >= 0 ? prints_[before].t_end : t_.front();
+    const double tb = after >= 0 ? prints_[after].t_begin : t_.back();
     const double blend = std::min(kRateBlend, 0.25 * (tb - ta));
-    Eigen::Vector3d correction = Eigen::Vector3d::Zero();
-    const auto end = [&](const Footprint* f, double te, double sign, double weight) {
-      if (!f) return;  // the recording starts or ends in the air: no correction there
-      const double h1 = kDifferenceStep;
-      const Eigen::Vector3d g0 = Swing(s, te - h1), g1 = Swing(s, te), g2 = Swing(s, te + h1);
-      correction += weight * (OnFloor(*f) - g1);
-      Hermite rate;  // from the recorded rates, negated, at te to nothing a blend away
-      rate.t0 = te;
-      rate.t1 = te + sign * blend;
-      rate.p0 = rate.p1 = rate.v1 = rate.a1 = Eigen::Vector3d::Zero();
-      rate.v0 = -(g2 - g0) / (2 * h1);
-      rate.a0 = -(g2 - 2 * g1 + g0) / (h1 * h1);
-      if (sign < 0) std::swap(rate.t0, rate.t1), std::swap(rate.v0, rate.v1), std::swap(rate.a0, rate.a1);
-      correction += rate(t);
-    };
     const double u = Smoothstep(std::clamp((t - ta) / (tb - ta), 0.0, 1.0));
-    end(before, ta, +1.0, 1.0 - u);
-    end(after, tb, -1.0, u);
+    Eigen::Vector3d correction = Eigen::Vector3d::Zero();
+    if (before >= 0) {
+      const Mismatch& m = lift_[before];
+      Hermite rate;  // the recorded rates, negated, at lift-off, to nothing a blend later
+      rate.t0 = ta, rate.t1 = ta + blend;
+      rate.p0 = rate.p1 = rate.v1 = rate.a1 = Eigen::Vector3d::Zero();
+      rate.v0 = -m.v, rate.a0 = -m.a;
+      correction += (1.0 - u) * m.p + rate(t);
+    }
+    if (after >= 0) {
+      const Mismatch& m = land_[after];
+      Hermite rate;  // nothing a blend before touch-down, to the recorded rates negated there
+      rate.t0 = tb - blend, rate.t1 = tb;
+      rate.p0 = rate.p1 = rate.v0 = rate.a0 = Eigen::Vector3d::Zero();
+      rate.v1 = -m.v, rate.a1 = -m.a;
+      correction += u * m.p + rate(t);
+    }
     return Swing(s, t) + correction;
   }
 
@@ -294,6 +312,7 @@ class Builder {
   const model::ParameterVector& p_;
   const BodyOffset& offset_;
   std::vector<Footprint> prints_;
+  std::vector<Mismatch> lift_, land_;  // per footprint: at its end and at its start
 };
 
 }  // namespace

@@ -11,6 +11,12 @@
 #include "model/input_error.h"
 
 namespace bipedgen::runtime {
+
+JointNames JointNamesOf(const model::RobotModel& robot) {
+  JointNames names;
+  for (int j = 0; j < kJointCount; ++j) names[j] = JointAt(robot, j).name;
+  return names;
+}
 namespace {
 
 using model::JointRole;

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "model/robot_model.h"
@@ -20,6 +21,15 @@ inline constexpr int kJointCount = 12;
 // Index into q of a leg's joint: JointIndex(kLeft, kKnee) = 3 is thL4.
 constexpr int JointIndex(model::Side side, model::JointRole role) noexcept {
   return static_cast<int>(side) * model::kJointsPerLeg + static_cast<int>(role);
+}
+
+// Joint names in q order (thL1..thL6, thR1..thR6): the URDF's.
+using JointNames = std::array<std::string, kJointCount>;
+JointNames JointNamesOf(const model::RobotModel& robot);
+
+// The joint at q index j (JointIndex).
+inline const model::JointModel& JointAt(const model::RobotModel& robot, int j) noexcept {
+  return robot.legs[j / model::kJointsPerLeg].joints[j % model::kJointsPerLeg];
 }
 
 // The recorded gait as robot joint angles, still on the recorded time axis.

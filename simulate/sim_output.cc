@@ -69,7 +69,7 @@ std::string SimJson(const SimReportInputs& in) {
   ordered_json saturated = ordered_json::array();
   for (int k = 0; k < runtime::kJointCount; ++k) {
     const JointLoad& l = r.joints[k];
-    const model::JointModel& joint = in.robot.legs[k / model::kJointsPerLeg].joints[k % model::kJointsPerLeg];
+    const model::JointModel& joint = runtime::JointAt(in.robot, k);
     joints.push_back({{"name", in.names[k]},
                       {"max_torque_Nm", l.max_torque},
                       {"effort_Nm", l.effort > 0 ? ordered_json(l.effort) : ordered_json(nullptr)},

@@ -10,7 +10,7 @@
 
 namespace bipedgen::simulate {
 
-using JointNames = std::array<std::string, runtime::kJointCount>;
+using runtime::JointNames;
 
 // t_s, zmp_plan_{x,y}_m, cop_valid, cop_{x,y}_m (0 where no sole carries load),
 // force_{L,R}_{x,y,z}_N, contact_{L,R}, base_{x,y,z}_m, base_q{w,x,y,z},

@@ -14,6 +14,7 @@ namespace bipedgen::simulate {
 namespace {
 
 using model::Side;
+using runtime::JointAt;
 using runtime::kJointCount;
 using runtime::Point3;
 using runtime::Vec2;
@@ -58,18 +59,14 @@ void CheckOptions(const SimulationOptions& o, const PlannedMotion& plan) {
                         .hint = ""});
 }
 
-// The joint at index j of q (runtime::JointIndex).
-const model::JointModel& JointAt(const model::RobotModel& robot, int j) {
-  return robot.legs[j / model::kJointsPerLeg].joints[j % model::kJointsPerLeg];
-}
-
 // Angle of a body's z axis from vertical, and its roll and pitch.
 double Tilt(const mjtNum* xmat) { return std::acos(std::clamp(xmat[8], -1.0, 1.0)); }
 double TiltX(const mjtNum* xmat) { return std::atan2(xmat[7], xmat[8]); }
 double TiltY(const mjtNum* xmat) { return std::atan2(-xmat[6], std::hypot(xmat[7], xmat[8])); }
 
-void SetControls(const Engine& e, const model::RobotModel& robot, const PlannedMotion& plan, double t) {
-  double q[kJointCount], qd[kJointCount];
+// The servos' inputs for the plan's reference at t, which is left in q, qd.
+void SetControls(const Engine& e, const model::RobotModel& robot, const PlannedMotion& plan, double t, double* q,
+                 double* qd) {
   plan.reference(t, q, qd);
   mjData* d = e.data();
   for (int j = 0; j < kJointCount; ++j) d->ctrl[e.actuator(j)] = ServoControl(JointAt(robot, j).servo, q[j], qd[j]);
@@ -125,7 +122,8 @@ ErrorStats Stats(const std::vector<double>& v) {
 SimSample Snapshot(const Engine& e, const model::RobotModel& robot, const PlannedMotion& plan,
                    const runtime::SampleResult& planned) {
   const mjData* d = e.data();
-  SetControls(e, robot, plan, planned.t);
+  double q_ref[kJointCount], qd_ref[kJointCount];
+  SetControls(e, robot, plan, planned.t, q_ref, qd_ref);
   mj_forward(e.model(), e.data());
   SimSample s;
   s.t = planned.t;
@@ -133,8 +131,6 @@ SimSample Snapshot(const Engine& e, const model::RobotModel& robot, const Planne
   s.base = {base[0], base[1], base[2]};
   s.base_quat = {base[3], base[4], base[5], base[6]};
   s.trunk_tilt = Tilt(d->xmat + 9 * e.trunk_body());
-  double q_ref[kJointCount], qd_ref[kJointCount];
-  plan.reference(s.t, q_ref, qd_ref);
   for (int j = 0; j < kJointCount; ++j) {
     s.tracking_error[j] = q_ref[j] - d->qpos[e.qpos(j)];
     s.torque[j] = d->actuator_force[e.actuator(j)];
@@ -251,7 +247,8 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
     if (i + 1 == n) window.Add(Contacts(e)), ++count;  // the last sample's window is one-sided
     for (int k = 0; k < steps; ++k) {
       const double tau = d->time;
-      SetControls(e, robot, plan, tau);
+      double q_ref[kJointCount], qd_ref[kJointCount];
+      SetControls(e, robot, plan, tau, q_ref, qd_ref);
       mj_step(m, d);  // forward at tau, then integrate: contacts and forces are tau's
       if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQPOS].number > 0 ||
           d->warning[mjWARN_BADQVEL].number > 0)
@@ -311,9 +308,8 @@ std::string ExportMjcf(const model::RobotModel& robot, const PlannedMotion& plan
     k.qpos.assign(d->qpos, d->qpos + m->nq);
     k.qvel.assign(d->qvel, d->qvel + m->nv);
     double q[kJointCount], qd[kJointCount];
-    plan.reference(s.t, q, qd);
-    k.ctrl.resize(m->nu);
-    for (int j = 0; j < kJointCount; ++j) k.ctrl[e.actuator(j)] = ServoControl(JointAt(robot, j).servo, q[j], qd[j]);
+    SetControls(e, robot, plan, s.t, q, qd);
+    k.ctrl.assign(d->ctrl, d->ctrl + m->nu);
     keys.push_back(std::move(k));
   }
   return BuildMjcf(robot, options.engine, keys);
