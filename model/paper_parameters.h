@@ -1,5 +1,5 @@
 // The paper's named lengths and masses (MODEL.md) and g_Z, read from a robot:
-// the parameter vector every kernel takes, in ../shared/BENCHMARK.md's order.
+// the parameter vector every kernel takes, in the order of kernels::kParameterNames.
 #pragma once
 
 #include <array>

@@ -297,7 +297,7 @@ KernelSpec LegKinematicsKernelSpec(const BipedDerivation& d) {
 KernelSpec CoreKernelSpec(const BipedDerivation& d, Side s1) {
   const SupportQuantities& sq = d.support[static_cast<int>(s1)];
   return Spec(d, fmt::format("Core{}", SupportName(s1)),
-              "The benchmark's core kernel (../shared/BENCHMARK.md): F and S points, CG position, absolute "
+              "The benchmark's core kernel (docs/benchmarks.md, kernels in controllers): F and S points, CG position, absolute "
               "velocity and acceleration, ZMP by eq. (6) and (5). " + SupportDoc(s1),
               StateArguments(d.symbols), CoreOutputs(d, sq), sq);
 }

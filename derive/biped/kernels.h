@@ -16,7 +16,7 @@ inline constexpr double kMinFootSeparation = 0.02;    // |y_Fs1 - y_Fs2| [m]
 inline constexpr double kMinVerticalLoadFraction = 0.2;  // (zdd_CG - g_Z) / |g_Z|
 
 // Every kernel, in emission order: core and full (the benchmark kernels of
-// ../shared/BENCHMARK.md), balance (what the runtime evaluates per sample),
+// docs/benchmarks.md), balance (what the runtime evaluates per sample),
 // Newton-Euler residuals, ZMP sensitivities for the optimizer, each for both
 // support legs (suffix Left / Right: s1); the skeleton, for drawing; and the
 // legs' kinematics with their Jacobians, for the leg IK.

@@ -212,7 +212,7 @@ PaperComparison ComparePaper(const BipedDerivation& d, const model::RobotModel& 
   m += "qd ±2 rad/s, qdd ±10 rad/s²; parameters at the URDF's values), or, for the double-support\n";
   m += "formulas, by the engine's zero test on the stage symbols (32 random points in long double).\n";
   m += fmt::format("A row agrees when the largest difference is at most {:g} m (or the zero test proves the\n", kAgree);
-  m += "difference identically zero). ../shared/MODEL.md names the printing errors; this file shows them.\n\n";
+  m += "difference identically zero). The rows named as corrections are the print's errors; this file shows them.\n\n";
   m += "## Summary\n\nDifferences are in metres for (2), (5), (6); for (16)-(20) they are the largest value of the\n";
   m += "difference at the zero test's random points of the stage symbols (no physical unit).\n\n";
   m += "| equation | agrees | largest difference | note |\n|---|---|---|---|\n";
