@@ -40,6 +40,7 @@ struct PipelineOptions {
   std::string zmp = "eq5";                 // or "eq6"
   int oversample = 1;
   std::string floor = "recorded";          // or "flat" (runtime/flat_floor.h)
+  double offset_room = 0.0;                // [m] flat floor: the legs reach with the body this far along x
 };
 
 struct AnalyzeOptions {
@@ -69,6 +70,9 @@ struct OptimizeOptions {
   double phase_start = 1.5707963267948966;  // [rad] pi/2, the half-step phase
   double amplitude_start = 0.1;             // [rad]
   int max_iterations = 1000;                // Ipopt iterations; NLopt evaluations
+  std::string balance = "lateral";          // or "2d": also the body's forward offset (needs --floor flat)
+  double offset_spacing = 0.1;              // [s] the offset's knots at most this far apart (2d)
+  double offset_room = 0.05;                // [m] the offset's bound; the legs lowered to reach within it (2d)
 };
 
 // bipedgen simulate (docs/simulate.md): the planned walk in MuJoCo.

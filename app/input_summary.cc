@@ -42,7 +42,8 @@ ordered_json InputsJson(const Inputs& in, const PipelineOptions& pipeline) {
             {"seconds_per_sample", pipeline.seconds_per_sample},
             {"zmp", pipeline.zmp},
             {"oversample", pipeline.oversample},
-            {"floor", pipeline.floor}}}};
+            {"floor", pipeline.floor},
+            {"offset_room_m", pipeline.offset_room}}}};
 }
 
 ordered_json SummariseRobot(const model::RobotModel& robot) {

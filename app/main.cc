@@ -84,6 +84,20 @@ int Main(int argc, char** argv) {
                        "Ipopt's iteration limit, NLopt's evaluation limit")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  optimize->add_option("--balance", optimize_flags.balance,
+                       "lateral: the th2 = -th6 sway alone (the paper's problem); 2d: also the body's forward offset "
+                       "over the feet, by the legs' IK, against the full polygon (needs --floor flat)")
+      ->check(CLI::IsMember({"lateral", "2d"}))
+      ->capture_default_str();
+  optimize->add_option("--offset-spacing", optimize_flags.offset_spacing,
+                       "with --balance 2d: the body offset's knots at most this far apart [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  optimize->add_option("--offset-room", optimize_flags.offset_room,
+                       "with --balance 2d: how far the body may move along x [m]; the legs are lowered to reach "
+                       "anywhere within it")
+      ->check(CLI::Range(1e-4, 0.2))
+      ->capture_default_str();
 
   CommonOptions report_opts;
   PipelineOptions report_pipeline;

@@ -54,6 +54,11 @@ opt::SwayOptimizeOptions ToLibrary(const OptimizeOptions& o, runtime::ZmpForm fo
   p.required_margin = o.margin;
   p.start_amplitude = {o.amplitude_start};
   p.start_phase = o.phase_start;
+  if (o.balance == "2d") {
+    p.polygon = opt::SupportPolygon::kFull;
+    p.offset_spacing = o.offset_spacing;
+    r.compare_paper_start = false;  // a second 2-D solve would double the job for a comparison
+  }
   r.solver.backend = ipopt ? opt::Backend::kIpopt : opt::Backend::kNlopt;
   r.solver.ipopt.max_iterations = o.max_iterations;
   r.solver.ipopt.hessian =
@@ -148,7 +153,17 @@ std::string Summary(const opt::SwayOptimization& r, const opt::SwayOptimizeOptio
 
 }  // namespace
 
-ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& pipeline, const OptimizeOptions& options) {
+ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& given, const OptimizeOptions& options) {
+  PipelineOptions pipeline = given;
+  if (options.balance == "2d") {
+    if (pipeline.floor != "flat")
+      throw InputError({.what = "the 2-D balance needs the flat floor",
+                        .where = "--balance 2d",
+                        .expected = "--floor flat",
+                        .got = fmt::format("--floor {}", pipeline.floor),
+                        .hint = "the body moves over feet that keep their paths on a flat floor: add --floor flat"});
+    pipeline.offset_room = options.offset_room;
+  }
   const Inputs in = LoadInputs(common, pipeline);
   const opt::SwayOptimizeOptions o = ToLibrary(options, in.form);
   const opt::SwayOptimization r = opt::OptimizeSway(in.plan, o);
@@ -162,8 +177,10 @@ ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& pipelin
   // No CheckSway: the roll limits are the problem's own rows, met within the
   // solver's tolerance, and a strict check would refuse an optimum 1e-9 rad on a limit.
   const runtime::SwayParameters& sway = r.optimum.sway;
-  runtime::Workspace ws(in.plan);
-  runtime::Analyze(in.plan, sway, in.form, ws);
+  runtime::GaitPlan plan = in.plan;
+  if (!r.optimum.offset.empty()) runtime::SetBodyOffset(plan, r.optimum.offset);
+  runtime::Workspace ws(plan);
+  runtime::Analyze(plan, sway, in.form, ws);
 
   const runtime::JointNames names = runtime::JointNamesOf(in.robot);
 
@@ -174,8 +191,8 @@ ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& pipelin
   out.Add("trajectory.json", opt::TrajectoryJson(ws, names));
   out.Add("margins.csv", opt::MarginsCsv(ws));
   out.Add("solver.json", opt::SolverJson({r, o, ws}));
-  out.Add("analysis.csv", runtime::AnalysisCsv(in.plan, ws));
-  out.Add("analysis.json", runtime::AnalysisSummaryJson({in.plan, ws, sway, in.form}));
+  out.Add("analysis.csv", runtime::AnalysisCsv(plan, ws));
+  out.Add("analysis.json", runtime::AnalysisSummaryJson({plan, ws, sway, in.form}));
   const auto written = out.Commit();
   if (!common.quiet) {
     std::fputs(FormatInputSummary(in.robot, in.gait).c_str(), stdout);

@@ -23,6 +23,7 @@ Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) 
   plan.time_scale.speed_limit = in.robot.drive_speed_limit;
   plan.oversample = pipeline.oversample;
   plan.floor = pipeline.floor == "flat" ? runtime::Floor::kFlat : runtime::Floor::kRecorded;
+  plan.offset_room = pipeline.offset_room;
   in.plan = runtime::PlanGait(in.robot, in.gait, plan);
   in.form = pipeline.zmp == "eq6" ? runtime::ZmpForm::kCgOnly : runtime::ZmpForm::kPointMasses;
   return in;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -102,6 +103,8 @@ RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const 
       r.pipeline.oversample = p["oversample"].get<int>();
     if (pipeline.floor == defaults.floor && (p.value("floor", "") == "flat" || p.value("floor", "") == "recorded"))
       r.pipeline.floor = p.value("floor", defaults.floor);
+    if (pipeline.offset_room == defaults.offset_room && p.contains("offset_room_m") && p["offset_room_m"].is_number())
+      r.pipeline.offset_room = p["offset_room_m"].get<double>();
   } else {
     if (pipeline.time_scale == defaults.time_scale && JsonString(analysis, {"time_scale", "mode"}) == "fixed_per_sample") {
       r.pipeline.time_scale = "fixed";
@@ -121,10 +124,27 @@ RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const 
   if (!phase.is_number()) Bad(analysis_path, "sway.phase_rad", "a phase [rad]", phase);
   r.sway.amplitude = amplitude.get<std::vector<double>>();
   r.sway.phase = phase.get<double>();
+  const ordered_json& offset = At(analysis, {"sway", "body_offset"});
+  if (!offset.is_null()) {
+    const ordered_json& x = At(offset, {"x_m"});
+    const ordered_json& h = At(offset, {"spacing_s"});
+    if (!x.is_array() || x.empty() || !std::all_of(x.begin(), x.end(), [](const ordered_json& v) { return v.is_number(); }))
+      Bad(analysis_path, "sway.body_offset.x_m", "the offset's coefficients [m]", x);
+    if (!h.is_number() || !(h.get<double>() > 0.0)) Bad(analysis_path, "sway.body_offset.spacing_s", "a knot spacing > 0 s", h);
+    r.body_offset = x.get<std::vector<double>>();
+    r.body_offset_spacing = h.get<double>();
+  }
   const ordered_json& count = At(analysis, {"samples", "count"});
   if (!count.is_number_unsigned()) Bad(analysis_path, "samples.count", "the run's sample count", count);
   r.samples = count.get<std::size_t>();
   return r;
+}
+
+void ApplyBodyOffset(const RunInputs& run, runtime::GaitPlan& plan) {
+  if (run.body_offset.empty()) return;
+  runtime::OffsetSpline b = runtime::ZeroBodyOffset(plan, run.body_offset_spacing);
+  b.SetCoefficients(run.body_offset);
+  runtime::SetBodyOffset(plan, b);
 }
 
 }  // namespace bipedgen::app

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "runtime/analysis.h"
 #include "runtime/sway.h"
 
 namespace bipedgen::app {
@@ -25,6 +26,8 @@ struct RunInputs {
   CommonOptions common;      // robot, roles and gait as the run had them (options given here win)
   PipelineOptions pipeline;  // the run's time scale, ZMP form and oversampling
   runtime::SwayParameters sway;
+  std::vector<double> body_offset;  // the body offset's coefficients [m] (analysis.json); empty: none
+  double body_offset_spacing = 0.0;  // [s]
   std::size_t samples = 0;   // the run's sample count (analysis.json)
   std::vector<std::filesystem::path> read;  // the files read
 };
@@ -33,5 +36,9 @@ struct RunInputs {
 // the default overrides the run's; pipeline options other than the defaults
 // override the run's. Throws InputError for a folder without those files.
 RunInputs ReadRunInputs(const std::filesystem::path& dir, const CommonOptions& common, const PipelineOptions& pipeline);
+
+// The run's body offset on plan (a no-op without one). Throws InputError when
+// it does not fit the plan (another gait or time scale).
+void ApplyBodyOffset(const RunInputs& run, runtime::GaitPlan& plan);
 
 }  // namespace bipedgen::app

@@ -60,11 +60,13 @@ ExitCode RunSimulate(const CommonOptions& common, const PipelineOptions& pipelin
   std::vector<fs::path> read;
   std::size_t run_samples = 0;
   const bool here = !options.amplitude.empty();
+  RunInputs run;
   if (!here) {
-    RunInputs run = ReadRunInputs(options.from, common, pipeline);
+    run = ReadRunInputs(options.from, common, pipeline);
     c = run.common, p = run.pipeline, sway = run.sway, read = run.read, run_samples = run.samples;
   }
-  const Inputs in = LoadInputs(c, p);
+  Inputs in = LoadInputs(c, p);
+  ApplyBodyOffset(run, in.plan);
   CheckSway(in, sway);
   runtime::Workspace ws(in.plan);
   runtime::Analyze(in.plan, sway, in.form, ws);

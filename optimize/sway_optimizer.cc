@@ -33,6 +33,7 @@ SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, cons
                            *std::min_element(margins.begin(), margins.end())});
     }
   s.sway = problem.SwayAt(report.x);
+  s.offset = problem.OffsetAt(report.x);
   problem.SampleMargins(report.x, margins);
   s.margin = *std::min_element(margins.begin(), margins.end());
   s.worst = WorstSamples(plan, margins, worst_count);
@@ -86,6 +87,7 @@ SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& 
     SwayProblemOptions second = options;
     second.start_amplitude = best.sway.amplitude;
     second.start_phase = best.sway.phase;
+    second.start_offset.assign(best.offset.coefficients().begin(), best.offset.coefficients().end());
     SwayProblem problem(plan, second);
     SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set, history);
     s.feasibility = best.report;
@@ -115,6 +117,8 @@ SwayOptimization OptimizeSway(const runtime::GaitPlan& plan, const SwayOptimizeO
     SwayProblemOptions p = options.problem;
     p.objective = SwayObjective::kMaxMargin;
     p.polygon = SupportPolygon::kLateral;
+    p.offset_spacing = 0.0;  // the paper's problem: the sway alone
+    p.start_offset.clear();
     p.fix_phase = true;
     p.start_phase = 0.0;
     r.paper_phase = SolveSway(plan, p, options.solver, options.worst_count, options.working_set, options.history);

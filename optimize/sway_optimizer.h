@@ -49,6 +49,7 @@ struct SwayIterate {
 struct SwaySolution {
   SolveReport report;             // status after the problem-level check
   runtime::SwayParameters sway;   // at report.x
+  runtime::OffsetSpline offset;   // at report.x; empty without the sagittal balance
   double margin = 0;              // smallest polygon margin over the gait [m] (the problem's polygon)
   std::vector<WorstSample> worst;  // smallest margins first
   int variables = 0, constraints = 0, jacobian_nonzeros = 0;  // the problem's size

@@ -2,12 +2,16 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
 
 #include "model/input_error.h"
+#include "model/paper_parameters.h"
+#include "runtime/smoothing_spline.h"
 
 namespace bipedgen::optimize {
 namespace {
@@ -15,7 +19,22 @@ namespace {
 using runtime::SwaySample;
 using runtime::Vec2;
 
-bool IsPolygonRow(RowKind k) noexcept { return k != RowKind::kRollLimit && k != RowKind::kSpeedLimit; }
+bool IsPolygonRow(RowKind k) noexcept {
+  return k != RowKind::kRollLimit && k != RowKind::kSpeedLimit && k != RowKind::kJointLimit &&
+         k != RowKind::kJointSpeed;
+}
+bool IsJointRow(RowKind k) noexcept { return k == RowKind::kJointLimit || k == RowKind::kJointSpeed; }
+
+// The joints the body offset moves most, whose limits and speeds get rows: hip
+// pitch, knee and ankle pitch of both legs (q indices).
+constexpr std::array<int, 6> kPitchJoints = {2, 3, 4, 8, 9, 10};
+// The flat floor keeps the knees bent at least this much (runtime/flat_floor.cc):
+// a straight knee is the IK's singularity.
+constexpr double kMinKnee = 0.1;
+
+int PitchSlot(int joint) noexcept {
+  return static_cast<int>(std::find(kPitchJoints.begin(), kPitchJoints.end(), joint) - kPitchJoints.begin());
+}
 
 double Dot(const Vec2& a, const Vec2& b) noexcept { return a.x * b.x + a.y * b.y; }
 
@@ -31,7 +50,7 @@ int ExtremeFoot(const SwaySample& s, int axis, bool lowest) noexcept {
 }  // namespace
 
 SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions options)
-    : plan_(&plan), options_(std::move(options)), ws_(plan) {
+    : plan_(&plan), options_(std::move(options)), ws_(plan, options_.offset_spacing > 0.0) {
   const SwayProblemOptions& o = options_;
   const int events = plan.sway.num_events();
   n_amp_ = o.per_step ? events : 1;
@@ -64,6 +83,63 @@ SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions optio
 
   n_vars_ = n_amp_;
   if (!o.fix_phase) phase_var_ = n_vars_++;
+  if (o.offset_spacing > 0.0) {
+    if (plan.floor != runtime::Floor::kFlat || o.polygon != SupportPolygon::kFull)
+      throw InputError({.what = "the sagittal balance needs the flat floor and the full polygon",
+                        .where = "sway problem",
+                        .expected = "a plan on the flat floor, the full support polygon",
+                        .got = fmt::format("the {} floor, the {} polygon",
+                                           plan.floor == runtime::Floor::kFlat ? "flat" : "recorded",
+                                           o.polygon == SupportPolygon::kFull ? "full" : "lateral"),
+                        .hint = "use --balance 2d with --floor flat, or --balance lateral"});
+    if (!(plan.offset_room > 0.0))
+      throw InputError({.what = "the plan leaves the body no room to move",
+                        .where = "sway problem",
+                        .expected = "a plan made with offset_room > 0 (the legs lowered to reach)",
+                        .got = fmt::format("offset_room {} m", plan.offset_room),
+                        .hint = "plan the gait with PlanOptions::offset_room, as optimize --balance 2d does"});
+    if (!(o.offset_weight >= 0.0) || !std::isfinite(o.offset_weight))
+      throw InputError({.what = "invalid body offset weight",
+                        .where = "sway problem",
+                        .expected = "a finite weight >= 0",
+                        .got = fmt::format("{}", o.offset_weight),
+                        .hint = "use 0.01"});
+    offset_ = runtime::ZeroBodyOffset(plan, o.offset_spacing);
+    n_off_ = offset_.size();
+    if (!o.start_offset.empty() && static_cast<int>(o.start_offset.size()) != n_off_)
+      throw InputError({.what = "wrong number of start offsets",
+                        .where = "sway problem",
+                        .expected = fmt::format("{} (one per knot coefficient)", n_off_),
+                        .got = fmt::format("{}", o.start_offset.size()),
+                        .hint = "start from no offset"});
+    offset_var_ = n_vars_;
+    n_vars_ += n_off_;
+    offset_scale_ = plan.params[model::kL3] + plan.params[model::kL4];
+    moved_ = std::make_unique<runtime::GaitPlan>(plan);
+    const int n = static_cast<int>(plan.t.size());
+    basis_.resize(n);
+    for (int i = 0; i < n; ++i) basis_[i] = offset_.BasisAt(plan.t[i]);
+    support_lo_.assign(n_off_, n);
+    support_hi_.assign(n_off_, -1);
+    for (int i = 0; i < n; ++i)
+      for (int e = 0; e < 4; ++e) {
+        const int m = basis_[i].first + e;
+        support_lo_[m] = std::min(support_lo_[m], i), support_hi_[m] = std::max(support_hi_[m], i);
+      }
+    coef_lo_.assign(n, n_off_);
+    coef_hi_.assign(n, -1);
+    for (int m = 0; m < n_off_; ++m) {
+      if (support_hi_[m] < 0) continue;  // a basis function no sample sees
+      for (int i = std::max(0, support_lo_[m] - kOffsetWindow); i <= std::min(n - 1, support_hi_[m] + kOffsetWindow);
+           ++i)
+        coef_lo_[i] = std::min(coef_lo_[i], m), coef_hi_[i] = std::max(coef_hi_[i], m);
+    }
+    effect_begin_.resize(n + 1);
+    effect_begin_[0] = 0;
+    for (int i = 0; i < n; ++i) effect_begin_[i + 1] = effect_begin_[i] + std::max(0, coef_hi_[i] - coef_lo_[i] + 1);
+    effect_.resize(effect_begin_[n]);
+    pitch_state_.resize(n);
+  }
   if (o.objective == SwayObjective::kMaxMargin) margin_var_ = n_vars_++;
   th2_lower_ = std::max(plan.hip_roll_lower, -plan.ankle_roll_upper);
   th2_upper_ = std::min(plan.hip_roll_upper, -plan.ankle_roll_lower);
@@ -73,6 +149,7 @@ SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions optio
   std::vector<double> x0(n_vars_, 0.0);
   for (int k = 0; k < n_amp_; ++k) x0[k] = o.start_amplitude[n_start == 1 ? 0 : k];
   if (phase_var_ >= 0) x0[phase_var_] = o.start_phase;
+  for (int k = 0; k < n_off_; ++k) x0[offset_var_ + k] = o.start_offset.empty() ? 0.0 : o.start_offset[k];
   Update(x0);
   for (std::size_t i = 0; i < ws_.samples.size(); ++i) {
     const SwaySample& s = ws_.samples[i];
@@ -87,14 +164,27 @@ SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions optio
     }
     kinds.push_back(RowKind::kRollLimit);
     kinds.push_back(RowKind::kSpeedLimit);
-    for (RowKind kind : kinds) {
+    std::vector<RowInfo> sample_rows;
+    for (RowKind kind : kinds) sample_rows.push_back({static_cast<int>(i), kind});
+    if (n_off_ > 0)
+      for (RowKind kind : {RowKind::kJointLimit, RowKind::kJointSpeed})
+        for (int jj = 0; jj < static_cast<int>(kPitchJoints.size()); ++jj)
+          sample_rows.push_back({static_cast<int>(i), kind, kPitchJoints[jj]});
+    for (const RowInfo& info : sample_rows) {
+      const RowKind kind = info.kind;
       const int row = static_cast<int>(rows_.size());
-      rows_.push_back({static_cast<int>(i), kind});
+      rows_.push_back(info);
       row_begin_.push_back(jacobian_.size());
-      for (int j = 0; j < s.n_nonzero; ++j)
-        if (const int col = VariableOf(s.param[j]); col >= 0) {
+      if (!IsJointRow(kind))
+        for (int j = 0; j < s.n_nonzero; ++j)
+          if (const int col = VariableOf(s.param[j]); col >= 0) {
+            jacobian_.rows.push_back(row);
+            jacobian_.cols.push_back(col);
+          }
+      if (DependsOnOffset(kind))
+        for (int m = coef_lo_[i]; m <= coef_hi_[i]; ++m) {
           jacobian_.rows.push_back(row);
-          jacobian_.cols.push_back(col);
+          jacobian_.cols.push_back(offset_var_ + m);
         }
       if (margin_var_ >= 0 && IsPolygonRow(kind)) {
         jacobian_.rows.push_back(row);
@@ -113,6 +203,10 @@ SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions optio
   x0_ = x0;
 }
 
+bool SwayProblem::DependsOnOffset(RowKind kind) const noexcept {
+  return n_off_ > 0 && (IsPolygonRow(kind) || IsJointRow(kind));
+}
+
 int SwayProblem::VariableOf(int param) const noexcept {
   if (param < n_amp_) return param;
   return param == n_amp_ ? phase_var_ : -1;
@@ -124,6 +218,7 @@ void SwayProblem::VariableBounds(std::span<double> lower, std::span<double> uppe
   const double a_max = std::max(std::abs(th2_lower_), std::abs(th2_upper_));
   for (int k = 0; k < n_amp_; ++k) lower[k] = 0.0, upper[k] = a_max;
   if (phase_var_ >= 0) lower[phase_var_] = options_.phase_lower, upper[phase_var_] = options_.phase_upper;
+  for (int k = 0; k < n_off_; ++k) lower[offset_var_ + k] = -plan_->offset_room, upper[offset_var_ + k] = plan_->offset_room;
   if (margin_var_ >= 0) lower[margin_var_] = -kInfinity, upper[margin_var_] = kInfinity;
 }
 
@@ -137,8 +232,16 @@ void SwayProblem::ConstraintBounds(std::span<double> lower, std::span<double> up
         lower[r] = th2_lower_, upper[r] = th2_upper_;
         break;
       case RowKind::kSpeedLimit:
+      case RowKind::kJointSpeed:
         lower[r] = -v, upper[r] = v;
         break;
+      case RowKind::kJointLimit: {
+        const int j = rows_[r].joint;
+        lower[r] = plan_->joint_lower[j], upper[r] = plan_->joint_upper[j];
+        if (j % model::kJointsPerLeg == static_cast<int>(model::JointRole::kKnee))
+          lower[r] = std::max(lower[r], kMinKnee);
+        break;
+      }
       default:
         lower[r] = polygon_lower, upper[r] = kInfinity;
     }
@@ -148,14 +251,18 @@ void SwayProblem::ConstraintBounds(std::span<double> lower, std::span<double> up
 void SwayProblem::InitialPoint(std::span<double> x) const { std::copy(x0_.begin(), x0_.end(), x.begin()); }
 
 double SwayProblem::Objective(std::span<const double> x) {
-  if (margin_var_ >= 0) return -x[margin_var_];
+  double offsets = 0.0;
+  for (int k = 0; k < n_off_; ++k) offsets += x[offset_var_ + k] * x[offset_var_ + k];
+  if (margin_var_ >= 0) return n_off_ > 0 ? -x[margin_var_] + options_.offset_weight * offsets : -x[margin_var_];
   double f = 0.0;
   for (int k = 0; k < n_amp_; ++k) f += x[k] * x[k];
-  return f;
+  return n_off_ > 0 ? f + offsets / (offset_scale_ * offset_scale_) : f;
 }
 
 void SwayProblem::ObjectiveGradient(std::span<const double> x, std::span<double> gradient) {
   std::fill(gradient.begin(), gradient.end(), 0.0);
+  const double w = margin_var_ >= 0 ? options_.offset_weight : 1.0 / (offset_scale_ * offset_scale_);
+  for (int k = 0; k < n_off_; ++k) gradient[offset_var_ + k] = 2.0 * w * x[offset_var_ + k];
   if (margin_var_ >= 0) {
     gradient[margin_var_] = -1.0;
     return;
@@ -171,6 +278,8 @@ void SwayProblem::Constraints(std::span<const double> x, std::span<double> g) {
     switch (rows_[r].kind) {
       case RowKind::kRollLimit: g[r] = s.th2; break;
       case RowKind::kSpeedLimit: g[r] = s.th2d; break;
+      case RowKind::kJointLimit: g[r] = pitch_state_[rows_[r].sample][PitchSlot(rows_[r].joint)]; break;
+      case RowKind::kJointSpeed: g[r] = pitch_state_[rows_[r].sample][6 + PitchSlot(rows_[r].joint)]; break;
       default: g[r] = RowValue(s, rows_[r].kind) - m;
     }
   }
@@ -178,11 +287,13 @@ void SwayProblem::Constraints(std::span<const double> x, std::span<double> g) {
 
 void SwayProblem::JacobianValues(std::span<const double> x, std::span<double> values) {
   Update(x);
+  UpdateOffsetJacobian(x);
   for (std::size_t r = 0; r < rows_.size(); ++r) {
-    const SwaySample& s = ws_.samples[rows_[r].sample];
+    const int i = rows_[r].sample;
+    const SwaySample& s = ws_.samples[i];
     const RowKind kind = rows_[r].kind;
     int k = row_begin_[r];
-    for (int j = 0; j < s.n_nonzero; ++j) {
+    for (int j = 0; j < s.n_nonzero && !IsJointRow(kind); ++j) {
       if (VariableOf(s.param[j]) < 0) continue;
       assert(jacobian_.cols[k] == VariableOf(s.param[j]));
       switch (kind) {
@@ -191,6 +302,16 @@ void SwayProblem::JacobianValues(std::span<const double> x, std::span<double> va
         default: values[k++] = RowDerivative(s, kind, j);
       }
     }
+    if (DependsOnOffset(kind))
+      for (int m = coef_lo_[i]; m <= coef_hi_[i]; ++m) {
+        const OffsetEffect& e = effect_[effect_begin_[i] + m - coef_lo_[i]];
+        const auto& d = e.d_polygon;
+        switch (kind) {
+          case RowKind::kJointLimit: values[k++] = e.d_q[PitchSlot(rows_[r].joint)]; break;
+          case RowKind::kJointSpeed: values[k++] = e.d_qd[PitchSlot(rows_[r].joint)]; break;
+          default: values[k++] = PolygonDerivative(s, kind, {d[0], d[1]}, {Vec2{d[2], d[3]}, Vec2{d[4], d[5]}});
+        }
+      }
     if (margin_var_ >= 0 && IsPolygonRow(kind)) values[k++] = -1.0;
     assert(k == row_begin_[r + 1]);
   }
@@ -198,6 +319,7 @@ void SwayProblem::JacobianValues(std::span<const double> x, std::span<double> va
 
 std::string SwayProblem::VariableName(int i) const {
   if (i < n_amp_) return n_amp_ == 1 ? "amplitude" : fmt::format("amplitude[{}]", i);
+  if (offset_var_ >= 0 && i >= offset_var_ && i < offset_var_ + n_off_) return fmt::format("offset[{}]", i - offset_var_);
   if (i == phase_var_) return "phase";
   if (i == margin_var_) return "margin";
   return Nlp::VariableName(i);
@@ -208,6 +330,12 @@ runtime::SwayParameters SwayProblem::SwayAt(std::span<const double> x) const {
   p.amplitude.assign(x.begin(), x.begin() + n_amp_);
   p.phase = phase_var_ >= 0 ? x[phase_var_] : options_.start_phase;
   return p;
+}
+
+runtime::OffsetSpline SwayProblem::OffsetAt(std::span<const double> x) const {
+  runtime::OffsetSpline b = offset_;
+  if (n_off_ > 0) b.SetCoefficients(x.subspan(offset_var_, n_off_));
+  return b;
 }
 
 void SwayProblem::SampleMargins(std::span<const double> x, std::span<double> margin) {
@@ -225,7 +353,7 @@ std::vector<int> SwayProblem::CandidateRows(std::span<const double> x) {
   std::vector<double> slack(m);
   for (int r = 0; r < m; ++r) slack[r] = std::min(g[r] - lo[r], hi[r] - g[r]);
   // Rows of one kind, in time order (rows_ is ordered by sample).
-  constexpr int kKinds = static_cast<int>(RowKind::kSpeedLimit) + 1;
+  constexpr int kKinds = static_cast<int>(RowKind::kJointSpeed) + 1;
   std::array<std::vector<int>, kKinds> by_kind;
   for (int r = 0; r < m; ++r) by_kind[static_cast<int>(rows_[r].kind)].push_back(r);
   std::vector<int> out;
@@ -246,7 +374,77 @@ void SwayProblem::Update(std::span<const double> x) {
   sway_.amplitude.resize(n_amp_);
   std::copy(x.begin(), x.begin() + n_amp_, sway_.amplitude.begin());
   sway_.phase = phase_var_ >= 0 ? x[phase_var_] : options_.start_phase;
-  runtime::AnalyzeSensitivity(*plan_, sway_, options_.form, ws_);
+  if (n_off_ == 0) {
+    runtime::AnalyzeSensitivity(*plan_, sway_, options_.form, ws_);
+    return;
+  }
+  try {
+    offset_.SetCoefficients(x.subspan(offset_var_, n_off_));
+    runtime::SetBodyOffset(*moved_, offset_, &dq_db_);
+  } catch (...) {
+    cached_x_.clear();  // a foot out of reach: nothing valid is cached
+    throw;
+  }
+  runtime::AnalyzeSensitivity(*moved_, sway_, options_.form, ws_);
+  double q[runtime::kJointCount], qd[runtime::kJointCount], qdd[runtime::kJointCount];
+  for (std::size_t i = 0; i < plan_->t.size(); ++i) {
+    moved_->joints.Evaluate(plan_->t[i], q, qd, qdd);
+    for (std::size_t jj = 0; jj < kPitchJoints.size(); ++jj)
+      pitch_state_[i][jj] = q[kPitchJoints[jj]], pitch_state_[i][6 + jj] = qd[kPitchJoints[jj]];
+  }
+}
+
+// Coefficient m moves the body by B_m(t_i) at sample i, so the joints the IK
+// sets by dq_db_[i] B_m(t_i) there; the joint splines (natural, through the
+// samples) carry that to the rates of the samples around, and the state
+// gradient to the ZMP and the soles. Ankle pitch and roll follow the
+// identities th5 = -th3 - th4, th6 = -th2 the plan's splines keep.
+void SwayProblem::UpdateOffsetJacobian(std::span<const double> x) {
+  if (n_off_ == 0) return;
+  if (effect_x_.size() == x.size() && std::equal(x.begin(), x.end(), effect_x_.begin())) return;
+  effect_x_.assign(x.begin(), x.end());
+  using model::JointRole;
+  using model::Side;
+  constexpr int kJ = runtime::kJointCount;
+  const int n = static_cast<int>(plan_->t.size());
+  std::vector<double> y, yd, ydd, work;
+  std::vector<std::array<double, 3 * kJ>> dstate;
+  for (int m = 0; m < n_off_; ++m) {
+    if (support_hi_[m] < 0) continue;
+    const int a = std::max(0, support_lo_[m] - kOffsetWindow), b = std::min(n - 1, support_hi_[m] + kOffsetWindow);
+    const int len = b - a + 1;
+    const std::span<const double> t(plan_->t.data() + a, len);
+    y.assign(len, 0.0), yd.resize(len), ydd.resize(len), work.resize(2 * len);
+    dstate.assign(len, {});
+    for (const Side side : {Side::kLeft, Side::kRight})
+      for (const JointRole role : {JointRole::kHipYaw, JointRole::kHipRoll, JointRole::kHipPitch, JointRole::kKnee}) {
+        const int j = runtime::JointIndex(side, role);
+        for (int i = a; i <= b; ++i) {
+          const runtime::OffsetSpline::Basis& B = basis_[i];
+          const int e = m - B.first;
+          y[i - a] = e >= 0 && e < 4 ? dq_db_[i](j, 0) * B.w[e] : 0.0;
+        }
+        runtime::NaturalSplineRates(t, y, yd, ydd, work);
+        for (int i = 0; i < len; ++i) dstate[i][j] = y[i], dstate[i][kJ + j] = yd[i], dstate[i][2 * kJ + j] = ydd[i];
+      }
+    for (int i = 0; i < len; ++i)
+      for (const Side side : {Side::kLeft, Side::kRight})
+        for (int level = 0; level < 3; ++level) {
+          double* d = dstate[i].data() + level * kJ;
+          d[runtime::JointIndex(side, JointRole::kAnklePitch)] =
+              -d[runtime::JointIndex(side, JointRole::kHipPitch)] - d[runtime::JointIndex(side, JointRole::kKnee)];
+          d[runtime::JointIndex(side, JointRole::kAnkleRoll)] = -d[runtime::JointIndex(side, JointRole::kHipRoll)];
+        }
+    for (int i = a; i <= b; ++i) {
+      if (m < coef_lo_[i] || m > coef_hi_[i]) continue;
+      OffsetEffect& e = effect_[effect_begin_[i] + m - coef_lo_[i]];
+      const Eigen::Map<const Eigen::Matrix<double, 3 * kJ, 1>> ds(dstate[i - a].data());
+      const Eigen::Matrix<double, 6, 1> dp = ws_.state_gradient[i] * ds;
+      for (int r = 0; r < 6; ++r) e.d_polygon[r] = dp[r];
+      for (std::size_t jj = 0; jj < kPitchJoints.size(); ++jj)
+        e.d_q[jj] = ds[kPitchJoints[jj]], e.d_qd[jj] = ds[kJ + kPitchJoints[jj]];
+    }
+  }
 }
 
 // The hull of the two soles (full polygon, double support) has two edges
@@ -285,15 +483,20 @@ double SwayProblem::RowValue(const SwaySample& s, RowKind kind) const {
       const Diagonal d = DiagonalOf(s, kind, L, W);
       return Dot(d.nu, {s.sole[1].x + d.c.x - s.zmp.x, s.sole[1].y + d.c.y - s.zmp.y});
     }
-    case RowKind::kRollLimit: return s.th2;
-    case RowKind::kSpeedLimit: return s.th2d;
+    default: return 0.0;  // not a polygon row
   }
-  return 0.0;
 }
 
 double SwayProblem::RowDerivative(const SwaySample& s, RowKind kind, int j) const {
-  const Vec2& dp = s.d_zmp[j];
-  const auto& dS = s.d_sole[j];
+  switch (kind) {
+    case RowKind::kRollLimit: return s.d_th2[j];
+    case RowKind::kSpeedLimit: return s.d_th2d[j];
+    default: return PolygonDerivative(s, kind, s.d_zmp[j], s.d_sole[j]);
+  }
+}
+
+double SwayProblem::PolygonDerivative(const SwaySample& s, RowKind kind, const Vec2& dp,
+                                      const std::array<Vec2, 2>& dS) const {
   switch (kind) {
     case RowKind::kLateralLow: return dp.y - dS[ExtremeFoot(s, 1, true)].y;
     case RowKind::kLateralHigh: return dS[ExtremeFoot(s, 1, false)].y - dp.y;
@@ -310,10 +513,8 @@ double SwayProblem::RowDerivative(const SwaySample& s, RowKind kind, int j) cons
       return Dot(dnu, {s.sole[1].x + d.c.x - s.zmp.x, s.sole[1].y + d.c.y - s.zmp.y}) +
              Dot(d.nu, {dS[1].x - dp.x, dS[1].y - dp.y});
     }
-    case RowKind::kRollLimit: return s.d_th2[j];
-    case RowKind::kSpeedLimit: return s.d_th2d[j];
+    default: return 0.0;
   }
-  return 0.0;
 }
 
 }  // namespace bipedgen::optimize

@@ -15,12 +15,22 @@
 //         axis-aligned soles has exactly these six edges);
 //   - th2 within the hip roll limits and th6 = -th2 within the ankle roll limits;
 //   - |th2d| <= the drive speed limit.
-// Objectives: max-margin minimises -m; min-amplitude minimises sum A_k^2.
+// The sagittal balance (offset_spacing > 0, on a flat-floor plan, the full
+// polygon) adds the body's forward offset over the feet, b(t) =
+// sum_k c_k B_k(t) (runtime/body_offset.h), realised by the legs' IK: the
+// coefficients c_k are variables after the phase, and every sample also has
+// rows for the pitch joints' (hip, knee, ankle of both legs) position limits
+// and speeds. |c_k| <= the plan's offset_room, within which the legs reach
+// (so |b| does too: B-spline weights are positive and sum to 1).
+// Objectives: max-margin minimises -m (+ offset_weight sum c_k^2); min-amplitude
+// minimises sum A_k^2 (+ sum (c_k / (l3 + l4))^2, the legs' pitch change).
 // Values and derivatives come from runtime::AnalyzeSensitivity (exact, from
 // the generated kernels); the Jacobian is sparse: a sample's rows depend on at
-// most two amplitudes, the phase and m.
+// most two amplitudes, the phase and m, and on the offset coefficients within
+// kOffsetWindow samples of it (see JacobianValues).
 #pragma once
 
+#include <memory>
 #include <numbers>
 #include <span>
 #include <string>
@@ -49,7 +59,16 @@ struct SwayProblemOptions {
   // The phase's bounds [rad]: one turn, so that with A >= 0 every sway is
   // reachable once.
   double phase_lower = -std::numbers::pi, phase_upper = std::numbers::pi;
+  // The sagittal balance: knots of b(t) at most this far apart [s]; 0: none.
+  double offset_spacing = 0.0;
+  double offset_weight = 0.01;  // max-margin's weight on sum c_k^2 [1/m]
+  std::vector<double> start_offset;  // c_k to start from [m]; empty: 0
 };
+
+// The natural spline that carries a sample's joint change to the rates of its
+// neighbours damps it by 2 - sqrt(3) per sample: beyond this many samples it
+// is below 1e-22 of its size and is left out of the Jacobian.
+inline constexpr int kOffsetWindow = 40;
 
 // What a constraint row stands for.
 enum class RowKind {
@@ -61,10 +80,13 @@ enum class RowKind {
   kDiagonalMinus,  // outward normals +-(-d_y, d_x), d = S_L - S_R
   kRollLimit,  // th2
   kSpeedLimit,  // th2d
+  kJointLimit,  // a pitch joint's angle (sagittal balance)
+  kJointSpeed,  // a pitch joint's speed (sagittal balance)
 };
 struct RowInfo {
   int sample = 0;
   RowKind kind = RowKind::kLateralLow;
+  int joint = -1;  // kJointLimit, kJointSpeed: the joint's q index
 };
 
 class SwayProblem final : public Nlp {
@@ -90,10 +112,14 @@ class SwayProblem final : public Nlp {
   int num_amplitudes() const noexcept { return n_amp_; }
   int phase_index() const noexcept { return phase_var_; }    // -1 when fixed
   int margin_index() const noexcept { return margin_var_; }  // -1 unless max-margin
+  int offset_index() const noexcept { return offset_var_; }  // the first c_k; -1 without the sagittal balance
+  int num_offsets() const noexcept { return n_off_; }
   const std::vector<RowInfo>& rows() const noexcept { return rows_; }
 
   // The sway a point stands for.
   runtime::SwayParameters SwayAt(std::span<const double> x) const;
+  // The body offset a point stands for (empty without the sagittal balance).
+  runtime::OffsetSpline OffsetAt(std::span<const double> x) const;
   // Per sample: the smallest of its polygon rows' h(x), the ZMP's margin as
   // the constraints see it [m] (lateral: the lateral margin; full: the 2-D
   // margin where the ZMP is inside, a lower bound on it outside).
@@ -105,9 +131,15 @@ class SwayProblem final : public Nlp {
 
  private:
   void Update(std::span<const double> x);
+  // The offset coefficients' effect on every sample (OffsetEffect).
+  void UpdateOffsetJacobian(std::span<const double> x);
   // h of a polygon row and its derivative along the sample's j-th parameter.
   double RowValue(const runtime::SwaySample& s, RowKind kind) const;
   double RowDerivative(const runtime::SwaySample& s, RowKind kind, int j) const;
+  // A polygon row's derivative for a change dp of the ZMP and dS of the soles.
+  double PolygonDerivative(const runtime::SwaySample& s, RowKind kind, const runtime::Vec2& dp,
+                           const std::array<runtime::Vec2, 2>& dS) const;
+  bool DependsOnOffset(RowKind kind) const noexcept;
   int VariableOf(int param) const noexcept;  // sensitivity parameter -> variable, -1 if fixed
 
   const runtime::GaitPlan* plan_;
@@ -120,6 +152,26 @@ class SwayProblem final : public Nlp {
   runtime::SensitivityWorkspace ws_;
   runtime::SwayParameters sway_;
   std::vector<double> x0_, cached_x_;
+
+  // The sagittal balance.
+  int offset_var_ = -1, n_off_ = 0;
+  double offset_scale_ = 1.0;  // l3 + l4 [m]
+  std::unique_ptr<runtime::GaitPlan> moved_;  // the plan with the body offset; plan_ is the start's
+  runtime::OffsetSpline offset_;
+  std::vector<runtime::JointOffsetJacobian> dq_db_;
+  std::vector<runtime::OffsetSpline::Basis> basis_;  // per sample
+  std::vector<std::array<double, 12>> pitch_state_;  // per sample: the pitch joints' q, then qd
+  std::vector<int> support_lo_, support_hi_;          // per coefficient: the samples its basis reaches
+  std::vector<int> coef_lo_, coef_hi_;                // per sample: the coefficients within kOffsetWindow
+  std::vector<int> effect_begin_;                     // per sample: its first OffsetEffect
+  // What c_(coef_lo + e) does to a sample: the ZMP and soles (StateGradient's
+  // rows), the six pitch joints' angles and speeds.
+  struct OffsetEffect {
+    std::array<double, 6> d_polygon{};
+    std::array<double, 6> d_q{}, d_qd{};
+  };
+  std::vector<OffsetEffect> effect_;
+  std::vector<double> effect_x_;  // the point effect_ is for
 };
 
 }  // namespace bipedgen::optimize

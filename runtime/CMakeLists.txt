@@ -8,6 +8,7 @@ add_library(bipedgen_runtime
   analysis_output.cc
   leg_ik.cc
   flat_floor.cc
+  body_offset.cc
   sensitivity.cc
   controller.cc)
 add_library(bipedgen::runtime ALIAS bipedgen_runtime)

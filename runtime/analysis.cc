@@ -42,6 +42,61 @@ double Cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
+// The joints on the time scale ts, the samples, the phases and, on the flat
+// floor, the walk on it.
+void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options,
+                const TimeScaleOptions& ts, GaitPlan& plan) {
+  plan.joints = BuildJointTrajectories(Retarget(gait), ts);
+
+  const double dt = plan.joints.scale.seconds_per_sample / options.oversample;
+  const int n = (gait.size() - 1) * options.oversample + 1;
+  plan.t.resize(n);
+  for (int i = 0; i < n; ++i) plan.t[i] = std::min(plan.joints.t_end, i * dt);
+
+  // Phases of the recorded motion, from the F points' heights in R.
+  {
+    std::vector<double> zL(n), zR(n);
+    double q[kJointCount], qd[kJointCount], qdd[kJointCount], out[k::BalanceOut::kCount];
+    for (int i = 0; i < n; ++i) {
+      plan.joints.Evaluate(plan.t[i], q, qd, qdd);
+      CheckFiniteMotion(plan, i, q, qd, qdd);
+      k::BalanceLeft(q, qd, qdd, plan.params.data(), out);
+      zL[i] = out[k::BalanceOut::kF_L_z];
+      zR[i] = out[k::BalanceOut::kF_R_z];
+    }
+    plan.phases = DetectPhases(plan.t, zL, zR, robot.spring.h_max - robot.spring.h_min);
+  }
+  plan.floor = options.floor;
+  if (options.floor == Floor::kFlat) {
+    // The contacts of the recorded motion become the footprints, so the
+    // phases stay the recording's: a foot is in contact exactly while it
+    // stands on its footprint.
+    plan.flat = FlatFloorTargetsOf(plan.joints, plan.phases, plan.t, plan.params);
+    plan.body_lowering = RequiredLowering(plan.flat, plan.params, {});
+    plan.offset_room = options.offset_room;
+    if (options.offset_room > 0.0)
+      for (const double side : {-1.0, 1.0}) {
+        const std::vector<Eigen::Vector3d> d(plan.t.size(), Eigen::Vector3d(side * options.offset_room, 0, 0));
+        plan.body_lowering = std::max(plan.body_lowering, RequiredLowering(plan.flat, plan.params, d));
+      }
+    FlatFloorWalk walk = RealizeFlatFloor(plan.flat, plan.params, {}, plan.body_lowering);
+    plan.joints = std::move(walk.joints);
+    plan.footprints = std::move(walk.footprints);
+  }
+}
+
+// The largest joint speed of the plan's splines, where.
+TimeScale PeakSpeed(const JointTrajectories& joints) {
+  TimeScale peak;
+  for (int j = 0; j < kJointCount; ++j) {
+    const SmoothingSpline::Peak p = joints.joint[j].MaxAbsSpeed();
+    if (p.speed > peak.peak_speed) peak.peak_speed = p.speed, peak.peak_joint = j, peak.peak_time = p.t;
+  }
+  return peak;
+}
+
+constexpr int kMaxTimeScalePasses = 8;
+
 }  // namespace
 
 void AddSway(const SwayValue& s, double* q, double* qd, double* qdd) noexcept {
@@ -80,40 +135,58 @@ GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, con
   plan.ankle_roll_upper = std::min(robot.joint(Side::kLeft, JointRole::kAnkleRoll).upper,
                                    robot.joint(Side::kRight, JointRole::kAnkleRoll).upper);
 
+  for (int j = 0; j < kJointCount; ++j)
+    plan.joint_lower[j] = JointAt(robot, j).lower, plan.joint_upper[j] = JointAt(robot, j).upper;
   TimeScaleOptions ts = options.time_scale;
   if (ts.speed_limit <= 0.0) ts.speed_limit = robot.drive_speed_limit;
-  plan.joints = BuildJointTrajectories(Retarget(gait), ts);
-
-  const double dt = plan.joints.scale.seconds_per_sample / options.oversample;
-  const int n = (gait.size() - 1) * options.oversample + 1;
-  plan.t.resize(n);
-  for (int i = 0; i < n; ++i) plan.t[i] = std::min(plan.joints.t_end, i * dt);
-
-  // Phases of the recorded motion, from the F points' heights in R.
-  {
-    std::vector<double> zL(n), zR(n);
-    double q[kJointCount], qd[kJointCount], qdd[kJointCount], out[k::BalanceOut::kCount];
-    for (int i = 0; i < n; ++i) {
-      plan.joints.Evaluate(plan.t[i], q, qd, qdd);
-      CheckFiniteMotion(plan, i, q, qd, qdd);
-      k::BalanceLeft(q, qd, qdd, plan.params.data(), out);
-      zL[i] = out[k::BalanceOut::kF_L_z];
-      zR[i] = out[k::BalanceOut::kF_R_z];
-    }
-    plan.phases = DetectPhases(plan.t, zL, zR, robot.spring.h_max - robot.spring.h_min);
-  }
-  plan.floor = options.floor;
-  if (options.floor == Floor::kFlat) {
-    // The contacts of the recorded motion become the footprints, so the
-    // phases stay the recording's: a foot is in contact exactly while it
-    // stands on its footprint.
-    FlatFloorWalk walk = PutOnFlatFloor(plan.joints, plan.phases, plan.t, plan.params);
-    plan.joints = std::move(walk.joints);
-    plan.footprints = std::move(walk.footprints);
+  const double limit = ts.speed_limit;
+  // The flat floor's legs move faster than the recorded ones (the swing feet
+  // brought to rest at their footprints): with the drive limit, the time
+  // scale is slowed until the flat walk's joints are within it too.
+  for (int pass = 0;; ++pass) {
+    PlanMotion(robot, gait, options, ts, plan);
+    if (options.floor != Floor::kFlat || ts.mode != TimeScaleMode::kDriveLimit) break;
+    const TimeScale peak = PeakSpeed(plan.joints);
+    plan.joints.scale.peak_speed = peak.peak_speed;
+    plan.joints.scale.peak_joint = peak.peak_joint;
+    plan.joints.scale.peak_time = peak.peak_time;
+    if (peak.peak_speed <= limit * (1.0 + 1e-9) || pass == kMaxTimeScalePasses) break;
+    ts.speed_limit *= limit / peak.peak_speed * (1.0 - 1e-6);
   }
   const std::vector<SwayEvent> events = plan.phases.SwayEvents();
   plan.sway = Sway::Build(events);
   return plan;
+}
+
+OffsetSpline ZeroBodyOffset(const GaitPlan& plan, double spacing) {
+  return OffsetSpline(plan.t.front(), plan.t.back(), spacing);
+}
+
+void SetBodyOffset(GaitPlan& plan, const OffsetSpline& offset, std::vector<JointOffsetJacobian>* dq_doffset) {
+  if (plan.floor != Floor::kFlat)
+    throw InputError({.what = "a body offset needs the flat floor",
+                      .where = "gait plan",
+                      .expected = "a plan made with --floor flat",
+                      .got = "the recorded floor",
+                      .hint = "the sagittal balance moves the body over feet that keep their paths on the floor; "
+                              "use --floor flat"});
+  if (!offset.empty() && (offset.t_begin() != plan.t.front() ||
+                          std::abs(offset.t_begin() + offset.spacing() * (offset.size() - 3) - plan.t.back()) >
+                              1e-9 * (1.0 + plan.t.back())))
+    throw InputError({.what = "the body offset does not span the gait",
+                      .where = "gait plan",
+                      .expected = fmt::format("knots over [{}, {}] s", plan.t.front(), plan.t.back()),
+                      .got = fmt::format("{} coefficients from {} s, {} s apart", offset.size(), offset.t_begin(),
+                                         offset.spacing()),
+                      .hint = "the offset belongs to another gait or time scale; rerun optimize"});
+  std::vector<Eigen::Vector3d> d;
+  if (!offset.empty()) {
+    d.reserve(plan.t.size());
+    for (const double t : plan.t) d.emplace_back(offset.Evaluate(t).b, 0.0, 0.0);
+  }
+  FlatFloorWalk walk = RealizeFlatFloor(plan.flat, plan.params, d, plan.body_lowering, dq_doffset);
+  plan.joints = std::move(walk.joints);
+  plan.body_offset = offset;
 }
 
 PolygonMargin SupportMargin(const Vec2& p, const std::array<Point3, 2>& soles, bool left, bool right, double length,

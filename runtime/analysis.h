@@ -11,6 +11,7 @@
 
 #include "model/paper_parameters.h"
 #include "model/robot_model.h"
+#include "runtime/body_offset.h"
 #include "runtime/flat_floor.h"
 #include "runtime/gait_io.h"
 #include "runtime/motion.h"
@@ -30,6 +31,10 @@ struct PlanOptions {
   TimeScaleOptions time_scale;  // speed_limit 0: the robot file's drive limit
   int oversample = 1;           // analysis samples per recorded sample interval
   Floor floor = Floor::kRecorded;
+  // Floor::kFlat: the body lowered so that the legs also reach with the body
+  // anywhere within this of its path along x [m], the room a sagittal balance
+  // (SetBodyOffset) moves it in.
+  double offset_room = 0.0;
 };
 
 // What stays fixed while the sway is tuned.
@@ -41,17 +46,36 @@ struct GaitPlan {
   double drive_speed_limit = 0.0;                  // [rad/s]
   double hip_roll_lower = 0, hip_roll_upper = 0;   // th2 limits [rad] (both legs)
   double ankle_roll_lower = 0, ankle_roll_upper = 0;  // th6 limits
+  std::array<double, kJointCount> joint_lower{}, joint_upper{};  // every joint's limits, q order [rad]
   JointTrajectories joints;  // recorded joints in robot time (th2 = th6 = 0)
   std::vector<double> t;     // analysis sample times [s]
   Phases phases;             // from the recorded motion; the sway keeps z_FL - z_FR's sign (th2L = th2R)
   Sway sway;
   Floor floor = Floor::kRecorded;
   std::vector<Footprint> footprints;  // Floor::kFlat: the feet's places on the floor
+  // Floor::kFlat: what the sagittal balance moves the body against, with the
+  // lowering fixed at the recorded motion's, and the body's offset (none
+  // unless SetBodyOffset gave one).
+  FlatFloorTargets flat;
+  double body_lowering = 0.0;  // [m]
+  double offset_room = 0.0;    // PlanOptions::offset_room [m]
+  OffsetSpline body_offset;
 };
 
 // Throws InputError for a robot or recording the method cannot balance (no
 // double support, no step, too short).
 GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options);
+
+// The plan's walk with the body moved over the feet by b(t) along x of O
+// (flat floor only): the legs' joints by the IK, each foot on its path, the
+// lowering kept. With dq_doffset, each sample's joint Jacobian with respect to
+// the body's displacement. Throws InputError on the recorded floor, for an
+// offset whose span is not the plan's, or for a foot out of reach.
+void SetBodyOffset(GaitPlan& plan, const OffsetSpline& offset,
+                   std::vector<JointOffsetJacobian>* dq_doffset = nullptr);
+
+// An offset spline over the plan's span with knots at most spacing apart, zero.
+OffsetSpline ZeroBodyOffset(const GaitPlan& plan, double spacing);
 
 // th2L = th2R = th2 and th6j = -th2j (eq. 3), added to the recorded joints
 // (q, qd, qdd each kJointCount long).

@@ -115,6 +115,14 @@ std::string AnalysisSummaryJson(const SummaryInputs& in) {
   j["sway"] = {{"amplitude_rad", in.sway.amplitude},
                {"phase_rad", in.sway.phase},
                {"zmp_form", in.form == ZmpForm::kPointMasses ? "eq5_point_masses" : "eq6_cg_only"}};
+  if (!plan.body_offset.empty()) {
+    const OffsetSpline& b = plan.body_offset;
+    j["sway"]["body_offset"] = {{"what", "the body's forward offset over the feet, b(t) = sum_k x_m[k] B_k(t): a uniform "
+                                 "cubic B-spline from t_begin_s with knots spacing_s apart"},
+                        {"t_begin_s", b.t_begin()},
+                        {"spacing_s", b.spacing()},
+                        {"x_m", std::vector<double>(b.coefficients().begin(), b.coefficients().end())}};
+  }
 
   // Steps: footholds in O at each change of support.
   std::vector<double> footholds_x;

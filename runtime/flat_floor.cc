@@ -1,10 +1,10 @@
 #include "runtime/flat_floor.h"
 
+#include <Eigen/LU>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 
 #include "model/input_error.h"
 #include "runtime/leg_ik.h"
@@ -40,88 +40,27 @@ struct Hermite {
 class Builder {
  public:
   Builder(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-          const model::ParameterVector& params, const BodyOffset& offset)
-      : rec_(recorded), ph_(phases), t_(t), p_(params), offset_(offset) {}
+          const model::ParameterVector& params)
+      : rec_(recorded), ph_(phases), t_(t), p_(params) {}
 
-  FlatFloorWalk Build() {
+  // Every sample's body and foot targets, from the footprints.
+  FlatFloorTargets Build() {
     const std::size_t n = t_.size();
     FindFootprints();
-    FlatFloorWalk walk;
-    walk.footprints = prints_;
-    // Every sample's body and foot targets, then the body lowered (once, for
-    // the whole walk) so that each leg reaches its footprint with the knee
-    // bent at least kMinKnee: a level foot cannot roll onto its toes as the
-    // recorded human foot does.
-    std::vector<Eigen::Vector3d> body(n);
-    std::vector<std::array<Eigen::Vector3d, 2>> target(n);
-    double lowering = 0.0;
-    std::size_t worst = 0;
-    Side worst_side = Side::kLeft;
+    FlatFloorTargets f;
+    f.recorded = rec_;
+    f.footprints = prints_;
+    f.t.assign(t_.begin(), t_.end());
+    f.body.resize(n);
+    f.foot.resize(n);
+    f.recorded_q.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      body[i] = Body(t_[i]);  // the feet's targets follow the body's own path,
-      for (const Side s : kSides) target[i][static_cast<int>(s)] = Target(s, static_cast<int>(i));
-      if (offset_) body[i] += offset_(t_[i]);  // the legs' IK the displaced body
-      for (const Side s : kSides) {
-        const double need = RequiredLowering(s, target[i][static_cast<int>(s)] - body[i]);
-        if (need > lowering) lowering = need, worst = i, worst_side = s;
-      }
+      f.body[i] = Body(t_[i]);
+      for (const Side s : kSides) f.foot[i][static_cast<int>(s)] = Target(s, static_cast<int>(i));
+      double qd[kJointCount], qdd[kJointCount];
+      rec_.Evaluate(t_[i], f.recorded_q[i].data(), qd, qdd);
     }
-    const double most = kMaxLowering * (p_[model::kL3] + p_[model::kL4]);
-    if (lowering > most)
-      throw InputError({.what = "a foot on the flat floor is beyond its leg's reach",
-                        .where = fmt::format("gait plan, {} foot, t = {} s (sample {})",
-                                             worst_side == Side::kLeft ? "left" : "right", t_[worst], worst),
-                        .expected = fmt::format("footprints the legs reach with the body lowered by at most {:.3f} m "
-                                                "({:.0f}% of thigh and shin)",
-                                                most, 100 * kMaxLowering),
-                        .got = fmt::format("the body lowered by {:.3f} m", lowering),
-                        .hint = "the recording moves this foot far while it counts as in contact, or its steps are "
-                                "too long for this robot's legs; use --floor recorded"});
-    walk.body_lowering = lowering;
-    std::array<std::vector<double>, kJointCount> q;
-    for (auto& v : q) v.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ti = t_[i];
-      double qr[kJointCount], qd[kJointCount], qdd[kJointCount];
-      rec_.Evaluate(ti, qr, qd, qdd);
-      const Eigen::Vector3d R = body[i] - Eigen::Vector3d(0, 0, lowering);
-      for (const Side s : kSides) {
-        const int leg = static_cast<int>(s);
-        LegAngles start;
-        std::copy(qr + leg * model::kJointsPerLeg, qr + (leg + 1) * model::kJointsPerLeg, start.begin());
-        const LegTarget goal{target[i][leg] - R, start[0]};
-        const LegIkResult r = SolveLegIk(p_, s, goal);
-        if (!r.converged)
-          throw InputError({.what = "a foot on the flat floor is beyond its leg's reach",
-                            .where = fmt::format("gait plan, {} foot, t = {} s (sample {})",
-                                                 s == Side::kLeft ? "left" : "right", ti, i),
-                            .expected = "the foot's place on the floor within the leg's reach",
-                            .got = fmt::format("{:.4f} m from the target after {} IK steps", r.position_error,
-                                               r.iterations),
-                            .hint = "the recording's steps are too long for this robot's legs; take a robot with "
-                                    "longer legs or a recording with shorter steps"});
-        walk.max_ik_error = std::max(walk.max_ik_error, r.position_error);
-        for (int k = 0; k < model::kJointsPerLeg; ++k) {
-          q[leg * model::kJointsPerLeg + k][i] = r.th[k];
-          walk.max_joint_change =
-              std::max(walk.max_joint_change, std::abs(r.th[k] - qr[leg * model::kJointsPerLeg + k]));
-        }
-      }
-    }
-    walk.joints = rec_;
-    for (const Side s : kSides) {
-      const auto at = [s](JointRole r) { return JointIndex(s, r); };
-      for (const JointRole r : {JointRole::kHipYaw, JointRole::kHipRoll, JointRole::kHipPitch, JointRole::kKnee})
-        walk.joints.joint[at(r)] = SmoothingSpline::Fit(t_, q[at(r)], 0.0);
-      // The feet level at every time, not only at the samples.
-      walk.joints.joint[at(JointRole::kAnklePitch)] =
-          SmoothingSpline::Combination(walk.joints.joint[at(JointRole::kHipPitch)], -1.0,
-                                       walk.joints.joint[at(JointRole::kKnee)], -1.0, q[at(JointRole::kAnklePitch)]);
-      walk.joints.joint[at(JointRole::kAnkleRoll)] =
-          SmoothingSpline::Combination(walk.joints.joint[at(JointRole::kHipRoll)], -1.0,
-                                       walk.joints.joint[at(JointRole::kHipRoll)], 0.0, q[at(JointRole::kAnkleRoll)]);
-    }
-    return walk;
+    return f;
   }
 
  private:
@@ -132,23 +71,6 @@ class Builder {
     LegAngles th;
     std::copy(q + leg * model::kJointsPerLeg, q + (leg + 1) * model::kJointsPerLeg, th.begin());
     return EvaluateLegKinematics(p_, s, th).F;
-  }
-
-  // How far the body must come down for the leg to reach F_rel (in R) with
-  // the knee bent at least kMinKnee: bisection on the closed-form IK.
-  double RequiredLowering(Side s, const Eigen::Vector3d& F_rel) const {
-    const auto knee = [&](double down) {
-      bool reachable = false;
-      const LegAngles th = ClosedFormLegIk(p_, s, {F_rel + Eigen::Vector3d(0, 0, down), 0.0}, &reachable);
-      return reachable ? th[3] : -1.0;
-    };
-    if (knee(0.0) >= kMinKnee) return 0.0;
-    double lo = 0.0, hi = p_[model::kL3] + p_[model::kL4];
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (knee(mid) >= kMinKnee ? hi : lo) = mid;
-    }
-    return hi;
   }
 
   Eigen::Vector3d OnFloor(const Footprint& f) const { return {f.xy.x(), f.xy.y(), p_[model::kH6]}; }
@@ -310,16 +232,128 @@ class Builder {
   const Phases& ph_;
   std::span<const double> t_;
   const model::ParameterVector& p_;
-  const BodyOffset& offset_;
   std::vector<Footprint> prints_;
   std::vector<Mismatch> lift_, land_;  // per footprint: at its end and at its start
 };
 
+// How far the body must come down for the leg to reach F_rel (in R) with
+// the knee bent at least kMinKnee: bisection on the closed-form IK.
+double LegLowering(const model::ParameterVector& p, Side s, const Eigen::Vector3d& F_rel) {
+  const auto knee = [&](double down) {
+    bool reachable = false;
+    const LegAngles th = ClosedFormLegIk(p, s, {F_rel + Eigen::Vector3d(0, 0, down), 0.0}, &reachable);
+    return reachable ? th[3] : -1.0;
+  };
+  if (knee(0.0) >= kMinKnee) return 0.0;
+  double lo = 0.0, hi = p[model::kL3] + p[model::kL4];
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (knee(mid) >= kMinKnee ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+Eigen::Vector3d OffsetAt(std::span<const Eigen::Vector3d> offset, std::size_t i) {
+  return offset.empty() ? Eigen::Vector3d::Zero() : offset[i];
+}
+
 }  // namespace
+
+FlatFloorTargets FlatFloorTargetsOf(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
+                                    const model::ParameterVector& params) {
+  return Builder(recorded, phases, t, params).Build();
+}
+
+double RequiredLowering(const FlatFloorTargets& f, const model::ParameterVector& p,
+                        std::span<const Eigen::Vector3d> offset) {
+  double lowering = 0.0;
+  std::size_t worst = 0;
+  Side worst_side = Side::kLeft;
+  for (std::size_t i = 0; i < f.t.size(); ++i) {
+    const Eigen::Vector3d body = f.body[i] + OffsetAt(offset, i);
+    for (const Side s : kSides) {
+      const double need = LegLowering(p, s, f.foot[i][static_cast<int>(s)] - body);
+      if (need > lowering) lowering = need, worst = i, worst_side = s;
+    }
+  }
+  const double most = kMaxLowering * (p[model::kL3] + p[model::kL4]);
+  if (lowering > most)
+    throw InputError({.what = "a foot on the flat floor is beyond its leg's reach",
+                      .where = fmt::format("gait plan, {} foot, t = {} s (sample {})",
+                                           worst_side == Side::kLeft ? "left" : "right", f.t[worst], worst),
+                      .expected = fmt::format("footprints the legs reach with the body lowered by at most {:.3f} m "
+                                              "({:.0f}% of thigh and shin)",
+                                              most, 100 * kMaxLowering),
+                      .got = fmt::format("the body lowered by {:.3f} m", lowering),
+                      .hint = "the recording moves this foot far while it counts as in contact, or its steps are "
+                              "too long for this robot's legs; use --floor recorded"});
+  return lowering;
+}
+
+FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& f, const model::ParameterVector& p,
+                               std::span<const Eigen::Vector3d> offset, double lowering,
+                               std::vector<JointOffsetJacobian>* dq_doffset) {
+  const std::size_t n = f.t.size();
+  FlatFloorWalk walk;
+  walk.footprints = f.footprints;
+  walk.body_lowering = lowering;
+  if (dq_doffset != nullptr) dq_doffset->resize(n);
+  std::array<std::vector<double>, kJointCount> q;
+  for (auto& v : q) v.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ti = f.t[i];
+    const double* qr = f.recorded_q[i].data();
+    const Eigen::Vector3d R = f.body[i] + OffsetAt(offset, i) - Eigen::Vector3d(0, 0, lowering);
+    for (const Side s : kSides) {
+      const int leg = static_cast<int>(s);
+      const LegTarget goal{f.foot[i][leg] - R, qr[leg * model::kJointsPerLeg]};
+      const LegIkResult r = SolveLegIk(p, s, goal);
+      if (!r.converged)
+        throw InputError({.what = "a foot on the flat floor is beyond its leg's reach",
+                          .where = fmt::format("gait plan, {} foot, t = {} s (sample {})",
+                                               s == Side::kLeft ? "left" : "right", ti, i),
+                          .expected = "the foot's place on the floor within the leg's reach",
+                          .got = fmt::format("{:.4f} m from the target after {} IK steps", r.position_error,
+                                             r.iterations),
+                          .hint = "the recording's steps are too long for this robot's legs; take a robot with "
+                                  "longer legs or a recording with shorter steps"});
+      walk.max_ik_error = std::max(walk.max_ik_error, r.position_error);
+      for (int k = 0; k < model::kJointsPerLeg; ++k) {
+        q[leg * model::kJointsPerLeg + k][i] = r.th[k];
+        walk.max_joint_change = std::max(walk.max_joint_change, std::abs(r.th[k] - qr[leg * model::kJointsPerLeg + k]));
+      }
+      if (dq_doffset != nullptr) {
+        // The foot held (F and orientation) while R moves by d: J dth = (-d, 0).
+        const Eigen::Matrix<double, 6, 6> J = EvaluateLegKinematics(p, s, r.th).jacobian;
+        Eigen::Matrix<double, 6, 3> rhs = Eigen::Matrix<double, 6, 3>::Zero();
+        rhs.topRows<3>() = -Eigen::Matrix3d::Identity();
+        (*dq_doffset)[i].middleRows<model::kJointsPerLeg>(leg * model::kJointsPerLeg) = J.partialPivLu().solve(rhs);
+      }
+    }
+  }
+  walk.joints = f.recorded;
+  for (const Side s : kSides) {
+    const auto at = [s](JointRole r) { return JointIndex(s, r); };
+    for (const JointRole r : {JointRole::kHipYaw, JointRole::kHipRoll, JointRole::kHipPitch, JointRole::kKnee})
+      walk.joints.joint[at(r)] = SmoothingSpline::Fit(f.t, q[at(r)], 0.0);
+    // The feet level at every time, not only at the samples.
+    walk.joints.joint[at(JointRole::kAnklePitch)] =
+        SmoothingSpline::Combination(walk.joints.joint[at(JointRole::kHipPitch)], -1.0,
+                                     walk.joints.joint[at(JointRole::kKnee)], -1.0, q[at(JointRole::kAnklePitch)]);
+    walk.joints.joint[at(JointRole::kAnkleRoll)] =
+        SmoothingSpline::Combination(walk.joints.joint[at(JointRole::kHipRoll)], -1.0,
+                                     walk.joints.joint[at(JointRole::kHipRoll)], 0.0, q[at(JointRole::kAnkleRoll)]);
+  }
+  return walk;
+}
 
 FlatFloorWalk PutOnFlatFloor(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
                              const model::ParameterVector& params, const BodyOffset& offset) {
-  return Builder(recorded, phases, t, params, offset).Build();
+  const FlatFloorTargets f = FlatFloorTargetsOf(recorded, phases, t, params);
+  std::vector<Eigen::Vector3d> d;
+  if (offset)
+    for (const double ti : t) d.push_back(offset(ti));
+  return RealizeFlatFloor(f, params, d, RequiredLowering(f, params, d));
 }
 
 }  // namespace bipedgen::runtime

@@ -48,13 +48,45 @@ struct FlatFloorWalk {
   double max_joint_change = 0;        // largest |q - q_recorded| over joints and samples [rad]
 };
 
+// What stays fixed while the body is moved over the feet: the footprints and,
+// per sample, where the body and both feet are.
+struct FlatFloorTargets {
+  JointTrajectories recorded;                       // the recorded joints the walk starts from
+  std::vector<Footprint> footprints;                // in time order of their starts
+  std::vector<double> t;                            // the samples [s]
+  std::vector<Eigen::Vector3d> body;                // R in O, before the lowering and any offset [m]
+  std::vector<std::array<Eigen::Vector3d, 2>> foot;  // F_L, F_R in O [m]
+  std::vector<std::array<double, kJointCount>> recorded_q;  // the recorded angles (the feet's yaw) [rad]
+};
+
+FlatFloorTargets FlatFloorTargetsOf(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
+                                    const model::ParameterVector& params);
+
+// How far the body must come down for every leg to reach its target with the
+// knee bent, the body displaced by offset[i] at sample i (empty: none).
+// Throws InputError beyond a quarter of thigh and shin, naming the sample.
+double RequiredLowering(const FlatFloorTargets& targets, const model::ParameterVector& params,
+                        std::span<const Eigen::Vector3d> offset);
+
+// d q / d offset at one sample: how the joints (q order) move when the body
+// moves while both feet hold their place and orientation (the legs' IK).
+using JointOffsetJacobian = Eigen::Matrix<double, kJointCount, 3>;
+
+// The legs' IK at every sample with the body displaced by offset[i] (empty:
+// none) and lowered by lowering, splined (C2) as PutOnFlatFloor says; with
+// dq_doffset, also each sample's JointOffsetJacobian. Throws InputError when
+// a foot is out of reach.
+FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& targets, const model::ParameterVector& params,
+                               std::span<const Eigen::Vector3d> offset, double lowering,
+                               std::vector<JointOffsetJacobian>* dq_doffset = nullptr);
+
 // A displacement of the body from its path at robot time t [m], for a balance
 // that moves the body while the feet keep their paths (C2 in t, or the joints
 // are not).
 using BodyOffset = std::function<Eigen::Vector3d(double t)>;
 
-// Throws InputError when a foot target is beyond its leg's reach, naming the
-// sample and the foot.
+// The three steps above. Throws InputError when a foot target is beyond its
+// leg's reach, naming the sample and the foot.
 FlatFloorWalk PutOnFlatFloor(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
                              const model::ParameterVector& params, const BodyOffset& offset = nullptr);
 

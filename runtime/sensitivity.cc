@@ -46,6 +46,19 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
       s.d_th2[j] = d.q;
       s.d_th2d[j] = d.qd;
     }
+    if (!ws.state_gradient.empty()) {
+      // The kernel's gradient block: per level (q, qd, qdd) per value per joint.
+      constexpr int kValues = 8;
+      constexpr std::array<int, 6> kRow = {0, 1, 4, 5, 6, 7};  // ZMP (chosen form) x, y, S_L, S_R
+      StateGradient& G = ws.state_gradient[i];
+      for (int r = 0; r < 6; ++r) {
+        const int v = r < 2 ? zv + r : kRow[r];
+        for (int level = 0; level < 3; ++level)
+          for (int j = 0; j < kJointCount; ++j)
+            G(r, level * kJointCount + j) =
+                out[Out::kdZMP5_x_dthL1 + level * kValues * kJointCount + v * kJointCount + j];
+      }
+    }
     s.zmp = {out[zx], out[zx + 1]};
     s.sole = {Vec2{out[Out::kS_L_x], out[Out::kS_L_y]}, Vec2{out[Out::kS_R_x], out[Out::kS_R_y]}};
   }

@@ -3,6 +3,8 @@
 // (no finite differences): what the sway optimizer's constraints need.
 #pragma once
 
+#include <Eigen/Core>
+
 #include <array>
 #include <vector>
 
@@ -26,9 +28,16 @@ struct SwaySample {
   std::array<double, 3> d_th2{}, d_th2d{};
 };
 
+// A sample's ZMP (the chosen form) and soles, rows zmp x, y, S_L x, y, S_R
+// x, y, differentiated with respect to the state: columns q, then qd, then
+// qdd (q order each). For a balance that moves every joint.
+using StateGradient = Eigen::Matrix<double, 6, 3 * kJointCount>;
+
 struct SensitivityWorkspace {
   std::vector<SwaySample> samples;
-  explicit SensitivityWorkspace(const GaitPlan& plan) : samples(plan.t.size()) {}
+  std::vector<StateGradient> state_gradient;  // filled when with_state_gradient
+  explicit SensitivityWorkspace(const GaitPlan& plan, bool with_state_gradient = false)
+      : samples(plan.t.size()), state_gradient(with_state_gradient ? plan.t.size() : 0) {}
 };
 
 // Parameters are ordered amplitudes 0 .. n-1, then the phase (index n).

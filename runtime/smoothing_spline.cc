@@ -277,4 +277,31 @@ SmoothingSpline SmoothingSpline::Combination(const SmoothingSpline& a, double ca
   return s;
 }
 
+void NaturalSplineRates(std::span<const double> t, std::span<const double> y, std::span<double> yd,
+                        std::span<double> ydd, std::span<double> work) noexcept {
+  const std::size_t n = t.size();
+  // Thomas' algorithm on h_{i-1} M_{i-1} + 2 (h_{i-1} + h_i) M_i + h_i M_{i+1}
+  // = 6 (slope_i - slope_{i-1}), M_0 = M_{n-1} = 0.
+  double* c = work.data();      // the eliminated super-diagonal
+  double* d = work.data() + n;  // the eliminated right-hand side
+  std::fill(ydd.begin(), ydd.begin() + n, 0.0);
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double h0 = t[i] - t[i - 1], h1 = t[i + 1] - t[i];
+    const double r = 6.0 * ((y[i + 1] - y[i]) / h1 - (y[i] - y[i - 1]) / h0);
+    const double below = i == 1 ? 0.0 : h0;
+    const double pivot = 2.0 * (h0 + h1) - below * (i == 1 ? 0.0 : c[i - 1]);
+    c[i] = h1 / pivot;
+    d[i] = (r - below * (i == 1 ? 0.0 : d[i - 1])) / pivot;
+  }
+  for (std::size_t i = n - 1; i-- > 1;) ydd[i] = d[i] - c[i] * (i + 2 < n ? ydd[i + 1] : 0.0);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const double h = t[i + 1] - t[i];
+    yd[i] = (y[i + 1] - y[i]) / h - h * (2.0 * ydd[i] + ydd[i + 1]) / 6.0;
+  }
+  if (n >= 2) {
+    const double h = t[n - 1] - t[n - 2];
+    yd[n - 1] = (y[n - 1] - y[n - 2]) / h + h * (ydd[n - 2] + 2.0 * ydd[n - 1]) / 6.0;
+  }
+}
+
 }  // namespace bipedgen::runtime

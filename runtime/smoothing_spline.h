@@ -87,4 +87,11 @@ class SmoothingSpline {
   double rms_residual_ = 0.0;
 };
 
+// The interpolating natural cubic spline's (Fit with lambda = 0) first and
+// second derivatives at its knots, for data y at knots t (at least 2):
+// linear in y, so it also propagates a change of the data. work holds 2 n
+// doubles. No allocation.
+void NaturalSplineRates(std::span<const double> t, std::span<const double> y, std::span<double> yd,
+                        std::span<double> ydd, std::span<double> work) noexcept;
+
 }  // namespace bipedgen::runtime

@@ -237,10 +237,23 @@ KernelSpec SensitivityKernelSpec(const BipedDerivation& d, Side s1) {
                      fmt::format("partial derivative of {} with respect to the sway's {} [m per unit]",
                                  values[i].first, level_name[level])});
   }
+  // The full gradient with respect to the state, for a balance that moves
+  // every joint (the body's sagittal offset, realised by the legs' IK).
+  for (const std::array<Expr, kQ>* level : levels) {
+    const std::vector<Expr> vars(level->begin(), level->end());
+    const std::vector<std::vector<Expr>> jac = symbolic::Jacobian(fs, vars);
+    for (std::size_t i = 0; i < values.size(); ++i)
+      for (std::size_t k = 0; k < vars.size(); ++k) {
+        const std::string v(vars[k].symbol_name());
+        out.push_back({fmt::format("d{}_d{}", values[i].first, v), jac[i][k],
+                       fmt::format("partial derivative of {} with respect to {}", values[i].first, v)});
+      }
+  }
   return Spec(d, fmt::format("ZmpSensitivity{}", SupportName(s1)),
               "ZMP (eq. 5, 6) and sole points with their exact partial derivatives with respect to the sway "
               "angle th2 (eq. 3: th2L = th2R = th2, th6j = -th2j) and its rates: a sway parameter p changes them "
-              "by sum_l d/dl dl/dp. " + SupportDoc(s1),
+              "by sum_l d/dl dl/dp; then their gradient with respect to every joint angle, speed and "
+              "acceleration. " + SupportDoc(s1),
               StateArguments(s), std::move(out), sq);
 }
 

@@ -7,6 +7,7 @@ bipedgen_add_test(optimize_tests
     backends_test.cc
     sway_optimizer_test.cc
     optimize_command_test.cc
+    sagittal_balance_test.cc
   LIBS bipedgen::optimize nlohmann_json::nlohmann_json)
 target_compile_definitions(optimize_tests PRIVATE BIPEDGEN_EXE="$<TARGET_FILE:bipedgen>")
 add_dependencies(optimize_tests bipedgen)
