@@ -94,7 +94,21 @@ SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& 
     return s;
   }
 
-  SwayProblem problem(plan, options);
+  SwayProblemOptions start = options;
+  if (options.offset_spacing > 0.0 && options.start_offset.empty()) {
+    // The sway's start from the lateral problem alone: with the body offset
+    // free from the first iterate, the solver can trade the sway away for
+    // offsets and stall at no sway (seen on the default walk: -1.5 mm).
+    SwayProblemOptions lateral = options;
+    lateral.polygon = SupportPolygon::kLateral;
+    lateral.offset_spacing = 0.0;
+    const SwaySolution l = SolveSway(plan, lateral, solver, worst_count, working_set, false);
+    if (l.report.status == SolveStatus::kSolved || l.report.status == SolveStatus::kInfeasible) {
+      start.start_amplitude = l.sway.amplitude;
+      start.start_phase = l.sway.phase;
+    }
+  }
+  SwayProblem problem(plan, start);
   SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set, history);
   if (s.report.status == SolveStatus::kSolved && s.margin < 0.0) {
     s.report.status = SolveStatus::kInfeasible;

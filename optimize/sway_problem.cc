@@ -8,6 +8,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <map>
 
 #include "model/input_error.h"
 #include "model/paper_parameters.h"
@@ -28,9 +29,6 @@ bool IsJointRow(RowKind k) noexcept { return k == RowKind::kJointLimit || k == R
 // The joints the body offset moves most, whose limits and speeds get rows: hip
 // pitch, knee and ankle pitch of both legs (q indices).
 constexpr std::array<int, 6> kPitchJoints = {2, 3, 4, 8, 9, 10};
-// The flat floor keeps the knees bent at least this much (runtime/flat_floor.cc):
-// a straight knee is the IK's singularity.
-constexpr double kMinKnee = 0.1;
 
 int PitchSlot(int joint) noexcept {
   return static_cast<int>(std::find(kPitchJoints.begin(), kPitchJoints.end(), joint) - kPitchJoints.begin());
@@ -239,7 +237,7 @@ void SwayProblem::ConstraintBounds(std::span<double> lower, std::span<double> up
         const int j = rows_[r].joint;
         lower[r] = plan_->joint_lower[j], upper[r] = plan_->joint_upper[j];
         if (j % model::kJointsPerLeg == static_cast<int>(model::JointRole::kKnee))
-          lower[r] = std::max(lower[r], kMinKnee);
+          lower[r] = std::max(lower[r], runtime::kFlatFloorMinKnee);
         break;
       }
       default:
@@ -352,12 +350,16 @@ std::vector<int> SwayProblem::CandidateRows(std::span<const double> x) {
   ConstraintBounds(lo, hi);
   std::vector<double> slack(m);
   for (int r = 0; r < m; ++r) slack[r] = std::min(g[r] - lo[r], hi[r] - g[r]);
-  // Rows of one kind, in time order (rows_ is ordered by sample).
-  constexpr int kKinds = static_cast<int>(RowKind::kJointSpeed) + 1;
-  std::array<std::vector<int>, kKinds> by_kind;
-  for (int r = 0; r < m; ++r) by_kind[static_cast<int>(rows_[r].kind)].push_back(r);
+  // Rows of one kind (and joint), in time order (rows_ is ordered by sample).
+  std::map<std::pair<int, int>, std::vector<int>> by_kind;
+  for (int r = 0; r < m; ++r) by_kind[{static_cast<int>(rows_[r].kind), rows_[r].joint}].push_back(r);
   std::vector<int> out;
-  for (const std::vector<int>& rs : by_kind) {
+  // The body offset moves the ZMP anywhere a row is left out: every polygon
+  // row is a candidate (see sway_optimizer.cc).
+  if (n_off_ > 0)
+    for (int r = 0; r < m; ++r)
+      if (IsPolygonRow(rows_[r].kind)) out.push_back(r);
+  for (const auto& [kind, rs] : by_kind) {
     const int n = static_cast<int>(rs.size());
     for (int j = 0; j < n; ++j) {
       const double s = slack[rs[j]];
@@ -365,6 +367,7 @@ std::vector<int> SwayProblem::CandidateRows(std::span<const double> x) {
     }
   }
   std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 

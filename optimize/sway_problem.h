@@ -124,9 +124,12 @@ class SwayProblem final : public Nlp {
   // the constraints see it [m] (lateral: the lateral margin; full: the 2-D
   // margin where the ZMP is inside, a lower bound on it outside).
   void SampleMargins(std::span<const double> x, std::span<double> margin);
-  // Rows to start a working set with (working_set.h): for each row kind, the
-  // rows whose slack (distance to the nearer bound) is a local minimum over
-  // time at x. The active rows at an optimum are among such minima.
+  // Rows to start a working set with (working_set.h): for each row kind (and
+  // joint), the rows whose slack (distance to the nearer bound) is a local
+  // minimum over time at x. The active rows at an optimum are among such
+  // minima. With the body offset, every polygon row: the offset moves the ZMP
+  // wherever a row is left out (on the default walk a first round without
+  // them ended 0.2 m outside the feet, and the rounds after it at no sway).
   std::vector<int> CandidateRows(std::span<const double> x);
 
  private:

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "generated/biped_kernels.h"
 #include "model/input_error.h"
@@ -71,7 +72,7 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
     // The contacts of the recorded motion become the footprints, so the
     // phases stay the recording's: a foot is in contact exactly while it
     // stands on its footprint.
-    plan.flat = FlatFloorTargetsOf(plan.joints, plan.phases, plan.t, plan.params);
+    plan.flat = FlatFloorTargetsOf(plan.joints, plan.phases, plan.t, plan.params, robot.spring.h_max - robot.spring.h_min);
     plan.body_lowering = RequiredLowering(plan.flat, plan.params, {});
     plan.offset_room = options.offset_room;
     if (options.offset_room > 0.0)
@@ -95,7 +96,51 @@ TimeScale PeakSpeed(const JointTrajectories& joints) {
   return peak;
 }
 
-constexpr int kMaxTimeScalePasses = 8;
+// The flat floor's legs move faster than the recorded ones (the swing feet
+// brought to rest on their footprints, over a blend of fixed length), and not
+// in inverse proportion to the time scale. With the drive limit, the slowest
+// time scale is bracketed, then bisected (on log speed) to the fastest one
+// whose flat walk keeps every joint within the limit.
+void SlowFlatWalkToDriveLimit(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options,
+                              TimeScaleOptions ts, GaitPlan& plan) {
+  constexpr int kBracketPasses = 8, kBisections = 8;
+  const double limit = ts.speed_limit;
+  const auto peak_of = [](const GaitPlan& p) { return PeakSpeed(p.joints).peak_speed; };
+  double peak = peak_of(plan);
+  if (peak <= limit * (1.0 + 1e-9)) return;
+  double fast = ts.speed_limit, slow = ts.speed_limit;  // fast: above the limit; slow: within it
+  GaitPlan within;
+  for (int pass = 0;; ++pass) {
+    slow *= limit / peak;
+    ts.speed_limit = slow;
+    within = plan;
+    PlanMotion(robot, gait, options, ts, within);
+    peak = peak_of(within);
+    if (peak <= limit * (1.0 + 1e-9)) break;
+    fast = slow;
+    if (pass == kBracketPasses)
+      throw InputError({.what = "the flat walk stays above the drive speed limit",
+                        .where = "gait plan, time scale",
+                        .expected = fmt::format("every joint within {:.1f} deg/s", limit * 180 / std::numbers::pi),
+                        .got = fmt::format("{:.1f} deg/s after slowing {} times", peak * 180 / std::numbers::pi, pass + 1),
+                        .hint = "use --time-scale fixed with a larger --seconds-per-sample, or --floor recorded"});
+  }
+  for (int k = 0; k < kBisections; ++k) {
+    ts.speed_limit = std::sqrt(fast * slow);
+    GaitPlan trial = plan;
+    PlanMotion(robot, gait, options, ts, trial);
+    if (peak_of(trial) <= limit * (1.0 + 1e-9)) {
+      slow = ts.speed_limit;
+      within = std::move(trial);
+    } else {
+      fast = ts.speed_limit;
+    }
+  }
+  plan = std::move(within);
+  const TimeScale p = PeakSpeed(plan.joints);
+  plan.joints.scale.peak_speed = p.peak_speed, plan.joints.scale.peak_joint = p.peak_joint;
+  plan.joints.scale.peak_time = p.peak_time;
+}
 
 }  // namespace
 
@@ -139,20 +184,8 @@ GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, con
     plan.joint_lower[j] = JointAt(robot, j).lower, plan.joint_upper[j] = JointAt(robot, j).upper;
   TimeScaleOptions ts = options.time_scale;
   if (ts.speed_limit <= 0.0) ts.speed_limit = robot.drive_speed_limit;
-  const double limit = ts.speed_limit;
-  // The flat floor's legs move faster than the recorded ones (the swing feet
-  // brought to rest at their footprints): with the drive limit, the time
-  // scale is slowed until the flat walk's joints are within it too.
-  for (int pass = 0;; ++pass) {
-    PlanMotion(robot, gait, options, ts, plan);
-    if (options.floor != Floor::kFlat || ts.mode != TimeScaleMode::kDriveLimit) break;
-    const TimeScale peak = PeakSpeed(plan.joints);
-    plan.joints.scale.peak_speed = peak.peak_speed;
-    plan.joints.scale.peak_joint = peak.peak_joint;
-    plan.joints.scale.peak_time = peak.peak_time;
-    if (peak.peak_speed <= limit * (1.0 + 1e-9) || pass == kMaxTimeScalePasses) break;
-    ts.speed_limit *= limit / peak.peak_speed * (1.0 - 1e-6);
-  }
+  PlanMotion(robot, gait, options, ts, plan);
+  if (options.floor == Floor::kFlat && ts.mode == TimeScaleMode::kDriveLimit) SlowFlatWalkToDriveLimit(robot, gait, options, ts, plan);
   const std::vector<SwayEvent> events = plan.phases.SwayEvents();
   plan.sway = Sway::Build(events);
   return plan;

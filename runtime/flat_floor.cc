@@ -17,9 +17,10 @@ using model::Side;
 
 constexpr Side kSides[2] = {Side::kLeft, Side::kRight};
 constexpr double kDifferenceStep = 1e-5;  // [s], for the swing ends' rates
-constexpr double kMinKnee = 0.1;          // [rad]: the legs never fully straight on the floor
 constexpr double kMaxLowering = 0.25;     // of l3 + l4: beyond, the walk would be a crouch
-constexpr double kRateBlend = 0.1;        // [s]: a swing foot brought to rest within this of its ends
+constexpr double kRateBlend = 0.1;
+constexpr double kSettleTime = 0.1;   // [s]: a spring compressed or released within this ...
+constexpr double kSettleShare = 0.3;  // ... and within this share of its double support        // [s]: a swing foot brought to rest within this of its ends
 
 double Smoothstep(double u) { return u * u * u * (10.0 + u * (-15.0 + 6.0 * u)); }
 
@@ -40,8 +41,8 @@ struct Hermite {
 class Builder {
  public:
   Builder(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-          const model::ParameterVector& params)
-      : rec_(recorded), ph_(phases), t_(t), p_(params) {}
+          const model::ParameterVector& params, double spring_travel)
+      : rec_(recorded), ph_(phases), t_(t), p_(params), travel_(spring_travel) {}
 
   // Every sample's body and foot targets, from the footprints.
   FlatFloorTargets Build() {
@@ -73,7 +74,29 @@ class Builder {
     return EvaluateLegKinematics(p_, s, th).F;
   }
 
+  // F with the spring compressed to its stop, and with the sole plate just
+  // touching the floor (the spring at rest).
   Eigen::Vector3d OnFloor(const Footprint& f) const { return {f.xy.x(), f.xy.y(), p_[model::kH6]}; }
+  Eigen::Vector3d Touching(const Footprint& f) const { return OnFloor(f) + Eigen::Vector3d(0, 0, travel_); }
+
+  // A contact's landing or lift-off at te: the spring compressed from rest to
+  // its stop (or released) in the first (last) part of the double support,
+  // so that the feet are down before the support changes hands. None at the
+  // recording's ends.
+  double SettleTime(double te) const {
+    for (const DoubleSupportWindow& w : ph_.windows)
+      if (w.t_begin <= te && te <= w.t_end) return std::min(kSettleTime, kSettleShare * (w.t_end - w.t_begin));
+    return 0.0;
+  }
+
+  // F while in contact: still, level, the spring compressed except while it settles.
+  Eigen::Vector3d InContact(const Footprint& f, double t) const {
+    double up = 0.0;
+    if (f.settle_in > 0 && t < f.t_begin + f.settle_in) up = 1.0 - Smoothstep((t - f.t_begin) / f.settle_in);
+    if (f.settle_out > 0 && t > f.t_end - f.settle_out)
+      up = std::max(up, 1.0 - Smoothstep((f.t_end - t) / f.settle_out));
+    return OnFloor(f) + Eigen::Vector3d(0, 0, travel_ * up);
+  }
 
   // Each foot's contacts, placed where the recording's world frame (4.5) has
   // the foot when it first supports the robot (there it stands still).
@@ -109,13 +132,15 @@ class Builder {
             break;
           }
         f.xy = body[at] + F[j][at];
+        f.settle_in = f.first == 0 ? 0.0 : SettleTime(f.t_begin);
+        f.settle_out = f.last + 1 == static_cast<int>(n) ? 0.0 : SettleTime(f.t_end);
         prints_.push_back(f);
       }
     }
     std::sort(prints_.begin(), prints_.end(), [](const Footprint& a, const Footprint& b) { return a.first < b.first; });
     for (const Footprint& f : prints_) {
-      lift_.push_back(MismatchAt(f, f.t_end));
-      land_.push_back(MismatchAt(f, f.t_begin));
+      lift_.push_back(MismatchAt(f, f.t_end, f.settle_out > 0 ? Touching(f) : OnFloor(f)));
+      land_.push_back(MismatchAt(f, f.t_begin, f.settle_in > 0 ? Touching(f) : OnFloor(f)));
     }
   }
 
@@ -182,10 +207,10 @@ class Builder {
   struct Mismatch {
     Eigen::Vector3d p, v, a;
   };
-  Mismatch MismatchAt(const Footprint& f, double te) const {
+  Mismatch MismatchAt(const Footprint& f, double te, const Eigen::Vector3d& end) const {
     const double h = kDifferenceStep;
     const Eigen::Vector3d g0 = Swing(f.side, te - h), g1 = Swing(f.side, te), g2 = Swing(f.side, te + h);
-    return {OnFloor(f) - g1, (g2 - g0) / (2 * h), (g2 - 2 * g1 + g0) / (h * h)};
+    return {end - g1, (g2 - g0) / (2 * h), (g2 - 2 * g1 + g0) / (h * h)};
   }
 
   // The foot's place at sample i: on its footprint in contact; in the air its
@@ -196,7 +221,7 @@ class Builder {
     for (std::size_t k = 0; k < prints_.size(); ++k) {
       const Footprint& f = prints_[k];
       if (f.side != s) continue;
-      if (i >= f.first && i <= f.last) return OnFloor(f);
+      if (i >= f.first && i <= f.last) return InContact(f, t);
       if (f.last < i) before = static_cast<int>(k);
       if (f.first > i && after < 0) after = static_cast<int>(k);
     }
@@ -232,23 +257,24 @@ class Builder {
   const Phases& ph_;
   std::span<const double> t_;
   const model::ParameterVector& p_;
+  double travel_;
   std::vector<Footprint> prints_;
   std::vector<Mismatch> lift_, land_;  // per footprint: at its end and at its start
 };
 
 // How far the body must come down for the leg to reach F_rel (in R) with
-// the knee bent at least kMinKnee: bisection on the closed-form IK.
+// the knee bent at least kFlatFloorMinKnee: bisection on the closed-form IK.
 double LegLowering(const model::ParameterVector& p, Side s, const Eigen::Vector3d& F_rel) {
   const auto knee = [&](double down) {
     bool reachable = false;
     const LegAngles th = ClosedFormLegIk(p, s, {F_rel + Eigen::Vector3d(0, 0, down), 0.0}, &reachable);
     return reachable ? th[3] : -1.0;
   };
-  if (knee(0.0) >= kMinKnee) return 0.0;
+  if (knee(0.0) >= kFlatFloorMinKnee) return 0.0;
   double lo = 0.0, hi = p[model::kL3] + p[model::kL4];
   for (int it = 0; it < 60; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (knee(mid) >= kMinKnee ? hi : lo) = mid;
+    (knee(mid) >= kFlatFloorMinKnee ? hi : lo) = mid;
   }
   return hi;
 }
@@ -260,8 +286,8 @@ Eigen::Vector3d OffsetAt(std::span<const Eigen::Vector3d> offset, std::size_t i)
 }  // namespace
 
 FlatFloorTargets FlatFloorTargetsOf(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-                                    const model::ParameterVector& params) {
-  return Builder(recorded, phases, t, params).Build();
+                                    const model::ParameterVector& params, double spring_travel) {
+  return Builder(recorded, phases, t, params, spring_travel).Build();
 }
 
 double RequiredLowering(const FlatFloorTargets& f, const model::ParameterVector& p,
@@ -348,8 +374,8 @@ FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& f, const model::Parameter
 }
 
 FlatFloorWalk PutOnFlatFloor(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-                             const model::ParameterVector& params, const BodyOffset& offset) {
-  const FlatFloorTargets f = FlatFloorTargetsOf(recorded, phases, t, params);
+                             const model::ParameterVector& params, const BodyOffset& offset, double spring_travel) {
+  const FlatFloorTargets f = FlatFloorTargetsOf(recorded, phases, t, params, spring_travel);
   std::vector<Eigen::Vector3d> d;
   if (offset)
     for (const double ti : t) d.push_back(offset(ti));

@@ -33,11 +33,17 @@
 
 namespace bipedgen::runtime {
 
+// The knees stay bent at least this much on the flat floor [rad]: a straight
+// knee is the leg IK's singularity, where small foot motions need fast joints
+// (at 0.1 rad the default walk had to be slowed 2.3 times more for its drives).
+inline constexpr double kFlatFloorMinKnee = 0.3;
+
 struct Footprint {
   model::Side side = model::Side::kLeft;
   int first = 0, last = 0;          // the contact's samples, inclusive
   double t_begin = 0, t_end = 0;    // their times [s]
-  Eigen::Vector2d xy = Eigen::Vector2d::Zero();  // F in O [m]; z = h6
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();  // F in O [m]; z = h6 with the spring at its stop
+  double settle_in = 0, settle_out = 0;          // the spring compressed after landing, released before lift-off [s]
 };
 
 struct FlatFloorWalk {
@@ -59,8 +65,12 @@ struct FlatFloorTargets {
   std::vector<std::array<double, kJointCount>> recorded_q;  // the recorded angles (the feet's yaw) [rad]
 };
 
+// spring_travel: the foot spring's travel (eq. 21) [m]; a landing foot comes
+// to rest with its spring just touching and compresses it to the stop early
+// in the double support, a lifting foot releases it late in it. 0: the feet
+// land and lift with the spring at its stop.
 FlatFloorTargets FlatFloorTargetsOf(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-                                    const model::ParameterVector& params);
+                                    const model::ParameterVector& params, double spring_travel = 0.0);
 
 // How far the body must come down for every leg to reach its target with the
 // knee bent, the body displaced by offset[i] at sample i (empty: none).
@@ -88,6 +98,7 @@ using BodyOffset = std::function<Eigen::Vector3d(double t)>;
 // The three steps above. Throws InputError when a foot target is beyond its
 // leg's reach, naming the sample and the foot.
 FlatFloorWalk PutOnFlatFloor(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-                             const model::ParameterVector& params, const BodyOffset& offset = nullptr);
+                             const model::ParameterVector& params, const BodyOffset& offset = nullptr,
+                             double spring_travel = 0.0);
 
 }  // namespace bipedgen::runtime

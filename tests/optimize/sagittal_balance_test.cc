@@ -89,3 +89,13 @@ TEST(SagittalBalance, JacobianMatchesCentralDifferences) {
 
 }  // namespace
 }  // namespace bipedgen::optimize
+namespace bipedgen::optimize {
+TEST(SagittalBalanceScratch, History) {
+  SwayProblemOptions o = TwoD();
+  SolverSettings solver;
+  const SwaySolution s = SolveSway(FlatPlan(), o, solver, 5, true, true);
+  for (const SwayIterate& h : s.history)
+    if (h.index % 5 == 0) std::printf("%d r%d obj %.5f A %.4f d %.4f margin %.2f mm\n", h.index, h.round, h.objective, h.amplitude[0], h.phase, h.margin * 1e3);
+  std::printf("status %s margin %.2f\n", std::string(ToString(s.report.status)).c_str(), s.margin * 1e3);
+}
+}
