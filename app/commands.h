@@ -71,7 +71,7 @@ struct OptimizeOptions {
   double amplitude_start = 0.1;             // [rad]
   int max_iterations = 1000;                // Ipopt iterations; NLopt evaluations
   std::string balance = "lateral";          // or "2d": also the body's forward offset (needs --floor flat)
-  double offset_spacing = 0.1;              // [s] the offset's knots at most this far apart (2d)
+  double offset_spacing = 0.3;              // [s] the offset's knots at most this far apart (2d)
   double offset_room = 0.05;                // [m] the offset's bound; the legs lowered to reach within it (2d)
 };
 

@@ -64,6 +64,38 @@ std::vector<WorstSample> WorstSamples(const runtime::GaitPlan& plan, std::span<c
 
 SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& options, const SolverSettings& solver,
                        int worst_count, bool working_set, bool history) {
+  if (options.objective == SwayObjective::kMinAmplitude && options.offset_spacing > 0.0) {
+    // With the body offset the max-margin phase is the slow solve (its
+    // epigraph rows all active at once): solve the closest motion directly
+    // from the lateral start, and only when that finds nothing ask how large
+    // a margin is reachable at all.
+    SwayProblemOptions direct = options;
+    if (direct.start_offset.empty()) {
+      SwayProblemOptions lateral = options;
+      lateral.objective = SwayObjective::kMaxMargin;
+      lateral.polygon = SupportPolygon::kLateral;
+      lateral.offset_spacing = 0.0;
+      const SwaySolution l = SolveSway(plan, lateral, solver, worst_count, working_set, false);
+      direct.start_amplitude = l.sway.amplitude;
+      direct.start_phase = l.sway.phase;
+      direct.start_offset.assign(SwayProblem(plan, direct).num_offsets(), 0.0);
+    }
+    SwayProblem problem(plan, direct);
+    SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set, history);
+    if (s.report.status == SolveStatus::kSolved) return s;
+    SwayProblemOptions first = options;
+    first.objective = SwayObjective::kMaxMargin;
+    SwaySolution best = SolveSway(plan, first, solver, worst_count, working_set, history);
+    best.feasibility = best.report;
+    if (best.report.status == SolveStatus::kSolved || best.report.status == SolveStatus::kInfeasible) {
+      best.report.status = SolveStatus::kInfeasible;
+      best.report.note = fmt::format(
+          "the closest motion was not found ({}); the largest margin any sway and offset reach is {:+.2f} mm, "
+          "below the required {:.2f} mm or not reached from this start",
+          ToString(s.report.status), best.margin * 1e3, options.required_margin * 1e3);
+    }
+    return best;
+  }
   if (options.objective == SwayObjective::kMinAmplitude) {
     // Phase one: the largest margin reachable. Below the required margin the
     // problem has no solution (up to local optimality: the max-margin problem

@@ -248,19 +248,40 @@ void SwayProblem::ConstraintBounds(std::span<double> lower, std::span<double> up
 
 void SwayProblem::InitialPoint(std::span<double> x) const { std::copy(x0_.begin(), x0_.end(), x.begin()); }
 
+// The body offset's cost: wc sum c_k^2 (its size) plus ws h sum_j bdd_j^2,
+// bdd_j = (c_j - 2 c_j+1 + c_j+2) / h^2 the offset's acceleration at the knots
+// (a quadrature of the integral of bdd^2): the ZMP follows the body's
+// acceleration, and a servoed robot does not follow a ZMP that races from
+// heel to toe.
+double SwayProblem::OffsetCost(std::span<const double> x, std::span<double> gradient) const {
+  if (n_off_ == 0) return 0.0;
+  const double wc = margin_var_ >= 0 ? options_.offset_weight : 1.0 / (offset_scale_ * offset_scale_);
+  const double h = offset_.spacing(), ws = options_.offset_smoothing * h / (h * h * h * h);
+  const double* c = x.data() + offset_var_;
+  double* g = gradient.empty() ? nullptr : gradient.data() + offset_var_;
+  double f = 0.0;
+  for (int k = 0; k < n_off_; ++k) {
+    f += wc * c[k] * c[k];
+    if (g) g[k] += 2.0 * wc * c[k];
+  }
+  for (int j = 0; j + 2 < n_off_; ++j) {
+    const double d = c[j] - 2.0 * c[j + 1] + c[j + 2];
+    f += ws * d * d;
+    if (g) g[j] += 2.0 * ws * d, g[j + 1] -= 4.0 * ws * d, g[j + 2] += 2.0 * ws * d;
+  }
+  return f;
+}
+
 double SwayProblem::Objective(std::span<const double> x) {
-  double offsets = 0.0;
-  for (int k = 0; k < n_off_; ++k) offsets += x[offset_var_ + k] * x[offset_var_ + k];
-  if (margin_var_ >= 0) return n_off_ > 0 ? -x[margin_var_] + options_.offset_weight * offsets : -x[margin_var_];
+  if (margin_var_ >= 0) return n_off_ > 0 ? -x[margin_var_] + OffsetCost(x, {}) : -x[margin_var_];
   double f = 0.0;
   for (int k = 0; k < n_amp_; ++k) f += x[k] * x[k];
-  return n_off_ > 0 ? f + offsets / (offset_scale_ * offset_scale_) : f;
+  return n_off_ > 0 ? f + OffsetCost(x, {}) : f;
 }
 
 void SwayProblem::ObjectiveGradient(std::span<const double> x, std::span<double> gradient) {
   std::fill(gradient.begin(), gradient.end(), 0.0);
-  const double w = margin_var_ >= 0 ? options_.offset_weight : 1.0 / (offset_scale_ * offset_scale_);
-  for (int k = 0; k < n_off_; ++k) gradient[offset_var_ + k] = 2.0 * w * x[offset_var_ + k];
+  OffsetCost(x, gradient);
   if (margin_var_ >= 0) {
     gradient[margin_var_] = -1.0;
     return;

@@ -23,7 +23,9 @@
 // and speeds. |c_k| <= the plan's offset_room, within which the legs reach
 // (so |b| does too: B-spline weights are positive and sum to 1).
 // Objectives: max-margin minimises -m (+ offset_weight sum c_k^2); min-amplitude
-// minimises sum A_k^2 (+ sum (c_k / (l3 + l4))^2, the legs' pitch change).
+// minimises sum A_k^2 (+ sum (c_k / (l3 + l4))^2, the legs' pitch change);
+// both add offset_smoothing times the integral of the offset's acceleration
+// squared (OffsetCost).
 // Values and derivatives come from runtime::AnalyzeSensitivity (exact, from
 // the generated kernels); the Jacobian is sparse: a sample's rows depend on at
 // most two amplitudes, the phase and m, and on the offset coefficients within
@@ -60,8 +62,12 @@ struct SwayProblemOptions {
   // reachable once.
   double phase_lower = -std::numbers::pi, phase_upper = std::numbers::pi;
   // The sagittal balance: knots of b(t) at most this far apart [s]; 0: none.
+  // (On the default walk 0.1 s let the optimum race the ZMP from heel to toe
+  // within a step, which MuJoCo's servoed robot followed 14 mm RMS off; 0.3 s,
+  // the command's default, 4 mm: docs/optimize.md.)
   double offset_spacing = 0.0;
-  double offset_weight = 0.01;  // max-margin's weight on sum c_k^2 [1/m]
+  double offset_weight = 0.001;  // max-margin's weight on sum c_k^2 [1/m]
+  double offset_smoothing = 1e-6;  // the weight on the integral of bdd^2 [s^3/m]
   std::vector<double> start_offset;  // c_k to start from [m]; empty: 0
 };
 
@@ -143,6 +149,8 @@ class SwayProblem final : public Nlp {
   double PolygonDerivative(const runtime::SwaySample& s, RowKind kind, const runtime::Vec2& dp,
                            const std::array<runtime::Vec2, 2>& dS) const;
   bool DependsOnOffset(RowKind kind) const noexcept;
+  // The body offset's part of the objective; adds its gradient unless empty.
+  double OffsetCost(std::span<const double> x, std::span<double> gradient) const;
   int VariableOf(int param) const noexcept;  // sensitivity parameter -> variable, -1 if fixed
 
   const runtime::GaitPlan* plan_;

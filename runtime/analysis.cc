@@ -111,7 +111,7 @@ void SlowFlatWalkToDriveLimit(const model::RobotModel& robot, const GaitRecordin
   double fast = ts.speed_limit, slow = ts.speed_limit;  // fast: above the limit; slow: within it
   GaitPlan within;
   for (int pass = 0;; ++pass) {
-    slow *= limit / peak;
+    slow *= std::min(limit / peak, 0.95);  // at least 5% slower: near the limit the speed falls slowly
     ts.speed_limit = slow;
     within = plan;
     PlanMotion(robot, gait, options, ts, within);

@@ -19,8 +19,10 @@ constexpr Side kSides[2] = {Side::kLeft, Side::kRight};
 constexpr double kDifferenceStep = 1e-5;  // [s], for the swing ends' rates
 constexpr double kMaxLowering = 0.25;     // of l3 + l4: beyond, the walk would be a crouch
 constexpr double kRateBlend = 0.1;
-constexpr double kSettleTime = 0.1;   // [s]: a spring compressed or released within this ...
-constexpr double kSettleShare = 0.3;  // ... and within this share of its double support        // [s]: a swing foot brought to rest within this of its ends
+// A spring compressed or released within this share of its double support:
+// a share, not a time, so that slowing the walk slows it too (a straight leg
+// needs fast knees for a small vertical motion of the foot).
+constexpr double kSettleShare = 0.3;        // [s]: a swing foot brought to rest within this of its ends
 
 double Smoothstep(double u) { return u * u * u * (10.0 + u * (-15.0 + 6.0 * u)); }
 
@@ -81,12 +83,13 @@ class Builder {
 
   // A contact's landing or lift-off at te: the spring compressed from rest to
   // its stop (or released) in the first (last) part of the double support,
-  // so that the feet are down before the support changes hands. None at the
-  // recording's ends.
-  double SettleTime(double te) const {
+  // so that the feet are down before the support changes hands; where no
+  // complete window holds te (a recording that starts inside one), in that
+  // share of the contact.
+  double SettleTime(const Footprint& f, double te) const {
     for (const DoubleSupportWindow& w : ph_.windows)
-      if (w.t_begin <= te && te <= w.t_end) return std::min(kSettleTime, kSettleShare * (w.t_end - w.t_begin));
-    return 0.0;
+      if (w.t_begin <= te && te <= w.t_end) return kSettleShare * (w.t_end - w.t_begin);
+    return kSettleShare * (f.t_end - f.t_begin);
   }
 
   // F while in contact: still, level, the spring compressed except while it settles.
@@ -132,8 +135,14 @@ class Builder {
             break;
           }
         f.xy = body[at] + F[j][at];
-        f.settle_in = f.first == 0 ? 0.0 : SettleTime(f.t_begin);
-        f.settle_out = f.last + 1 == static_cast<int>(n) ? 0.0 : SettleTime(f.t_end);
+        // None at the recording's ends: there the foot stays as it is. Done
+        // before the foot takes the support, begun after it gave it up: the
+        // kernels stand the supporting foot on the floor at h6.
+        int took = f.last, gave = f.first;
+        for (int k = f.first; k <= f.last; ++k)
+          if (ph_.samples[k].support == s) took = std::min(took, k), gave = std::max(gave, k);
+        f.settle_in = f.first == 0 ? 0.0 : std::min(SettleTime(f, f.t_begin), t_[took] - f.t_begin);
+        f.settle_out = f.last + 1 == static_cast<int>(n) ? 0.0 : std::min(SettleTime(f, f.t_end), f.t_end - t_[gave]);
         prints_.push_back(f);
       }
     }

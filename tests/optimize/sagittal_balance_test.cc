@@ -21,21 +21,59 @@ namespace {
 using testing::DefaultRecording;
 using testing::DefaultRobot;
 
+runtime::GaitPlan PlanFlat(const runtime::GaitRecording& gait, int oversample) {
+  runtime::PlanOptions o;
+  o.floor = runtime::Floor::kFlat;
+  o.offset_room = 0.05;
+  o.oversample = oversample;
+  return runtime::PlanGait(DefaultRobot(), gait, o);
+}
+
 const runtime::GaitPlan& FlatPlan() {
-  static const runtime::GaitPlan plan = [] {
-    runtime::PlanOptions o;
-    o.floor = runtime::Floor::kFlat;
-    o.offset_room = 0.05;
-    return runtime::PlanGait(DefaultRobot(), DefaultRecording(), o);
-  }();
+  static const runtime::GaitPlan plan = PlanFlat(DefaultRecording(), 1);
   return plan;
+}
+
+// The main job's plan: the default walk sampled twice per recorded sample.
+const runtime::GaitPlan& MainJobPlan() {
+  static const runtime::GaitPlan plan = PlanFlat(DefaultRecording(), 2);
+  return plan;
+}
+
+// The default recording with its hip and knee angles scaled: shorter steps.
+runtime::GaitRecording Scaled(double factor) {
+  runtime::GaitRecording g = DefaultRecording();
+  for (auto* v : {&g.hip_flexion_left, &g.hip_flexion_right, &g.knee_angle_left, &g.knee_angle_right})
+    for (double& a : *v) a *= factor;
+  return g;
+}
+
+// The analysis of a solution: its plan moved by its offset.
+runtime::Workspace Analysed(const runtime::GaitPlan& base, const SwaySolution& s) {
+  runtime::GaitPlan plan = base;
+  if (!s.offset.empty()) runtime::SetBodyOffset(plan, s.offset);
+  runtime::Workspace ws(plan);
+  runtime::Analyze(plan, s.sway, runtime::ZmpForm::kPointMasses, ws);
+  return ws;
+}
+
+double Smallest2dMargin(const runtime::Workspace& ws) {
+  double m = 1e300;
+  for (const runtime::SampleResult& r : ws.samples) m = std::min(m, r.margin);
+  return m;
+}
+
+double LargestOffset(const SwaySolution& s) {
+  double b = 0.0;
+  for (double c : s.offset.coefficients()) b = std::max(b, std::abs(c));
+  return b;
 }
 
 SwayProblemOptions TwoD(SwayObjective objective = SwayObjective::kMaxMargin) {
   SwayProblemOptions o;
   o.objective = objective;
   o.polygon = SupportPolygon::kFull;
-  o.offset_spacing = 0.1;
+  o.offset_spacing = 0.3;
   o.start_amplitude = {0.15};
   o.start_phase = 1.3;
   return o;
@@ -87,15 +125,76 @@ TEST(SagittalBalance, JacobianMatchesCentralDifferences) {
   }
 }
 
+// The default walk needs the sagittal part: the sway alone leaves the ZMP
+// outside the feet along x; with the body offset every sample keeps 5 mm,
+// hand-overs included, and the analysis of the result agrees with the
+// problem's own margin.
+TEST(SagittalBalance, TheDefaultWalkNeedsTheOffsetAndGetsFiveMillimetres) {
+  const runtime::GaitPlan& plan = MainJobPlan();
+  SwayProblemOptions lateral;
+  const SwaySolution l = SolveSway(plan, lateral, {});
+  ASSERT_EQ(l.report.status, SolveStatus::kSolved) << l.report.note;
+  const double without = Smallest2dMargin(Analysed(plan, l));
+  EXPECT_LT(without, 0.0);
+
+  SwayProblemOptions o = TwoD();
+  const SwaySolution s = SolveSway(plan, o, {});
+  ASSERT_EQ(s.report.status, SolveStatus::kSolved) << s.report.note;
+  const double with = Smallest2dMargin(Analysed(plan, s));
+  EXPECT_GE(with, 0.005);
+  EXPECT_NEAR(with, s.margin, 1e-6);
+  EXPECT_GT(LargestOffset(s), 0.005);
+  RecordProperty("margin_2d_sway_alone_mm", std::to_string(without * 1e3));
+  RecordProperty("margin_2d_with_offset_mm", std::to_string(with * 1e3));
+}
+
+// Short steps keep the CG over the feet: the closest motion with a 5 mm
+// 2-D margin hardly moves the body (the sway does the work).
+TEST(SagittalBalance, AWalkTheSwayAloneBalancesKeepsTheOffsetNearZero) {
+  const runtime::GaitPlan plan = PlanFlat(Scaled(0.5), 2);
+  SwayProblemOptions lateral;
+  lateral.polygon = SupportPolygon::kFull;
+  const SwaySolution l = SolveSway(plan, lateral, {});
+  ASSERT_EQ(l.report.status, SolveStatus::kSolved) << l.report.note;
+  ASSERT_GT(Smallest2dMargin(Analysed(plan, l)), 0.005) << "the sway alone must balance this walk";
+
+  const SwaySolution s = SolveSway(plan, TwoD(SwayObjective::kMinAmplitude), {});
+  ASSERT_EQ(s.report.status, SolveStatus::kSolved) << s.report.note;
+  EXPECT_GE(Smallest2dMargin(Analysed(plan, s)), 0.005 - 1e-6);
+  EXPECT_LT(LargestOffset(s), 1e-3);
+  RecordProperty("largest_offset_mm", std::to_string(LargestOffset(s) * 1e3));
+}
+
+// No motion keeps 35 mm inside a 60 mm wide foot: infeasible, with the best
+// margin that can be reached and the samples that limit it.
+TEST(SagittalBalance, AMarginWiderThanTheFootIsInfeasible) {
+  SwayProblemOptions o = TwoD(SwayObjective::kMinAmplitude);
+  o.required_margin = 0.035;
+  const SwaySolution s = SolveSway(MainJobPlan(), o, {});
+  EXPECT_EQ(s.report.status, SolveStatus::kInfeasible);
+  EXPECT_LT(s.margin, 0.030);
+  EXPECT_FALSE(s.worst.empty());
+  EXPECT_NE(s.report.note.find("below the required 35.00 mm"), std::string::npos) << s.report.note;
+}
+
+// The problem refuses what it cannot realise.
+TEST(SagittalBalance, NeedsTheFlatFloorAndRoomToMove) {
+  const auto fails = [](const runtime::GaitPlan& plan, SwayProblemOptions o, const char* what) {
+    try {
+      SwayProblem p(plan, o);
+      ADD_FAILURE() << "no error for " << what;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  fails(testing::DefaultPlan(), TwoD(), "needs the flat floor");
+  SwayProblemOptions lateral = TwoD();
+  lateral.polygon = SupportPolygon::kLateral;
+  fails(FlatPlan(), lateral, "the full polygon");
+  runtime::PlanOptions no_room;
+  no_room.floor = runtime::Floor::kFlat;
+  fails(runtime::PlanGait(DefaultRobot(), DefaultRecording(), no_room), TwoD(), "no room to move");
+}
+
 }  // namespace
 }  // namespace bipedgen::optimize
-namespace bipedgen::optimize {
-TEST(SagittalBalanceScratch, History) {
-  SwayProblemOptions o = TwoD();
-  SolverSettings solver;
-  const SwaySolution s = SolveSway(FlatPlan(), o, solver, 5, true, true);
-  for (const SwayIterate& h : s.history)
-    if (h.index % 5 == 0) std::printf("%d r%d obj %.5f A %.4f d %.4f margin %.2f mm\n", h.index, h.round, h.objective, h.amplitude[0], h.phase, h.margin * 1e3);
-  std::printf("status %s margin %.2f\n", std::string(ToString(s.report.status)).c_str(), s.margin * 1e3);
-}
-}

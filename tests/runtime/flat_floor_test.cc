@@ -50,9 +50,10 @@ GaitRecording Cycles(int times) {
   return r;
 }
 
-GaitPlan Plan(const GaitRecording& g, Floor floor) {
+GaitPlan Plan(const GaitRecording& g, Floor floor, int oversample = 1) {
   PlanOptions o;
   o.floor = floor;
+  o.oversample = oversample;
   return PlanGait(Robot(), g, o);
 }
 
@@ -69,39 +70,49 @@ Workspace Analysed(const GaitPlan& plan) {
 
 bool InContact(const SampleResult& r, int j) { return r.contact[j]; }
 
-// At the samples: a foot in contact is on its footprint, F h6 above z = 0; a
-// foot in the air is above the floor; the support changes without a step.
+// At the samples: a foot in contact is on its footprint, its sole on the
+// floor (F within the spring's travel above h6), and F exactly h6 above z = 0
+// (the spring at its stop) while it is the standing foot; a foot in the air
+// is above the floor with its spring at rest.
 TEST(FlatFloor, EveryContactIsAStillFootprintOnTheFloor) {
   const GaitPlan plan = Plan(Default(), Floor::kFlat);
   const Workspace ws = Analysed(plan);
-  const double h6 = plan.params[model::kH6];
+  const double h6 = plan.params[model::kH6], travel = Robot().spring.h_max - Robot().spring.h_min;
+  int settling = 0;
   ASSERT_GE(plan.footprints.size(), 6u);
   int checked = 0;
   for (std::size_t i = 0; i < ws.samples.size(); ++i) {
     const SampleResult& r = ws.samples[i];
     for (int j = 0; j < 2; ++j) {
       if (!InContact(r, j)) {
-        EXPECT_GT(r.O_F[j].z, h6) << "sample " << i;
+        EXPECT_GT(r.O_F[j].z, h6 + travel - 1e-9) << "sample " << i;
         continue;
       }
       const Footprint* f = nullptr;
       for (const Footprint& p : plan.footprints)
         if (static_cast<int>(p.side) == j && static_cast<int>(i) >= p.first && static_cast<int>(i) <= p.last) f = &p;
       ASSERT_NE(f, nullptr) << "sample " << i << " foot " << j;
-      EXPECT_NEAR(r.O_F[j].z, h6, 1e-9) << "sample " << i;
+      if (r.support == j) {
+        EXPECT_NEAR(r.O_F[j].z, h6, 1e-9) << "sample " << i;
+      }
+      EXPECT_GE(r.O_F[j].z, h6 - 1e-9) << "sample " << i;
+      EXPECT_LE(r.O_F[j].z, h6 + travel + 1e-9) << "sample " << i;
+      if (r.O_F[j].z > h6 + 1e-6) ++settling;
       EXPECT_NEAR(r.O_F[j].x, f->xy.x(), 1e-9) << "sample " << i;
       EXPECT_NEAR(r.O_F[j].y, f->xy.y(), 1e-9) << "sample " << i;
       ++checked;
     }
   }
   EXPECT_GT(checked, 250);
+  EXPECT_GE(settling, 10);  // the landing and lifting feet pass through the spring's travel
 }
 
 // Between the samples the joints are splines: the feet stay level exactly
 // (th5 = -th3 - th4, th6 = -th2), and in double support the two feet keep
-// their footprints' distance within a fraction of a millimetre.
+// their footprints' distance within a fraction of a millimetre (sampled as
+// the main job samples: twice per recorded sample).
 TEST(FlatFloor, BetweenSamplesTheFeetStayLevelAndNearlyStill) {
-  const GaitPlan plan = Plan(Default(), Floor::kFlat);
+  const GaitPlan plan = Plan(Default(), Floor::kFlat, 2);
   const auto feet = [&](double t) {
     double q[12], qd[12], qdd[12];
     plan.joints.Evaluate(t, q, qd, qdd);
@@ -162,6 +173,37 @@ TEST(FlatFloor, ABodyOffsetMovesTheBodyAndNotTheFeet) {
         EXPECT_NEAR(rb.O_F[j].z, ra.O_F[j].z, 1e-9) << i;
       }
   }
+}
+
+// RealizeFlatFloor's d q / d offset (from the legs' Jacobian kernel) against
+// central differences of the IK itself, the body moved at one sample only.
+TEST(FlatFloor, TheJointsOffsetJacobianMatchesCentralDifferences) {
+  const GaitPlan plan = Plan(Default(), Floor::kFlat);
+  const std::size_t n = plan.t.size();
+  std::vector<JointOffsetJacobian> J;
+  RealizeFlatFloor(plan.flat, plan.params, {}, plan.body_lowering, &J);
+  ASSERT_EQ(J.size(), n);
+  const auto joints_at = [&](std::size_t i, const Eigen::Vector3d& d) {
+    std::vector<Eigen::Vector3d> offset(n, Eigen::Vector3d::Zero());
+    offset[i] = d;
+    const FlatFloorWalk w = RealizeFlatFloor(plan.flat, plan.params, offset, plan.body_lowering);
+    double q[kJointCount], qd[kJointCount], qdd[kJointCount];
+    w.joints.Evaluate(plan.t[i], q, qd, qdd);
+    return Eigen::Matrix<double, kJointCount, 1>(q);
+  };
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; i += 17)
+    for (int c = 0; c < 3; ++c) {
+      const double h = 1e-6;
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(c) * h;
+      const Eigen::Matrix<double, kJointCount, 1> fd = (joints_at(i, e) - joints_at(i, -e)) / (2 * h);
+      for (int j = 0; j < kJointCount; ++j) {
+        const double scale = std::max(1.0, std::abs(fd[j]));
+        EXPECT_NEAR(J[i](j, c), fd[j], 1e-6 * scale) << "sample " << i << " joint " << j << " direction " << c;
+        worst = std::max(worst, std::abs(J[i](j, c) - fd[j]) / scale);
+      }
+    }
+  RecordProperty("worst_relative_difference", std::to_string(worst));
 }
 
 // The recorded world frame steps the floor down at each change of support
