@@ -4,6 +4,7 @@
 // with nothing written; exit 5 when the solver stops without an answer.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -114,7 +115,8 @@ void ReportFailure(const opt::SwaySolution& s, const std::string& out) {
   std::fprintf(stderr, "  nothing written to %s\n", out.c_str());
 }
 
-std::string Summary(const opt::SwayOptimization& r, const opt::SwayOptimizeOptions& o, const runtime::Workspace& ws) {
+std::string Summary(const opt::SwayOptimization& r, const opt::SwayOptimizeOptions& o, const runtime::GaitPlan& plan,
+                    const runtime::Workspace& ws, const runtime::JointNames& names) {
   const opt::SwaySolution& best = r.optimum;
   const char* kind = o.problem.polygon == opt::SupportPolygon::kLateral ? "lateral" : "2-D";
   std::string s;
@@ -147,6 +149,26 @@ std::string Summary(const opt::SwayOptimization& r, const opt::SwayOptimizeOptio
                    "F_R {:+.1f}..{:+.1f} mm\n",
                    l.zmp_min * 1e3, l.zmp_max * 1e3, l.f_min[0] * 1e3, l.f_max[0] * 1e3, l.f_min[1] * 1e3,
                    l.f_max[1] * 1e3);
+  if (!best.offset.empty()) {
+    double lo = 0, hi = 0;
+    for (const runtime::SampleResult& x : ws.samples) {
+      const double v = best.offset.Evaluate(x.t).b;
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    const opt::JointDeviation d = opt::ComputeJointDeviation(plan, ws);
+    const int worst = static_cast<int>(std::max_element(d.max.begin(), d.max.end()) - d.max.begin());
+    double rms = 0;
+    for (double v : d.rms) rms += v * v;
+    s += fmt::format("offset   body {:+.1f}..{:+.1f} mm along x over the feet ({} knots {:.3f} s apart); joints off the "
+                     "recording by {:.1f} deg RMS, at most {:.1f} deg ({})\n",
+                     lo * 1e3, hi * 1e3, best.offset.size(), best.offset.spacing(), std::sqrt(rms / d.rms.size()) * kDeg,
+                     d.max[worst] * kDeg, names[worst]);
+    const opt::JointMargins m = opt::ComputeJointMargins(plan, ws);
+    s += fmt::format("limits   every joint {:.1f} deg inside its limits or more ({} at t = {:.3f} s); speeds {:.1f} deg/s "
+                     "below the drive limit or more ({} at t = {:.3f} s)\n",
+                     m.position * kDeg, names[m.position_joint], m.position_t, m.speed * kDeg, names[m.speed_joint],
+                     m.speed_t);
+  }
   s += fmt::format("solver   {}\n", SolverLine(best));
   return s;
 }
@@ -190,13 +212,13 @@ ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& given, 
   out.Add("trajectory.csv", opt::TrajectoryCsv(ws, names));
   out.Add("trajectory.json", opt::TrajectoryJson(ws, names));
   out.Add("margins.csv", opt::MarginsCsv(ws));
-  out.Add("solver.json", opt::SolverJson({r, o, ws}));
+  out.Add("solver.json", opt::SolverJson({r, o, plan, ws, names}));
   out.Add("analysis.csv", runtime::AnalysisCsv(plan, ws));
   out.Add("analysis.json", runtime::AnalysisSummaryJson({plan, ws, sway, in.form}));
   const auto written = out.Commit();
   if (!common.quiet) {
     std::fputs(FormatInputSummary(in.robot, in.gait).c_str(), stdout);
-    std::fputs(Summary(r, o, ws).c_str(), stdout);
+    std::fputs(Summary(r, o, plan, ws, names).c_str(), stdout);
     for (const auto& p : written) std::printf("wrote  %s\n", p.string().c_str());
   }
   return ExitCode::kOk;

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace bipedgen::optimize {
@@ -128,6 +129,39 @@ LateralRanges ComputeLateralRanges(const runtime::Workspace& ws, runtime::ZmpFor
   return l;
 }
 
+JointDeviation ComputeJointDeviation(const runtime::GaitPlan& plan, const runtime::Workspace& ws) {
+  JointDeviation d;
+  const std::size_t n = ws.samples.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    double qr[runtime::kJointCount], qd[runtime::kJointCount], qdd[runtime::kJointCount];
+    if (plan.floor == runtime::Floor::kFlat)
+      std::copy(plan.flat.recorded_q[i].begin(), plan.flat.recorded_q[i].end(), qr);
+    else
+      plan.joints.Evaluate(ws.samples[i].t, qr, qd, qdd);
+    for (int j = 0; j < runtime::kJointCount; ++j) {
+      const double e = ws.samples[i].q[j] - qr[j];
+      d.rms[j] += e * e;
+      d.max[j] = std::max(d.max[j], std::abs(e));
+    }
+  }
+  for (double& r : d.rms) r = std::sqrt(r / static_cast<double>(std::max<std::size_t>(1, n)));
+  return d;
+}
+
+JointMargins ComputeJointMargins(const runtime::GaitPlan& plan, const runtime::Workspace& ws) {
+  JointMargins m;
+  m.position = m.speed = std::numeric_limits<double>::infinity();
+  const double v = plan.drive_speed_limit > 0.0 ? plan.drive_speed_limit : std::numeric_limits<double>::infinity();
+  for (const runtime::SampleResult& r : ws.samples)
+    for (int j = 0; j < runtime::kJointCount; ++j) {
+      const double p = std::min(r.q[j] - plan.joint_lower[j], plan.joint_upper[j] - r.q[j]);
+      if (p < m.position) m.position = p, m.position_joint = j, m.position_t = r.t;
+      const double s = v - std::abs(r.qd[j]);
+      if (s < m.speed) m.speed = s, m.speed_joint = j, m.speed_t = r.t;
+    }
+  return m;
+}
+
 std::string SolverJson(const SolverReportInputs& in) {
   const SwayOptimization& r = in.result;
   const SwayProblemOptions& p = in.options.problem;
@@ -139,7 +173,26 @@ std::string SolverJson(const SolverReportInputs& in) {
                   {"required_margin_m", p.required_margin},
                   {"start_amplitude_rad", p.start_amplitude},
                   {"start_phase_rad", p.start_phase},
-                  {"phase_fixed", p.fix_phase}};
+                  {"phase_fixed", p.fix_phase},
+                  {"balance", p.offset_spacing > 0.0 ? "2d" : "lateral"}};
+  if (p.offset_spacing > 0.0) {
+    j["problem"]["offset_knot_spacing_max_s"] = p.offset_spacing;
+    j["problem"]["offset_weight_per_m"] = p.offset_weight;
+    j["problem"]["offset_smoothing_s3_per_m"] = p.offset_smoothing;
+    j["problem"]["offset_room_m"] = in.plan.offset_room;
+  }
+  const runtime::OffsetSpline& b = r.optimum.offset;
+  if (!b.empty()) {
+    double lo = 0, hi = 0;
+    for (const runtime::SampleResult& s : in.ws.samples) {
+      const double v = b.Evaluate(s.t).b;
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    j["body_offset"] = {{"t_begin_s", b.t_begin()},
+                        {"spacing_s", b.spacing()},
+                        {"range_m", {lo, hi}},
+                        {"x_m", std::vector<double>(b.coefficients().begin(), b.coefficients().end())}};
+  }
   if (r.from_paper_start) j["from_paper_phase_start"] = SolutionJson(*r.from_paper_start);
   if (r.paper_phase) {
     ordered_json pp = SolutionJson(*r.paper_phase);
@@ -161,6 +214,15 @@ std::string SolverJson(const SolverReportInputs& in) {
     j["lateral_ranges_about_walking_line_m"] = {{"zmp", {l.zmp_min, l.zmp_max}},
                                                 {"F_L", {l.f_min[0], l.f_max[0]}},
                                                 {"F_R", {l.f_min[1], l.f_max[1]}}};
+    const JointDeviation d = ComputeJointDeviation(in.plan, in.ws);
+    ordered_json dev = ordered_json::array();
+    for (int k = 0; k < runtime::kJointCount; ++k)
+      dev.push_back({{"name", in.names[k]}, {"symbol", Symbol(k)}, {"rms_rad", d.rms[k]}, {"max_rad", d.max[k]}});
+    j["joint_deviation_from_recording"] = dev;
+    const JointMargins jm = ComputeJointMargins(in.plan, in.ws);
+    j["joint_margins"] = {
+        {"position_rad", {{"min", jm.position}, {"joint", in.names[jm.position_joint]}, {"t_s", jm.position_t}}},
+        {"speed_rad_s", {{"min", jm.speed}, {"joint", in.names[jm.speed_joint]}, {"t_s", jm.speed_t}}}};
   }
   return j.dump(2) + "\n";
 }

@@ -23,11 +23,15 @@ std::string MarginsCsv(const runtime::Workspace& ws);
 struct SolverReportInputs {
   const SwayOptimization& result;
   const SwayOptimizeOptions& options;
-  const runtime::Workspace& ws;  // Analyze at result.optimum.sway
+  const runtime::GaitPlan& plan;  // with the optimum's body offset
+  const runtime::Workspace& ws;   // Analyze of plan at result.optimum.sway
+  const JointNames& names;
 };
 // Status, solver, algorithm, raw code and message, iterations, evaluations,
-// time, the optimum, the worst samples, the comparisons (paper start, paper
-// phase), the sagittal margin, and the lateral ranges of the ZMP and F points.
+// time, the optimum (with the body offset of the 2-D balance), the worst
+// samples, the comparisons (paper start, paper phase), the sagittal margin,
+// the lateral ranges of the ZMP and F points, each joint's deviation from the
+// recorded angles, and the joints' margins to their limits and drive speed.
 std::string SolverJson(const SolverReportInputs& in);
 
 // Lateral ranges in O about the walking line (the mean y of the feet's F
@@ -37,5 +41,22 @@ struct LateralRanges {
   std::array<double, 2> f_min{}, f_max{};  // F_L, F_R
 };
 LateralRanges ComputeLateralRanges(const runtime::Workspace& ws, runtime::ZmpForm form);
+
+// Per joint: RMS and largest |q - q_recorded| over the samples [rad], q the
+// analysed motion (sway and body offset included), q_recorded the retargeted
+// recording's angle at the same time.
+struct JointDeviation {
+  std::array<double, runtime::kJointCount> rms{}, max{};
+};
+JointDeviation ComputeJointDeviation(const runtime::GaitPlan& plan, const runtime::Workspace& ws);
+
+// The smallest distance of any joint to its position limits [rad] and of any
+// joint speed to the drive limit [rad/s] (negative: beyond), where.
+struct JointMargins {
+  double position = 0, speed = 0;
+  int position_joint = 0, speed_joint = 0;
+  double position_t = 0, speed_t = 0;
+};
+JointMargins ComputeJointMargins(const runtime::GaitPlan& plan, const runtime::Workspace& ws);
 
 }  // namespace bipedgen::optimize

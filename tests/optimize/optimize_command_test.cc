@@ -116,5 +116,55 @@ TEST_F(OptimizeCommand, RefusesOptionsThatDoNotApply) {
   EXPECT_EQ(Run("--polygon round", dir_ / "e"), 2);
 }
 
+// --balance lateral is the paper's problem as it was: the same files, byte
+// for byte, as a run without the option (solver.json differs in its timings only).
+TEST_F(OptimizeCommand, BalanceLateralIsTheDefaultByteForByte) {
+  ASSERT_EQ(Run("", dir_ / "a"), 0) << err_;
+  ASSERT_EQ(Run("--balance lateral", dir_ / "b"), 0) << err_;
+  for (const char* f : {"trajectory.csv", "trajectory.json", "margins.csv", "analysis.csv", "analysis.json"})
+    EXPECT_EQ(ReadText(dir_ / "a" / f), ReadText(dir_ / "b" / f)) << f;
+  const auto a = nlohmann::json::parse(ReadText(dir_ / "a" / "solver.json"));
+  const auto b = nlohmann::json::parse(ReadText(dir_ / "b" / "solver.json"));
+  for (const char* k : {"amplitude_rad", "phase_rad", "margin_m", "iterations", "worst_samples", "problem"})
+    EXPECT_EQ(a[k], b[k]) << k;
+  EXPECT_EQ(a["problem"]["balance"], "lateral");
+  EXPECT_FALSE(a.contains("body_offset"));
+}
+
+TEST_F(OptimizeCommand, TwoDBalanceNeedsTheFlatFloor) {
+  EXPECT_EQ(Run("--balance 2d", dir_ / "out"), 2);
+  EXPECT_NE(err_.find("the 2-D balance needs the flat floor"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("add --floor flat"), std::string::npos) << err_;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// The main job's optimization: 5 mm of 2-D margin at every sample, the body
+// offset written where simulate finds it, and the walk standing in MuJoCo for
+// its whole length with the CoP within 5 mm RMS of the plan in single support.
+TEST_F(OptimizeCommand, TheMainJobsWalkKeepsFiveMillimetresAndStandsInMuJoCo) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(Run("--floor flat --balance 2d --oversample 2", out), 0) << err_;
+  const auto solver = nlohmann::json::parse(ReadText(out / "solver.json"));
+  EXPECT_EQ(solver["problem"]["balance"], "2d");
+  EXPECT_GE(solver["analysis_margins"]["two_d"]["min_m"].get<double>(), 0.005);
+  EXPECT_EQ(solver["joint_deviation_from_recording"].size(), 12u);
+  EXPECT_GE(solver["joint_margins"]["position_rad"]["min"].get<double>(), 0.0);
+  EXPECT_GE(solver["joint_margins"]["speed_rad_s"]["min"].get<double>(), -1e-6);
+  const auto analysis = nlohmann::json::parse(ReadText(out / "analysis.json"));
+  ASSERT_TRUE(analysis["sway"].contains("body_offset"));
+  EXPECT_EQ(analysis["sway"]["body_offset"]["x_m"], solver["body_offset"]["x_m"]);
+
+  const test_support::CommandResult sim =
+      test_support::Bipedgen("simulate -q --from " + test_support::Quote(out.string()));
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  const auto s = nlohmann::json::parse(ReadText(out / "sim.json"));
+  EXPECT_EQ(s["verdict"], "stands");
+  EXPECT_EQ(s["plan"]["simulated_samples"], s["plan"]["samples"]);
+  EXPECT_LE(s["cop_minus_zmp_m"]["single_support"]["x"]["rms"].get<double>(), 0.005);
+  EXPECT_LE(s["cop_minus_zmp_m"]["single_support"]["y"]["rms"].get<double>(), 0.005);
+  RecordProperty("cop_double_support_x_rms_mm",
+                 std::to_string(s["cop_minus_zmp_m"]["double_support"]["x"]["rms"].get<double>() * 1e3));
+}
+
 }  // namespace
 }  // namespace bipedgen::optimize

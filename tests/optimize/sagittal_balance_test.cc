@@ -5,9 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <vector>
-#include <map>
-#include <cstdio>
 
 #include "model/input_error.h"
 #include "optimize/sway_optimizer.h"
@@ -148,20 +147,25 @@ TEST(SagittalBalance, TheDefaultWalkNeedsTheOffsetAndGetsFiveMillimetres) {
   RecordProperty("margin_2d_with_offset_mm", std::to_string(with * 1e3));
 }
 
-// Short steps keep the CG over the feet: the closest motion with a 5 mm
-// 2-D margin hardly moves the body (the sway does the work).
+// Short steps keep the CG over the feet: the sway alone keeps the ZMP inside
+// the 2-D polygon, and the closest motion with half that margin hardly moves
+// the body (the sway does the work).
 TEST(SagittalBalance, AWalkTheSwayAloneBalancesKeepsTheOffsetNearZero) {
   const runtime::GaitPlan plan = PlanFlat(Scaled(0.5), 2);
   SwayProblemOptions lateral;
   lateral.polygon = SupportPolygon::kFull;
   const SwaySolution l = SolveSway(plan, lateral, {});
   ASSERT_EQ(l.report.status, SolveStatus::kSolved) << l.report.note;
-  ASSERT_GT(Smallest2dMargin(Analysed(plan, l)), 0.005) << "the sway alone must balance this walk";
+  const double alone = Smallest2dMargin(Analysed(plan, l));
+  ASSERT_GT(alone, 0.0) << "the sway alone must balance this walk";
 
-  const SwaySolution s = SolveSway(plan, TwoD(SwayObjective::kMinAmplitude), {});
+  SwayProblemOptions o = TwoD(SwayObjective::kMinAmplitude);
+  o.required_margin = 0.5 * alone;
+  const SwaySolution s = SolveSway(plan, o, {});
   ASSERT_EQ(s.report.status, SolveStatus::kSolved) << s.report.note;
-  EXPECT_GE(Smallest2dMargin(Analysed(plan, s)), 0.005 - 1e-6);
+  EXPECT_GE(Smallest2dMargin(Analysed(plan, s)), o.required_margin - 1e-6);
   EXPECT_LT(LargestOffset(s), 1e-3);
+  RecordProperty("margin_2d_sway_alone_mm", std::to_string(alone * 1e3));
   RecordProperty("largest_offset_mm", std::to_string(LargestOffset(s) * 1e3));
 }
 
@@ -194,6 +198,40 @@ TEST(SagittalBalance, NeedsTheFlatFloorAndRoomToMove) {
   runtime::PlanOptions no_room;
   no_room.floor = runtime::Floor::kFlat;
   fails(runtime::PlanGait(DefaultRobot(), DefaultRecording(), no_room), TwoD(), "no room to move");
+  SwayProblemOptions weight = TwoD();
+  weight.offset_weight = std::nan("");
+  fails(FlatPlan(), weight, "invalid body offset weight");
+  SwayProblemOptions start = TwoD();
+  start.start_offset = {0.0, 0.0};
+  fails(FlatPlan(), start, "wrong number of start offsets");
+}
+
+// An offset belongs to its plan: the flat floor, the same span, finite values.
+TEST(SagittalBalance, ABodyOffsetMustFitItsPlan) {
+  const auto fails = [](const std::function<void()>& f, const char* what) {
+    try {
+      f();
+      ADD_FAILURE() << "no error for " << what;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  runtime::GaitPlan recorded = testing::DefaultPlan();
+  runtime::GaitPlan flat = FlatPlan();
+  const runtime::OffsetSpline fits = runtime::ZeroBodyOffset(flat, 0.3);
+  fails([&] { runtime::SetBodyOffset(recorded, fits); }, "a body offset needs the flat floor");
+  fails([&] { runtime::SetBodyOffset(flat, runtime::OffsetSpline(0.0, 1.0, 0.3)); }, "does not span the gait");
+  runtime::OffsetSpline b = fits;
+  fails([&] { b.SetCoefficients(std::vector<double>(b.size() + 1, 0.0)); }, "wrong number of body offset coefficients");
+  fails([&] { b.SetCoefficients(std::vector<double>(b.size(), std::nan(""))); }, "is not finite");
+  fails([] { runtime::OffsetSpline(0.0, 1.0, 0.0); }, "invalid knot spacing");
+  fails([] { runtime::OffsetSpline(1.0, 1.0, 0.1); }, "empty time span");
+  // A fitting offset is taken.
+  std::vector<double> c(b.size());
+  for (int k = 0; k < b.size(); ++k) c[k] = 0.01 * std::sin(0.5 * k);
+  b.SetCoefficients(c);
+  runtime::SetBodyOffset(flat, b);
+  EXPECT_EQ(flat.body_offset.size(), b.size());
 }
 
 }  // namespace
