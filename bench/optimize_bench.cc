@@ -4,11 +4,14 @@
 // repeated 2 and 4 times). For scale: the same with every row handed to the
 // solver (no working set), NLopt SLSQP, one problem evaluation (the
 // sensitivity pass), and Ipopt's fixed cost on a one-variable problem.
-// Figures: docs/benchmarks.md.
+// The 2-D balance (the body offset too, issue 16) on the main job's plan
+// (flat floor, two samples per recorded one): with each backend, and its
+// growth with the recording's length. Figures: docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "model/robot_loader.h"
 #include "optimize/nlp.h"
@@ -46,6 +49,45 @@ runtime::GaitRecording Repeated(int times) {
   return r;
 }
 
+// One gait cycle of the recording (between two hand-overs to the left leg)
+// played `times` times: seams as smooth as its steps, which the flat floor's
+// footprints need (Repeated's seams move a foot while it stands).
+runtime::GaitRecording Cycles(int times) {
+  const runtime::GaitRecording g = runtime::ReadGait(Source("data/gait/subject01_walk1_ik.mot"));
+  const runtime::GaitPlan plan = runtime::PlanGait(Robot(), g, {});
+  std::vector<int> to_left;
+  for (const runtime::DoubleSupportWindow& w : plan.phases.windows)
+    if (w.next == model::Side::kLeft) to_left.push_back(w.first);
+  runtime::GaitRecording r = g;
+  r.time.clear(), r.hip_flexion_left.clear(), r.hip_flexion_right.clear(), r.knee_angle_left.clear(),
+      r.knee_angle_right.clear();
+  for (int k = 0; k < times; ++k)
+    for (int i = to_left.at(0); i < to_left.at(1); ++i) {
+      r.time.push_back(static_cast<double>(r.time.size()) / g.sample_rate_hz);
+      r.hip_flexion_left.push_back(g.hip_flexion_left[i]);
+      r.hip_flexion_right.push_back(g.hip_flexion_right[i]);
+      r.knee_angle_left.push_back(g.knee_angle_left[i]);
+      r.knee_angle_right.push_back(g.knee_angle_right[i]);
+    }
+  return r;
+}
+
+// The main job's plan: the recording itself (times 0) or `times` of its cycles.
+const runtime::GaitPlan& FlatPlan(int times) {
+  static std::map<int, runtime::GaitPlan> plans;
+  auto it = plans.find(times);
+  if (it == plans.end()) {
+    runtime::PlanOptions o;
+    o.floor = runtime::Floor::kFlat;
+    o.offset_room = 0.05;
+    o.oversample = 2;
+    const runtime::GaitRecording g =
+        times == 0 ? runtime::ReadGait(Source("data/gait/subject01_walk1_ik.mot")) : Cycles(times);
+    it = plans.emplace(times, runtime::PlanGait(Robot(), g, o)).first;
+  }
+  return it->second;
+}
+
 const runtime::GaitPlan& Plan(int times) {
   static std::map<int, runtime::GaitPlan> plans;
   auto it = plans.find(times);
@@ -59,13 +101,15 @@ struct Case {
   Backend backend = Backend::kIpopt;
   bool working_set = true;
   IpoptHessian hessian = IpoptHessian::kLimitedMemory;
+  bool two_d = false;  // the 2-D balance on FlatPlan(times - 1) (the lateral start solve included)
 };
 
 // One SolveSway: the max-margin problem, no comparisons.
 void Run(benchmark::State& state, const Case& c) {
-  const runtime::GaitPlan& plan = Plan(c.times);
+  const runtime::GaitPlan& plan = c.two_d ? FlatPlan(c.times - 1) : Plan(c.times);
   SwayProblemOptions problem;
   problem.per_step = c.per_step;
+  if (c.two_d) problem.polygon = SupportPolygon::kFull, problem.offset_spacing = 0.3;
   SolverSettings solver;
   solver.backend = c.backend;
   solver.ipopt.hessian = c.hessian;
@@ -82,6 +126,7 @@ void Run(benchmark::State& state, const Case& c) {
   state.counters["rounds"] = s.working_set_rounds;
   state.counters["margin_mm"] = s.margin * 1e3;
   state.counters["solved"] = s.report.status == SolveStatus::kSolved;
+  state.counters["variables"] = s.variables;
 }
 
 void BM_AmplitudePhaseIpopt(benchmark::State& state) { Run(state, {}); }
@@ -96,6 +141,12 @@ void BM_PerStepPhaseNlopt(benchmark::State& state) { Run(state, {.per_step = tru
 void BM_RepeatedGaitIpopt(benchmark::State& state) { Run(state, {.times = static_cast<int>(state.range(0))}); }
 void BM_RepeatedGaitPerStepIpopt(benchmark::State& state) {
   Run(state, {.times = static_cast<int>(state.range(0)), .per_step = true});
+}
+void BM_TwoDIpopt(benchmark::State& state) { Run(state, {.two_d = true}); }
+void BM_TwoDNlopt(benchmark::State& state) { Run(state, {.backend = Backend::kNlopt, .two_d = true}); }
+// Over 2, 4 and 8 cycles of the recording.
+void BM_CyclesTwoDIpopt(benchmark::State& state) {
+  Run(state, {.times = static_cast<int>(state.range(0)) + 1, .two_d = true});
 }
 void BM_RepeatedGaitIpoptAllRows(benchmark::State& state) {
   Run(state, {.times = static_cast<int>(state.range(0)), .working_set = false});
@@ -151,6 +202,9 @@ BENCHMARK(BM_PerStepPhaseNlopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepeatedGaitIpopt)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepeatedGaitPerStepIpopt)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepeatedGaitIpoptAllRows)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TwoDIpopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TwoDNlopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CyclesTwoDIpopt)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_SensitivityPass)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IpoptOneVariable)->Unit(benchmark::kMillisecond);
 

@@ -30,6 +30,11 @@ bool IsJointRow(RowKind k) noexcept { return k == RowKind::kJointLimit || k == R
 // pitch, knee and ankle pitch of both legs (q indices).
 constexpr std::array<int, 6> kPitchJoints = {2, 3, 4, 8, 9, 10};
 
+// The pitch joints' speed rows hold the samples to this share of the drive
+// limit: between the samples the joints' cubics run faster than at them (on
+// the default walk 5% over the limit with rows at the full limit).
+constexpr double kJointSpeedShare = 0.95;
+
 int PitchSlot(int joint) noexcept {
   return static_cast<int>(std::find(kPitchJoints.begin(), kPitchJoints.end(), joint) - kPitchJoints.begin());
 }
@@ -230,8 +235,10 @@ void SwayProblem::ConstraintBounds(std::span<double> lower, std::span<double> up
         lower[r] = th2_lower_, upper[r] = th2_upper_;
         break;
       case RowKind::kSpeedLimit:
-      case RowKind::kJointSpeed:
         lower[r] = -v, upper[r] = v;
+        break;
+      case RowKind::kJointSpeed:
+        lower[r] = -kJointSpeedShare * v, upper[r] = kJointSpeedShare * v;
         break;
       case RowKind::kJointLimit: {
         const int j = rows_[r].joint;

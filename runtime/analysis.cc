@@ -96,6 +96,13 @@ TimeScale PeakSpeed(const JointTrajectories& joints) {
   return peak;
 }
 
+// The time scale's peak speed made the joints' own (the flat walk's, not the
+// recording's it was built from).
+void RecordPeakSpeed(JointTrajectories& joints) {
+  const TimeScale p = PeakSpeed(joints);
+  joints.scale.peak_speed = p.peak_speed, joints.scale.peak_joint = p.peak_joint, joints.scale.peak_time = p.peak_time;
+}
+
 // The flat floor's legs move faster than the recorded ones (the swing feet
 // brought to rest on their footprints, over a blend of fixed length), and not
 // in inverse proportion to the time scale. With the drive limit, the slowest
@@ -137,9 +144,6 @@ void SlowFlatWalkToDriveLimit(const model::RobotModel& robot, const GaitRecordin
     }
   }
   plan = std::move(within);
-  const TimeScale p = PeakSpeed(plan.joints);
-  plan.joints.scale.peak_speed = p.peak_speed, plan.joints.scale.peak_joint = p.peak_joint;
-  plan.joints.scale.peak_time = p.peak_time;
 }
 
 }  // namespace
@@ -186,6 +190,7 @@ GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, con
   if (ts.speed_limit <= 0.0) ts.speed_limit = robot.drive_speed_limit;
   PlanMotion(robot, gait, options, ts, plan);
   if (options.floor == Floor::kFlat && ts.mode == TimeScaleMode::kDriveLimit) SlowFlatWalkToDriveLimit(robot, gait, options, ts, plan);
+  if (options.floor == Floor::kFlat) RecordPeakSpeed(plan.joints);
   const std::vector<SwayEvent> events = plan.phases.SwayEvents();
   plan.sway = Sway::Build(events);
   return plan;
@@ -218,7 +223,10 @@ void SetBodyOffset(GaitPlan& plan, const OffsetSpline& offset, std::vector<Joint
     for (const double t : plan.t) d.emplace_back(offset.Evaluate(t).b, 0.0, 0.0);
   }
   FlatFloorWalk walk = RealizeFlatFloor(plan.flat, plan.params, d, plan.body_lowering, dq_doffset);
+  const TimeScale scale = plan.joints.scale;  // the plan's, not the recorded joints' the walk starts from
   plan.joints = std::move(walk.joints);
+  plan.joints.scale = scale;
+  RecordPeakSpeed(plan.joints);
   plan.body_offset = offset;
 }
 

@@ -111,6 +111,8 @@ std::string AnalysisSummaryJson(const SummaryInputs& in) {
                      {"factor", ts.factor},
                      {"seconds_per_recorded_sample", ts.seconds_per_sample},
                      {"peak_joint_speed_deg_s", ts.peak_speed * kDeg},
+                     {"peak_joint", ts.peak_joint < 0 ? std::string() : fmt::format("th{}{}", ts.peak_joint < 6 ? "L" : "R", ts.peak_joint % 6 + 1)},
+                     {"peak_time_s", ts.peak_time},
                      {"robot_duration_s", plan.joints.t_end - plan.joints.t_begin}};
   j["sway"] = {{"amplitude_rad", in.sway.amplitude},
                {"phase_rad", in.sway.phase},
