@@ -30,11 +30,6 @@ bool IsJointRow(RowKind k) noexcept { return k == RowKind::kJointLimit || k == R
 // pitch, knee and ankle pitch of both legs (q indices).
 constexpr std::array<int, 6> kPitchJoints = {2, 3, 4, 8, 9, 10};
 
-// The pitch joints' speed rows hold the samples to this share of the drive
-// limit: between the samples the joints' cubics run faster than at them (on
-// the default walk 5% over the limit with rows at the full limit).
-constexpr double kJointSpeedShare = 0.95;
-
 int PitchSlot(int joint) noexcept {
   return static_cast<int>(std::find(kPitchJoints.begin(), kPitchJoints.end(), joint) - kPitchJoints.begin());
 }
@@ -238,7 +233,7 @@ void SwayProblem::ConstraintBounds(std::span<double> lower, std::span<double> up
         lower[r] = -v, upper[r] = v;
         break;
       case RowKind::kJointSpeed:
-        lower[r] = -kJointSpeedShare * v, upper[r] = kJointSpeedShare * v;
+        lower[r] = -runtime::kSampledSpeedShare * v, upper[r] = runtime::kSampledSpeedShare * v;
         break;
       case RowKind::kJointLimit: {
         const int j = rows_[r].joint;

@@ -188,6 +188,7 @@ GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, con
     plan.joint_lower[j] = JointAt(robot, j).lower, plan.joint_upper[j] = JointAt(robot, j).upper;
   TimeScaleOptions ts = options.time_scale;
   if (ts.speed_limit <= 0.0) ts.speed_limit = robot.drive_speed_limit;
+  if (options.floor == Floor::kFlat && options.offset_room > 0.0) ts.speed_limit *= kSampledSpeedShare;
   PlanMotion(robot, gait, options, ts, plan);
   if (options.floor == Floor::kFlat && ts.mode == TimeScaleMode::kDriveLimit) SlowFlatWalkToDriveLimit(robot, gait, options, ts, plan);
   if (options.floor == Floor::kFlat) RecordPeakSpeed(plan.joints);

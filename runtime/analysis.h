@@ -33,9 +33,15 @@ struct PlanOptions {
   Floor floor = Floor::kRecorded;
   // Floor::kFlat: the body lowered so that the legs also reach with the body
   // anywhere within this of its path along x [m], the room a sagittal balance
-  // (SetBodyOffset) moves it in.
+  // (SetBodyOffset) moves it in; with room, the drive-limit time scale slows
+  // the walk to kSampledSpeedShare of the limit.
   double offset_room = 0.0;
 };
+
+// A balance that changes the joints bounds their speeds at the samples to
+// this share of the drive limit: between the samples the cubics run faster
+// (5% over the limit on the default walk with bounds at the full limit).
+inline constexpr double kSampledSpeedShare = 0.95;
 
 // What stays fixed while the sway is tuned.
 struct GaitPlan {

@@ -35,7 +35,7 @@ namespace bipedgen::runtime {
 
 // The knees stay bent at least this much on the flat floor [rad]: a straight
 // knee is the leg IK's singularity, where small foot motions need fast joints
-// (at 0.1 rad the default walk had to be slowed 2.3 times more for its drives).
+// (and the drive limit a slower walk).
 inline constexpr double kFlatFloorMinKnee = 0.3;
 
 struct Footprint {

@@ -27,10 +27,11 @@ fs::path TempDir(const std::string& name) {
 }
 
 // The default optimized walk, made once per process.
+// The main job's optimization, as scripts/run runs it.
 const fs::path& OptimizedRun() {
   static const fs::path dir = [] {
     const fs::path d = TempDir("optimized");
-    const auto r = Bipedgen("optimize -q --out " + Quote(d.string()));
+    const auto r = Bipedgen("optimize -q --floor flat --balance 2d --oversample 2 --out " + Quote(d.string()));
     EXPECT_EQ(r.code, 0) << r.output;
     return d;
   }();
@@ -77,7 +78,8 @@ TEST(SimulateCli, SimulatesAWalkPlannedHereWithAGivenSway) {
 }
 
 // A run on the flat floor is simulated on it: the pipeline's floor travels in
-// inputs.json, and the walk lasts longer than the recorded floor's.
+// inputs.json, and the walk (slower, its sagittal margin -6 mm instead of
+// -33 mm) stays up longer than the recorded floor's.
 TEST(SimulateCli, ARunOnTheFlatFloorIsSimulatedOnIt) {
   const fs::path run = TempDir("flat");
   auto r = Bipedgen("analyze -q --floor flat --amplitude 0.2289 --phase 1.566 --out " + Quote(run.string()));
@@ -89,7 +91,10 @@ TEST(SimulateCli, ARunOnTheFlatFloorIsSimulatedOnIt) {
   const fs::path recorded = TempDir("recorded");
   r = Bipedgen("simulate -q --amplitude 0.2289 --phase 1.566 --out " + Quote(recorded.string()));
   const json rec = json::parse(ReadText(recorded / "sim.json"));
-  EXPECT_GT(flat["plan"]["simulated_samples"].get<int>(), rec["plan"]["simulated_samples"].get<int>());
+  const auto stood = [](const json& j) {
+    return j["fall"].is_null() ? j["plan"]["duration_s"].get<double>() : j["fall"]["time_s"].get<double>();
+  };
+  EXPECT_GT(stood(flat), stood(rec));
 }
 
 TEST(SimulateCli, ExportsTheModelWithAKeyframePerSampleAndSimulatesNothing) {
@@ -125,6 +130,20 @@ TEST(SimulateCli, BrokenRunFoldersExitTwoAndWriteNothing) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("not a file of bipedgen's"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("sway.phase_rad"), std::string::npos) << r.output;
+
+  // The body offset belongs to the run's plan.
+  broken = analysis;
+  ASSERT_TRUE(broken["sway"].contains("body_offset"));
+  broken["sway"]["body_offset"]["x_m"] = {0.0, 0.01};
+  std::ofstream(run / "analysis.json") << broken.dump();
+  r = Bipedgen("simulate --from " + Quote(run.string()) + " --out " + Quote(out.string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("wrong number of body offset coefficients"), std::string::npos) << r.output;
+  broken["sway"]["body_offset"]["spacing_s"] = "0.3";
+  std::ofstream(run / "analysis.json") << broken.dump();
+  r = Bipedgen("simulate --from " + Quote(run.string()) + " --out " + Quote(out.string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("sway.body_offset.spacing_s"), std::string::npos) << r.output;
 
   broken = analysis;
   broken["samples"]["count"] = 12;
