@@ -166,6 +166,24 @@ ordered_json SolverRows(const ordered_json& solver) {
     if (solver.contains(k)) rows.push_back({k, Cell(solver, {k})});
   if (solver.contains("problem") && solver["problem"].is_object())
     for (const auto& [k, v] : solver["problem"].items()) rows.push_back({"problem." + k, Cell(solver["problem"], {k.c_str()})});
+  // The 2-D balance: how far the body moves, how far the joints leave the recording.
+  if (solver.contains("body_offset")) rows.push_back({"body offset (range)", Cell(solver, {"body_offset", "range_m"}, kMm, " mm")});
+  const ordered_json& dev = solver.value("joint_deviation_from_recording", ordered_json());
+  if (dev.is_array() && !dev.empty()) {
+    const ordered_json* worst = &dev[0];
+    for (const ordered_json& d : dev)
+      if (d.value("max_rad", 0.0) > worst->value("max_rad", 0.0)) worst = &d;
+    rows.push_back({"joint deviation from the recording (largest)",
+                    fmt::format("{:.1f} deg ({}), RMS {:.1f} deg", worst->value("max_rad", 0.0) * kDeg,
+                                worst->value("name", std::string("?")), worst->value("rms_rad", 0.0) * kDeg)});
+  }
+  if (solver.contains("joint_margins")) {
+    rows.push_back({"joint position margin (min)", Cell(solver, {"joint_margins", "position_rad", "min"}, kDeg, " deg") +
+                                                       " (" + Cell(solver, {"joint_margins", "position_rad", "joint"}) + ")"});
+    rows.push_back({"joint speed margin to the drive limit (min)",
+                    Cell(solver, {"joint_margins", "speed_rad_s", "min"}, kDeg, " deg/s") + " (" +
+                        Cell(solver, {"joint_margins", "speed_rad_s", "joint"}) + ")"});
+  }
   return rows;
 }
 
