@@ -106,8 +106,13 @@ void ReportFailure(const opt::SwaySolution& s, const std::string& out) {
   std::fprintf(stderr, "  best found: %s, margin %+.2f mm\n", Sway(s).c_str(), s.margin * 1e3);
   if (!s.worst.empty()) std::fprintf(stderr, "  worst samples:\n");
   for (const opt::WorstSample& w : s.worst)
-    std::fprintf(stderr, "    t = %.3f s  margin %+.2f mm  (%s)\n", w.t, w.margin * 1e3,
-                 w.double_support ? "double support" : (w.support == 0 ? "left foot" : "right foot"));
+    std::fprintf(stderr, "    t = %.3f s  margin %+.2f mm  (%s%s%s)\n", w.t, w.margin * 1e3,
+                 w.double_support ? "double support" : (w.support == 0 ? "left foot" : "right foot"),
+                 w.limited_by.empty() ? "" : "; limited by ", w.limited_by.c_str());
+  if (!s.offset.empty() && s.report.status == opt::SolveStatus::kInfeasible)
+    std::fprintf(stderr, "  to change: the support polygon limits -> a longer or wider foot, or a slower walk "
+                         "(--time-scale fixed --seconds-per-sample); the offset's room -> a larger --offset-room; "
+                         "a joint -> its limits or drive speed in the robot file\n");
   std::fprintf(stderr, "  solver: %s\n", SolverLine(s).c_str());
   if (s.report.status != opt::SolveStatus::kInfeasible)
     std::fprintf(stderr, "  the solver stopped without an answer: raise --max-iterations, or try another --solver or "

@@ -10,6 +10,42 @@
 namespace bipedgen::optimize {
 namespace {
 
+// What binds near a worst sample of a problem with the body offset: the rows
+// other than the polygon's within two samples that sit on a bound, and the
+// offset's coefficients there at the room's bound.
+std::string LimitedBy(const runtime::GaitPlan& plan, SwayProblem& problem, std::span<const double> x, int sample) {
+  const int m = problem.num_constraints();
+  std::vector<double> g(m), lo(m), hi(m);
+  problem.Constraints(x, g);
+  problem.ConstraintBounds(lo, hi);
+  std::vector<std::string> found;
+  const auto add = [&found](std::string s) {
+    if (std::find(found.begin(), found.end(), s) == found.end()) found.push_back(std::move(s));
+  };
+  const auto symbol = [](int j) { return fmt::format("th{}{}", j < 6 ? "L" : "R", j % 6 + 1); };
+  for (int r = 0; r < m; ++r) {
+    const RowInfo& info = problem.rows()[r];
+    if (std::abs(info.sample - sample) > 2) continue;
+    const double slack = std::min(g[r] - lo[r], hi[r] - g[r]), tol = 1e-6 * (1.0 + std::abs(g[r]));
+    if (slack > tol) continue;
+    switch (info.kind) {
+      case RowKind::kJointLimit: add(symbol(info.joint) + " at its limit"); break;
+      case RowKind::kJointSpeed: add(symbol(info.joint) + " at the drive speed"); break;
+      case RowKind::kRollLimit: add("the sway at the roll limit"); break;
+      case RowKind::kSpeedLimit: add("the sway at the drive speed"); break;
+      default: break;
+    }
+  }
+  const runtime::OffsetSpline b = problem.OffsetAt(x);
+  const runtime::OffsetSpline::Basis B = b.BasisAt(plan.t[sample]);
+  for (int e = 0; e < 4; ++e)
+    if (std::abs(b.coefficients()[B.first + e]) >= plan.offset_room * (1.0 - 1e-6)) add("the body offset at its room");
+  if (found.empty()) return "the support polygon";
+  std::string s = found.front();
+  for (std::size_t i = 1; i < found.size(); ++i) s += ", " + found[i];
+  return s;
+}
+
 SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, const SolverSettings& solver,
                        int worst_count, bool working_set, bool history) {
   SwaySolution s;
@@ -37,6 +73,8 @@ SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, cons
   problem.SampleMargins(report.x, margins);
   s.margin = *std::min_element(margins.begin(), margins.end());
   s.worst = WorstSamples(plan, margins, worst_count);
+  if (problem.num_offsets() > 0)
+    for (WorstSample& w : s.worst) w.limited_by = LimitedBy(plan, problem, report.x, w.index);
   s.variables = problem.num_variables();
   s.constraints = problem.num_constraints();
   s.jacobian_nonzeros = problem.JacobianStructure().size();
@@ -55,7 +93,7 @@ std::vector<WorstSample> WorstSamples(const runtime::GaitPlan& plan, std::span<c
     const bool right_ok = i == n - 1 || margin[i] <= margin[i + 1];
     if (!left_ok || !right_ok) continue;
     const runtime::PhaseSample& ph = plan.phases.samples[i];
-    w.push_back({i, plan.t[i], margin[i], ph.double_support(), static_cast<int>(ph.support)});
+    w.push_back({i, plan.t[i], margin[i], ph.double_support(), static_cast<int>(ph.support), {}});
   }
   std::stable_sort(w.begin(), w.end(), [](const WorstSample& a, const WorstSample& b) { return a.margin < b.margin; });
   if (static_cast<int>(w.size()) > count) w.resize(std::max(0, count));

@@ -32,6 +32,9 @@ struct WorstSample {
   double t = 0, margin = 0;  // [s], [m]
   bool double_support = false;
   int support = 0;  // 0 left, 1 right
+  // With the body offset: what holds the margin there besides the feet (a
+  // joint limit, a drive speed, the offset's room), or "the support polygon".
+  std::string limited_by;
 };
 
 // The solver's progress in the sway's terms: the point of each entry of

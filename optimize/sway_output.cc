@@ -40,12 +40,14 @@ ordered_json SolutionJson(const SwaySolution& s) {
   j["phase_rad"] = s.sway.phase;
   j["margin_m"] = s.margin;
   ordered_json worst = ordered_json::array();
-  for (const WorstSample& w : s.worst)
+  for (const WorstSample& w : s.worst) {
     worst.push_back({{"sample", w.index},
                      {"t_s", w.t},
                      {"margin_m", w.margin},
                      {"support", w.support == 0 ? "L" : "R"},
                      {"double_support", w.double_support}});
+    if (!w.limited_by.empty()) worst.back()["limited_by"] = w.limited_by;
+  }
   j["worst_samples"] = worst;
   j["problem_size"] = {{"variables", s.variables},
                        {"constraints", s.constraints},

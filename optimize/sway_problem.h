@@ -63,8 +63,8 @@ struct SwayProblemOptions {
   double phase_lower = -std::numbers::pi, phase_upper = std::numbers::pi;
   // The sagittal balance: knots of b(t) at most this far apart [s]; 0: none.
   // (On the default walk 0.1 s let the optimum race the ZMP from heel to toe
-  // within a step, which MuJoCo's servoed robot followed 14 mm RMS off; 0.3 s,
-  // the command's default, 4 mm: docs/optimize.md.)
+  // within a step, which MuJoCo's servoed robot followed 14 mm RMS off; at
+  // 0.3 s, the command's default, under 5 mm: docs/optimize.md.)
   double offset_spacing = 0.0;
   double offset_weight = 0.001;  // max-margin's weight on sum c_k^2 [1/m]
   double offset_smoothing = 1e-6;  // the weight on the integral of bdd^2 [s^3/m]

@@ -179,6 +179,9 @@ TEST(SagittalBalance, AMarginWiderThanTheFootIsInfeasible) {
   EXPECT_LT(s.margin, 0.030);
   EXPECT_FALSE(s.worst.empty());
   EXPECT_NE(s.report.note.find("below the required 35.00 mm"), std::string::npos) << s.report.note;
+  // The feet limit it (no joint at a bound there); said for each worst sample.
+  for (const WorstSample& w : s.worst) EXPECT_FALSE(w.limited_by.empty());
+  RecordProperty("limited_by", s.worst.front().limited_by);
 }
 
 // The problem refuses what it cannot realise.
