@@ -228,6 +228,12 @@ SolveReport SolveWithIpopt(Nlp& nlp, const IpoptSettings& settings) {
   o.SetStringValue("mu_strategy", "adaptive");
   o.SetStringValue("mu_oracle", "probing");
   o.SetIntegerValue("mumps_mem_percent", 5);
+  // MUMPS's automatic choice of fill-reducing ordering (7) made the 2-D
+  // balance's solve 1.7 times slower than AMF (2): 1.42 s against 0.83 s on
+  // the default walk, the same 39 iterations. The lateral problem's results
+  // are the same byte for byte (its ordering was AMF already; AMD, 0, changes
+  // them in the 16th digit).
+  o.SetIntegerValue("mumps_pivot_order", 2);
   // Ipopt relaxes every bound by this (relative) before solving; keep it below
   // the tolerance the result is checked against.
   o.SetNumericValue("bound_relax_factor", 0.1 * settings.constraint_tolerance);
