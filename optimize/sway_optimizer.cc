@@ -11,13 +11,12 @@ namespace bipedgen::optimize {
 namespace {
 
 // What binds near a worst sample of a problem with the body offset: the rows
-// other than the polygon's within two samples that sit on a bound, and the
-// offset's coefficients there at the room's bound.
-std::string LimitedBy(const runtime::GaitPlan& plan, SwayProblem& problem, std::span<const double> x, int sample) {
+// other than the polygon's within two samples that sit on a bound (g, lo, hi:
+// the rows' values and bounds at x), and the offset's coefficients there at
+// the room's bound.
+std::string LimitedBy(const runtime::GaitPlan& plan, const SwayProblem& problem, std::span<const double> x,
+                      std::span<const double> g, std::span<const double> lo, std::span<const double> hi, int sample) {
   const int m = problem.num_constraints();
-  std::vector<double> g(m), lo(m), hi(m);
-  problem.Constraints(x, g);
-  problem.ConstraintBounds(lo, hi);
   std::vector<std::string> found;
   const auto add = [&found](std::string s) {
     if (std::find(found.begin(), found.end(), s) == found.end()) found.push_back(std::move(s));
@@ -46,6 +45,12 @@ std::string LimitedBy(const runtime::GaitPlan& plan, SwayProblem& problem, std::
   return s;
 }
 
+// With the body offset free from the first iterate, the solver can trade the
+// sway away for offsets and stall at no sway (seen on the default walk:
+// -1.5 mm): the sway starts from the lateral problem's optimum instead.
+SwayProblemOptions StartFromLateral(const runtime::GaitPlan& plan, const SwayProblemOptions& options,
+                                    const SolverSettings& solver, int worst_count, bool working_set);
+
 SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, const SolverSettings& solver,
                        int worst_count, bool working_set, bool history) {
   SwaySolution s;
@@ -73,8 +78,13 @@ SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, cons
   problem.SampleMargins(report.x, margins);
   s.margin = *std::min_element(margins.begin(), margins.end());
   s.worst = WorstSamples(plan, margins, worst_count);
-  if (problem.num_offsets() > 0)
-    for (WorstSample& w : s.worst) w.limited_by = LimitedBy(plan, problem, report.x, w.index);
+  if (problem.num_offsets() > 0) {
+    const int m = problem.num_constraints();
+    std::vector<double> g(m), lo(m), hi(m);
+    problem.Constraints(report.x, g);
+    problem.ConstraintBounds(lo, hi);
+    for (WorstSample& w : s.worst) w.limited_by = LimitedBy(plan, problem, report.x, g, lo, hi, w.index);
+  }
   s.variables = problem.num_variables();
   s.constraints = problem.num_constraints();
   s.jacobian_nonzeros = problem.JacobianStructure().size();
@@ -107,18 +117,7 @@ SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& 
     // epigraph rows all active at once): solve the closest motion directly
     // from the lateral start, and only when that finds nothing ask how large
     // a margin is reachable at all.
-    SwayProblemOptions direct = options;
-    if (direct.start_offset.empty()) {
-      SwayProblemOptions lateral = options;
-      lateral.objective = SwayObjective::kMaxMargin;
-      lateral.polygon = SupportPolygon::kLateral;
-      lateral.offset_spacing = 0.0;
-      const SwaySolution l = SolveSway(plan, lateral, solver, worst_count, working_set, false);
-      direct.start_amplitude = l.sway.amplitude;
-      direct.start_phase = l.sway.phase;
-      direct.start_offset.assign(SwayProblem(plan, direct).num_offsets(), 0.0);
-    }
-    SwayProblem problem(plan, direct);
+    SwayProblem problem(plan, StartFromLateral(plan, options, solver, worst_count, working_set));
     SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set, history);
     if (s.report.status == SolveStatus::kSolved) return s;
     SwayProblemOptions first = options;
@@ -164,21 +163,7 @@ SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& 
     return s;
   }
 
-  SwayProblemOptions start = options;
-  if (options.offset_spacing > 0.0 && options.start_offset.empty()) {
-    // The sway's start from the lateral problem alone: with the body offset
-    // free from the first iterate, the solver can trade the sway away for
-    // offsets and stall at no sway (seen on the default walk: -1.5 mm).
-    SwayProblemOptions lateral = options;
-    lateral.polygon = SupportPolygon::kLateral;
-    lateral.offset_spacing = 0.0;
-    const SwaySolution l = SolveSway(plan, lateral, solver, worst_count, working_set, false);
-    if (l.report.status == SolveStatus::kSolved || l.report.status == SolveStatus::kInfeasible) {
-      start.start_amplitude = l.sway.amplitude;
-      start.start_phase = l.sway.phase;
-    }
-  }
-  SwayProblem problem(plan, start);
+  SwayProblem problem(plan, StartFromLateral(plan, options, solver, worst_count, working_set));
   SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set, history);
   if (s.report.status == SolveStatus::kSolved && s.margin < 0.0) {
     s.report.status = SolveStatus::kInfeasible;
@@ -188,6 +173,26 @@ SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& 
   }
   return s;
 }
+
+namespace {
+
+SwayProblemOptions StartFromLateral(const runtime::GaitPlan& plan, const SwayProblemOptions& options,
+                                    const SolverSettings& solver, int worst_count, bool working_set) {
+  SwayProblemOptions start = options;
+  if (options.offset_spacing <= 0.0 || !options.start_offset.empty()) return start;
+  SwayProblemOptions lateral = options;
+  lateral.objective = SwayObjective::kMaxMargin;
+  lateral.polygon = SupportPolygon::kLateral;
+  lateral.offset_spacing = 0.0;
+  const SwaySolution l = SolveSway(plan, lateral, solver, worst_count, working_set, false);
+  if (l.report.status == SolveStatus::kSolved || l.report.status == SolveStatus::kInfeasible) {
+    start.start_amplitude = l.sway.amplitude;
+    start.start_phase = l.sway.phase;
+  }
+  return start;
+}
+
+}  // namespace
 
 SwayOptimization OptimizeSway(const runtime::GaitPlan& plan, const SwayOptimizeOptions& options) {
   SwayOptimization r;
