@@ -33,6 +33,11 @@ void AddCommonOptions(CLI::App& cmd, CommonOptions& o, const std::string& defaul
   cmd.add_option("--csv-angle-unit", o.csv_angle_unit, "unit of the angle columns of a .csv gait")
       ->check(CLI::IsMember({"deg", "rad"}))
       ->capture_default_str();
+  cmd.add_option("--knee-sign", o.knee_sign,
+                 "which way the gait's knee_angle counts flexion: auto (detected from the walk), negative "
+                 "(Gait2392, Gait2354) or positive (Rajagopal 2015)")
+      ->check(CLI::IsMember({"auto", "negative", "positive"}))
+      ->capture_default_str();
   cmd.add_option("--out", o.out, "output folder")->capture_default_str();
   cmd.add_flag("-q,--quiet", o.quiet, "print nothing but errors");
 }

@@ -17,6 +17,7 @@ struct CommonOptions {
   std::string roles;
   std::string gait;    // .mot/.sto/.csv
   std::string csv_angle_unit = "deg";
+  std::string knee_sign = "auto";  // or "negative" (Gait2392), "positive" (Rajagopal)
   std::string out;     // output folder
   bool quiet = false;
 };

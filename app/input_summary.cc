@@ -91,7 +91,10 @@ ordered_json SummariseGait(const runtime::GaitRecording& gait) {
           {"hip_flexion_left", RangeDeg(gait.hip_flexion_left)},
           {"hip_flexion_right", RangeDeg(gait.hip_flexion_right)},
           {"knee_angle_left", RangeDeg(gait.knee_angle_left)},
-          {"knee_angle_right", RangeDeg(gait.knee_angle_right)}};
+          {"knee_angle_right", RangeDeg(gait.knee_angle_right)},
+          {"knee_convention", {{"file", runtime::KneeSignName(gait.knee_convention.file_sign)},
+                               {"decided_by", gait.knee_convention.decided_by},
+                               {"as_read", "negative in flexion (Gait2392)"}}}};
 }
 
 std::string FormatInputSummary(const model::RobotModel& robot, const runtime::GaitRecording& gait) {
@@ -108,6 +111,8 @@ std::string FormatInputSummary(const model::RobotModel& robot, const runtime::Ga
   };
   s += fmt::format("       hip flexion L {}, R {}; knee L {}, R {}\n", range(gait.hip_flexion_left),
                    range(gait.hip_flexion_right), range(gait.knee_angle_left), range(gait.knee_angle_right));
+  s += fmt::format("       knee_angle in the file: {}, {}; shown negative in flexion\n",
+                   runtime::KneeSignName(gait.knee_convention.file_sign), gait.knee_convention.decided_by);
   return s;
 }
 
@@ -119,7 +124,8 @@ std::string FormatAnalysisSummary(const Inputs& in, const runtime::Workspace& ws
                    p.joints.scale.factor,
                    p.joints.scale.mode == runtime::TimeScaleMode::kDriveLimit ? "drive limit" : "fixed",
                    p.joints.scale.seconds_per_sample, p.joints.scale.peak_speed * kDeg);
-  s += fmt::format("phases {} double-support windows, {} samples\n", p.phases.windows.size(), S.size());
+  s += fmt::format("phases {} double-support windows, {} brief touches, {} samples\n", p.phases.windows.size(),
+                   p.phases.touches.size(), S.size());
   std::size_t lat = 0, sag = 0, all = 0;
   for (std::size_t i = 1; i < S.size(); ++i) {
     if (S[i].margin_lateral < S[lat].margin_lateral) lat = i;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "model/input_error.h"
 #include "model/robot_loader.h"
@@ -15,6 +16,9 @@ Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) 
   in.robot = model::LoadRobot(common.robot, common.roles);
   runtime::GaitReadOptions read;
   read.csv_angle_unit = common.csv_angle_unit == "rad" ? runtime::AngleUnit::kRadians : runtime::AngleUnit::kDegrees;
+  read.knee_sign = common.knee_sign == "negative"   ? runtime::KneeSign::kFlexionNegative
+                   : common.knee_sign == "positive" ? runtime::KneeSign::kFlexionPositive
+                                                    : runtime::KneeSign::kDetect;
   in.gait = runtime::ReadGait(common.gait, read);
   runtime::PlanOptions plan;
   plan.time_scale.mode =
@@ -25,8 +29,20 @@ Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) 
   plan.floor = pipeline.floor == "flat" ? runtime::Floor::kFlat : runtime::Floor::kRecorded;
   plan.offset_room = pipeline.offset_room;
   in.plan = runtime::PlanGait(in.robot, in.gait, plan);
+  if (!common.quiet && !in.plan.phases.touches.empty())
+    std::fprintf(stderr, "bipedgen: warning: %s\n", DescribeBriefTouches(in.plan.phases).c_str());
   in.form = pipeline.zmp == "eq6" ? runtime::ZmpForm::kCgOnly : runtime::ZmpForm::kPointMasses;
   return in;
+}
+
+std::string DescribeBriefTouches(const runtime::Phases& phases) {
+  std::string s;
+  for (const runtime::BriefTouch& b : phases.touches)
+    s += fmt::format("{}{} foot {:.3f}-{:.3f} s", s.empty() ? "" : ", ",
+                     b.side == model::Side::kLeft ? "left" : "right", b.t_begin, b.t_end);
+  return fmt::format("{} brief touch{}: {}: the swing foot comes within the spring's travel of the ground and lifts "
+                     "again without taking the support over; its spring's force is counted, it is not a step",
+                     phases.touches.size(), phases.touches.size() == 1 ? "" : "es", s);
 }
 
 void CheckSway(const Inputs& in, const runtime::SwayParameters& sway) {

@@ -18,7 +18,11 @@ struct Inputs {
   runtime::ZmpForm form = runtime::ZmpForm::kPointMasses;
 };
 
+// Loads and plans; warns on stderr (unless quiet) of brief touches.
 Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline);
+
+// The warning for a plan's brief touches: which foot, when, and what they count as.
+std::string DescribeBriefTouches(const runtime::Phases& phases);
 
 // The default gait with the given sway, as the paper comparison's walk.
 biped::WalkSamples WalkForComparison(const CommonOptions& common, const runtime::SwayParameters& sway);

@@ -6,7 +6,8 @@
 
 # The gait reader is one file of runtime/ that needs none of the rest of it
 # (the kernels above all), so it is compiled here on its own.
-add_library(bipedgen_fuzz_gait_io STATIC ${PROJECT_SOURCE_DIR}/runtime/gait_io.cc)
+add_library(bipedgen_fuzz_gait_io STATIC ${PROJECT_SOURCE_DIR}/runtime/gait_io.cc
+                                          ${PROJECT_SOURCE_DIR}/runtime/knee_convention.cc)
 target_include_directories(bipedgen_fuzz_gait_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bipedgen_fuzz_gait_io PUBLIC bipedgen::model PRIVATE fmt::fmt)
 bipedgen_target(bipedgen_fuzz_gait_io)

@@ -1,5 +1,6 @@
 add_library(bipedgen_runtime
   gait_io.cc
+  knee_convention.cc
   motion.cc
   smoothing_spline.cc
   phases.cc

@@ -43,11 +43,41 @@ double Cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
+// The retargeted recording within the robot's joint limits: a knee past its
+// limit is most often a recording of the other knee convention, read as
+// bending backwards.
+void CheckRecordedJointLimits(const model::RobotModel& robot, const GaitRecording& gait, const RecordedJoints& rec) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  for (int j = 0; j < kJointCount; ++j) {
+    const model::JointModel& joint = JointAt(robot, j);
+    for (std::size_t i = 0; i < rec.time.size(); ++i) {
+      const double q = rec.q[j][i];
+      if (!std::isfinite(q) || (q >= joint.lower && q <= joint.upper)) continue;  // non-finite: named later
+      const bool knee = j % model::kJointsPerLeg == static_cast<int>(JointRole::kKnee);
+      const KneeSign other = gait.knee_convention.file_sign == KneeSign::kFlexionPositive ? KneeSign::kFlexionNegative
+                                                                                          : KneeSign::kFlexionPositive;
+      throw InputError(
+          {.what = "the retargeted recording bends a joint past its limit",
+           .where = fmt::format("{}, sample {} (t = {:.4f} s), joint {}", gait.source, i, rec.time[i], joint.name),
+           .expected = fmt::format("{:.4f} <= q <= {:.4f} rad (the URDF's limits)", joint.lower, joint.upper),
+           .got = fmt::format("q = {:.4f} rad ({:+.1f} deg)", q, q * kDeg),
+           .hint = knee ? fmt::format("the file's knee_angle was read as {} ({}); if its knees bend the other way, "
+                                      "give --knee-sign {}",
+                                      KneeSignName(gait.knee_convention.file_sign), gait.knee_convention.decided_by,
+                                      other == KneeSign::kFlexionPositive ? "positive" : "negative")
+                        : "the recorded motion exceeds what this robot's joint allows; trim the recording or widen "
+                          "the limit in the URDF if the hardware allows it"});
+    }
+  }
+}
+
 // The joints on the time scale ts, the samples, the phases and, on the flat
 // floor, the walk on it.
 void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options,
                 const TimeScaleOptions& ts, GaitPlan& plan) {
-  plan.joints = BuildJointTrajectories(Retarget(gait), ts);
+  const RecordedJoints recorded = Retarget(gait);
+  CheckRecordedJointLimits(robot, gait, recorded);
+  plan.joints = BuildJointTrajectories(recorded, ts);
 
   const double dt = plan.joints.scale.seconds_per_sample / options.oversample;
   const int n = (gait.size() - 1) * options.oversample + 1;
@@ -73,6 +103,10 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
     // phases stay the recording's: a foot is in contact exactly while it
     // stands on its footprint.
     plan.flat = FlatFloorTargetsOf(plan.joints, plan.phases, plan.t, plan.params, robot.spring.h_max - robot.spring.h_min);
+    // ...except at brief touches, which the flat walk lifts clear.
+    for (const BriefTouch& b : plan.phases.touches)
+      for (int i = b.first; i <= b.last; ++i)
+        (b.side == Side::kLeft ? plan.phases.samples[i].contact_left : plan.phases.samples[i].contact_right) = false;
     plan.body_lowering = RequiredLowering(plan.flat, plan.params, {});
     plan.offset_room = options.offset_room;
     if (options.offset_room > 0.0)

@@ -139,7 +139,13 @@ std::string AnalysisSummaryJson(const SummaryInputs& in) {
   ordered_json windows = ordered_json::array();
   for (const DoubleSupportWindow& w : plan.phases.windows)
     windows.push_back({{"t_begin_s", w.t_begin}, {"t_end_s", w.t_end}, {"next_support", w.next == model::Side::kLeft ? "L" : "R"}});
-  j["phases"] = {{"support_changes", steps}, {"double_support_windows", windows}, {"step_lengths_m", step_lengths}};
+  ordered_json touches = ordered_json::array();
+  for (const BriefTouch& b : plan.phases.touches)
+    touches.push_back({{"t_begin_s", b.t_begin}, {"t_end_s", b.t_end}, {"foot", b.side == model::Side::kLeft ? "L" : "R"}});
+  j["phases"] = {{"support_changes", steps},
+                 {"double_support_windows", windows},
+                 {"brief_touches", touches},
+                 {"step_lengths_m", step_lengths}};
 
   double clearance = 0.0, zmin = 1e300, zmax = -1e300;
   for (const SampleResult& r : S) {

@@ -22,7 +22,11 @@ constexpr double kRateBlend = 0.1;
 // A spring compressed or released within this share of its double support:
 // a share, not a time, so that slowing the walk slows it too (a straight leg
 // needs fast knees for a small vertical motion of the foot).
-constexpr double kSettleShare = 0.3;        // [s]: a swing foot brought to rest within this of its ends
+constexpr double kSettleShare = 0.3;
+// A foot lifted over a brief touch passes this far above its spring's reach,
+// its lift ramped up and down over at least kMinTouchRamp where the swing allows.
+constexpr double kTouchClearance = 0.002;  // [m]
+constexpr double kMinTouchRamp = 0.05;     // [s]        // [s]: a swing foot brought to rest within this of its ends
 
 double Smoothstep(double u) { return u * u * u * (10.0 + u * (-15.0 + 6.0 * u)); }
 
@@ -50,6 +54,7 @@ class Builder {
   FlatFloorTargets Build() {
     const std::size_t n = t_.size();
     FindFootprints();
+    lifts_ = FindLifts();
     FlatFloorTargets f;
     f.recorded = rec_;
     f.footprints = prints_;
@@ -118,11 +123,11 @@ class Builder {
     for (const Side s : kSides) {
       const int j = static_cast<int>(s);
       for (std::size_t i = 0; i < n; ++i) {
-        if (!InContact(s, i)) continue;
+        if (!OnFootprint(s, i)) continue;
         Footprint f;
         f.side = s;
         f.first = static_cast<int>(i);
-        while (i + 1 < n && InContact(s, i + 1)) ++i;
+        while (i + 1 < n && OnFootprint(s, i + 1)) ++i;
         f.last = static_cast<int>(i);
         f.t_begin = t_[f.first];
         f.t_end = t_[f.last];
@@ -155,6 +160,53 @@ class Builder {
 
   bool InContact(Side s, std::size_t i) const {
     return s == Side::kLeft ? ph_.samples[i].contact_left : ph_.samples[i].contact_right;
+  }
+
+  // A brief touch (runtime/phases.h) is no footprint here: the foot passes
+  // above its spring's reach instead, lifted by TouchLift.
+  bool OnFootprint(Side s, std::size_t i) const {
+    if (!InContact(s, i)) return false;
+    for (const BriefTouch& b : ph_.touches)
+      if (b.side == s && b.first <= static_cast<int>(i) && static_cast<int>(i) <= b.last) return false;
+    return true;
+  }
+
+  // Per touch: how far its foot is raised, and over which times.
+  struct Lift {
+    Side side;
+    double height, t_begin, t_end, ramp;
+  };
+  std::vector<Lift> FindLifts() const {
+    std::vector<Lift> lifts;
+    const double clear = p_[model::kH6] + travel_ + kTouchClearance;
+    for (const BriefTouch& b : ph_.touches) {
+      Lift l{b.side, 0.0, t_[b.first], t_[b.last], 0.0};
+      for (int i = b.first; i <= b.last; ++i) l.height = std::max(l.height, clear - SwingTarget(b.side, i).z());
+      // Ramps as long as the touch, within the swing (the nearest contacts of that foot).
+      double before = t_.front(), after = t_.back();
+      for (const Footprint& f : prints_)
+        if (f.side == b.side) {
+          if (f.t_end <= l.t_begin) before = std::max(before, f.t_end);
+          if (f.t_begin >= l.t_end) after = std::min(after, f.t_begin);
+        }
+      l.ramp = std::min({std::max(l.t_end - l.t_begin, kMinTouchRamp), l.t_begin - before, after - l.t_end});
+      lifts.push_back(l);
+    }
+    return lifts;
+  }
+
+  // The raise of foot s at t: each lift's height on its touch, smoothstep
+  // ramps (C2) on either side.
+  double TouchLift(Side s, double t) const {
+    double up = 0.0;
+    for (const Lift& l : lifts_) {
+      if (l.side != s) continue;
+      double w = 1.0;
+      if (t < l.t_begin) w = l.ramp > 0 ? Smoothstep(std::clamp(1.0 - (l.t_begin - t) / l.ramp, 0.0, 1.0)) : 0.0;
+      if (t > l.t_end) w = l.ramp > 0 ? Smoothstep(std::clamp(1.0 - (t - l.t_end) / l.ramp, 0.0, 1.0)) : 0.0;
+      up = std::max(up, w * l.height);
+    }
+    return up;
   }
 
   // The footprint of foot s nearest in time to t (the one t lies in, else
@@ -223,8 +275,15 @@ class Builder {
   }
 
   // The foot's place at sample i: on its footprint in contact; in the air its
-  // recorded path, corrected to leave and reach its footprints at rest.
+  // recorded path, corrected to leave and reach its footprints at rest, and
+  // lifted clear of the floor where the recording touched it.
   Eigen::Vector3d Target(Side s, int i) const {
+    Eigen::Vector3d p = SwingTarget(s, i);
+    if (!OnFootprint(s, i)) p.z() += TouchLift(s, t_[i]);
+    return p;
+  }
+
+  Eigen::Vector3d SwingTarget(Side s, int i) const {
     const double t = t_[i];
     int before = -1, after = -1;
     for (std::size_t k = 0; k < prints_.size(); ++k) {
@@ -269,6 +328,7 @@ class Builder {
   double travel_;
   std::vector<Footprint> prints_;
   std::vector<Mismatch> lift_, land_;  // per footprint: at its end and at its start
+  std::vector<Lift> lifts_;
 };
 
 // How far the body must come down for the leg to reach F_rel (in R) with

@@ -185,6 +185,7 @@ class Reader {
     FindColumns(header);
     GaitRecording rec = ReadRows(header);
     CheckLength(rec);
+    SetKneeConvention(rec);
     rec.source = path_;
     rec.format = FormatName(format_);
     rec.sample_rate_hz = (rec.size() - 1) / rec.duration();
@@ -192,6 +193,18 @@ class Reader {
   }
 
   [[noreturn]] void Fail(InputError::Parts parts) const { throw InputError(std::move(parts)); }
+
+  // Brings the knees to Gait2392's convention, the one Retarget (eq. 1) reads.
+  void SetKneeConvention(GaitRecording& rec) const {
+    KneeConvention& c = rec.knee_convention;
+    c.decided_by = options_.knee_sign == KneeSign::kDetect ? "detected" : "option";
+    c.file_sign = options_.knee_sign == KneeSign::kDetect
+                      ? DetectKneeSign(rec.knee_angle_left, rec.knee_angle_right, path_)
+                      : options_.knee_sign;
+    if (c.file_sign != KneeSign::kFlexionPositive) return;
+    for (auto* knee : {&rec.knee_angle_left, &rec.knee_angle_right})
+      for (double& a : *knee) a = -a;
+  }
 
   std::string Where(std::size_t index) const { return fmt::format("{}:{}", path_, index + 1); }
   std::string Where(std::size_t index, std::size_t column) const {

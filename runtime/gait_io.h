@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "runtime/knee_convention.h"
+
 namespace bipedgen::runtime {
 
 enum class AngleUnit { kDegrees, kRadians };
@@ -26,6 +28,9 @@ struct GaitReadOptions {
   // For CSV only (a .mot/.sto file says it with inDegrees=yes|no): the unit of
   // the angle columns.
   AngleUnit csv_angle_unit = AngleUnit::kDegrees;
+  // Which way the file's knee_angle counts flexion; detected from the walk by
+  // default (runtime/knee_convention.h).
+  KneeSign knee_sign = KneeSign::kDetect;
   // Shortest recording accepted: one gait cycle of human walking needs about a
   // second; below this many samples no full step can be detected.
   int min_samples = 30;
@@ -33,14 +38,17 @@ struct GaitReadOptions {
 };
 
 // A recording: strictly increasing times and the four angles the retargeting
-// needs, in radians, one entry per sample.
+// needs, in radians, one entry per sample. The knee angles are in Gait2392's
+// convention (negative in flexion) whatever the file's: `knee_convention` says
+// what the file's was and how that was decided.
 struct GaitRecording {
   std::string source;           // the path it was read from
   std::string format;           // "opensim" or "csv"
   double sample_rate_hz = 0.0;  // mean rate: (n - 1) / (t_last - t_first)
   std::vector<double> time;     // [s]
   std::vector<double> hip_flexion_left, hip_flexion_right;  // [rad]
-  std::vector<double> knee_angle_left, knee_angle_right;    // [rad]
+  std::vector<double> knee_angle_left, knee_angle_right;    // [rad], negative in flexion
+  KneeConvention knee_convention;
 
   int size() const noexcept { return static_cast<int>(time.size()); }
   double duration() const noexcept { return time.empty() ? 0.0 : time.back() - time.front(); }

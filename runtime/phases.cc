@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "model/input_error.h"
 
@@ -11,6 +12,34 @@ namespace bipedgen::runtime {
 namespace {
 
 const char* SideName(model::Side s) { return s == model::Side::kLeft ? "left" : "right"; }
+
+// A foot's contacts from its heights above the standing foot: within the
+// travel, where a crossing of it counts only if the foot goes
+// kContactHysteresis past it before it crosses back. A gap that rises less
+// than that above the travel is bridged, then a contact that dips less than
+// that into it is dropped; runs at the recording's ends are kept as they are.
+std::vector<bool> ContactsOf(std::span<const double> h, double travel) {
+  const std::size_t n = h.size();
+  std::vector<bool> c(n);
+  for (std::size_t i = 0; i < n; ++i) c[i] = h[i] <= travel;
+  // Each maximal run of one state between runs of the other, if it goes less than the band beyond the travel, flipped.
+  const auto flip_shallow = [&](bool state, auto shallow) {
+    for (std::size_t i = 0; i < n;) {
+      std::size_t j = i;
+      while (j + 1 < n && c[j + 1] == c[i]) ++j;
+      if (c[i] == state && i > 0 && j + 1 < n) {
+        double extreme = h[i];
+        for (std::size_t k = i; k <= j; ++k) extreme = state ? std::min(extreme, h[k]) : std::max(extreme, h[k]);
+        if (shallow(extreme))
+          for (std::size_t k = i; k <= j; ++k) c[k] = !state;
+      }
+      i = j + 1;
+    }
+  };
+  flip_shallow(false, [&](double peak) { return peak <= travel + kContactHysteresis; });
+  flip_shallow(true, [&](double low) { return low > travel - kContactHysteresis; });
+  return c;
+}
 
 }  // namespace
 
@@ -41,14 +70,17 @@ Phases DetectPhases(std::span<const double> t, std::span<const double> z_FL, std
                         .hint = "a NaN would count as the right foot standing"});
   p.samples.resize(n);
   bool support_changed = false;
+  std::vector<double> hL(n), hR(n);
   for (std::size_t i = 0; i < n; ++i) {
     PhaseSample& s = p.samples[i];
     s.support = z_FL[i] <= z_FR[i] ? Side::kLeft : Side::kRight;
     const double ground = std::min(z_FL[i], z_FR[i]);
-    s.contact_left = z_FL[i] - ground <= contact_travel;
-    s.contact_right = z_FR[i] - ground <= contact_travel;
+    hL[i] = z_FL[i] - ground;
+    hR[i] = z_FR[i] - ground;
     if (i > 0 && s.support != p.samples[i - 1].support) support_changed = true;
   }
+  const std::vector<bool> cL = ContactsOf(hL, contact_travel), cR = ContactsOf(hR, contact_travel);
+  for (std::size_t i = 0; i < n; ++i) p.samples[i].contact_left = cL[i], p.samples[i].contact_right = cR[i];
   if (!support_changed)
     throw InputError({.what = "the support never changes between the legs",
                       .where = "gait phases",
@@ -69,20 +101,22 @@ Phases DetectPhases(std::span<const double> t, std::span<const double> z_FL, std
     w.t_begin = 0.5 * (t[i - 1] + t[i]);
     w.t_end = 0.5 * (t[j] + t[j + 1]);
     w.next = p.samples[j + 1].support;
-    p.windows.push_back(w);
+    const Side before = p.samples[i - 1].support;
+    if (w.next == before)
+      p.touches.push_back({before == Side::kLeft ? Side::kRight : Side::kLeft, w.first, w.last, t[i], t[j]});
+    else
+      p.windows.push_back(w);
     i = j;
   }
-  if (p.windows.empty())
+  if (p.windows.empty() && p.touches.empty())
     throw InputError({.what = "no double support in the recording",
                       .where = "gait phases",
                       .expected = fmt::format("samples where both F points are within {:g} m of the ground",
                                               contact_travel),
                       .got = "never both feet in contact (running, or a foot never lands)",
                       .hint = "the paper's method balances walking: it needs double-support phases"});
-  // The sway is locked to the steps: every foot must swing, and every double
-  // support must hand the support to the other leg. A foot that stays within
-  // the spring's travel, or touches down and lifts again under the same
-  // standing leg, makes double supports that are not steps.
+  // The sway is locked to the steps: every foot must swing. A foot that stays
+  // within the spring's travel makes double supports that are not steps.
   for (const Side side : {Side::kLeft, Side::kRight}) {
     const bool lifts = std::any_of(p.samples.begin(), p.samples.end(), [side](const PhaseSample& s) {
       return !(side == Side::kLeft ? s.contact_left : s.contact_right);
@@ -97,18 +131,15 @@ Phases DetectPhases(std::span<const double> t, std::span<const double> z_FL, std
                         .hint = "the method balances walking, where each foot swings in turn; a foot that shuffles "
                                 "or a leg held straight does not step"});
   }
-  for (const DoubleSupportWindow& w : p.windows) {
-    const Side before = p.samples[w.first - 1].support;
-    if (w.next != before) continue;
-    const Side other = before == Side::kLeft ? Side::kRight : Side::kLeft;
-    throw InputError(
-        {.what = fmt::format("the {} foot touches down without taking the support over", SideName(other)),
-         .where = fmt::format("gait phases, double support from {:.3f} to {:.3f} s", w.t_begin, w.t_end),
-         .expected = "the other leg to support after each double support (a step)",
-         .got = fmt::format("the {} leg supports before and after it", SideName(before)),
-         .hint = "the swing foot comes within the spring's travel of the ground and lifts again: a stiff or frozen "
-                 "knee that does not clear the ground, a stop, or a turn; the sway follows the steps"});
-  }
+  if (p.windows.empty())
+    throw InputError({.what = "no double support hands the support over",
+                      .where = "gait phases",
+                      .expected = "a double support with one leg supporting before it and the other after it (a step)",
+                      .got = fmt::format("{} double supports, each under the same standing leg before and after",
+                                         p.touches.size()),
+                      .hint = "the swing foot comes within the spring's travel of the ground and lifts again: a stiff "
+                              "or frozen knee that does not clear the ground, a stop, or a turn; the sway follows "
+                              "the steps"});
   return p;
 }
 

@@ -23,20 +23,36 @@ struct DoubleSupportWindow {
   double middle() const noexcept { return 0.5 * (t_begin + t_end); }
 };
 
+// A swing foot that comes within the spring's travel of the ground and leaves
+// it again under the same standing leg: its spring carries load, but it hands
+// nothing over, so it is not a step. Real recordings do this before heel strike.
+struct BriefTouch {
+  model::Side side = model::Side::kLeft;  // the touching foot
+  int first = 0, last = 0;                // sample indices, inclusive
+  double t_begin = 0, t_end = 0;          // [s]
+};
+
 struct Phases {
   std::vector<PhaseSample> samples;
-  std::vector<DoubleSupportWindow> windows;  // complete ones: single support on both sides
+  std::vector<DoubleSupportWindow> windows;  // complete hand-overs: single support on both sides
+  std::vector<BriefTouch> touches;           // double supports that hand nothing over
   std::vector<SwayEvent> SwayEvents() const;
 };
 
+// The contact rule's dead band: a foot's height crossing the travel counts
+// only if it goes this far past it before crossing back, so that
+// sub-millimetre wiggles at the threshold neither make nor break a double
+// support; the crossings that count keep their times.
+inline constexpr double kContactHysteresis = 0.0005;  // [m]
+
 // A foot is in contact while its F point is within `contact_travel` above the
 // standing foot's (the spring's travel h_max - h_min: eq. 21 carries load over
-// that range). z_F: heights of F_L and F_R in R at the sample times.
-// Throws InputError for heights that are not finite or not one per time, and
-// when the support never changes (no step), the recording
-// has no complete double-support window, a foot never lifts, or a double
-// support does not hand the support to the other leg (a foot touches down and
-// lifts again under the same standing leg): the sway is locked to steps.
+// that range), with the dead band above. z_F: heights of F_L and F_R in R at
+// the sample times. Double supports before the first and after the last
+// single support (a recording that starts or ends inside one) are contacts but
+// not windows. Throws InputError for heights that are not finite or not one
+// per time, and when the support never changes (no step), the recording has
+// no complete hand-over, or a foot never lifts: the sway is locked to steps.
 Phases DetectPhases(std::span<const double> t, std::span<const double> z_FL, std::span<const double> z_FR,
                     double contact_travel);
 

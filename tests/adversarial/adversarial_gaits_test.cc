@@ -285,11 +285,25 @@ TEST(AdversarialGait, KneeLockedStraightNeverClearsTheGround) {
   EXPECT_EQ(p.what, "the left foot never lifts");
 }
 
+// The right foot comes down twice under the standing left leg and lifts
+// again: brief touches, counted as contacts (both feet carry load) but not
+// steps, so the sway keeps to the six real hand-overs.
 TEST(AdversarialGait, FrozenHipTouchesDownWithoutAStep) {
-  const InputError::Parts p = PlanExpectingError(FrozenLeftHip());
-  EXPECT_EQ(p.what, "the right foot touches down without taking the support over");
-  EXPECT_EQ(p.where.rfind("gait phases, double support from ", 0), 0u) << p.where;
-  EXPECT_EQ(p.got, "the left leg supports before and after it");
+  const GaitPlan plan = runtime::PlanGait(Robot(), FrozenLeftHip(), {});
+  ASSERT_EQ(plan.phases.windows.size(), 6u);
+  for (std::size_t k = 1; k < plan.phases.windows.size(); ++k)
+    EXPECT_NE(plan.phases.windows[k].next, plan.phases.windows[k - 1].next);
+  ASSERT_EQ(plan.phases.touches.size(), 2u);
+  for (const runtime::BriefTouch& b : plan.phases.touches) {
+    EXPECT_EQ(b.side, Side::kRight);
+    for (int i = b.first; i <= b.last; ++i) {
+      EXPECT_TRUE(plan.phases.samples[i].double_support()) << "sample " << i;
+      EXPECT_EQ(plan.phases.samples[i].support, Side::kLeft) << "sample " << i;
+    }
+    EXPECT_EQ(plan.phases.samples[b.first - 1].support, Side::kLeft);
+    EXPECT_EQ(plan.phases.samples[b.last + 1].support, Side::kLeft);
+  }
+  EXPECT_EQ(plan.sway.num_events(), 6);
 }
 
 // --- (d) a step on the spot ------------------------------------------------------
@@ -424,6 +438,18 @@ class AdversarialCli : public ::testing::Test {
     }
   }
 
+  // analyze plans the gait and warns of its brief touches on stderr, unless quiet.
+  void ExpectTouchesWarned(const GaitRecording& g, const std::string& name, const std::string& warning) {
+    const fs::path gait = Write(g, name);
+    const fs::path out = dir_ / (name + "_analyze");
+    CliRun r = Bipedgen("analyze --gait " + gait.string() + " --out " + out.string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("bipedgen: warning: " + warning), std::string::npos) << r.output;
+    r = Bipedgen("analyze -q --gait " + gait.string() + " --out " + out.string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output, "");
+  }
+
   // analyze and optimize both succeed and write their files, no temporaries.
   void ExpectBalanced(const GaitRecording& g, const std::string& name, const std::string& optimize_args = "") {
     const fs::path gait = Write(g, name);
@@ -457,7 +483,7 @@ TEST_F(AdversarialCli, RunningExitsTwo) { ExpectRefused(Running(), "running", "n
 TEST_F(AdversarialCli, FrozenJoints) {
   ExpectBalanced(SeizedRightKnee(), "seized_knee");
   ExpectRefused(LockedStraightLeftKnee(), "straight_knee", "the left foot never lifts");
-  ExpectRefused(FrozenLeftHip(), "frozen_hip", "the right foot touches down without taking the support over");
+  ExpectTouchesWarned(FrozenLeftHip(), "frozen_hip", "2 brief touches: right foot ");
 }
 
 TEST_F(AdversarialCli, StepOnTheSpotIsBalancedInTheFullPolygon) {

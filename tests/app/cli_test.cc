@@ -11,6 +11,7 @@
 #include <string>
 
 #include "tests/support/command.h"
+#include "tests/support/recording_text.h"
 
 namespace {
 
@@ -57,6 +58,33 @@ TEST(Cli, BadGaitExitsTwoWithFileLineAndNoOutput) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("broken.mot:6"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out)) << "a failed run wrote results";
+  fs::remove_all(dir);
+}
+
+// The default walk with its knees in Rajagopal's convention: detected, and
+// the same analysis; read in the other convention, its knees would bend
+// backwards past the joint limit, which is refused with the hint.
+TEST(Cli, KneeConventionIsDetectedAndAWrongOneRefused) {
+  const fs::path dir = TempDir("knee_sign");
+  const std::string source = std::string(BIPEDGEN_SOURCE_DIR) + "/data/gait/subject01_walk1_ik.mot";
+  const fs::path gait = dir / "rajagopal.mot";
+  std::ofstream(gait) << bipedgen::test_support::NegateColumns(ReadText(source), "knee_angle_");
+  ASSERT_EQ(Bipedgen("analyze -q --gait " + source + " --out " + (dir / "gait2392").string()).code, 0);
+  CliRun r = Bipedgen("analyze --gait " + gait.string() + " --out " + (dir / "rajagopal").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("knee_angle in the file: flexion positive (Rajagopal), detected"), std::string::npos)
+      << r.output;
+  EXPECT_NE(ReadText(dir / "rajagopal" / "inputs.json").find("\"file\": \"flexion positive (Rajagopal)\""),
+            std::string::npos);
+  EXPECT_EQ(ReadText(dir / "rajagopal" / "analysis.csv"), ReadText(dir / "gait2392" / "analysis.csv"));
+
+  const fs::path out = dir / "wrong";
+  r = Bipedgen("analyze -q --knee-sign negative --gait " + gait.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("the retargeted recording bends a joint past its limit"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("joint L_knee"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("give --knee-sign positive"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
   fs::remove_all(dir);
 }
 

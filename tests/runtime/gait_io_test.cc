@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "model/input_error.h"
+#include "tests/support/recording_text.h"
 
 namespace bipedgen::runtime {
 namespace {
@@ -70,10 +71,12 @@ constexpr char kRow1[] = "0.10\t1.1\t21.0\t-11.0\t-6.0\t-31.0\n";
 constexpr char kRow2[] = "0.20\t1.2\t22.0\t-12.0\t-7.0\t-32.0\n";
 
 // Small files are fine for the row checks; the length checks get their own tests.
+// Short files, their knee values as written (too few to tell a convention).
 GaitReadOptions Lenient() {
   GaitReadOptions o;
   o.min_samples = 2;
   o.min_duration_s = 0.0;
+  o.knee_sign = KneeSign::kFlexionNegative;
   return o;
 }
 
@@ -143,6 +146,54 @@ TEST_F(GaitIoTest, ReadsTheRealRecording) {
       EXPECT_GT(g.time[i], g.time[i - 1]);
     }
   }
+}
+
+// --- the knee convention --------------------------------------------------------
+
+// The real recording with its knee columns negated: Rajagopal's convention.
+std::string RajagopalText() { return test_support::NegateColumns(ReadText(RealMotPath()), "knee_angle_"); }
+
+TEST_F(GaitIoTest, KneeConventionIsDetectedAndBroughtToGait2392s) {
+  const GaitRecording gait2392 = ReadGait(RealMotPath());
+  EXPECT_EQ(gait2392.knee_convention.file_sign, KneeSign::kFlexionNegative);
+  EXPECT_EQ(gait2392.knee_convention.decided_by, "detected");
+  const GaitRecording rajagopal = ReadGait(Write("rajagopal.mot", RajagopalText()));
+  EXPECT_EQ(rajagopal.knee_convention.file_sign, KneeSign::kFlexionPositive);
+  EXPECT_EQ(rajagopal.knee_convention.decided_by, "detected");
+  // Read back in the one convention: the same recording as the original.
+  ExpectSameRecording(rajagopal, gait2392, 0.0);
+}
+
+TEST_F(GaitIoTest, KneeConventionOptionOverridesTheDetection) {
+  GaitReadOptions options;
+  options.knee_sign = KneeSign::kFlexionPositive;
+  const GaitRecording g = ReadGait(RealMotPath(), options);
+  EXPECT_EQ(g.knee_convention.file_sign, KneeSign::kFlexionPositive);
+  EXPECT_EQ(g.knee_convention.decided_by, "option");
+  EXPECT_DOUBLE_EQ(g.knee_angle_right.back(), 69.16987050 * kDeg);  // the file's -69.17 deg, negated
+}
+
+TEST_F(GaitIoTest, KneesThatDoNotFlexClearlyOneWayAreRefused) {
+  std::string rows;
+  for (int i = 0; i < 40; ++i)  // knees swinging +-20 deg: no walking knee
+    rows += fmt::format("{:.2f}\t0\t10\t{:.3f}\t-10\t{:.3f}\n", 0.025 * i, 20 * std::sin(i * 0.3),
+                        -20 * std::sin(i * 0.3));
+  GaitReadOptions options;
+  options.min_samples = 2;
+  InputError e = ExpectError(Write("unclear.mot", std::string(kMotHeader) + rows), options);
+  EXPECT_EQ(e.parts().what, "the knee convention cannot be told from the data");
+  EXPECT_THAT(e.parts().hint, HasSubstr("--knee-sign"));
+  ExpectMessage(e, "unclear.mot", "knee_angle L -20.0..+19.9 deg, R -19.9..+20.0 deg");
+
+  rows.clear();
+  for (int i = 0; i < 40; ++i)  // the right knee flexes positive, the left negative
+    rows += fmt::format("{:.2f}\t0\t10\t{:.3f}\t-10\t{:.3f}\n", 0.025 * i, 30 + 30 * std::sin(i * 0.3),
+                        -30 - 30 * std::sin(i * 0.3));
+  e = ExpectError(Write("opposed.mot", std::string(kMotHeader) + rows), options);
+  EXPECT_EQ(e.parts().what, "the knees flex in opposite directions");
+  // Told, the reader takes the file as it says.
+  options.knee_sign = KneeSign::kFlexionNegative;
+  EXPECT_EQ(ReadGait(Write("told.mot", std::string(kMotHeader) + rows), options).size(), 40);
 }
 
 // ParseGait is ReadGait without the file: the same recording, named as told,

@@ -289,10 +289,33 @@ RandomHeights MakeHeights(std::mt19937_64& rng) {
   return h;
 }
 
+// The contact rule restated: within the travel; between two crossings of it
+// that do not go the dead band past it, the state before them holds (gaps
+// first, then dips, the runs at the ends as they are).
+std::vector<bool> DeadBandContacts(const std::vector<double>& h, double travel) {
+  const std::size_t n = h.size();
+  std::vector<bool> c(n);
+  std::transform(h.begin(), h.end(), c.begin(), [&](double x) { return x <= travel; });
+  for (const bool gaps : {true, false}) {
+    std::vector<std::size_t> starts;  // where each run begins
+    for (std::size_t i = 0; i < n; ++i)
+      if (i == 0 || c[i] != c[i - 1]) starts.push_back(i);
+    starts.push_back(n);
+    for (std::size_t r = 1; r + 2 < starts.size(); ++r) {
+      const std::size_t a = starts[r], b = starts[r + 1];
+      if (c[a] == gaps) continue;  // gaps: runs out of contact
+      const auto [lo, hi] = std::minmax_element(h.begin() + a, h.begin() + b);
+      const bool shallow = gaps ? *hi <= travel + kContactHysteresis : *lo > travel - kContactHysteresis;
+      if (shallow) std::fill(c.begin() + a, c.begin() + b, gaps);
+    }
+  }
+  return c;
+}
+
 TEST(RandomPhases, WindowsAreCompleteHandOversOrTheErrorSaysWhichRuleFailed) {
   std::mt19937_64 rng(4);
   constexpr double kTravel = 0.01;
-  int accepted = 0;
+  int accepted = 0, touched = 0;
   std::map<std::string, int> refused;
   for (int k = 0; k < 2000; ++k) {
     const RandomHeights h = MakeHeights(rng);
@@ -300,16 +323,18 @@ TEST(RandomPhases, WindowsAreCompleteHandOversOrTheErrorSaysWhichRuleFailed) {
     // The rules, restated: support, contacts, and the complete double-support runs.
     std::vector<Side> support(n);
     std::vector<bool> left(n), right(n);
+    std::vector<double> hl(n), hr(n);
     bool changes = false, left_lifts = false, right_lifts = false;
     for (std::size_t i = 0; i < n; ++i) {
       support[i] = h.zL[i] <= h.zR[i] ? Side::kLeft : Side::kRight;
       const double ground = std::min(h.zL[i], h.zR[i]);
-      left[i] = h.zL[i] - ground <= kTravel;
-      right[i] = h.zR[i] - ground <= kTravel;
+      hl[i] = h.zL[i] - ground;
+      hr[i] = h.zR[i] - ground;
       changes = changes || (i > 0 && support[i] != support[i - 1]);
-      left_lifts = left_lifts || !left[i];
-      right_lifts = right_lifts || !right[i];
     }
+    left = DeadBandContacts(hl, kTravel);
+    right = DeadBandContacts(hr, kTravel);
+    for (std::size_t i = 0; i < n; ++i) left_lifts = left_lifts || !left[i], right_lifts = right_lifts || !right[i];
     struct Run {
       std::size_t first, last;
     };
@@ -321,8 +346,8 @@ TEST(RandomPhases, WindowsAreCompleteHandOversOrTheErrorSaysWhichRuleFailed) {
       if (j + 1 < n) runs.push_back({i, j});
       i = j;
     }
-    bool hand_overs = true;
-    for (const Run& r : runs) hand_overs = hand_overs && support[r.first - 1] != support[r.last + 1];
+    std::vector<Run> hand_overs, touches;
+    for (const Run& r : runs) (support[r.first - 1] != support[r.last + 1] ? hand_overs : touches).push_back(r);
 
     const std::string context = "case " + std::to_string(k);
     std::string expected;  // the first rule that fails, in the documented order
@@ -330,7 +355,7 @@ TEST(RandomPhases, WindowsAreCompleteHandOversOrTheErrorSaysWhichRuleFailed) {
     else if (runs.empty()) expected = "no double support in the recording";
     else if (!left_lifts) expected = "the left foot never lifts";
     else if (!right_lifts) expected = "the right foot never lifts";
-    else if (!hand_overs) expected = "foot touches down without taking the support over";
+    else if (hand_overs.empty()) expected = "no double support hands the support over";
     try {
       const Phases p = DetectPhases(h.t, h.zL, h.zR, kTravel);
       ASSERT_EQ(expected, "") << context << ": accepted";
@@ -341,15 +366,28 @@ TEST(RandomPhases, WindowsAreCompleteHandOversOrTheErrorSaysWhichRuleFailed) {
         EXPECT_EQ(p.samples[i].contact_left, left[i]) << context;
         EXPECT_EQ(p.samples[i].contact_right, right[i]) << context;
       }
-      ASSERT_EQ(p.windows.size(), runs.size()) << context;
-      for (std::size_t w = 0; w < runs.size(); ++w) {
+      ASSERT_EQ(p.windows.size(), hand_overs.size()) << context;
+      for (std::size_t w = 0; w < hand_overs.size(); ++w) {
         const DoubleSupportWindow& win = p.windows[w];
-        EXPECT_EQ(win.first, static_cast<int>(runs[w].first));
-        EXPECT_EQ(win.last, static_cast<int>(runs[w].last));
-        EXPECT_EQ(win.next, support[runs[w].last + 1]);
-        EXPECT_EQ(win.t_begin, 0.5 * (h.t[runs[w].first - 1] + h.t[runs[w].first]));
-        EXPECT_EQ(win.t_end, 0.5 * (h.t[runs[w].last] + h.t[runs[w].last + 1]));
+        const Run& r = hand_overs[w];
+        EXPECT_EQ(win.first, static_cast<int>(r.first));
+        EXPECT_EQ(win.last, static_cast<int>(r.last));
+        EXPECT_EQ(win.next, support[r.last + 1]);
+        EXPECT_EQ(win.t_begin, 0.5 * (h.t[r.first - 1] + h.t[r.first]));
+        EXPECT_EQ(win.t_end, 0.5 * (h.t[r.last] + h.t[r.last + 1]));
       }
+      ASSERT_EQ(p.touches.size(), touches.size()) << context;
+      for (std::size_t w = 0; w < touches.size(); ++w) {
+        const BriefTouch& touch = p.touches[w];
+        const Run& r = touches[w];
+        const Side standing = support[r.first - 1];
+        EXPECT_EQ(touch.first, static_cast<int>(r.first));
+        EXPECT_EQ(touch.last, static_cast<int>(r.last));
+        EXPECT_NE(touch.side, standing) << context;
+        EXPECT_EQ(touch.t_begin, h.t[r.first]);
+        EXPECT_EQ(touch.t_end, h.t[r.last]);
+      }
+      touched += !touches.empty();
       // The sway events are the windows' middles.
       const std::vector<SwayEvent> events = p.SwayEvents();
       ASSERT_EQ(events.size(), p.windows.size());
@@ -361,12 +399,48 @@ TEST(RandomPhases, WindowsAreCompleteHandOversOrTheErrorSaysWhichRuleFailed) {
       ++refused[e.parts().what];
     }
   }
-  std::printf("[ property ] 2000 random height series: %d accepted", accepted);
+  std::printf("[ property ] 2000 random height series: %d accepted (%d with brief touches)", accepted, touched);
   for (const auto& [what, count] : refused) std::printf("; %d \"%s\"", count, what.c_str());
   std::printf("\n");
   // Every rule was exercised, and acceptance too.
   EXPECT_GE(accepted, 20);
-  EXPECT_GE(refused.size(), 5u);
+  EXPECT_GE(touched, 5);
+  EXPECT_GE(refused.size(), 4u);  // the fifth rule, below
+}
+
+// Touches but no hand-over: the support changes only by a jump (a hop), and
+// each swing foot dips into the travel and leaves it again.
+TEST(Phases, TouchesWithoutAHandOverAreRefused) {
+  RandomHeights h;
+  const double d[] = {-0.03, -0.03, -0.005, -0.005, -0.03, -0.03, 0.03, 0.03, 0.005, 0.005, 0.03, 0.03};
+  for (int i = 0; i < 12; ++i) h.t.push_back(0.02 * i), h.zL.push_back(-0.1 + d[i]), h.zR.push_back(-0.1);
+  ExpectInputError([&] { (void)DetectPhases(h.t, h.zL, h.zR, 0.01); }, "no double support hands the support over",
+                   "gait phases", "hop");
+}
+
+// A wiggle of a tenth of a millimetre across the travel neither makes nor
+// breaks a double support: the dead band holds it (without it, the first case
+// has two touches before its window, the second three touches).
+TEST(Phases, WigglesAtTheThresholdDoNotMakeOrBreakAContact) {
+  RandomHeights h;
+  // L stands; R swings, comes down to the travel's edge, wiggles across it, lands, hands over.
+  const double rz[] = {0.03, 0.02, 0.0101, 0.0099, 0.0101, 0.0099, 0.0101, 0.005, 0.0, 0.0, 0.0};
+  const double lz[] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.02, 0.03};
+  for (int i = 0; i < 11; ++i) h.t.push_back(0.02 * i), h.zL.push_back(lz[i]), h.zR.push_back(rz[i] - 1e-4 * (i >= 9));
+  const Phases p = DetectPhases(h.t, h.zL, h.zR, 0.01);
+  EXPECT_TRUE(p.touches.empty());
+  ASSERT_EQ(p.windows.size(), 1u);
+  EXPECT_EQ(p.windows[0].first, 3);  // the crossing that counts keeps its time
+  EXPECT_EQ(p.windows[0].next, Side::kRight);
+  // A touch that wiggles across the travel before it lifts is one touch.
+  h.zR = {0.03, 0.02, 0.005, 0.0101, 0.0099, 0.0101, 0.0099, 0.02, 0.03, 0.005, -1e-4, -1e-4};
+  h.zL = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.02, 0.03};
+  h.t.push_back(0.22);
+  const Phases q = DetectPhases(h.t, h.zL, h.zR, 0.01);
+  ASSERT_EQ(q.touches.size(), 1u);
+  EXPECT_EQ(q.touches[0].first, 2);
+  EXPECT_EQ(q.touches[0].last, 6);  // one touch, not three
+  EXPECT_EQ(q.touches[0].side, Side::kRight);
 }
 
 TEST(RandomPhases, NonFiniteOrMismatchedHeightsAreNamed) {

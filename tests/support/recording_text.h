@@ -1,0 +1,46 @@
+// Recordings made from others as text, for the tests: the same walk written in
+// another model's convention.
+#pragma once
+
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace bipedgen::test_support {
+
+// An OpenSim file's text with every column whose name starts with `prefix`
+// negated, every digit kept (the default recording's knees in Rajagopal's
+// convention, for prefix "knee_angle_").
+inline std::string NegateColumns(const std::string& mot, const std::string& prefix) {
+  std::istringstream in(mot);
+  std::string line, out;
+  bool header_done = false, names_read = false;
+  std::vector<std::size_t> negate;
+  while (std::getline(in, line)) {
+    if (names_read) {
+      std::vector<std::string> fields;
+      std::istringstream ls(line);
+      for (std::string v; ls >> v;) fields.push_back(v);
+      for (const std::size_t k : negate)
+        if (k < fields.size()) {
+          char digits[32];
+          std::snprintf(digits, sizeof digits, "%.17g", -std::stod(fields[k]));
+          fields[k] = digits;
+        }
+      line.clear();
+      for (std::size_t k = 0; k < fields.size(); ++k) line += (k ? "\t" : "") + fields[k];
+    } else if (header_done) {
+      std::istringstream ls(line);
+      std::size_t k = 0;
+      for (std::string v; ls >> v; ++k)
+        if (v.rfind(prefix, 0) == 0) negate.push_back(k);
+      names_read = true;
+    }
+    if (line == "endheader") header_done = true;
+    out += line + "\n";
+  }
+  return out;
+}
+
+}  // namespace bipedgen::test_support
