@@ -1,5 +1,8 @@
 add_library(bipedgen_runtime
+  gait_text.cc
   gait_io.cc
+  bvh_reader.cc
+  bvh_map.cc
   motion.cc
   smoothing_spline.cc
   phases.cc

@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
@@ -16,85 +14,35 @@
 #include <string_view>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 #include "model/input_error.h"
+#include "runtime/bvh_reader.h"
+#include "runtime/gait_text.h"
 
 namespace bipedgen::runtime {
 namespace {
 
+using gait_text::EqualsIgnoringCase;
+using gait_text::IsBlank;
+using gait_text::NumberStatus;
+using gait_text::ParseNumber;
+using gait_text::Quote;
+using gait_text::SplitLines;
+using gait_text::SplitWhitespace;
+using gait_text::ToLower;
+using gait_text::Trim;
+
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kMaxAngleDeg = 180.0;
 constexpr double kMaxAngleRad = std::numbers::pi;
-// Offending text is quoted in messages; a whole corrupt line would drown them.
-constexpr std::size_t kMaxGotChars = 40;
 constexpr std::size_t kMaxColumnListChars = 80;
 // A rate needs two samples, whatever the options ask for.
 constexpr int kMinSamplesForRate = 2;
 
-enum class Format { kOpenSim, kCsv };
+enum class Format { kOpenSim, kCsv, kBvh };
 
-std::string_view Trim(std::string_view s) {
-  constexpr std::string_view kBlank = " \t\r\f\v";
-  const auto first = s.find_first_not_of(kBlank);
-  if (first == std::string_view::npos) return {};
-  const auto last = s.find_last_not_of(kBlank);
-  return s.substr(first, last - first + 1);
-}
-
-bool IsBlank(std::string_view s) { return Trim(s).empty(); }
-
-std::string ToLower(std::string_view s) {
-  std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return out;
-}
-
-bool EqualsIgnoringCase(std::string_view a, std::string_view b) { return ToLower(a) == ToLower(b); }
-
-std::string Shorten(std::string_view s, std::size_t max_chars = kMaxGotChars) {
-  if (s.size() <= max_chars) return std::string(s);
-  return std::string(s.substr(0, max_chars - 3)) + "...";
-}
-
-// Built by appending: GCC 12's -Wrestrict misfires on "\"" + std::string at -O2.
-std::string Quote(std::string_view s) {
-  std::string out = "\"";
-  out += Shorten(s);
-  out += '"';
-  return out;
-}
-
-// Lines without their terminators; "\r\n" and "\n" both end a line, and a final
-// terminator does not start another (empty) line.
-std::vector<std::string_view> SplitLines(std::string_view text) {
-  std::vector<std::string_view> lines;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    auto end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
-    auto line = text.substr(start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    lines.push_back(line);
-    start = end + 1;
-  }
-  return lines;
-}
-
-// OpenSim writes tabs, often padded with spaces; hand-made files use spaces.
-// Any run of either separates two fields.
-std::vector<std::string_view> SplitWhitespace(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    if (i == line.size()) break;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    fields.push_back(line.substr(start, i - start));
-  }
-  return fields;
-}
+[[noreturn]] void Fail(InputError::Parts parts) { throw InputError(std::move(parts)); }
 
 // Every comma separates, so an empty field stays a field (and is reported).
 std::vector<std::string_view> SplitCommas(std::string_view line) {
@@ -111,24 +59,17 @@ std::vector<std::string_view> SplitCommas(std::string_view line) {
   }
 }
 
-enum class NumberStatus { kOk, kNotNumber, kNotFinite, kOutOfRange };
-
-// Strict: the whole field is one decimal number. from_chars takes "nan" and
-// "inf" as numbers, so they are caught afterwards with their own status.
-NumberStatus ParseNumber(std::string_view field, double& value) {
-  const char* begin = field.data();
-  const char* end = field.data() + field.size();
-  // from_chars refuses a leading '+', which some exporters write.
-  if (field.size() > 1 && field[0] == '+' && field[1] != '-' && field[1] != '+') ++begin;
-  if (begin == end) return NumberStatus::kNotNumber;
-  const auto [ptr, ec] = std::from_chars(begin, end, value, std::chars_format::general);
-  if (ec == std::errc::result_out_of_range) return NumberStatus::kOutOfRange;
-  if (ec != std::errc() || ptr != end) return NumberStatus::kNotNumber;
-  if (!std::isfinite(value)) return NumberStatus::kNotFinite;
-  return NumberStatus::kOk;
+std::string FormatName(Format f) {
+  switch (f) {
+    case Format::kOpenSim:
+      return "opensim";
+    case Format::kCsv:
+      return "csv";
+    case Format::kBvh:
+      return "bvh";
+  }
+  return "";  // unreachable: every format is named above
 }
-
-std::string FormatName(Format f) { return f == Format::kOpenSim ? "opensim" : "csv"; }
 
 // The four angle columns, with the option that names each (for hints).
 struct AngleColumn {
@@ -154,45 +95,72 @@ struct Header {
   std::vector<std::string_view> names;
 };
 
+// The file's whole text; errors for a path that is not a readable file.
+std::string LoadText(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (!fs::exists(status)) {
+    Fail({.what = "file not found",
+          .where = path,
+          .expected = "an existing gait recording",
+          .got = "no such file",
+          .hint = "check the path; relative paths start from the working directory"});
+  }
+  if (!fs::is_regular_file(status)) {
+    Fail({.what = "not a regular file",
+          .where = path,
+          .expected = "a gait recording file",
+          .got = fs::is_directory(status) ? "a directory" : "a special file",
+          .hint = "give the path of the .mot, .sto, .csv or .bvh file itself"});
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream buffer;
+  if (in) buffer << in.rdbuf();
+  if (!in || in.bad()) {
+    Fail({.what = "cannot read file",
+          .where = path,
+          .expected = "a readable file",
+          .got = "open or read failed",
+          .hint = "check the file's permissions"});
+  }
+  return std::move(buffer).str();
+}
+
+// Spreadsheet programs start CSV files with a UTF-8 byte-order mark.
+std::string_view WithoutBom(std::string_view text) {
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  if (text.starts_with(kBom)) text.remove_prefix(kBom.size());
+  return text;
+}
+
+void CheckNotEmpty(std::string_view text, const std::string& path, Format format) {
+  if (text.find_first_not_of(" \t\r\n\f\v") != std::string_view::npos) return;
+  const char* expected = "a header line and rows";
+  if (format == Format::kOpenSim) expected = "an OpenSim header, column names and rows";
+  if (format == Format::kBvh) expected = "a BVH HIERARCHY and MOTION section";
+  Fail({.what = "empty file",
+        .where = path,
+        .expected = expected,
+        .got = text.empty() ? "0 bytes" : fmt::format("{} blank lines", SplitLines(text).size()),
+        .hint = "the recording was not written, or was written elsewhere"});
+}
+
+// The OpenSim and CSV readers: a header naming the columns, then a row a sample.
 class Reader {
  public:
-  Reader(std::string path, Format format, const GaitReadOptions& options)
-      : path_(std::move(path)), format_(format), options_(options) {}
+  Reader(std::string_view text, std::string path, Format format, const GaitReadOptions& options)
+      : path_(std::move(path)), format_(format), options_(options), text_(text) {}
 
-  GaitRecording ReadFile() {
-    LoadText();
-    return Parse();
-  }
-
-  GaitRecording ReadText(std::string_view text) {
-    text_ = text;
-    SkipBom();
-    return Parse();
+  // The times and angles, before the length checks every format shares.
+  GaitRecording Parse() {
+    lines_ = SplitLines(text_);
+    Header header = format_ == Format::kOpenSim ? ReadOpenSimHeader() : ReadCsvHeader();
+    FindColumns(header);
+    return ReadRows(header);
   }
 
  private:
-  GaitRecording Parse() {
-    lines_ = SplitLines(text_);
-    if (std::all_of(lines_.begin(), lines_.end(), IsBlank)) {
-      Fail({.what = "empty file",
-            .where = path_,
-            .expected = format_ == Format::kOpenSim ? "an OpenSim header, column names and rows"
-                                                    : "a header line and rows",
-            .got = text_.empty() ? "0 bytes" : fmt::format("{} blank lines", lines_.size()),
-            .hint = "the recording was not written, or was written elsewhere"});
-    }
-    Header header = format_ == Format::kOpenSim ? ReadOpenSimHeader() : ReadCsvHeader();
-    FindColumns(header);
-    GaitRecording rec = ReadRows(header);
-    CheckLength(rec);
-    rec.source = path_;
-    rec.format = FormatName(format_);
-    rec.sample_rate_hz = (rec.size() - 1) / rec.duration();
-    return rec;
-  }
-
-  [[noreturn]] void Fail(InputError::Parts parts) const { throw InputError(std::move(parts)); }
-
   std::string Where(std::size_t index) const { return fmt::format("{}:{}", path_, index + 1); }
   std::string Where(std::size_t index, std::size_t column) const {
     return fmt::format("{}:{}:{}", path_, index + 1, column + 1);
@@ -204,44 +172,6 @@ class Reader {
 
   std::vector<std::string_view> Split(std::string_view line) const {
     return format_ == Format::kOpenSim ? SplitWhitespace(line) : SplitCommas(line);
-  }
-
-  void LoadText() {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const auto status = fs::status(path_, ec);
-    if (!fs::exists(status)) {
-      Fail({.what = "file not found",
-            .where = path_,
-            .expected = "an existing gait recording",
-            .got = "no such file",
-            .hint = "check the path; relative paths start from the working directory"});
-    }
-    if (!fs::is_regular_file(status)) {
-      Fail({.what = "not a regular file",
-            .where = path_,
-            .expected = "a gait recording file",
-            .got = fs::is_directory(status) ? "a directory" : "a special file",
-            .hint = "give the path of the .mot, .sto or .csv file itself"});
-    }
-    std::ifstream in(path_, std::ios::binary);
-    std::ostringstream buffer;
-    if (in) buffer << in.rdbuf();
-    if (!in || in.bad()) {
-      Fail({.what = "cannot read file",
-            .where = path_,
-            .expected = "a readable file",
-            .got = "open or read failed",
-            .hint = "check the file's permissions"});
-    }
-    text_ = std::move(buffer).str();
-    SkipBom();
-  }
-
-  // Spreadsheet programs start CSV files with a UTF-8 byte-order mark.
-  void SkipBom() {
-    constexpr std::string_view kBom = "\xEF\xBB\xBF";
-    if (std::string_view(text_).starts_with(kBom)) text_.erase(0, kBom.size());
   }
 
   std::size_t FirstNonBlank(std::size_t from) const {
@@ -528,70 +458,87 @@ class Reader {
     return rec;
   }
 
-  void CheckLength(const GaitRecording& rec) const {
-    const int min_samples = std::max(options_.min_samples, kMinSamplesForRate);
-    if (rec.size() < min_samples) {
-      Fail({.what = "too few samples",
-            .where = path_,
-            .expected =
-                fmt::format("at least {} samples (GaitReadOptions::min_samples)", min_samples),
-            .got = fmt::format("{} sample{}", rec.size(), rec.size() == 1 ? "" : "s"),
-            .hint = "a gait cycle of human walking takes about a second; record a longer trial"});
-    }
-    if (rec.duration() < options_.min_duration_s) {
-      Fail({.what = "recording too short",
-            .where = path_,
-            .expected = fmt::format("at least {} s (GaitReadOptions::min_duration_s)",
-                                    options_.min_duration_s),
-            .got = fmt::format("{} s, from t = {} to {} s", rec.duration(), rec.time.front(),
-                               rec.time.back()),
-            .hint = "a gait cycle of human walking takes about a second; record a longer trial"});
-    }
-    // Finite times can still span more than a double holds (-1e308 to 1e308), and a
-    // span of a few subnormals gives an infinite rate: neither is a recording.
-    const double rate = (rec.size() - 1) / rec.duration();
-    if (!std::isfinite(rec.duration()) || !std::isfinite(rate)) {
-      Fail({.what = "time span out of range",
-            .where = path_,
-            .expected = "a span from the first to the last time, and a sample rate, that a "
-                        "double can hold",
-            .got = fmt::format("t = {} to {} s, {} samples", rec.time.front(), rec.time.back(),
-                               rec.size()),
-            .hint = "the times are corrupt or not in seconds"});
-    }
-  }
-
   std::string path_;
   Format format_;
   const GaitReadOptions& options_;
-  std::string text_;
+  std::string_view text_;
   std::vector<std::string_view> lines_;       // views into text_
   std::array<std::size_t, 4> angle_field_{};  // field index of each AngleColumns() entry
   std::array<std::size_t, 4> angle_order_{};  // AngleColumns() entries by field index
 };
+
+// The same for every format: enough samples over enough time for a gait cycle.
+void CheckLength(const GaitRecording& rec, const GaitReadOptions& options,
+                 const std::string& path) {
+  const int min_samples = std::max(options.min_samples, kMinSamplesForRate);
+  if (rec.size() < min_samples) {
+    Fail(
+        {.what = "too few samples",
+         .where = path,
+         .expected = fmt::format("at least {} samples (GaitReadOptions::min_samples)", min_samples),
+         .got = fmt::format("{} sample{}", rec.size(), rec.size() == 1 ? "" : "s"),
+         .hint = "a gait cycle of human walking takes about a second; record a longer trial"});
+  }
+  if (rec.duration() < options.min_duration_s) {
+    Fail({.what = "recording too short",
+          .where = path,
+          .expected = fmt::format("at least {} s (GaitReadOptions::min_duration_s)",
+                                  options.min_duration_s),
+          .got = fmt::format("{} s, from t = {} to {} s", rec.duration(), rec.time.front(),
+                             rec.time.back()),
+          .hint = "a gait cycle of human walking takes about a second; record a longer trial"});
+  }
+  // Finite times can still span more than a double holds (-1e308 to 1e308), and a
+  // span of a few subnormals gives an infinite rate: neither is a recording.
+  const double rate = (rec.size() - 1) / rec.duration();
+  if (!std::isfinite(rec.duration()) || !std::isfinite(rate)) {
+    Fail({.what = "time span out of range",
+          .where = path,
+          .expected = "a span from the first to the last time, and a sample rate, that a "
+                      "double can hold",
+          .got = fmt::format("t = {} to {} s, {} samples", rec.time.front(), rec.time.back(),
+                             rec.size()),
+          .hint = "the times are corrupt or not in seconds"});
+  }
+}
 
 // The extension picks the reader, for a file and for text alike.
 Format FormatOf(const std::string& path) {
   const std::string ext = ToLower(std::filesystem::path(path).extension().string());
   if (ext == ".mot" || ext == ".sto") return Format::kOpenSim;
   if (ext == ".csv") return Format::kCsv;
+  if (ext == ".bvh") return Format::kBvh;
   throw InputError({.what = "unknown gait file type",
                     .where = path,
-                    .expected = "a .mot, .sto (OpenSim) or .csv file",
+                    .expected = "a .mot, .sto (OpenSim), .csv or .bvh (motion capture) file",
                     .got = ext.empty() ? "no extension" : Quote(ext),
                     .hint = "the extension picks the reader: .mot or .sto for OpenSim coordinate "
-                            "files, .csv for comma-separated values"});
+                            "files, .csv for comma-separated values, .bvh for BVH motion capture"});
+}
+
+GaitRecording ParseText(std::string_view text, const std::string& path, Format format,
+                        const GaitReadOptions& options) {
+  text = WithoutBom(text);
+  CheckNotEmpty(text, path, format);
+  GaitRecording rec = format == Format::kBvh ? ParseBvhAngles(text, path, options.bvh_joints)
+                                             : Reader(text, path, format, options).Parse();
+  CheckLength(rec, options, path);
+  rec.source = path;
+  rec.format = FormatName(format);
+  rec.sample_rate_hz = (rec.size() - 1) / rec.duration();
+  return rec;
 }
 
 }  // namespace
 
 GaitRecording ReadGait(const std::string& path, const GaitReadOptions& options) {
-  return Reader(path, FormatOf(path), options).ReadFile();
+  const Format format = FormatOf(path);
+  return ParseText(LoadText(path), path, format, options);
 }
 
 GaitRecording ParseGait(std::string_view text, const std::string& source,
                         const GaitReadOptions& options) {
-  return Reader(source, FormatOf(source), options).ReadText(text);
+  return ParseText(text, source, FormatOf(source), options);
 }
 
 }  // namespace bipedgen::runtime

@@ -1,9 +1,9 @@
-// Reading recorded gaits: OpenSim coordinate files (.mot/.sto) and CSV.
-// Angles are converted to radians at this edge; everything inside is SI.
+// Reading recorded gaits: OpenSim coordinate files (.mot/.sto), CSV and BVH
+// motion capture (runtime/bvh_reader.h). Angles are converted to radians at this
+// edge; everything inside is SI.
 #pragma once
 
 #include <Eigen/Core>
-
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,8 +21,20 @@ struct GaitColumns {
   std::string knee_angle_right = "knee_angle_r";
 };
 
+// For BVH only: the joint playing each role of the decomposition into hip and
+// knee angles (docs/gait-files.md). An empty name is looked up in the table of
+// common skeletons' names (runtime/bvh_reader.cc); a role map file
+// (--bvh-map, runtime/bvh_map.h) fills these for other skeletons.
+struct BvhJointNames {
+  std::string pelvis;
+  std::string left_thigh, left_shank, left_foot;
+  std::string right_thigh, right_shank, right_foot;
+  std::string source;  // the role map they came from, for messages; empty: set in code
+};
+
 struct GaitReadOptions {
   GaitColumns columns;
+  BvhJointNames bvh_joints;
   // For CSV only (a .mot/.sto file says it with inDegrees=yes|no): the unit of
   // the angle columns.
   AngleUnit csv_angle_unit = AngleUnit::kDegrees;
@@ -36,7 +48,7 @@ struct GaitReadOptions {
 // needs, in radians, one entry per sample.
 struct GaitRecording {
   std::string source;           // the path it was read from
-  std::string format;           // "opensim" or "csv"
+  std::string format;           // "opensim", "csv" or "bvh"
   double sample_rate_hz = 0.0;  // mean rate: (n - 1) / (t_last - t_first)
   std::vector<double> time;     // [s]
   std::vector<double> hip_flexion_left, hip_flexion_right;  // [rad]
@@ -47,12 +59,14 @@ struct GaitRecording {
 };
 
 // Reads a recording, the format chosen by the extension (.mot/.sto: OpenSim,
-// .csv: CSV with a header row whose first column is "time"). Throws
+// .csv: CSV with a header row whose first column is "time", .bvh: BVH motion
+// capture, decomposed into the angles by runtime/bvh_reader.h). Throws
 // bipedgen::InputError with file, line and column for: an unreadable or empty
 // file, a missing "endheader", a missing column, a non-numeric field, NaN or
 // inf, a truncated row (fewer fields than the header), time not strictly
 // increasing, fewer samples or a shorter duration than the options require, an
-// angle outside +-180 degrees, an unknown extension.
+// angle outside +-180 degrees, an unknown extension; and for BVH the errors
+// runtime/bvh_reader.h lists.
 GaitRecording ReadGait(const std::string& path, const GaitReadOptions& options = {});
 
 // The same checks on a recording already in memory (ReadGait reads the file,

@@ -3,6 +3,11 @@ bipedgen_add_test(runtime_gait_io_tests
   SOURCES gait_io_test.cc
   LIBS bipedgen::runtime GTest::gmock fmt::fmt)
 
+# The BVH reader and its role map: known angles, every error, the CMU walks.
+bipedgen_add_test(runtime_bvh_reader_tests
+  SOURCES bvh_reader_test.cc
+  LIBS bipedgen::runtime GTest::gmock fmt::fmt)
+
 bipedgen_add_test(runtime_analysis_tests
   SOURCES analysis_test.cc ${PROJECT_SOURCE_DIR}/tests/support/counting_allocator.cc
   LIBS bipedgen::runtime)
