@@ -233,8 +233,8 @@ class BvhParser {
     if (depth > kMaxDepth || joints_.size() == kMaxJoints) {
       Fail({.what = depth > kMaxDepth ? "hierarchy too deep" : "too many joints",
             .where = Where(line_, 0),
-            .expected =
-                fmt::format("at most {} joints nested at most {} deep", kMaxJoints, kMaxDepth),
+            .expected = depth > kMaxDepth ? fmt::format("joints nested at most {} deep", kMaxDepth)
+                                          : fmt::format("at most {} joints", kMaxJoints),
             .got = depth > kMaxDepth
                        ? fmt::format("joint {} at depth {}", Quote(name), depth)
                        : fmt::format("{} joints at joint {}", joints_.size() + 1, Quote(name)),
@@ -486,7 +486,7 @@ class BvhParser {
       std::string hint = "MOTION is followed by Frames: <count> and Frame Time: <seconds>";
       if (t && (*t)[0].starts_with("Frames:")) hint = "put a space between Frames: and the count";
       if (t && (*t)[0] == "Frames") hint = "write Frames: with its colon";
-      Fail({.what = "missing Frames:",
+      Fail({.what = "missing Frames line",
             .where = t ? Where(line_, 0) : Where(LastLine()),
             .expected = "a line Frames: <count> after MOTION",
             .got = t ? Quote((*t)[0]) : std::string("end of file"),
@@ -504,7 +504,7 @@ class BvhParser {
 
     t = NextStatement();
     if (!t || t->size() < 2 || (*t)[0] != "Frame" || (*t)[1] != "Time:") {
-      Fail({.what = "missing Frame Time:",
+      Fail({.what = "missing Frame Time line",
             .where = t ? Where(line_, 0) : Where(LastLine()),
             .expected = "a line Frame Time: <seconds> after Frames:",
             .got = t ? Quote(lines_[line_]) : std::string("end of file"),
@@ -753,6 +753,11 @@ class BvhParser {
     }
   }
 
+  std::string FramesSaid() const {
+    return fmt::format("{} row{}, as Frames: on line {} says", frames_, frames_ == 1 ? "" : "s",
+                       frames_line_ + 1);
+  }
+
   GaitRecording ReadFrames() {
     std::size_t end = lines_.size();
     while (end > first_row_ && IsBlank(lines_[end - 1])) --end;
@@ -769,7 +774,7 @@ class BvhParser {
       if (r == static_cast<std::size_t>(frames_)) {
         Fail({.what = "more frames than Frames: says",
               .where = Where(line),
-              .expected = fmt::format("{} frames (Frames: on line {})", frames_, frames_line_ + 1),
+              .expected = FramesSaid(),
               .got = fmt::format("{} rows after Frame Time:", rows),
               .hint = "Frames: must count the rows; it is wrong, or rows were appended"});
       }
@@ -783,7 +788,7 @@ class BvhParser {
     if (rows < static_cast<std::size_t>(frames_)) {
       Fail({.what = "fewer frames than Frames: says",
             .where = Where(end == 0 ? 0 : end - 1),
-            .expected = fmt::format("{} frames (Frames: on line {})", frames_, frames_line_ + 1),
+            .expected = FramesSaid(),
             .got = fmt::format("{} row{} after Frame Time:", rows, rows == 1 ? "" : "s"),
             .hint = "the file may have been cut off, or Frames: is wrong"});
     }

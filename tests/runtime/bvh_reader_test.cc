@@ -539,10 +539,10 @@ TEST(BvhErrors, BadChannels) {
 
 TEST(BvhErrors, MissingFramesLine) {
   const InputError e = ExpectError(Replace(kGood, "Frames: 2", "Frames:2"));
-  ExpectParts(e, "missing Frames:", "bad.bvh:46:1", "\"Frames:2\"");
+  ExpectParts(e, "missing Frames line", "bad.bvh:46:1", "\"Frames:2\"");
   EXPECT_THAT(e.parts().hint, HasSubstr("space"));
-  ExpectParts(ExpectError(kGood.substr(0, kGood.find("Frames:"))), "missing Frames:", "bad.bvh:45",
-              "end of file");
+  ExpectParts(ExpectError(kGood.substr(0, kGood.find("Frames:"))), "missing Frames line",
+              "bad.bvh:45", "end of file");
 }
 
 TEST(BvhErrors, BadFrameCount) {
@@ -558,7 +558,7 @@ TEST(BvhErrors, BadFrameCount) {
 
 TEST(BvhErrors, MissingFrameTimeLine) {
   ExpectParts(ExpectError(Replace(kGood, "Frame Time: 0.5", "FrameTime: 0.5")),
-              "missing Frame Time:", "bad.bvh:47:1", "\"FrameTime: 0.5\"");
+              "missing Frame Time line", "bad.bvh:47:1", "\"FrameTime: 0.5\"");
 }
 
 TEST(BvhErrors, FrameTimeNotPositive) {
