@@ -29,10 +29,14 @@ void AddCommonOptions(CLI::App& cmd, CommonOptions& o, const std::string& defaul
   cmd.add_option("--robot", o.robot, "robot URDF; its role map <stem>.roles.json beside it")
       ->capture_default_str();
   cmd.add_option("--roles", o.roles, "role map (default: beside the URDF)");
-  cmd.add_option("--gait", o.gait, "recorded gait: OpenSim .mot/.sto or .csv")->capture_default_str();
+  cmd.add_option("--gait", o.gait, "recorded gait: OpenSim .mot/.sto, .csv or BVH motion capture .bvh")
+      ->capture_default_str();
   cmd.add_option("--csv-angle-unit", o.csv_angle_unit, "unit of the angle columns of a .csv gait")
       ->check(CLI::IsMember({"deg", "rad"}))
       ->capture_default_str();
+  cmd.add_option("--bvh-map", o.bvh_map,
+                 "for a .bvh gait: a role map naming the skeleton's pelvis, thigh, shank and foot joints "
+                 "(default: the common skeletons' names; docs/gait-files.md)");
   cmd.add_option("--out", o.out, "output folder")->capture_default_str();
   cmd.add_flag("-q,--quiet", o.quiet, "print nothing but errors");
 }

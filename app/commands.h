@@ -15,8 +15,9 @@ namespace bipedgen::app {
 struct CommonOptions {
   std::string robot;   // URDF; its role map beside it unless roles is set
   std::string roles;
-  std::string gait;    // .mot/.sto/.csv
+  std::string gait;    // .mot/.sto/.csv/.bvh
   std::string csv_angle_unit = "deg";
+  std::string bvh_map;  // a .bvh gait's role map (runtime/bvh_map.h); empty: the common names
   std::string out;     // output folder
   bool quiet = false;
 };

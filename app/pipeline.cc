@@ -7,6 +7,7 @@
 
 #include "model/input_error.h"
 #include "model/robot_loader.h"
+#include "runtime/bvh_map.h"
 
 namespace bipedgen::app {
 
@@ -15,6 +16,7 @@ Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) 
   in.robot = model::LoadRobot(common.robot, common.roles);
   runtime::GaitReadOptions read;
   read.csv_angle_unit = common.csv_angle_unit == "rad" ? runtime::AngleUnit::kRadians : runtime::AngleUnit::kDegrees;
+  if (!common.bvh_map.empty()) read.bvh_joints = runtime::ReadBvhMap(common.bvh_map);
   in.gait = runtime::ReadGait(common.gait, read);
   runtime::PlanOptions plan;
   plan.time_scale.mode =

@@ -60,6 +60,35 @@ TEST(Cli, BadGaitExitsTwoWithFileLineAndNoOutput) {
   fs::remove_all(dir);
 }
 
+// --gait x.bvh reads motion capture; --bvh-map names its joints (here CMU's own, as
+// the table would find them), and a map that cannot be read or names a missing
+// joint is bad input.
+TEST(Cli, BvhGaitWithARoleMap) {
+  const fs::path dir = TempDir("bvh");
+  const std::string bvh = std::string(BIPEDGEN_SOURCE_DIR) + "/data/gait/cmu_16_15.bvh";
+  const fs::path map = dir / "cmu.map";
+  std::ofstream(map) << "# CMU's skeleton\npelvis = Hips\nleft_thigh = LeftUpLeg\nleft_shank = LeftLeg\n"
+                        "left_foot = LeftFoot\nright_thigh = RightUpLeg\nright_shank = RightLeg\n"
+                        "right_foot = RightFoot\n";
+  const CliRun ok = Bipedgen("analyze -q --gait " + bvh + " --bvh-map " + map.string() + " --out " +
+                             (dir / "out").string());
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  EXPECT_NE(ReadText(dir / "out" / "inputs.json").find("\"format\": \"bvh\""), std::string::npos);
+
+  const CliRun missing = Bipedgen("analyze -q --gait " + bvh + " --bvh-map " + (dir / "none.map").string() +
+                                  " --out " + (dir / "out2").string());
+  EXPECT_EQ(missing.code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("cannot read the BVH role map"), std::string::npos) << missing.output;
+
+  std::ofstream(map) << "left_thigh = Oberschenkel\n";
+  const CliRun wrong = Bipedgen("analyze -q --gait " + bvh + " --bvh-map " + map.string() + " --out " +
+                                (dir / "out3").string());
+  EXPECT_EQ(wrong.code, 2) << wrong.output;
+  EXPECT_NE(wrong.output.find("cmu_16_15.bvh: no joint for role left_thigh"), std::string::npos) << wrong.output;
+  EXPECT_FALSE(fs::exists(dir / "out2") || fs::exists(dir / "out3")) << "a failed run wrote results";
+  fs::remove_all(dir);
+}
+
 TEST(Cli, SwayBeyondTheRollLimitsExitsTwoAndKeepsEarlierResults) {
   const fs::path dir = TempDir("limits");
   ASSERT_EQ(Bipedgen("analyze -q --amplitude 0.2 --phase 1.5708 --out " + dir.string()).code, 0);
