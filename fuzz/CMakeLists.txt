@@ -1,12 +1,17 @@
-# libFuzzer targets for the three readers of outside input (docs/reliability.md):
-# the OpenSim and CSV gait readers and the robot loader. Configured only with
+# libFuzzer targets for the readers of outside input (docs/reliability.md): the
+# OpenSim, CSV and BVH gait readers (the last with its role map) and the robot
+# loader. Configured only with
 # -DBIPEDGEN_FUZZ=ON (clang), which builds nothing else. BIPEDGEN_SANITIZE
 # (address,undefined unless set) and coverage instrumentation apply to
 # everything (top-level CMakeLists.txt); the fuzz targets link libFuzzer's main.
 
-# The gait reader is one file of runtime/ that needs none of the rest of it
-# (the kernels above all), so it is compiled here on its own.
-add_library(bipedgen_fuzz_gait_io STATIC ${PROJECT_SOURCE_DIR}/runtime/gait_io.cc)
+# The gait readers are a few files of runtime/ that need none of the rest of it
+# (the kernels above all), so they are compiled here on their own.
+add_library(bipedgen_fuzz_gait_io STATIC
+  ${PROJECT_SOURCE_DIR}/runtime/gait_text.cc
+  ${PROJECT_SOURCE_DIR}/runtime/gait_io.cc
+  ${PROJECT_SOURCE_DIR}/runtime/bvh_reader.cc
+  ${PROJECT_SOURCE_DIR}/runtime/bvh_map.cc)
 target_include_directories(bipedgen_fuzz_gait_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bipedgen_fuzz_gait_io PUBLIC bipedgen::model PRIVATE fmt::fmt)
 bipedgen_target(bipedgen_fuzz_gait_io)
@@ -22,4 +27,5 @@ endfunction()
 
 bipedgen_fuzzer(gait_mot bipedgen_fuzz_gait_io)
 bipedgen_fuzzer(gait_csv bipedgen_fuzz_gait_io)
+bipedgen_fuzzer(gait_bvh bipedgen_fuzz_gait_io)
 bipedgen_fuzzer(robot bipedgen::model)
