@@ -36,7 +36,7 @@ using Eigen::Vector3d;
 using Tokens = std::vector<std::string_view>;
 
 // Bounds that no motion-capture skeleton or take comes near (CMU's has 31 joints and
-// a depth of 9; a full facial rig a few hundred joints; 10^7 frames are a day at
+// a depth of 10; a full facial rig a few hundred joints; 10^7 frames are a day at
 // 120 Hz): beyond them the file is corrupt, and the recursion and memory stay bounded.
 constexpr int kMaxDepth = 256;
 constexpr std::size_t kMaxJoints = 10'000;
@@ -118,7 +118,7 @@ bool IsCommonName(std::string_view joint, int role) {
   return false;
 }
 
-// Into (-pi, pi]: the recording's angles are continuous only within one turn.
+// Into (-pi, pi], the range every gait reader promises (fuzz/gait_check.h).
 double Wrap(double a) {
   double w = std::remainder(a, 2.0 * std::numbers::pi);
   if (w <= -std::numbers::pi) w += 2.0 * std::numbers::pi;
@@ -217,7 +217,7 @@ class BvhParser {
   // ROOT or JOINT <name> [{], then its body up to the closing brace.
   void ReadJoint(const Tokens& header, int parent, int depth) {
     const std::string_view keyword = header[0];
-    bool open = header.size() > 1 && header.back() == "{";
+    const bool open = header.size() > 1 && header.back() == "{";
     std::string name;
     for (std::size_t k = 1; k + (open ? 1 : 0) < header.size(); ++k) {
       if (!name.empty()) name += ' ';
