@@ -8,6 +8,7 @@
 
 #include "model/input_error.h"
 #include "model/robot_loader.h"
+#include "runtime/bvh_map.h"
 
 namespace bipedgen::app {
 
@@ -19,6 +20,7 @@ Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) 
   read.knee_sign = common.knee_sign == "negative"   ? runtime::KneeSign::kFlexionNegative
                    : common.knee_sign == "positive" ? runtime::KneeSign::kFlexionPositive
                                                     : runtime::KneeSign::kDetect;
+  if (!common.bvh_map.empty()) read.bvh_joints = runtime::ReadBvhMap(common.bvh_map);
   in.gait = runtime::ReadGait(common.gait, read);
   runtime::PlanOptions plan;
   plan.time_scale.mode =

@@ -1,6 +1,9 @@
 add_library(bipedgen_runtime
+  gait_text.cc
   gait_io.cc
   knee_convention.cc
+  bvh_reader.cc
+  bvh_map.cc
   motion.cc
   smoothing_spline.cc
   phases.cc
