@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "model/input_error.h"
+#include "model/input_file.h"
 
 namespace bipedgen::app {
 
@@ -14,16 +15,14 @@ namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
 std::string ReadFile(const fs::path& p, const char* hint) {
-  std::ifstream is(p, std::ios::binary);
-  if (!is)
+  FileText f = ReadRegularFile(p.string(), kMaxRunFileBytes);
+  if (f.problem != FileProblem::kNone)
     throw InputError({.what = "cannot read the file",
                       .where = p.string(),
-                      .expected = "a readable file",
-                      .got = "it is missing or unreadable",
+                      .expected = fmt::format("a readable file of at most {}", DescribeSize(kMaxRunFileBytes)),
+                      .got = DescribeFileProblem(f),
                       .hint = hint});
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
+  return std::move(f.text);
 }
 
 ordered_json ReadJson(const fs::path& p, const char* hint) {

@@ -1,5 +1,7 @@
 add_library(bipedgen_model
   input_error.cc
+  input_file.cc
+  input_text.cc
   robot_model.cc
   robot_loader.cc
   paper_parameters.cc)

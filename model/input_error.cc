@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "model/input_text.h"
+
 namespace bipedgen {
 
 InputError::InputError(Parts parts) : std::runtime_error(Format(parts)), parts_(std::move(parts)) {}
@@ -13,7 +15,10 @@ std::string InputError::Format(const Parts& p) {
   if (!p.expected.empty()) s += ": expected " + p.expected;
   if (!p.got.empty()) s += (p.expected.empty() ? ": got " : ", got ") + p.got;
   if (!p.hint.empty()) s += " (hint: " + p.hint + ")";
-  return s;
+  // The last guard against raw bytes from outside (a path, a library's
+  // message) reaching the terminal: control characters and bytes that are not
+  // UTF-8 as \xHH. Text the readers quote is escaped already.
+  return EscapeForMessage(s);
 }
 
 }  // namespace bipedgen

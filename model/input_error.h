@@ -12,6 +12,8 @@ namespace bipedgen {
 // What went wrong, where (file, line, column or element), what was expected,
 // what was found, and a hint for fixing it. what() joins them into one message:
 //   "<where>: <what>: expected <expected>, got <got> (hint: <hint>)"
+// with control characters and bytes that are not UTF-8 shown as \xHH
+// (model/input_text.h); parts() keeps them as given.
 class InputError : public std::runtime_error {
  public:
   struct Parts {

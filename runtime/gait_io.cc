@@ -9,15 +9,15 @@
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <string_view>
 #include <system_error>
 #include <utility>
 
 #include "model/input_error.h"
+#include "model/input_file.h"
+#include "model/input_text.h"
 
 namespace bipedgen::runtime {
 namespace {
@@ -26,7 +26,10 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kMaxAngleDeg = 180.0;
 constexpr double kMaxAngleRad = std::numbers::pi;
 // Offending text is quoted in messages; a whole corrupt line would drown them.
-constexpr std::size_t kMaxGotChars = 40;
+constexpr std::size_t kMaxGotChars = kMaxQuotedBytes;
+// A recording of human walking is a few hundred KB (400 bytes a sample at
+// 100-200 Hz); a file beyond this is not one, and would only fill the memory.
+constexpr std::size_t kMaxGaitFileBytes = std::size_t{256} << 20;
 constexpr std::size_t kMaxColumnListChars = 80;
 // A rate needs two samples, whatever the options ask for.
 constexpr int kMinSamplesForRate = 2;
@@ -52,18 +55,8 @@ std::string ToLower(std::string_view s) {
 
 bool EqualsIgnoringCase(std::string_view a, std::string_view b) { return ToLower(a) == ToLower(b); }
 
-std::string Shorten(std::string_view s, std::size_t max_chars = kMaxGotChars) {
-  if (s.size() <= max_chars) return std::string(s);
-  return std::string(s.substr(0, max_chars - 3)) + "...";
-}
-
-// Built by appending: GCC 12's -Wrestrict misfires on "\"" + std::string at -O2.
-std::string Quote(std::string_view s) {
-  std::string out = "\"";
-  out += Shorten(s);
-  out += '"';
-  return out;
-}
+// Escaped (control characters and bytes that are not UTF-8 as \xHH) and shortened.
+std::string Quote(std::string_view s) { return QuoteForMessage(s, kMaxGotChars); }
 
 // Lines without their terminators; "\r\n" and "\n" both end a line, and a final
 // terminator does not start another (empty) line.
@@ -207,34 +200,37 @@ class Reader {
   }
 
   void LoadText() {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const auto status = fs::status(path_, ec);
-    if (!fs::exists(status)) {
-      Fail({.what = "file not found",
-            .where = path_,
-            .expected = "an existing gait recording",
-            .got = "no such file",
-            .hint = "check the path; relative paths start from the working directory"});
+    FileText f = ReadRegularFile(path_, kMaxGaitFileBytes);
+    switch (f.problem) {
+      case FileProblem::kNone:
+        break;
+      case FileProblem::kMissing:
+        Fail({.what = "file not found",
+              .where = path_,
+              .expected = "an existing gait recording",
+              .got = "no such file",
+              .hint = "check the path; relative paths start from the working directory"});
+      case FileProblem::kDirectory:
+      case FileProblem::kSpecial:
+        Fail({.what = "not a regular file",
+              .where = path_,
+              .expected = "a gait recording file",
+              .got = DescribeFileProblem(f),
+              .hint = "give the path of the .mot, .sto or .csv file itself"});
+      case FileProblem::kTooLarge:
+        Fail({.what = "gait file too large",
+              .where = path_,
+              .expected = fmt::format("a recording of at most {}", DescribeSize(kMaxGaitFileBytes)),
+              .got = DescribeFileProblem(f),
+              .hint = "a recording of human walking is a few hundred KB; cut the file to the walk"});
+      case FileProblem::kUnreadable:
+        Fail({.what = "cannot read file",
+              .where = path_,
+              .expected = "a readable file",
+              .got = "open or read failed: " + f.detail,
+              .hint = "check the file's permissions"});
     }
-    if (!fs::is_regular_file(status)) {
-      Fail({.what = "not a regular file",
-            .where = path_,
-            .expected = "a gait recording file",
-            .got = fs::is_directory(status) ? "a directory" : "a special file",
-            .hint = "give the path of the .mot, .sto or .csv file itself"});
-    }
-    std::ifstream in(path_, std::ios::binary);
-    std::ostringstream buffer;
-    if (in) buffer << in.rdbuf();
-    if (!in || in.bad()) {
-      Fail({.what = "cannot read file",
-            .where = path_,
-            .expected = "a readable file",
-            .got = "open or read failed",
-            .hint = "check the file's permissions"});
-    }
-    text_ = std::move(buffer).str();
+    text_ = std::move(f.text);
     SkipBom();
   }
 
@@ -390,7 +386,7 @@ class Reader {
       const std::size_t extra = (listed ? 2 : 0) + h.names[listed].size();
       if (got.size() + extra > kMaxColumnListChars) break;
       if (listed) got += ", ";
-      got += h.names[listed];
+      got += EscapeForMessage(h.names[listed]);
     }
     if (listed < h.names.size()) got += fmt::format(", ... ({} columns)", h.names.size());
     std::string hint =

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "model/input_error.h"
+#include "model/input_file.h"
 
 namespace bipedgen::app::report {
 namespace {
@@ -103,16 +104,14 @@ ColumnTable ParseColumnTable(std::string_view text, const std::string& where) {
 }
 
 ColumnTable ReadColumnTable(const std::string& path) {
-  std::ifstream is(path, std::ios::binary);
-  if (!is)
+  FileText f = ReadRegularFile(path, kMaxRunFileBytes);
+  if (f.problem != FileProblem::kNone)
     throw InputError({.what = "cannot read the file",
                       .where = path,
-                      .expected = "a readable CSV file",
-                      .got = std::strerror(errno),
+                      .expected = fmt::format("a readable CSV file of at most {}", DescribeSize(kMaxRunFileBytes)),
+                      .got = DescribeFileProblem(f),
                       .hint = "check the path given with --from"});
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ParseColumnTable(ss.str(), path);
+  return ParseColumnTable(f.text, path);
 }
 
 void RequireColumns(const ColumnTable& table, const std::vector<std::string>& required, const std::string& what,

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -238,6 +239,37 @@ TEST_F(GaitIoTest, MissingFile) {
 TEST_F(GaitIoTest, DirectoryIsNotAFile) {
   fs::create_directories(dir_ / "trial.mot");
   ExpectMessage(ExpectError((dir_ / "trial.mot").string()), "trial.mot", "a directory");
+}
+
+// A FIFO would block the reader, a device be read until memory runs out.
+TEST_F(GaitIoTest, FifoIsNotARegularFileAndIsNotOpenedForReading) {
+  const fs::path fifo = dir_ / "pipe.mot";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const InputError e = ExpectError(fifo.string());
+  EXPECT_EQ(e.parts().what, "not a regular file");
+  ExpectMessage(e, "pipe.mot", "a special file (a FIFO)");
+}
+
+TEST_F(GaitIoTest, FileBeyondTheSizeLimitIsRefusedUnread) {
+  const std::string path = Write("huge.mot", std::string(kMotHeader) + kRow0);
+  fs::resize_file(path, (std::uintmax_t{256} << 20) + 1);  // sparse: nothing to read
+  const InputError e = ExpectError(path);
+  EXPECT_EQ(e.parts().what, "gait file too large");
+  EXPECT_EQ(e.parts().expected, "a recording of at most 256 MiB");
+  ExpectMessage(e, "huge.mot", "268435457 bytes or more");
+}
+
+// Quoted text from the file shows control characters and bytes that are not
+// UTF-8 escaped, never raw (a terminal would obey an escape sequence).
+TEST_F(GaitIoTest, ControlAndInvalidBytesInQuotedTextAreEscaped) {
+  InputError e = ExpectError(Write("esc.mot", std::string(kMotHeader) + kRow0 + "0.10\t1.1\t1\x1B[31m\t-11.0\t-6.0\t-31.0\n"));
+  ExpectMessage(e, "esc.mot:7:3", "\"1\\x1B[31m\"");
+  e = ExpectError(Write("latin.mot", std::string(kMotHeader) + kRow0 + "0.10\t1.1\t1\xE9\t-11.0\t-6.0\t-31.0\n"));
+  ExpectMessage(e, "latin.mot:7:3", "\"1\\xE9\"");
+  EXPECT_EQ(std::string(e.what()).find('\xE9'), std::string::npos) << e.what();
+  // UTF-8 text is kept as it is.
+  e = ExpectError(Write("utf8.mot", std::string(kMotHeader) + kRow0 + "0.10\t1.1\t1\xC3\xA9\t-11.0\t-6.0\t-31.0\n"));
+  ExpectMessage(e, "utf8.mot:7:3", "\"1\xC3\xA9\"");
 }
 
 TEST_F(GaitIoTest, UnknownExtension) {
