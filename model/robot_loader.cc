@@ -26,6 +26,8 @@
 #include <vector>
 
 #include "model/input_error.h"
+#include "model/input_file.h"
+#include "model/input_text.h"
 
 namespace bipedgen::model {
 namespace {
@@ -36,6 +38,23 @@ constexpr std::string_view kRolesFormat = "bipedgen-roles/1";
 constexpr double kAxisTolerance = 1e-12;
 // On the quaternion urdfdom stores; a rotation of 2e-12 rad or less counts as none.
 constexpr double kRotationTolerance = 1e-12;
+
+// Physical plausibility (docs/robot-files.md gives the reasons): values
+// outside these ranges are typing errors or placeholders, and in the dynamics
+// (masses times lengths squared times accelerations, divided by the total
+// mass) they overflow or underflow to inf, NaN or 0.
+constexpr double kMinLinkMass = 1e-6;     // [kg] a milligram
+constexpr double kMaxLinkMass = 1e4;      // [kg] ten tonnes
+constexpr double kMinTotalMass = 1e-3;    // [kg] a gram
+constexpr double kMaxTotalMass = 1e4;     // [kg]
+constexpr double kMaxLength = 100.0;      // [m] |x|, |y|, |z| of an offset or a centre of mass
+constexpr double kMinFootSize = 1e-3;     // [m] the sole's length and width
+constexpr double kMaxFootSize = 10.0;     // [m] also the box's height
+constexpr double kMaxInertia = 1e8;       // [kg m^2] 1e4 kg at 100 m
+
+bool Plausible(const urdf::Vector3& v) {
+  return std::abs(v.x) <= kMaxLength && std::abs(v.y) <= kMaxLength && std::abs(v.z) <= kMaxLength;
+}
 
 struct RoleSpec {
   JointRole role;
@@ -62,7 +81,14 @@ constexpr const char* kFootLinkKey = "foot_link";
                     .hint = std::move(hint)});
 }
 
-std::string Quote(const std::string& name) { return "'" + name + "'"; }
+// Names come from the files: control characters in them are shown escaped.
+// Built by appending: GCC 12's -Wrestrict misfires on "'" + std::string at -O2.
+std::string Quote(const std::string& name) {
+  std::string out = "'";
+  out += EscapeForMessage(name);
+  out += '\'';
+  return out;
+}
 
 std::string Xyz(double x, double y, double z) { return fmt::format("{} {} {}", x, y, z); }
 std::string Xyz(const urdf::Vector3& v) { return Xyz(v.x, v.y, v.z); }
@@ -131,25 +157,36 @@ std::string Rpy(const urdf::Rotation& r) {
 
 // --- files ---------------------------------------------------------------
 
-std::string ReadFile(const std::string& path, std::string_view kind) {
+// A robot's files are a few KB (the shipped URDF 8 KB); beyond these sizes a
+// file is not one, and reading a device such as /dev/zero would never end.
+constexpr std::size_t kMaxUrdfBytes = std::size_t{16} << 20;
+constexpr std::size_t kMaxRolesBytes = std::size_t{1} << 20;
+
+std::string ReadFile(const std::string& path, std::string_view kind, std::size_t max_bytes) {
   namespace fs = std::filesystem;
   const std::string what = fmt::format("cannot read the {} file", kind);
   if (path.empty()) Fail("(no path)", what, "a file path", "an empty path", "");
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (!fs::exists(st))
-    Fail(path, what, "an existing file", "no such file",
-         fs::path(path).is_relative()
-             ? "a relative path starts at the working directory " + fs::current_path(ec).string()
-             : "check the path");
-  if (fs::is_directory(st)) Fail(path, what, "a regular file", "a directory", "");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    Fail(path, what, "a readable file", std::strerror(errno), "check the file's permissions");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) Fail(path, what, "a readable file", "a read error", "");
-  return text.str();
+  FileText f = ReadRegularFile(path, max_bytes);
+  switch (f.problem) {
+    case FileProblem::kNone:
+      return std::move(f.text);
+    case FileProblem::kMissing: {
+      std::error_code ec;
+      Fail(path, what, "an existing file", "no such file",
+           fs::path(path).is_relative()
+               ? "a relative path starts at the working directory " + fs::current_path(ec).string()
+               : "check the path");
+    }
+    case FileProblem::kDirectory:
+    case FileProblem::kSpecial:
+      Fail(path, what, "a regular file", DescribeFileProblem(f), "");
+    case FileProblem::kTooLarge:
+      Fail(path, what, fmt::format("a file of at most {}", DescribeSize(max_bytes)), DescribeFileProblem(f),
+           "a robot's URDF and role map are a few KB");
+    case FileProblem::kUnreadable:
+      Fail(path, what, "a readable file", f.detail, "check the file's permissions");
+  }
+  Fail(path, what, "a readable file", "a read error", "");
 }
 
 // --- URDF ----------------------------------------------------------------
@@ -376,6 +413,7 @@ class Builder {
     for (int side = 0; side < 2; ++side) m.legs[side] = Leg(side);
     CheckNothingElseMoves();
     CheckNoStrayMass(m);
+    CheckTotalMass(m);
     m.spring = roles_.spring;
     m.drive_speed_limit = roles_.drive_speed_limit;
     return m;
@@ -412,9 +450,20 @@ class Builder {
       Fail(LinkWhere(link_name), in.mass == 0.0 ? "zero mass" : "negative mass", "mass > 0 [kg]",
            fmt::format("{}", in.mass),
            "every segment of the model is a point mass; give it the segment's mass");
+    if (!(in.mass >= kMinLinkMass && in.mass <= kMaxLinkMass))
+      Fail(LinkWhere(link_name), "implausible mass",
+           fmt::format("a link mass from {:.6g} to {:.6g} kg", kMinLinkMass, kMaxLinkMass),
+           fmt::format("{:.6g} kg", in.mass),
+           "check the unit (kg) and the digits; a massless link is 0 (allowed only off the model's 13 links)");
     if (!Finite(in.origin.position))
       Fail(LinkWhere(link_name), "centre of mass is not finite", "a finite inertial origin xyz",
            Xyz(in.origin.position), "");
+    if (!Plausible(in.origin.position))
+      Fail(LinkWhere(link_name), "implausible centre of mass",
+           fmt::format("an inertial origin xyz within {:.6g} m of the link frame", kMaxLength),
+           fmt::format("xyz=\"{:.6g} {:.6g} {:.6g}\"", in.origin.position.x, in.origin.position.y,
+                       in.origin.position.z),
+           "check the unit (m) and the digits");
     Eigen::Matrix3d inertia;
     inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
     if (!inertia.allFinite())
@@ -422,6 +471,12 @@ class Builder {
            fmt::format("ixx={} iyy={} izz={} ixy={} ixz={} iyz={}", in.ixx, in.iyy, in.izz, in.ixy,
                        in.ixz, in.iyz),
            "write 0 for a point mass");
+    if (inertia.cwiseAbs().maxCoeff() > kMaxInertia)
+      Fail(LinkWhere(link_name), "implausible inertia",
+           fmt::format("|ixx..izz| at most {:.6g} kg m^2", kMaxInertia),
+           fmt::format("ixx={:.6g} iyy={:.6g} izz={:.6g} ixy={:.6g} ixz={:.6g} iyz={:.6g}", in.ixx, in.iyy, in.izz,
+                       in.ixy, in.ixz, in.iyz),
+           "check the unit (kg m^2) and the digits; write 0 for a point mass");
     // The tensor is given in the inertial origin's axes; the model keeps the link's.
     double qx, qy, qz, qw;
     in.origin.rotation.getQuaternion(qx, qy, qz, qw);
@@ -484,6 +539,11 @@ class Builder {
     if (!Finite(origin.position))
       Fail(JointWhere(name), "origin is not finite", "a finite origin xyz", Xyz(origin.position),
            "");
+    if (!Plausible(origin.position))
+      Fail(JointWhere(name), "implausible joint offset",
+           fmt::format("an origin xyz within {:.6g} m of the parent joint", kMaxLength),
+           fmt::format("xyz=\"{:.6g} {:.6g} {:.6g}\"", origin.position.x, origin.position.y, origin.position.z),
+           "check the unit (m) and the digits");
 
     if (j->parent_link_name != expected_parent)
       Fail(JointWhere(name), "joint out of chain order",
@@ -542,6 +602,19 @@ class Builder {
         size.z < 0.0)
       Fail(where, "foot box has no area", "box size x > 0, y > 0, z >= 0 [m]",
            fmt::format("size=\"{}\"", Xyz(size)), "x is the sole's length, y its width");
+    if (!(size.x >= kMinFootSize && size.x <= kMaxFootSize && size.y >= kMinFootSize && size.y <= kMaxFootSize &&
+          size.z <= kMaxFootSize))
+      Fail(where, "implausible foot size",
+           fmt::format("a sole from {:.6g} to {:.6g} m long and wide, a box at most {:.6g} m high", kMinFootSize,
+                       kMaxFootSize, kMaxFootSize),
+           fmt::format("size=\"{:.6g} {:.6g} {:.6g}\"", size.x, size.y, size.z),
+           "check the unit (m) and the digits; x is the sole's length, y its width");
+    if (!Plausible(c.origin.position))
+      Fail(where, "implausible foot box origin",
+           fmt::format("a collision origin xyz within {:.6g} m of the foot link", kMaxLength),
+           fmt::format("xyz=\"{:.6g} {:.6g} {:.6g}\"", c.origin.position.x, c.origin.position.y,
+                       c.origin.position.z),
+           "check the unit (m) and the digits");
     const Eigen::Vector3d sole = ToEigen(c.origin.position) - Eigen::Vector3d(0, 0, size.z / 2);
     if (!(sole.z() < 0.0))
       Fail(where, "sole not below F", "the box's lower face below the foot link origin (z < 0)",
@@ -610,6 +683,16 @@ class Builder {
              "merge it into the inertial of the link it is fixed to, or set it to 0");
   }
 
+  void CheckTotalMass(const RobotModel& m) const {
+    double total = m.body.mass;
+    for (const LegModel& leg : m.legs)
+      for (const PointMass& s : leg.segments) total += s.mass;
+    if (!(total >= kMinTotalMass && total <= kMaxTotalMass))
+      Fail(urdf_path_, "implausible total mass",
+           fmt::format("a robot of {:.6g} to {:.6g} kg (the body and the 12 segments)", kMinTotalMass, kMaxTotalMass),
+           fmt::format("{:.6g} kg", total), "check the links' masses (kg)");
+  }
+
   const urdf::ModelInterface& urdf_;
   const Roles& roles_;
   const std::string& urdf_path_;
@@ -617,54 +700,97 @@ class Builder {
   std::map<std::string, std::string> used_joints_;  // joint name -> role key
 };
 
+// "<name>:<line>:<column> (byte <n>)" for the byte at text[i].
+std::string TextWhere(std::string_view text, std::size_t i, const std::string& name) {
+  const std::size_t line = 1 + std::count(text.begin(), text.begin() + i, '\n');
+  const std::size_t line_start = text.rfind('\n', i == 0 ? 0 : i - 1);
+  const std::size_t column = line_start == std::string_view::npos || i == 0 ? i + 1 : i - line_start;
+  return fmt::format("{}:{}:{} (byte {})", name, line, column, i + 1);
+}
+
 // XML text is UTF-8 unless it says otherwise, and TinyXml (urdfdom's parser)
 // steps over a character by the length its first byte announces: a URDF that
 // ends in the middle of a character (a file cut off, or in another encoding)
 // makes it read past the end of the text (AddressSanitizer, fuzz/). So the
 // text is checked to be UTF-8, without NUL bytes, before any XML parser sees it.
 void CheckUtf8Text(std::string_view text, const std::string& urdf_name) {
-  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
-  std::size_t i = 0;
-  while (i < text.size()) {
-    const unsigned char lead = byte(i);
-    // Bytes after the lead byte, and the range of the first of them (which
-    // excludes overlong forms, surrogates and code points beyond U+10FFFF).
-    std::size_t more = 0;
-    unsigned char low = 0x80, high = 0xBF;
-    if (lead >= 0x01 && lead <= 0x7F) {
-      more = 0;
-    } else if (lead >= 0xC2 && lead <= 0xDF) {
-      more = 1;
-    } else if (lead >= 0xE0 && lead <= 0xEF) {
-      more = 2;
-      if (lead == 0xE0) low = 0xA0;
-      if (lead == 0xED) high = 0x9F;
-    } else if (lead >= 0xF0 && lead <= 0xF4) {
-      more = 3;
-      if (lead == 0xF0) low = 0x90;
-      if (lead == 0xF4) high = 0x8F;
-    } else {
-      more = std::string::npos;  // NUL, a continuation byte, or never in UTF-8
+  for (std::size_t i = 0; i < text.size();) {
+    if (const std::size_t n = Utf8CharLength(text, i); n > 0) {
+      i += n;
+      continue;
     }
-    bool ok = more != std::string::npos && i + more < text.size();
-    for (std::size_t k = 1; ok && k <= more; ++k) {
-      ok = byte(i + k) >= (k == 1 ? low : 0x80) && byte(i + k) <= (k == 1 ? high : 0xBF);
+    const unsigned char lead = static_cast<unsigned char>(text[i]);
+    const std::size_t more = Utf8LeadLength(lead);
+    Fail(TextWhere(text, i, urdf_name), "not UTF-8 text", "a URDF in UTF-8, the encoding of XML, without NUL bytes",
+         lead == 0 ? "a NUL byte"
+                   : fmt::format("byte 0x{:02X}{}", lead,
+                                 more > 0 && i + more > text.size() ? ", a character cut off by the end of the file"
+                                                                    : ""),
+         "save the URDF as UTF-8 text; a file that was cut off ends in a partial character");
+  }
+}
+
+// TinyXml (urdfdom's parser) parses nested elements by recursion: 10,000
+// levels take seconds, 50,000 overflow the stack. A URDF nests five deep.
+constexpr int kMaxXmlDepth = 256;
+
+// Before any XML parser sees the text: the elements' nesting depth, bounded;
+// no document type declaration (its entities can expand a few lines to
+// gigabytes, the "billion laughs"); no xacro, which urdfdom cannot expand.
+// Comments, CDATA sections, processing instructions and quoted attribute
+// values are skipped; what cannot be scanned (an unterminated tag) is left
+// for the parser to report.
+void CheckXmlStructure(std::string_view xml, const std::string& urdf_name) {
+  const auto starts = [&](std::size_t at, std::string_view s) { return xml.substr(at, s.size()) == s; };
+  const auto xacro = [&](std::size_t at, const std::string& got) {
+    Fail(TextWhere(xml, at, urdf_name), "unexpanded xacro", "a plain URDF", got,
+         "the file is a xacro template: expand it with xacro first (xacro robot.urdf.xacro > robot.urdf)");
+  };
+  int depth = 0;
+  for (std::size_t i = xml.find('<'); i != std::string_view::npos; i = xml.find('<', i)) {
+    std::string_view end_mark;
+    if (starts(i, "<!--")) end_mark = "-->";
+    else if (starts(i, "<![CDATA[")) end_mark = "]]>";
+    else if (starts(i, "<?")) end_mark = "?>";
+    if (!end_mark.empty()) {
+      const std::size_t end = xml.find(end_mark, i + 2);
+      if (end == std::string_view::npos) return;
+      i = end + end_mark.size();
+      continue;
     }
-    if (!ok) {
-      const std::size_t line = 1 + std::count(text.begin(), text.begin() + i, '\n');
-      const std::size_t line_start = text.rfind('\n', i == 0 ? 0 : i - 1);
-      const std::size_t column =
-          line_start == std::string_view::npos || i == 0 ? i + 1 : i - line_start;
-      Fail(fmt::format("{}:{}:{} (byte {})", urdf_name, line, column, i + 1), "not UTF-8 text",
-           "a URDF in UTF-8, the encoding of XML, without NUL bytes",
-           lead == 0 ? "a NUL byte"
-                     : fmt::format("byte 0x{:02X}{}", lead,
-                                   more != std::string::npos && i + more >= text.size()
-                                       ? ", a character cut off by the end of the file"
-                                       : ""),
-           "save the URDF as UTF-8 text; a file that was cut off ends in a partial character");
+    if (starts(i, "<!"))
+      Fail(TextWhere(xml, i, urdf_name), "document type declaration in the URDF",
+           "a URDF without <!DOCTYPE> or <!ENTITY> declarations", QuoteForMessage(xml.substr(i, 40), 20),
+           "entities expand inside the parser (a few lines can expand to gigabytes); write their values out");
+    const bool closing = starts(i, "</");
+    const std::size_t name_begin = i + (closing ? 2 : 1);
+    const std::size_t name_end = std::min(xml.find_first_of(" \t\r\n/>", name_begin), xml.size());
+    const std::string_view name = xml.substr(name_begin, name_end - name_begin);
+    if (name.starts_with("xacro:")) xacro(i, fmt::format("a <{}> element", EscapeForMessage(name, 40)));
+    // To the tag's end, over quoted attribute values (which may hold '>').
+    std::size_t k = name_end;
+    for (char quote = 0; k < xml.size(); ++k) {
+      const char c = xml[k];
+      if (quote) {
+        if (c == quote) quote = 0;
+      } else if (c == '"' || c == '\'') {
+        quote = c;
+      } else if (c == '>') {
+        break;
+      }
     }
-    i += more + 1;
+    if (k >= xml.size()) return;
+    if (!closing && xml.substr(name_end, k - name_end).find("xmlns:xacro") != std::string_view::npos)
+      xacro(i, "the xmlns:xacro namespace");
+    if (closing) {
+      --depth;
+    } else if (xml[k - 1] != '/' && ++depth > kMaxXmlDepth) {
+      Fail(TextWhere(xml, i, urdf_name), "XML nested too deeply",
+           fmt::format("elements nested at most {} deep (a URDF nests five)", kMaxXmlDepth),
+           fmt::format("a <{}> element at depth {}", EscapeForMessage(name, 40), depth),
+           "the file is not a URDF, or was generated wrongly");
+    }
+    i = k + 1;
   }
 }
 
@@ -737,6 +863,7 @@ void CheckJointsFormATree(const std::string& xml, const std::string& urdf_name) 
 // The URDF as urdfdom reads it, or an InputError naming `urdf_name`.
 urdf::ModelInterfaceSharedPtr CheckedUrdf(const std::string& xml, const std::string& urdf_name) {
   CheckUtf8Text(xml, urdf_name);
+  CheckXmlStructure(xml, urdf_name);
   CheckJointsFormATree(xml, urdf_name);
   std::vector<std::string> errors;
   urdf::ModelInterfaceSharedPtr urdf = ParseUrdf(xml, &errors);
@@ -771,8 +898,8 @@ std::string DefaultRolesPath(const std::string& urdf_path) {
 // error reported even when the role map is missing too.
 RobotModel LoadRobot(const std::string& urdf_path, const std::string& roles_path) {
   const std::string roles_file = roles_path.empty() ? DefaultRolesPath(urdf_path) : roles_path;
-  const urdf::ModelInterfaceSharedPtr urdf = CheckedUrdf(ReadFile(urdf_path, "URDF"), urdf_path);
-  const Roles roles = ParseRoles(roles_file, ReadFile(roles_file, "role map"));
+  const urdf::ModelInterfaceSharedPtr urdf = CheckedUrdf(ReadFile(urdf_path, "URDF", kMaxUrdfBytes), urdf_path);
+  const Roles roles = ParseRoles(roles_file, ReadFile(roles_file, "role map", kMaxRolesBytes));
   return Assemble(*urdf, roles, urdf_path, roles_file);
 }
 

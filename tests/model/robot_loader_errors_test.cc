@@ -4,6 +4,7 @@
 #include <console_bridge/console.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -164,6 +165,7 @@ Edit Roles(std::string from, std::string to) {
 }
 const std::string kLKnee = "<joint name=\"L_knee\"";
 const std::string kLFoot = "<link name=\"L_foot\">";
+const std::string kShin = "<link name=\"L_shin\">";
 
 // Each case: its name and edits, then the file, where, what and got the error must name.
 // clang-format off
@@ -383,6 +385,52 @@ TEST(LoadRobotFiles, DirectoryInsteadOfUrdf) {
   EXPECT_EQ(p.got, "a directory");
 }
 
+// Only regular files are read: a device would be read until memory runs out,
+// a FIFO would block the loader for ever.
+TEST(LoadRobotFiles, DevicesAndFifosAreRefusedUnread) {
+  TempRobot robot;
+  robot.Write();
+  InputError::Parts p = LoadExpectingError("/dev/zero");
+  EXPECT_EQ(p.where, "/dev/zero");
+  EXPECT_EQ(p.what, "cannot read the URDF file");
+  EXPECT_EQ(p.got, "a special file (a character device)");
+  p = LoadExpectingError(robot.UrdfPath(), "/dev/zero");
+  EXPECT_EQ(p.what, "cannot read the role map file");
+  EXPECT_EQ(p.got, "a special file (a character device)");
+  const fs::path fifo = robot.dir() / "fifo.urdf";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  p = LoadExpectingError(fifo.string());
+  EXPECT_EQ(p.got, "a special file (a FIFO)");
+}
+
+TEST(LoadRobotFiles, FilesBeyondTheSizeLimitAreRefusedUnread) {
+  TempRobot robot;
+  robot.Write();
+  fs::resize_file(robot.UrdfPath(), (std::uintmax_t{16} << 20) + 1);  // sparse: nothing to read
+  InputError::Parts p = LoadExpectingError(robot.UrdfPath());
+  EXPECT_EQ(p.what, "cannot read the URDF file");
+  EXPECT_EQ(p.expected, "a file of at most 16 MiB");
+  EXPECT_EQ(p.got, "16777217 bytes or more");
+  robot.Write();
+  fs::resize_file(robot.RolesPath(), (std::uintmax_t{1} << 20) + 1);
+  p = LoadExpectingError(robot.UrdfPath());
+  EXPECT_EQ(p.expected, "a file of at most 1 MiB");
+}
+
+// Markup in comments, CDATA and attribute values is not nesting (TinyXml
+// itself rejects a processing instruction holding markup).
+TEST(LoadRobotFiles, MarkupInCommentsAndValuesDoesNotCountAsNesting) {
+  TempRobot robot;
+  std::string deep;
+  for (int i = 0; i < 300; ++i) deep += "<a>";
+  std::string empty_elements;  // each would open an element if the '>' in its value ended the tag
+  for (int i = 0; i < 300; ++i) empty_elements += "<b c=\"x>\"/>";
+  ASSERT_TRUE(robot.Apply(
+      Urdf(kShin, "<inertial>", "<!-- " + deep + " -->" + empty_elements + "<![CDATA[" + deep + "]]><inertial>")));
+  robot.Write();
+  EXPECT_NO_THROW(LoadRobot(robot.UrdfPath()));
+}
+
 TEST(LoadRobotFiles, UrdfThatIsNotXml) {
   const std::string path = kDataDir + "/not_xml.urdf";
   const InputError::Parts p = LoadExpectingError(path);
@@ -417,6 +465,16 @@ TEST(LoadRobotFiles, EmptyUrdf) {
 // Checks the cases above leave without a test (docs/errors.md lists each
 // check with its test).
 // clang-format off
+// n elements nested in each other, for a URDF's link (urdfdom ignores
+// elements it does not know).
+std::string Nested(int n) {
+  std::string s;
+  for (int i = 0; i < n; ++i) s += "<a>";
+  for (int i = 0; i < n; ++i) s += "</a>";
+  return s;
+}
+const std::string kRobot = "<robot name=\"trojnacki2011\">";
+
 const ErrorCase kMoreCases[] = {
     // "_spring" is a comment key: the object moves aside, a number takes its place.
     {"SpringNotAnObject", {Roles("\"spring\": {", "\"spring\": 300, \"_spring\": {")},
@@ -430,6 +488,36 @@ const ErrorCase kMoreCases[] = {
     {"FootCollisionACylinder",
      {Urdf(kLFoot, "<box size=\"0.1 0.06 0.004\"/>", "<cylinder radius=\"0.03\" length=\"0.004\"/>")},
      File::kUrdf, ": link 'L_foot'", "not a box", "another geometry"},
+    // Physical plausibility: values a double holds that no robot has.
+    {"MassOf1e308", {Urdf(kShin, "<mass value=\"0.103\"/>", "<mass value=\"1e308\"/>")},
+     File::kUrdf, ": link 'L_shin'", "implausible mass", "1e+308 kg"},
+    {"SubnormalMass", {Urdf(kShin, "<mass value=\"0.103\"/>", "<mass value=\"1e-320\"/>")},
+     File::kUrdf, ": link 'L_shin'", "implausible mass", "e-321 kg"},
+    {"TotalMassOfTenTonnes", {Urdf("<link name=\"body\">", "<mass value=\"0.363\"/>", "<mass value=\"1e4\"/>")},
+     File::kUrdf, "", "implausible total mass", "10001.2 kg"},
+    {"CentreOfMassAKilometreAway", {Urdf(kShin, "xyz=\"0 0 -0.0525\"", "xyz=\"0 0 -1000\"")},
+     File::kUrdf, ": link 'L_shin'", "implausible centre of mass", "xyz=\"0 0 -1000\""},
+    {"InertiaBeyondAnyRobot", {Urdf(kShin, "ixx=\"0\"", "ixx=\"1e20\"")},
+     File::kUrdf, ": link 'L_shin'", "implausible inertia", "ixx=1e+20"},
+    {"JointOffsetOf1e300", {Urdf(kLKnee, "xyz=\"0 0 -0.105\"", "xyz=\"0 0 -1e300\"")},
+     File::kUrdf, ": joint 'L_knee'", "implausible joint offset", "-1e+300"},
+    {"FootOf1e300Metres", {Urdf(kLFoot, "<box size=\"0.1 0.06 0.004\"/>", "<box size=\"1e300 0.06 0.004\"/>")},
+     File::kUrdf, ": link 'L_foot'", "implausible foot size", "size=\"1e+300 0.06 0.004\""},
+    {"FootOfAMicrometre", {Urdf(kLFoot, "<box size=\"0.1 0.06 0.004\"/>", "<box size=\"1e-6 0.06 0.004\"/>")},
+     File::kUrdf, ": link 'L_foot'", "implausible foot size", "1e-06"},
+    {"FootBoxFarAway", {Urdf(kLFoot, "xyz=\"0 0 -0.037\"", "xyz=\"500 0 -0.037\"")},
+     File::kUrdf, ": link 'L_foot'", "implausible foot box origin", "xyz=\"500 0 -0.037\""},
+    // XML that would hang, crash or expand TinyXml, and templates it cannot read.
+    {"NestedTooDeeply", {Urdf(kShin, "<inertial>", Nested(50000) + "<inertial>")},
+     File::kUrdf, ":", "XML nested too deeply", "a <a> element at depth 257"},
+    {"EntityDeclarations",
+     {Urdf("", "<?xml version=\"1.0\"?>",
+           "<?xml version=\"1.0\"?><!DOCTYPE lolz [<!ENTITY lol \"lol\"><!ENTITY lol2 \"&lol;&lol;\">]>")},
+     File::kUrdf, ":1:22 (byte 22)", "document type declaration in the URDF", "\"<!DOCTYPE lolz [<...\""},
+    {"XacroElement", {Urdf(kShin, "<inertial>", "<xacro:property name=\"m\" value=\"1\"/><inertial>")},
+     File::kUrdf, ":", "unexpanded xacro", "a <xacro:property> element"},
+    {"XacroNamespace", {Urdf(kRobot, kRobot, "<robot name=\"trojnacki2011\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">")},
+     File::kUrdf, ":9:1 (byte", "unexpanded xacro", "the xmlns:xacro namespace"},
 };
 // clang-format on
 
