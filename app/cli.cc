@@ -1,10 +1,19 @@
 #include "app/cli.h"
 
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <regex>
 
 #include "model/input_error.h"
+#include "model/input_text.h"
 
 #ifndef BIPEDGEN_DATA_DIR
 #error "BIPEDGEN_DATA_DIR must be defined by the build"
@@ -20,20 +29,106 @@ std::string DataDir() {
   return env && *env ? env : BIPEDGEN_DATA_DIR;
 }
 
+// The value as a finite decimal number, or the reason it is not one.
+std::optional<double> Decimal(const std::string& text, std::string& why) {
+  static const std::regex kDecimal(R"(^[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?$)");
+  if (text.empty()) {
+    why = "empty value: expected a number";
+    return std::nullopt;
+  }
+  if (!std::regex_match(text, kDecimal)) {
+    why = fmt::format("expected a decimal number, got {}", QuoteForMessage(text));
+    return std::nullopt;
+  }
+  const double x = std::strtod(text.c_str(), nullptr);
+  if (!std::isfinite(x)) {
+    why = fmt::format("expected a finite number, got {} (beyond a double)", QuoteForMessage(text));
+    return std::nullopt;
+  }
+  return x;
+}
+
+CLI::Validator RealCheck(std::function<bool(double)> ok, std::string expected, std::string description) {
+  return CLI::Validator(
+      [ok = std::move(ok), expected = std::move(expected)](std::string& text) -> std::string {
+        std::string why;
+        const std::optional<double> x = Decimal(text, why);
+        if (!x) return why;
+        if (!ok(*x)) return fmt::format("expected {}, got {:.6g}", expected, *x);
+        return "";
+      },
+      std::move(description));
+}
+
 }  // namespace
+
+CLI::Validator FiniteReal() {
+  return RealCheck([](double) { return true; }, "a finite number", "NUMBER");
+}
+
+CLI::Validator PositiveReal() {
+  return RealCheck([](double x) { return x > 0.0; }, "a number > 0", "POSITIVE");
+}
+
+CLI::Validator NonNegativeReal() {
+  return RealCheck([](double x) { return x >= 0.0; }, "a number >= 0", "NONNEGATIVE");
+}
+
+CLI::Validator RealIn(double lo, double hi, const std::string& unit) {
+  const std::string range = fmt::format("{:.6g} to {:.6g}{}{}", lo, hi, unit.empty() ? "" : " ", unit);
+  return RealCheck([lo, hi](double x) { return x >= lo && x <= hi; }, range, "in " + range);
+}
+
+CLI::Validator PhaseValue() { return RealIn(-2 * std::numbers::pi, 2 * std::numbers::pi, "rad"); }
+
+CLI::Validator IntegerIn(long lo, long hi) {
+  const std::string range = fmt::format("{} to {}", lo, hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        static const std::regex kInteger(R"(^[+-]?[0-9]+$)");
+        if (text.empty()) return "empty value: expected a whole number";
+        if (!std::regex_match(text, kInteger))
+          return fmt::format("expected a whole number in decimal digits, got {}", QuoteForMessage(text));
+        // CLI11 reads a leading 0 as octal: drop the zeros, keeping one digit.
+        const std::size_t digits = text[0] == '+' || text[0] == '-' ? 1 : 0;
+        const std::size_t first = std::min(text.find_first_not_of('0', digits), text.size() - 1);
+        text = (text[0] == '-' ? "-" : "") + text.substr(first);
+        errno = 0;
+        const long long v = std::strtoll(text.c_str(), nullptr, 10);
+        if (errno == ERANGE || v < lo || v > hi) return fmt::format("expected {}, got {}", range, QuoteForMessage(text));
+        return "";
+      },
+      "in " + range);
+}
+
+CLI::Validator PathValue() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty()) return "empty path: expected a file or folder path";
+        if (!IsUtf8(text))
+          return fmt::format("path is not UTF-8: expected a path in UTF-8 (bipedgen records it in JSON), got {} "
+                             "(rename the file or folder)",
+                             QuoteForMessage(text, 200));
+        return "";
+      },
+      "PATH");
+}
 
 void AddCommonOptions(CLI::App& cmd, CommonOptions& o, const std::string& default_out) {
   o.robot = DefaultRobotPath();
   o.gait = DefaultGaitPath();
   o.out = default_out;
   cmd.add_option("--robot", o.robot, "robot URDF; its role map <stem>.roles.json beside it")
+      ->check(PathValue())
       ->capture_default_str();
-  cmd.add_option("--roles", o.roles, "role map (default: beside the URDF)");
-  cmd.add_option("--gait", o.gait, "recorded gait: OpenSim .mot/.sto or .csv")->capture_default_str();
+  cmd.add_option("--roles", o.roles, "role map (default: beside the URDF)")->check(PathValue());
+  cmd.add_option("--gait", o.gait, "recorded gait: OpenSim .mot/.sto or .csv")
+      ->check(PathValue())
+      ->capture_default_str();
   cmd.add_option("--csv-angle-unit", o.csv_angle_unit, "unit of the angle columns of a .csv gait")
       ->check(CLI::IsMember({"deg", "rad"}))
       ->capture_default_str();
-  cmd.add_option("--out", o.out, "output folder")->capture_default_str();
+  cmd.add_option("--out", o.out, "output folder")->check(PathValue())->capture_default_str();
   cmd.add_flag("-q,--quiet", o.quiet, "print nothing but errors");
 }
 
@@ -43,14 +138,15 @@ void AddPipelineOptions(CLI::App& cmd, PipelineOptions& o) {
                  "--seconds-per-sample per recorded sample (the paper's 0.08 s)")
       ->check(CLI::IsMember({"drive-limit", "fixed"}))
       ->capture_default_str();
-  cmd.add_option("--seconds-per-sample", o.seconds_per_sample, "robot time per recorded sample for --time-scale fixed")
-      ->check(CLI::PositiveNumber)
+  cmd.add_option("--seconds-per-sample", o.seconds_per_sample,
+                 "robot time per recorded sample for --time-scale fixed [s], 0.001 to 60 (docs/errors.md says why)")
+      ->check(RealIn(kMinSecondsPerSample, kMaxSecondsPerSample, "s"))
       ->capture_default_str();
   cmd.add_option("--zmp", o.zmp, "ZMP for the margins: eq5 (all point masses) or eq6 (CG only)")
       ->check(CLI::IsMember({"eq5", "eq6"}))
       ->capture_default_str();
   cmd.add_option("--oversample", o.oversample, "analysis samples per recorded sample")
-      ->check(CLI::Range(1, 64))
+      ->transform(IntegerIn(1, 64))
       ->capture_default_str();
   cmd.add_option("--floor", o.floor,
                  "recorded: the recording's world frame (the standing foot still, the floor stepping at each change "
@@ -64,7 +160,8 @@ void AddDeriveOptions(CLI::App& cmd, DeriveOptions& o) {
   cmd.add_flag("--check", o.check, "compare the folder with the derivation; exit 4 and list the files when it is stale");
   cmd.add_option("--compare-paper", o.compare_paper,
                  "also write the paper's printed equations beside the derived ones to this Markdown file "
-                 "(docs/derivation.md)");
+                 "(docs/derivation.md)")
+      ->check(PathValue());
 }
 
 int RunReportingErrors(const std::string& program, const std::function<ExitCode()>& command) {

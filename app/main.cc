@@ -36,10 +36,12 @@ int Main(int argc, char** argv) {
   AddPipelineOptions(*analyze, analyze_pipeline);
   analyze->add_option("--amplitude", analyze_flags.amplitude,
                       "sway amplitude th2 [rad]: one, or one per double-support window")
+      ->check(FiniteReal())
       ->capture_default_str();
   analyze->add_option("--phase", analyze_flags.phase,
                       "sway phase offset [rad]: 0 puts the largest inclination in mid double support (the "
-                      "paper's choice), pi/2 = 1.5708 in mid single support")
+                      "paper's choice), pi/2 = 1.5708 in mid single support; within +-2 pi")
+      ->check(PhaseValue())
       ->capture_default_str();
 
   CommonOptions optimize_opts;
@@ -65,7 +67,7 @@ int Main(int argc, char** argv) {
       ->check(CLI::IsMember({"max-margin", "min-amplitude"}))
       ->capture_default_str();
   optimize->add_option("--margin", optimize_flags.margin, "the margin min-amplitude requires [m]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(NonNegativeReal())
       ->capture_default_str();
   optimize->add_flag("--per-step", optimize_flags.per_step, "one amplitude per double-support window");
   optimize->add_option("--polygon", optimize_flags.polygon,
@@ -76,13 +78,15 @@ int Main(int argc, char** argv) {
   optimize->add_option("--phase-start", optimize_flags.phase_start,
                        "initial sway phase [rad], in [-pi, pi]: pi/2 the half-step phase; the paper's 0 is also run "
                        "and reported")
+      ->check(FiniteReal())
       ->capture_default_str();
-  optimize->add_option("--amplitude-start", optimize_flags.amplitude_start, "initial sway amplitude [rad]")
-      ->check(CLI::NonNegativeNumber)
+  optimize->add_option("--amplitude-start", optimize_flags.amplitude_start,
+                       "initial sway amplitude [rad], at most the largest the roll joints' limits allow")
+      ->check(NonNegativeReal())
       ->capture_default_str();
   optimize->add_option("--max-iterations", optimize_flags.max_iterations,
                        "Ipopt's iteration limit, NLopt's evaluation limit")
-      ->check(CLI::PositiveNumber)
+      ->transform(IntegerIn(1, 100000000))
       ->capture_default_str();
   optimize->add_option("--balance", optimize_flags.balance,
                        "lateral: the th2 = -th6 sway alone (the paper's problem); 2d: also the body's forward offset "
@@ -91,12 +95,12 @@ int Main(int argc, char** argv) {
       ->capture_default_str();
   optimize->add_option("--offset-spacing", optimize_flags.offset_spacing,
                        "with --balance 2d: the body offset's knots at most this far apart [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(PositiveReal())
       ->capture_default_str();
   optimize->add_option("--offset-room", optimize_flags.offset_room,
                        "with --balance 2d: how far the body may move along x [m]; the legs are lowered to reach "
                        "anywhere within it")
-      ->check(CLI::Range(1e-4, 0.2))
+      ->check(RealIn(1e-4, 0.2, "m"))
       ->capture_default_str();
 
   CommonOptions report_opts;
@@ -110,18 +114,21 @@ int Main(int argc, char** argv) {
   CLI::Option* report_from = report->add_option(
       "--from", report_flags.from,
       "a run's output folder (analysis.csv, analysis.json, and solver.json if any); without it the analysis is run "
-      "here with --amplitude and --phase");
+      "here with --amplitude and --phase")->check(PathValue());
   report->add_option("--amplitude", report_flags.amplitude,
                      "without --from: sway amplitude th2 [rad], one or one per double-support window")
+      ->check(FiniteReal())
       ->capture_default_str()
       ->excludes(report_from);
-  report->add_option("--phase", report_flags.phase, "without --from: sway phase offset [rad]")
+  report->add_option("--phase", report_flags.phase, "without --from: sway phase offset [rad], within +-2 pi")
+      ->check(PhaseValue())
       ->capture_default_str()
       ->excludes(report_from);
   report->add_flag("--no-3d", report_flags.no_3d, "leave out three.js and the 3D view (a smaller page)");
   report->add_option("--js-dir", report_flags.js_dir,
                      "where the Debian packages libjs-chart.js and libjs-three put their files "
-                     "(default /usr/share/javascript, or $BIPEDGEN_JS_DIR)");
+                     "(default /usr/share/javascript, or $BIPEDGEN_JS_DIR)")
+      ->check(PathValue());
 
   CommonOptions simulate_opts;
   PipelineOptions simulate_pipeline;
@@ -135,26 +142,30 @@ int Main(int argc, char** argv) {
       simulate->add_option("--from", simulate_flags.from,
                            "a run's output folder (inputs.json, analysis.json): its robot, gait and sway; the results "
                            "go there unless --out says otherwise")
+          ->check(PathValue())
           ->capture_default_str();
   simulate->add_option("--amplitude", simulate_flags.amplitude,
                        "instead of --from: analyse here with this sway amplitude [rad], one or one per double-support "
                        "window")
+      ->check(FiniteReal())
       ->excludes(simulate_from);
-  simulate->add_option("--phase", simulate_flags.phase, "with --amplitude: the sway phase [rad]")
+  simulate->add_option("--phase", simulate_flags.phase, "with --amplitude: the sway phase [rad], within +-2 pi")
+      ->check(PhaseValue())
       ->capture_default_str()
       ->excludes(simulate_from);
   simulate->add_option("--export-mjcf", simulate_flags.export_mjcf,
                        "write the MuJoCo model (MJCF) with a keyframe per plan sample to this file instead of "
-                       "simulating, for MuJoCo's own viewer");
+                       "simulating, for MuJoCo's own viewer")
+      ->check(PathValue());
   simulate->add_option("--timestep", simulate_flags.timestep, "simulation time step [s], at most 5e-4")
-      ->check(CLI::PositiveNumber)
+      ->check(PositiveReal())
       ->capture_default_str();
   simulate->add_option("--friction", simulate_flags.friction, "friction coefficient of the soles on the floor")
-      ->check(CLI::PositiveNumber)
+      ->check(PositiveReal())
       ->capture_default_str();
   simulate->add_option("--fall-tilt", simulate_flags.fall_tilt_deg,
                        "the trunk tilted this far from upright has fallen [deg]")
-      ->check(CLI::Range(1.0, 89.0))
+      ->check(RealIn(1.0, 89.0, "deg"))
       ->capture_default_str();
 
   CommonOptions derive_opts;

@@ -193,6 +193,14 @@ ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& given, 
   }
   const Inputs in = LoadInputs(common, pipeline);
   const opt::SwayOptimizeOptions o = ToLibrary(options, in.form);
+  // Refused for both solvers alike, before either runs: NLopt fails on a start
+  // outside the bounds, Ipopt would move it inside unsaid.
+  if (const double a_max = opt::MaxSwayAmplitude(in.plan); options.amplitude_start > a_max)
+    throw InputError({.what = "start amplitude outside the amplitude bounds",
+                      .where = "--amplitude-start",
+                      .expected = fmt::format("0 to {:.4f} rad (the largest |th2| the roll joints' limits allow)", a_max),
+                      .got = fmt::format("{:.6g} rad", options.amplitude_start),
+                      .hint = "use 0.1, the default"});
   const opt::SwayOptimization r = opt::OptimizeSway(in.plan, o);
   if (r.optimum.report.status != opt::SolveStatus::kSolved) {
     ReportFailure(r.optimum, common.out);

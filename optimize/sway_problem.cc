@@ -47,6 +47,12 @@ int ExtremeFoot(const SwaySample& s, int axis, bool lowest) noexcept {
 
 }  // namespace
 
+double MaxSwayAmplitude(const runtime::GaitPlan& plan) noexcept {
+  const double lo = std::max(plan.hip_roll_lower, -plan.ankle_roll_upper);
+  const double hi = std::min(plan.hip_roll_upper, -plan.ankle_roll_lower);
+  return std::max(std::abs(lo), std::abs(hi));
+}
+
 SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions options)
     : plan_(&plan), options_(std::move(options)), ws_(plan, options_.offset_spacing > 0.0) {
   const SwayProblemOptions& o = options_;
@@ -213,7 +219,7 @@ int SwayProblem::VariableOf(int param) const noexcept {
 void SwayProblem::VariableBounds(std::span<double> lower, std::span<double> upper) const {
   // A >= 0: the phase's full turn covers the sign. The roll rows bound |A|
   // more tightly; this only keeps the solver in a sensible range.
-  const double a_max = std::max(std::abs(th2_lower_), std::abs(th2_upper_));
+  const double a_max = MaxSwayAmplitude(*plan_);
   for (int k = 0; k < n_amp_; ++k) lower[k] = 0.0, upper[k] = a_max;
   if (phase_var_ >= 0) lower[phase_var_] = options_.phase_lower, upper[phase_var_] = options_.phase_upper;
   for (int k = 0; k < n_off_; ++k) lower[offset_var_ + k] = -plan_->offset_room, upper[offset_var_ + k] = plan_->offset_room;

@@ -95,6 +95,12 @@ struct RowInfo {
   int joint = -1;  // kJointLimit, kJointSpeed: the joint's q index
 };
 
+// The amplitudes' upper bound [rad] (the lower is 0): the largest |th2| the
+// roll joints' limits allow, th2 on the hip roll and th6 = -th2 on the ankle
+// roll. A start amplitude above it is outside the problem's bounds, which
+// NLopt refuses (invalid arguments) and Ipopt moves inside.
+double MaxSwayAmplitude(const runtime::GaitPlan& plan) noexcept;
+
 class SwayProblem final : public Nlp {
  public:
   // The plan must outlive the problem. Throws InputError for a start amplitude

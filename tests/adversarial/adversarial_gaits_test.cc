@@ -470,7 +470,10 @@ TEST_F(AdversarialCli, TimeScaleBeyondDoublePrecisionExitsTwo) {
   const fs::path out = dir_ / "out";
   const CliRun r = Bipedgen("analyze -q --time-scale fixed --seconds-per-sample 1e-300 --out " + out.string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("the time scale takes the motion beyond double precision"), std::string::npos) << r.output;
+  // The option's plausible range (0.001 to 60 s, docs/errors.md) stops it
+  // before the plan; AdversarialGait.TimeScaleBeyondDoublePrecisionIsNamed
+  // keeps the library's own check.
+  EXPECT_NE(r.output.find("--seconds-per-sample: expected 0.001 to 60 s, got 1e-300"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
 }
 

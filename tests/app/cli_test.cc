@@ -1,6 +1,7 @@
 // The bipedgen command as a user meets it: exit codes, messages, and no
 // half-written results when a run fails.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -194,11 +195,13 @@ TEST(Cli, WrongNumberOfAmplitudesExitsTwo) {
   fs::remove_all(dir);
 }
 
-// A NaN or infinite sway would pass every limit check and fill the results.
+// A NaN or infinite sway would pass every limit check and fill the results;
+// the option's check refuses it as text.
 TEST(Cli, NonFiniteSwayExitsTwo) {
   const fs::path dir = TempDir("nan_sway");
-  for (const auto& [args, what] : {std::pair{"--amplitude nan", "--amplitude: invalid sway amplitude"},
-                                   std::pair{"--amplitude 0.1 --phase inf", "--phase: invalid sway phase"}}) {
+  for (const auto& [args, what] :
+       {std::pair{"--amplitude nan", "--amplitude: expected a decimal number, got \"nan\""},
+        std::pair{"--amplitude 0.1 --phase inf", "--phase: expected a decimal number, got \"inf\""}}) {
     const CliRun r = Bipedgen(std::string("analyze -q ") + args + " --out " + (dir / "out").string());
     EXPECT_EQ(r.code, 2) << args << ": " << r.output;
     EXPECT_NE(r.output.find(what), std::string::npos) << r.output;
@@ -310,6 +313,210 @@ TEST(Cli, ReportWithoutTheRunsGaitWarnsAndWrites) {
   EXPECT_NE(r.output.find("bipedgen: warning: no unbalanced case: "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("walk.mot: file not found"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::is_regular_file(dir / "page" / "report.html"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+// Issue 19, a hostile user's options: each refused as text, before any input
+// is read or any solver runs, exit 2 naming the option; numbers shown with six
+// digits, never a 300-digit expansion.
+TEST(Cli, OptionValuesAreCheckedBeforeAnythingRuns) {
+  const fs::path dir = TempDir("option_values");
+  const fs::path out = dir / "out";
+  const std::pair<std::string, std::string> cases[] = {
+      {"analyze --amplitude ''", "--amplitude: empty value: expected a number"},
+      {"analyze --phase ''", "--phase: empty value: expected a number"},
+      {"analyze --gait ''", "--gait: empty path"},
+      {"analyze --robot ''", "--robot: empty path"},
+      {"analyze --roles ''", "--roles: empty path"},
+      {"derive --compare-paper ''", "--compare-paper: empty path"},
+      {"analyze --oversample 0x10", "--oversample: expected a whole number in decimal digits, got \"0x10\""},
+      {"analyze --oversample 100", "--oversample: expected 1 to 64, got \"100\""},
+      {"analyze --amplitude 0x1p-3", "--amplitude: expected a decimal number, got \"0x1p-3\""},
+      {"analyze --time-scale fixed --seconds-per-sample nan",
+       "--seconds-per-sample: expected a decimal number, got \"nan\""},
+      {"analyze --time-scale fixed --seconds-per-sample 1e-12", "--seconds-per-sample: expected 0.001 to 60 s, got 1e-12"},
+      {"analyze --phase 1e308", "--phase: expected -6.28319 to 6.28319 rad, got 1e+308"},
+      {"analyze --amplitude 1e400", "--amplitude: expected a finite number, got \"1e400\" (beyond a double)"},
+      {"optimize --amplitude-start 1e300", "--amplitude-start: start amplitude outside the amplitude bounds"},
+      {"optimize --margin -1e300", "--margin: expected a number >= 0, got -1e+300"},
+      {"optimize --offset-room 1e300", "--offset-room: expected 0.0001 to 0.2 m, got 1e+300"},
+      {"optimize --max-iterations 1.5", "--max-iterations: expected a whole number in decimal digits, got \"1.5\""},
+      {"simulate --amplitude 0.1 --timestep -1", "--timestep: expected a number > 0, got -1"},
+  };
+  for (const auto& [args, what] : cases) {
+    const CliRun r = Bipedgen(args + " -q --out " + out.string());
+    EXPECT_EQ(r.code, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(what), std::string::npos) << args << ": " << r.output;
+    EXPECT_EQ(r.output.find("0000000000"), std::string::npos) << args << ": a number written out in full";
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+  // The loop gives its own --out.
+  const CliRun r = Bipedgen("analyze -q --out ''");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--out: empty path: expected a file or folder path"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+// CLI11 reads a leading 0 as octal: 010 was 8 samples per sample.
+TEST(Cli, IntegersAreDecimalWithLeadingZeros) {
+  const fs::path dir = TempDir("octal");
+  ASSERT_EQ(Bipedgen("analyze -q --oversample 010 --out " + (dir / "a").string()).code, 0);
+  EXPECT_NE(ReadText(dir / "a" / "inputs.json").find("\"oversample\": 10"), std::string::npos)
+      << ReadText(dir / "a" / "inputs.json");
+  fs::remove_all(dir);
+}
+
+// NLopt refused a start outside the bounds (INVALID_ARGS, exit 5), Ipopt moved
+// it inside: both now refuse it before solving.
+TEST(Cli, StartAmplitudeOutsideTheBoundsExitsTwoForBothSolvers) {
+  const fs::path dir = TempDir("amplitude_start");
+  for (const char* solver : {"ipopt", "nlopt"}) {
+    const CliRun r = Bipedgen(std::string("optimize -q --solver ") + solver + " --amplitude-start 0.6 --out " +
+                              (dir / solver).string());
+    EXPECT_EQ(r.code, 2) << solver << ": " << r.output;
+    EXPECT_NE(r.output.find("--amplitude-start: start amplitude outside the amplitude bounds: expected 0 to 0.5000 rad"),
+              std::string::npos)
+        << r.output;
+    EXPECT_EQ(r.output.find("INVALID_ARGS"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / solver));
+  }
+  fs::remove_all(dir);
+}
+
+// A path that is not UTF-8 ended in an internal error (JSON cannot hold it);
+// now each is refused naming the option, the bytes shown escaped.
+TEST(Cli, PathsThatAreNotUtf8ExitTwoWithTheBytesEscaped) {
+  const fs::path dir = TempDir("latin1");
+  const fs::path latin = dir / "lat\xE9in";
+  fs::create_directories(latin);
+  fs::copy_file(std::string(BIPEDGEN_SOURCE_DIR) + "/data/gait/subject01_walk1_ik.mot", latin / "g.mot");
+  EditedRobot(latin);
+  const std::string robot = (latin / "trojnacki2011.urdf").string();
+  const std::string cases[] = {"--gait " + (latin / "g.mot").string(), "--robot " + robot,
+                               "--roles " + (latin / "trojnacki2011.roles.json").string(),
+                               "--out " + (latin / "out").string()};
+  for (const std::string& args : cases) {
+    const std::string option = args.substr(0, args.find(' '));
+    const std::string command = "analyze -q " + bipedgen::test_support::Quote(args.substr(0, args.find(' '))) + " " +
+                                bipedgen::test_support::Quote(args.substr(args.find(' ') + 1)) +
+                                (option == "--out" ? "" : " --out " + (dir / "out").string());
+    const CliRun r = Bipedgen(command);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(option + ": path is not UTF-8"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("lat\\xE9in"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find('\xE9'), std::string::npos) << "a raw byte in the message";
+    EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_FALSE(fs::exists(latin / "out"));
+  fs::remove_all(dir);
+}
+
+// /dev/zero was read until memory ran out, a FIFO blocked for ever (the
+// shell's timeout stops a run that hangs: exit 124).
+TEST(Cli, RobotFilesThatAreNotRegularFilesExitTwo) {
+  const fs::path dir = TempDir("devices");
+  const fs::path urdf = EditedRobot(dir);
+  const fs::path fifo = dir / "fifo.urdf";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::pair<std::string, std::string> cases[] = {
+      {"--robot /dev/zero", "/dev/zero: cannot read the URDF file: expected a regular file, got a special file (a "
+                            "character device)"},
+      {"--robot " + urdf.string() + " --roles /dev/zero", "/dev/zero: cannot read the role map file"},
+      {"--robot " + fifo.string(), "fifo.urdf: cannot read the URDF file: expected a regular file, got a special "
+                                   "file (a FIFO)"},
+  };
+  for (const auto& [args, what] : cases) {
+    const CliRun r = bipedgen::test_support::Shell("timeout 60 " + bipedgen::test_support::Quote(BIPEDGEN_EXE) +
+                                                   " analyze -q " + args + " --out " + (dir / "out").string());
+    EXPECT_EQ(r.code, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(what), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+// XML that took seconds (10k deep) or crashed (50k deep, exit 139), entities
+// (the billion laughs), xacro; and values a double holds but no robot has,
+// which gave NaN margins with exit 0 or the solver's exit 5.
+TEST(Cli, HostileRobotFilesExitTwo) {
+  const fs::path dir = TempDir("hostile_robot");
+  std::string deep;
+  for (int i = 0; i < 50000; ++i) deep += "<a>";
+  for (int i = 0; i < 50000; ++i) deep += "</a>";
+  const std::string laughs =
+      "<?xml version=\"1.0\"?><!DOCTYPE lolz [<!ENTITY lol \"lol\"><!ENTITY lol1 "
+      "\"&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;\"><!ENTITY lol2 "
+      "\"&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;\">]>";
+  struct Case {
+    std::string name, anchor, from, to, what;
+    const char* command;
+  };
+  const Case cases[] = {
+      {"deep", "<link name=\"L_shin\">", "<inertial>", deep + "<inertial>", "XML nested too deeply", "analyze"},
+      {"laughs", "", "<?xml version=\"1.0\"?>", laughs, "document type declaration in the URDF", "analyze"},
+      {"xacro", "<robot", "<robot name=\"trojnacki2011\">",
+       "<robot name=\"trojnacki2011\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">",
+       "unexpanded xacro: expected a plain URDF, got the xmlns:xacro namespace (hint: the file is a xacro template: "
+       "expand it with xacro first",
+       "analyze"},
+      {"mass", "<link name=\"L_shin\">", "<mass value=\"0.103\"/>", "<mass value=\"1e308\"/>",
+       "link 'L_shin': implausible mass", "analyze"},
+      {"tiny_mass", "<link name=\"L_shin\">", "<mass value=\"0.103\"/>", "<mass value=\"1e-320\"/>",
+       "link 'L_shin': implausible mass", "analyze"},
+      {"foot", "<link name=\"L_foot\">", "<box size=\"0.1 0.06 0.004\"/>", "<box size=\"1e300 0.06 0.004\"/>",
+       "link 'L_foot': implausible foot size", "optimize"},
+  };
+  for (const Case& c : cases) {
+    const fs::path robot = dir / c.name;
+    fs::create_directories(robot);
+    const fs::path urdf = EditedRobot(robot, "trojnacki2011.urdf", c.anchor, c.from, c.to);
+    const CliRun r = Bipedgen(std::string(c.command) + " -q --robot " + urdf.string() + " --out " +
+                              (robot / "out").string());
+    EXPECT_EQ(r.code, 2) << c.name << ": " << r.output.substr(0, 2000);
+    EXPECT_NE(r.output.find(c.what), std::string::npos) << c.name << ": " << r.output.substr(0, 2000);
+    EXPECT_FALSE(fs::exists(robot / "out")) << c.name;
+  }
+  fs::remove_all(dir);
+}
+
+// derive --compare-paper replaced the gait it read with Markdown, and a
+// derive that failed left its kernels behind.
+TEST(Cli, DeriveNeverOverwritesAnInputNorWritesPartOfItsResults) {
+  const fs::path dir = TempDir("derive_inputs");
+  fs::create_directories(dir / "in");
+  const fs::path gait = dir / "in" / "g.mot";
+  fs::copy_file(std::string(BIPEDGEN_SOURCE_DIR) + "/data/gait/subject01_walk1_ik.mot", gait);
+  const std::string before = ReadText(gait);
+  CliRun r = Bipedgen("derive -q --out " + (dir / "d1").string() + " --gait " + gait.string() + " --compare-paper " +
+                      (dir / "in" / ".." / "in" / "g.mot").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("refusing to overwrite an input file"), std::string::npos) << r.output;
+  EXPECT_EQ(ReadText(gait), before);
+  EXPECT_FALSE(fs::exists(dir / "d1")) << "the kernels were written before the comparison was refused";
+  // Through a hard link.
+  fs::create_hard_link(gait, dir / "link.md");
+  r = Bipedgen("derive -q --out " + (dir / "d1").string() + " --gait " + gait.string() + " --compare-paper " +
+               (dir / "link.md").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("refusing to overwrite an input file"), std::string::npos) << r.output;
+  EXPECT_EQ(ReadText(gait), before);
+  // An input that fails: nothing written at all.
+  r = Bipedgen("derive -q --out " + (dir / "d2").string() + " --gait " + (dir / "missing.mot").string() +
+               " --compare-paper " + (dir / "x.md").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("missing.mot: file not found"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "d2")) << "a failed derive left its kernels";
+  EXPECT_FALSE(fs::exists(dir / "x.md"));
+  // The comparison onto one of the kernels it writes.
+  r = Bipedgen("derive -q --out " + (dir / "d3").string() + " --compare-paper " + (dir / "d3" / "core_left.cc").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("two outputs to one file"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "d3"));
   fs::remove_all(dir);
 }
 
