@@ -1,6 +1,9 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <vector>
 
 #include "app/commands.h"
 #include "app/output_files.h"
@@ -30,22 +33,25 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
     return ExitCode::kStale;
   }
 
-  OutputSet out(common.out, {robot.urdf_path, robot.roles_path});
-  for (const derive::GeneratedFile& f : gen.files) out.Add(f.path, f.content);
-  out.Commit();
+  // Every input is read, and every output computed, before anything is
+  // written: a failure (a missing gait for the comparison) leaves no kernels
+  // behind. The kernels and the comparison are then committed as one set, none
+  // of them over an input (the gait too, when the comparison reads it).
+  std::vector<std::filesystem::path> inputs = {robot.urdf_path, robot.roles_path};
+  std::optional<biped::PaperComparison> cmp;
   if (!options.compare_paper.empty()) {
-    const biped::PaperComparison cmp =
-        biped::ComparePaper(derivation, robot, options.walk ? options.walk(common) : biped::WalkSamples{});
-    const std::filesystem::path target(options.compare_paper);
-    OutputSet doc(target.parent_path().empty() ? "." : target.parent_path(), {robot.urdf_path, robot.roles_path});
-    doc.Add(target.filename().string(), cmp.markdown);
-    doc.Commit();
-    if (!common.quiet) {
-      int disagreements = 0;
-      for (const auto& r : cmp.rows) disagreements += r.agrees ? 0 : 1;
-      std::printf("compared %zu printed equations with the derivation: %d disagree; wrote %s\n", cmp.rows.size(),
-                  disagreements, options.compare_paper.c_str());
-    }
+    cmp = biped::ComparePaper(derivation, robot, options.walk ? options.walk(common) : biped::WalkSamples{});
+    if (options.walk) inputs.push_back(common.gait);
+  }
+  OutputSet out(common.out, inputs);
+  for (const derive::GeneratedFile& f : gen.files) out.Add(f.path, f.content);
+  if (cmp) out.AddFile(options.compare_paper, cmp->markdown);
+  out.Commit();
+  if (cmp && !common.quiet) {
+    int disagreements = 0;
+    for (const auto& r : cmp->rows) disagreements += r.agrees ? 0 : 1;
+    std::printf("compared %zu printed equations with the derivation: %d disagree; wrote %s\n", cmp->rows.size(),
+                disagreements, options.compare_paper.c_str());
   }
   if (!common.quiet) {
     std::printf("derived and emitted %zu kernels for %s (emission %.1f ms)\n", gen.kernels.size(), robot.name.c_str(),

@@ -39,16 +39,29 @@ void OutputSet::Add(const std::string& relative_path, std::string content) {
   files_.emplace_back(dir_ / relative_path, std::move(content));
 }
 
+void OutputSet::AddFile(const fs::path& path, std::string content) { files_.emplace_back(path, std::move(content)); }
+
 std::vector<fs::path> OutputSet::Commit() {
+  std::vector<fs::path> targets;
   for (const auto& [target, content] : files_) {
     const fs::path t = Normalised(target);
-    for (const fs::path& in : inputs_)
-      if (t == in)
+    for (const fs::path& in : inputs_) {
+      std::error_code ec;
+      if (t == in || fs::equivalent(t, in, ec))
         throw InputError({.what = "refusing to overwrite an input file",
                           .where = target.string(),
                           .expected = "an output path different from every input",
                           .got = "the same file as input " + in.string(),
-                          .hint = "choose another folder with --out"});
+                          .hint = "choose another output path (--out, --compare-paper, --export-mjcf)"});
+    }
+    for (const fs::path& other : targets)
+      if (t == other)
+        throw InputError({.what = "two outputs to one file",
+                          .where = target.string(),
+                          .expected = "a path of its own for each output",
+                          .got = "the path of another output of this run",
+                          .hint = "give --compare-paper (or --export-mjcf) a path outside the --out folder's files"});
+    targets.push_back(t);
     // A rename cannot replace a folder; found late, the files renamed before
     // it would be left from a failed run.
     std::error_code ec;
@@ -70,7 +83,7 @@ std::vector<fs::path> OutputSet::Commit() {
   try {
     for (const auto& [target, content] : files_) {
       std::error_code ec;
-      fs::create_directories(target.parent_path(), ec);
+      if (!target.parent_path().empty()) fs::create_directories(target.parent_path(), ec);
       if (ec) FailWrite(target.parent_path(), "cannot create the output folder", ec.value());
       fs::path tmp = target;
       tmp += ".tmp." + std::to_string(::getpid());

@@ -17,11 +17,15 @@ class OutputSet {
 
   // Stages one file (relative to dir). Nothing touches the disk until Commit().
   void Add(const std::string& relative_path, std::string content);
+  // Stages a file outside dir (a path as given), committed with the others.
+  void AddFile(const std::filesystem::path& path, std::string content);
 
   // Writes every staged file in full to a temporary beside its target, and only
   // then renames them into place. Throws InputError, before writing anything,
-  // if a target is an input or a folder, and if a file cannot be written; the
-  // temporaries are removed on failure.
+  // if a target is an input (the same path once symbolic links and ".." are
+  // resolved, or the same file through a hard link), a folder, or the target of
+  // another staged file, and if a file cannot be written; the temporaries are
+  // removed on failure.
   std::vector<std::filesystem::path> Commit();
 
   const std::filesystem::path& dir() const noexcept { return dir_; }

@@ -72,7 +72,8 @@ void CheckTables(const report::ReportInputs& in) {
 std::optional<ColumnTable> UnbalancedForRun(const fs::path& dir, const CommonOptions& common,
                                             const PipelineOptions& pipeline, const ordered_json& summary,
                                             const std::optional<ordered_json>& inputs, const ColumnTable& run,
-                                            std::vector<std::string>& notes, std::string& computed_csv) {
+                                            std::vector<std::string>& notes, std::string& computed_csv,
+                                            std::vector<fs::path>& read) {
   const fs::path stored = dir / "analysis_unbalanced.csv";
   if (fs::is_regular_file(stored)) {
     ColumnTable t = report::ReadColumnTable(stored.string());
@@ -99,6 +100,7 @@ std::optional<ColumnTable> UnbalancedForRun(const fs::path& dir, const CommonOpt
   if (p.zmp == defaults.zmp && JsonString(summary, {"sway", "zmp_form"}).rfind("eq6", 0) == 0) p.zmp = "eq6";
   try {
     Inputs in = LoadInputs(c, p);
+    for (const std::string& f : {in.robot.urdf_path, in.robot.roles_path, in.gait.source}) read.push_back(f);
     const runtime::SwayParameters none{{0.0}, 0.0};
     std::string csv = AnalysisCsvText(in, none);
     ColumnTable t = report::ParseColumnTable(csv, "analysis_unbalanced.csv");
@@ -177,7 +179,7 @@ ExitCode RunReport(const CommonOptions& common, const PipelineOptions& pipeline,
     }
     robot = model::LoadRobot(urdf, roles);
     std::string computed;
-    rep.unbalanced = UnbalancedForRun(dir, common, pipeline, rep.summary, inputs, rep.run, rep.notes, computed);
+    rep.unbalanced = UnbalancedForRun(dir, common, pipeline, rep.summary, inputs, rep.run, rep.notes, computed, read);
     if (fs::is_regular_file(dir / "analysis_unbalanced.csv")) read.push_back(dir / "analysis_unbalanced.csv");
     if (!computed.empty()) files.emplace_back("analysis_unbalanced.csv", std::move(computed));
     if (!rep.solver) rep.notes.push_back("No solver.json in " + dir.string() + ": no optimizer results to show.");
@@ -203,7 +205,7 @@ ExitCode RunReport(const CommonOptions& common, const PipelineOptions& pipeline,
     files.emplace_back("analysis.csv", std::move(csv));
     files.emplace_back("analysis.json", std::move(summary));
     files.emplace_back("analysis_unbalanced.csv", std::move(unbalanced));
-    read = {in.gait.source};
+    read = {in.gait.source, in.robot.urdf_path, in.robot.roles_path};
     robot = in.robot;
     rep.notes.push_back("No optimizer run: this page shows the sway given with --amplitude and --phase "
                         "(bipedgen report --from <folder of bipedgen optimize> shows an optimized one).");
