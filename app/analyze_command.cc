@@ -19,7 +19,7 @@ ExitCode RunAnalyze(const CommonOptions& common, const PipelineOptions& pipeline
 
   const nlohmann::ordered_json inputs = InputsJson(in, pipeline);
   const std::string summary = runtime::AnalysisSummaryJson({in.plan, ws, sway, in.form});
-  OutputSet out(common.out, {in.robot.urdf_path, in.robot.roles_path, in.gait.source});
+  OutputSet out(common.out, {in.robot.urdf_path, in.robot.roles_path, in.gait.source}, OutputFolder::kReplaceRun);
   out.Add("inputs.json", inputs.dump(2) + "\n");
   out.Add("analysis.csv", runtime::AnalysisCsv(in.plan, ws));
   out.Add("analysis.json", summary);

@@ -43,7 +43,7 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
     cmp = biped::ComparePaper(derivation, robot, options.walk ? options.walk(common) : biped::WalkSamples{});
     if (options.walk) inputs.push_back(common.gait);
   }
-  OutputSet out(common.out, inputs);
+  OutputSet out(common.out, inputs, OutputFolder::kReplaceRun);
   for (const derive::GeneratedFile& f : gen.files) out.Add(f.path, f.content);
   if (cmp) out.AddFile(options.compare_paper, cmp->markdown);
   out.Commit();

@@ -220,7 +220,7 @@ ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& given, 
   const runtime::JointNames names = runtime::JointNamesOf(in.robot);
 
   const nlohmann::ordered_json inputs = InputsJson(in, pipeline);
-  OutputSet out(common.out, {in.robot.urdf_path, in.robot.roles_path, in.gait.source});
+  OutputSet out(common.out, {in.robot.urdf_path, in.robot.roles_path, in.gait.source}, OutputFolder::kReplaceRun);
   out.Add("inputs.json", inputs.dump(2) + "\n");
   out.Add("trajectory.csv", opt::TrajectoryCsv(ws, names));
   out.Add("trajectory.json", opt::TrajectoryJson(ws, names));

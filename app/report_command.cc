@@ -235,7 +235,9 @@ ExitCode RunReport(const CommonOptions& common, const PipelineOptions& pipeline,
 
   read.push_back(robot.urdf_path);
   read.push_back(robot.roles_path);
-  OutputSet out(common.out, read);
+  // A report of a run adds its page to a folder (often the run's own); one
+  // of its own analysis makes the folder its run's.
+  OutputSet out(common.out, read, options.from.empty() ? OutputFolder::kReplaceRun : OutputFolder::kAddFiles);
   for (auto& [name, content] : files) out.Add(name, std::move(content));
   out.Add("report.html", page);
   out.Add("robot_trajectory.csv", trajectory);

@@ -97,7 +97,7 @@ ExitCode RunSimulate(const CommonOptions& common, const PipelineOptions& pipelin
   if (!options.export_mjcf.empty()) {
     const fs::path file = options.export_mjcf;
     OutputSet out(file.has_parent_path() ? file.parent_path() : fs::path("."), read);
-    out.Add(file.filename().string(), sim::ExportMjcf(in.robot, motion, o));
+    out.AddFile(file, sim::ExportMjcf(in.robot, motion, o));
     const auto written = out.Commit();
     if (!common.quiet)
       for (const auto& w : written) std::printf("wrote  %s (MJCF, %zu keyframes)\n", w.string().c_str(), ws.samples.size());

@@ -1,12 +1,15 @@
 // The bipedgen command as a user meets it: exit codes, messages, and no
 // half-written results when a run fails.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <vector>
 #include <string>
@@ -226,9 +229,14 @@ TEST(Cli, OutputThatCannotBeWrittenExitsTwoAndLeavesNothing) {
   expect_refused(Bipedgen("analyze -q --out " + (dir / "taken").string()),
                  "analysis.csv: cannot replace a folder with an output file");
   EXPECT_FALSE(fs::exists(dir / "taken" / "inputs.json")) << "a refused run wrote part of its results";
-  // procfs takes no new files, even from root.
-  if (fs::is_directory("/proc/self"))
-    expect_refused(Bipedgen("analyze -q --out /proc/self"), "cannot create a temporary output file");
+  // procfs takes no new files, even from root: not the lock file beside a
+  // run's folder, nor a temporary beside a file outside it.
+  if (fs::is_directory("/proc/self")) {
+    expect_refused(Bipedgen("analyze -q --out /proc/self"), "cannot create the output folder's lock file");
+    expect_refused(Bipedgen("derive -q --out " + (dir / "kernels").string() + " --compare-paper /proc/self/cmp.md"),
+                   "cannot create a temporary output file");
+    EXPECT_FALSE(fs::exists(dir / "kernels")) << "the kernels were written though the comparison could not be";
+  }
   // Writes beyond a 512-byte file size limit fail (EFBIG; SIGXFSZ ignored).
   const CliRun r = bipedgen::test_support::Shell("trap '' XFSZ; ulimit -f 1; " +
                                                  bipedgen::test_support::Quote(BIPEDGEN_EXE) + " analyze -q --out " +
@@ -481,6 +489,45 @@ TEST(Cli, HostileRobotFilesExitTwo) {
     EXPECT_NE(r.output.find(c.what), std::string::npos) << c.name << ": " << r.output.substr(0, 2000);
     EXPECT_FALSE(fs::exists(robot / "out")) << c.name;
   }
+  fs::remove_all(dir);
+}
+
+// A run's results are one set: written into a fresh folder beside --out and
+// swapped in whole, so an analyze into a folder holding an optimize result
+// leaves none of the optimizer's files; the folder's other files (an input
+// among them) stay; a second run is refused while one holds the folder's lock;
+// temporaries of processes that are gone are removed.
+TEST(Cli, ARunsResultsAreOneSet) {
+  const fs::path dir = TempDir("one_set");
+  const fs::path run = dir / "run";
+  ASSERT_EQ(Bipedgen("optimize -q --out " + run.string()).code, 0);
+  ASSERT_TRUE(fs::exists(run / "solver.json"));
+  fs::copy_file(std::string(BIPEDGEN_SOURCE_DIR) + "/data/gait/subject01_walk1_ik.mot", run / "walk.mot");
+  std::ofstream(run / "notes.txt") << "mine\n";
+  // What a killed run left: no process has pid 999999999 (Linux's pids end
+  // at 4194304).
+  fs::create_directories(dir / ".run.tmp.999999999");
+  std::ofstream(run / "analysis.csv.tmp.999999999") << "half";
+  CliRun r = Bipedgen("analyze -q --gait " + (run / "walk.mot").string() + " --out " + run.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(run)) names.insert(e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"analysis.csv", "analysis.json", "inputs.json", "notes.txt", "walk.mot"}));
+  EXPECT_EQ(ReadText(run / "notes.txt"), "mine\n");
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    EXPECT_TRUE(n == "run" || n == ".run.lock") << "left beside the folder: " << n;
+  }
+  // Another process holds the lock.
+  const int fd = ::open((dir / ".run.lock").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  const auto before = fs::last_write_time(run / "analysis.csv");
+  r = Bipedgen("analyze -q --amplitude 0.1 --out " + run.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("run: another run is writing the output folder"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::last_write_time(run / "analysis.csv"), before);
+  ::close(fd);
   fs::remove_all(dir);
 }
 
