@@ -242,6 +242,8 @@ std::vector<fs::path> OutputSet::CommitFolder() {
   const fs::path fresh = parent / Hidden(name, ".tmp." + Pid());
   const fs::path old = parent / Hidden(name, ".old." + Pid());
   std::error_code ec;
+  if (fs::exists(folder, ec) && !fs::is_directory(folder, ec))
+    FailWrite(dir_, "cannot create the output folder", ENOTDIR);  // a file in the folder's place
   fs::remove_all(fresh, ec);
   fs::remove_all(old, ec);
 

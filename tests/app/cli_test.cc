@@ -224,6 +224,9 @@ TEST(Cli, OutputThatCannotBeWrittenExitsTwoAndLeavesNothing) {
   // Under a regular file.
   std::ofstream(dir / "file") << "x";
   expect_refused(Bipedgen("analyze -q --out " + (dir / "file" / "out").string()), "cannot create the output folder");
+  // A regular file in the folder's place.
+  expect_refused(Bipedgen("analyze -q --out " + (dir / "file").string()), "file: cannot create the output folder");
+  EXPECT_EQ(ReadText(dir / "file"), "x");
   // A folder where an output file goes: found before anything is written.
   fs::create_directories(dir / "taken" / "analysis.csv" / "kept");
   expect_refused(Bipedgen("analyze -q --out " + (dir / "taken").string()),
