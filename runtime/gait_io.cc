@@ -7,10 +7,8 @@
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <string_view>
 #include <system_error>
 #include <utility>
@@ -19,6 +17,8 @@
 #include "model/input_error.h"
 #include "runtime/bvh_reader.h"
 #include "runtime/gait_text.h"
+#include "model/input_file.h"
+#include "model/input_text.h"
 
 namespace bipedgen::runtime {
 namespace {
@@ -36,6 +36,9 @@ using gait_text::Trim;
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kMaxAngleDeg = 180.0;
 constexpr double kMaxAngleRad = std::numbers::pi;
+// A recording of human walking is a few hundred KB (400 bytes a sample at
+// 100-200 Hz); a file beyond this is not one, and would only fill the memory.
+constexpr std::size_t kMaxGaitFileBytes = std::size_t{256} << 20;
 constexpr std::size_t kMaxColumnListChars = 80;
 // A rate needs two samples, whatever the options ask for.
 constexpr int kMinSamplesForRate = 2;
@@ -97,34 +100,37 @@ struct Header {
 
 // The file's whole text; errors for a path that is not a readable file.
 std::string LoadText(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (!fs::exists(status)) {
-    Fail({.what = "file not found",
-          .where = path,
-          .expected = "an existing gait recording",
-          .got = "no such file",
-          .hint = "check the path; relative paths start from the working directory"});
+  FileText f = ReadRegularFile(path, kMaxGaitFileBytes);
+  switch (f.problem) {
+    case FileProblem::kNone:
+      break;
+    case FileProblem::kMissing:
+      Fail({.what = "file not found",
+            .where = path,
+            .expected = "an existing gait recording",
+            .got = "no such file",
+            .hint = "check the path; relative paths start from the working directory"});
+    case FileProblem::kDirectory:
+    case FileProblem::kSpecial:
+      Fail({.what = "not a regular file",
+            .where = path,
+            .expected = "a gait recording file",
+            .got = DescribeFileProblem(f),
+            .hint = "give the path of the .mot, .sto, .csv or .bvh file itself"});
+    case FileProblem::kTooLarge:
+      Fail({.what = "gait file too large",
+            .where = path,
+            .expected = fmt::format("a recording of at most {}", DescribeSize(kMaxGaitFileBytes)),
+            .got = DescribeFileProblem(f),
+            .hint = "a recording of human walking is a few hundred KB; cut the file to the walk"});
+    case FileProblem::kUnreadable:
+      Fail({.what = "cannot read file",
+            .where = path,
+            .expected = "a readable file",
+            .got = "open or read failed: " + f.detail,
+            .hint = "check the file's permissions"});
   }
-  if (!fs::is_regular_file(status)) {
-    Fail({.what = "not a regular file",
-          .where = path,
-          .expected = "a gait recording file",
-          .got = fs::is_directory(status) ? "a directory" : "a special file",
-          .hint = "give the path of the .mot, .sto, .csv or .bvh file itself"});
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream buffer;
-  if (in) buffer << in.rdbuf();
-  if (!in || in.bad()) {
-    Fail({.what = "cannot read file",
-          .where = path,
-          .expected = "a readable file",
-          .got = "open or read failed",
-          .hint = "check the file's permissions"});
-  }
-  return std::move(buffer).str();
+  return std::move(f.text);
 }
 
 // Spreadsheet programs start CSV files with a UTF-8 byte-order mark.
@@ -320,7 +326,7 @@ class Reader {
       const std::size_t extra = (listed ? 2 : 0) + h.names[listed].size();
       if (got.size() + extra > kMaxColumnListChars) break;
       if (listed) got += ", ";
-      got += h.names[listed];
+      got += EscapeForMessage(h.names[listed]);
     }
     if (listed < h.names.size()) got += fmt::format(", ... ({} columns)", h.names.size());
     std::string hint =

@@ -1,5 +1,7 @@
 #include "runtime/gait_text.h"
 
+#include "model/input_text.h"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -27,18 +29,8 @@ std::string ToLower(std::string_view s) {
 
 bool EqualsIgnoringCase(std::string_view a, std::string_view b) { return ToLower(a) == ToLower(b); }
 
-std::string Shorten(std::string_view s, std::size_t max_chars) {
-  if (s.size() <= max_chars) return std::string(s);
-  return std::string(s.substr(0, max_chars - 3)) + "...";
-}
-
-// Built by appending: GCC 12's -Wrestrict misfires on "\"" + std::string at -O2.
-std::string Quote(std::string_view s) {
-  std::string out = "\"";
-  out += Shorten(s);
-  out += '"';
-  return out;
-}
+// Escaped (control characters and bytes that are not UTF-8 as \xHH) and shortened.
+std::string Quote(std::string_view s) { return QuoteForMessage(s, kMaxGotChars); }
 
 std::vector<std::string_view> SplitLines(std::string_view text) {
   std::vector<std::string_view> lines;

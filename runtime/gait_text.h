@@ -18,9 +18,7 @@ bool IsBlank(std::string_view s);
 std::string ToLower(std::string_view s);
 bool EqualsIgnoringCase(std::string_view a, std::string_view b);
 
-// At most max_chars, the cut marked with "...".
-std::string Shorten(std::string_view s, std::size_t max_chars = kMaxGotChars);
-// "text", shortened.
+// "text", escaped and shortened (model/input_text.h).
 std::string Quote(std::string_view s);
 
 // Lines without their terminators; "\r\n" and "\n" both end a line (mixed in
