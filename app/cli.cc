@@ -79,6 +79,20 @@ CLI::Validator RealIn(double lo, double hi, const std::string& unit) {
   return RealCheck([lo, hi](double x) { return x >= lo && x <= hi; }, range, "in " + range);
 }
 
+// "auto" or a scale of the hips' flexion in [0.1, 1] (runtime::PlanOptions::stride_scale).
+CLI::Validator StrideValue() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text == "auto") return "";
+        std::string why;
+        const std::optional<double> x = Decimal(text, why);
+        if (!x) return "expected auto or a scale in 0.1 to 1, " + why.substr(why.find("got"));
+        if (!(*x >= 0.1 && *x <= 1.0)) return fmt::format("expected auto or a scale in 0.1 to 1, got {:.6g}", *x);
+        return "";
+      },
+      "auto|SCALE");
+}
+
 CLI::Validator PhaseValue() { return RealIn(-2 * std::numbers::pi, 2 * std::numbers::pi, "rad"); }
 
 CLI::Validator IntegerIn(long lo, long hi) {
@@ -161,6 +175,11 @@ void AddPipelineOptions(CLI::App& cmd, PipelineOptions& o) {
                  "recorded: the recording's world frame (the standing foot still, the floor stepping at each change "
                  "of support; the paper's); flat: every contact a footprint on z = 0, the legs by exact IK")
       ->check(CLI::IsMember({"recorded", "flat"}))
+      ->capture_default_str();
+  cmd.add_option("--stride-scale", o.stride_scale,
+                 "the hips' flexion scaled about its mean by this (0.1 to 1), shortening the steps; auto: on the flat "
+                 "floor, the longest of 1, 0.9, ..., 0.5 the robot's legs reach (and, for optimize, balance), else 1")
+      ->check(StrideValue())
       ->capture_default_str();
 }
 

@@ -43,6 +43,7 @@ struct PipelineOptions {
   int oversample = 1;
   std::string floor = "recorded";          // or "flat" (runtime/flat_floor.h)
   double offset_room = 0.0;                // [m] flat floor: the legs reach with the body this far along x
+  std::string stride_scale = "auto";       // or a scale in [0.1, 1] (runtime::PlanOptions::stride_scale)
 };
 
 struct AnalyzeOptions {

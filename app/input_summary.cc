@@ -43,7 +43,9 @@ ordered_json InputsJson(const Inputs& in, const PipelineOptions& pipeline) {
             {"zmp", pipeline.zmp},
             {"oversample", pipeline.oversample},
             {"floor", pipeline.floor},
-            {"offset_room_m", pipeline.offset_room}}}};
+            {"offset_room_m", pipeline.offset_room},
+            {"stride_scale", pipeline.stride_scale},
+            {"stride_scale_used", in.plan.stride_scale}}}};
 }
 
 ordered_json SummariseRobot(const model::RobotModel& robot) {
@@ -124,6 +126,10 @@ std::string FormatAnalysisSummary(const Inputs& in, const runtime::Workspace& ws
                    p.joints.scale.factor,
                    p.joints.scale.mode == runtime::TimeScaleMode::kDriveLimit ? "drive limit" : "fixed",
                    p.joints.scale.seconds_per_sample, p.joints.scale.peak_speed * kDeg);
+  if (p.stride_scale != 1.0)
+    s += fmt::format("stride x{:.1f}: the hips' flexion scaled about its mean, the recording's steps being longer than "
+                     "this robot's legs reach on the flat floor\n",
+                     p.stride_scale);
   s += fmt::format("phases {} double-support windows, {} brief touches, {} samples\n", p.phases.windows.size(),
                    p.phases.touches.size(), S.size());
   std::size_t lat = 0, sag = 0, all = 0;

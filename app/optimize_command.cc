@@ -191,7 +191,7 @@ ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& given, 
                         .hint = "the body moves over feet that keep their paths on a flat floor: add --floor flat"});
     pipeline.offset_room = options.offset_room;
   }
-  const Inputs in = LoadInputs(common, pipeline);
+  Inputs in = LoadInputs(common, pipeline);
   const opt::SwayOptimizeOptions o = ToLibrary(options, in.form);
   // Refused for both solvers alike, before either runs: NLopt fails on a start
   // outside the bounds, Ipopt would move it inside unsaid.
@@ -201,7 +201,23 @@ ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& given, 
                       .expected = fmt::format("0 to {:.4f} rad (the largest |th2| the roll joints' limits allow)", a_max),
                       .got = fmt::format("{:.6g} rad", options.amplitude_start),
                       .hint = "use 0.1, the default"});
-  const opt::SwayOptimization r = opt::OptimizeSway(in.plan, o);
+  opt::SwayOptimization r = opt::OptimizeSway(in.plan, o);
+  // --stride-scale auto on the flat floor: shorter strides, down the ladder,
+  // while no sway is found to balance the walk (infeasible, or stalled at a
+  // point that violates the constraints).
+  for (const double s : runtime::kStrideLadder) {
+    const opt::SolveStatus status = r.optimum.report.status;
+    if ((status != opt::SolveStatus::kInfeasible && status != opt::SolveStatus::kStalled) ||
+        pipeline.stride_scale != "auto" || pipeline.floor != "flat")
+      break;
+    if (s >= in.plan.stride_scale) continue;
+    PipelineOptions shorter = pipeline;
+    shorter.stride_scale = fmt::format("{}", s);
+    CommonOptions again = common;
+    again.quiet = true;  // its warnings were given
+    in = LoadInputs(again, shorter);
+    r = opt::OptimizeSway(in.plan, o);
+  }
   if (r.optimum.report.status != opt::SolveStatus::kSolved) {
     ReportFailure(r.optimum, common.out);
     // Infeasible is an answer about the problem; an iteration limit, a stall

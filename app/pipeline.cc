@@ -30,6 +30,8 @@ Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) 
   plan.oversample = pipeline.oversample;
   plan.floor = pipeline.floor == "flat" ? runtime::Floor::kFlat : runtime::Floor::kRecorded;
   plan.offset_room = pipeline.offset_room;
+  plan.stride_auto = pipeline.stride_scale == "auto";
+  plan.stride_scale = plan.stride_auto ? 1.0 : std::stod(pipeline.stride_scale);  // checked by the CLI
   in.plan = runtime::PlanGait(in.robot, in.gait, plan);
   if (!common.quiet && !in.plan.phases.touches.empty())
     std::fprintf(stderr, "bipedgen: warning: %s\n", DescribeBriefTouches(in.plan.phases).c_str());

@@ -85,6 +85,11 @@ RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const 
   if (gait.empty()) Bad(inputs_path, "gait.source", "the recording's path", At(inputs, {"gait", "source"}));
   if (common.robot == DefaultRobotPath()) r.common.robot = urdf, r.common.roles = common.roles.empty() ? roles : common.roles;
   if (common.gait == DefaultGaitPath()) r.common.gait = gait;
+  // A knee convention the run was told is told again; a detected one is found again.
+  if (common.knee_sign == CommonOptions{}.knee_sign &&
+      JsonString(inputs, {"gait", "knee_convention", "decided_by"}) == "option")
+    r.common.knee_sign =
+        JsonString(inputs, {"gait", "knee_convention", "file"}).starts_with("flexion positive") ? "positive" : "negative";
 
   // The pipeline as the run had it; runs written before inputs.json carried it
   // have the default pipeline.
@@ -104,6 +109,10 @@ RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const 
       r.pipeline.floor = p.value("floor", defaults.floor);
     if (pipeline.offset_room == defaults.offset_room && p.contains("offset_room_m") && p["offset_room_m"].is_number())
       r.pipeline.offset_room = p["offset_room_m"].get<double>();
+    // The stride the run walked, which auto may have found by solving.
+    if (pipeline.stride_scale == defaults.stride_scale && p.contains("stride_scale_used") &&
+        p["stride_scale_used"].is_number())
+      r.pipeline.stride_scale = fmt::format("{:.17g}", p["stride_scale_used"].get<double>());
   } else {
     if (pipeline.time_scale == defaults.time_scale && JsonString(analysis, {"time_scale", "mode"}) == "fixed_per_sample") {
       r.pipeline.time_scale = "fixed";

@@ -75,7 +75,7 @@ void CheckRecordedJointLimits(const model::RobotModel& robot, const GaitRecordin
 // floor, the walk on it.
 void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options,
                 const TimeScaleOptions& ts, GaitPlan& plan) {
-  const RecordedJoints recorded = Retarget(gait);
+  const RecordedJoints recorded = Retarget(gait, options.stride_scale);
   CheckRecordedJointLimits(robot, gait, recorded);
   plan.joints = BuildJointTrajectories(recorded, ts);
 
@@ -223,8 +223,23 @@ GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, con
   TimeScaleOptions ts = options.time_scale;
   if (ts.speed_limit <= 0.0) ts.speed_limit = robot.drive_speed_limit;
   if (options.floor == Floor::kFlat && options.offset_room > 0.0) ts.speed_limit *= kSampledSpeedShare;
-  PlanMotion(robot, gait, options, ts, plan);
-  if (options.floor == Floor::kFlat && ts.mode == TimeScaleMode::kDriveLimit) SlowFlatWalkToDriveLimit(robot, gait, options, ts, plan);
+  PlanOptions chosen = options;
+  std::vector<double> strides;  // to try, longest first
+  if (options.stride_auto && options.floor == Floor::kFlat)
+    for (const double s : kStrideLadder)
+      if (s < options.stride_scale) strides.push_back(s);
+  strides.insert(strides.begin(), options.stride_scale);
+  for (std::size_t k = 0; k < strides.size(); ++k) {
+    chosen.stride_scale = strides[k];
+    try {
+      PlanMotion(robot, gait, chosen, ts, plan);
+      break;
+    } catch (const OutOfReach&) {
+      if (k + 1 == strides.size()) throw;
+    }
+  }
+  plan.stride_scale = chosen.stride_scale;
+  if (options.floor == Floor::kFlat && ts.mode == TimeScaleMode::kDriveLimit) SlowFlatWalkToDriveLimit(robot, gait, chosen, ts, plan);
   if (options.floor == Floor::kFlat) RecordPeakSpeed(plan.joints);
   const std::vector<SwayEvent> events = plan.phases.SwayEvents();
   plan.sway = Sway::Build(events);

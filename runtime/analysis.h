@@ -36,7 +36,16 @@ struct PlanOptions {
   // (SetBodyOffset) moves it in; with room, the drive-limit time scale slows
   // the walk to kSampledSpeedShare of the limit.
   double offset_room = 0.0;
+  // Retarget's scale of the hips' flexion, in (0, 1]. stride_auto (flat floor
+  // only): the first of kStrideLadder whose footprints the legs reach, from
+  // stride_scale down.
+  double stride_scale = 1.0;
+  bool stride_auto = false;
 };
+
+// The strides tried for PlanOptions::stride_auto, longest first: tenths down
+// to half the recording's (shorter is a shuffle, not the recorded walk).
+inline constexpr std::array<double, 6> kStrideLadder = {1.0, 0.9, 0.8, 0.7, 0.6, 0.5};
 
 // A balance that changes the joints bounds their speeds at the samples to
 // this share of the drive limit: between the samples the cubics run faster
@@ -65,6 +74,7 @@ struct GaitPlan {
   FlatFloorTargets flat;
   double body_lowering = 0.0;  // [m]
   double offset_room = 0.0;    // PlanOptions::offset_room [m]
+  double stride_scale = 1.0;   // the hips' flexion scale the plan was made with (Retarget)
   OffsetSpline body_offset;
 };
 

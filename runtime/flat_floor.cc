@@ -373,15 +373,15 @@ double RequiredLowering(const FlatFloorTargets& f, const model::ParameterVector&
   }
   const double most = kMaxLowering * (p[model::kL3] + p[model::kL4]);
   if (lowering > most)
-    throw InputError({.what = "a foot on the flat floor is beyond its leg's reach",
+    throw OutOfReach({.what = "a foot on the flat floor is beyond its leg's reach",
                       .where = fmt::format("gait plan, {} foot, t = {} s (sample {})",
                                            worst_side == Side::kLeft ? "left" : "right", f.t[worst], worst),
                       .expected = fmt::format("footprints the legs reach with the body lowered by at most {:.3f} m "
                                               "({:.0f}% of thigh and shin)",
                                               most, 100 * kMaxLowering),
                       .got = fmt::format("the body lowered by {:.3f} m", lowering),
-                      .hint = "the recording moves this foot far while it counts as in contact, or its steps are "
-                              "too long for this robot's legs; use --floor recorded"});
+                      .hint = "the recording's steps are too long for this robot's legs: shorten them with "
+                              "--stride-scale (auto tries down to 0.5), or use --floor recorded"});
   return lowering;
 }
 

@@ -26,6 +26,7 @@
 #include <span>
 #include <vector>
 
+#include "model/input_error.h"
 #include "model/paper_parameters.h"
 #include "model/robot_model.h"
 #include "runtime/motion.h"
@@ -72,9 +73,16 @@ struct FlatFloorTargets {
 FlatFloorTargets FlatFloorTargetsOf(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
                                     const model::ParameterVector& params, double spring_travel = 0.0);
 
+// A footprint the legs cannot reach: bad input like any other, told apart so
+// that a planner can try shorter strides (PlanOptions::stride_scale).
+class OutOfReach : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // How far the body must come down for every leg to reach its target with the
 // knee bent, the body displaced by offset[i] at sample i (empty: none).
-// Throws InputError beyond a quarter of thigh and shin, naming the sample.
+// Throws OutOfReach beyond a quarter of thigh and shin, naming the sample.
 double RequiredLowering(const FlatFloorTargets& targets, const model::ParameterVector& params,
                         std::span<const Eigen::Vector3d> offset);
 

@@ -48,7 +48,13 @@ void CheckPositive(double value, const char* name, const char* hint) {
 
 }  // namespace
 
-RecordedJoints Retarget(const GaitRecording& gait) {
+RecordedJoints Retarget(const GaitRecording& gait, double stride_scale) {
+  if (!(stride_scale > 0.0 && stride_scale <= 1.0))
+    throw InputError({.what = "invalid stride scale",
+                      .where = "Retarget",
+                      .expected = "a scale of the hips' flexion within (0, 1]",
+                      .got = fmt::format("{:.6g}", stride_scale),
+                      .hint = "1 walks the recording's strides; 0.7 shortens them by 30%"});
   const std::size_t n = gait.time.size();
   const char* hint = "ReadGait returns consistent recordings; check a recording built by hand";
   CheckSeriesLength(n, gait.hip_flexion_left.size(), "Retarget, hip_flexion_left", hint);
@@ -65,9 +71,11 @@ RecordedJoints Retarget(const GaitRecording& gait) {
     auto& th3 = out.q[JointIndex(side, JointRole::kHipPitch)];
     auto& th4 = out.q[JointIndex(side, JointRole::kKnee)];
     auto& th5 = out.q[JointIndex(side, JointRole::kAnklePitch)];
+    double mean = 0.0;
+    for (const double h : hip) mean += h / static_cast<double>(n);
     for (std::size_t i = 0; i < n; ++i) {
-      const double phi3 = hip[i];
-      const double phi4 = hip[i] + knee[i];  // OpenSim's knee_angle is relative to the thigh
+      const double phi3 = stride_scale == 1.0 ? hip[i] : mean + stride_scale * (hip[i] - mean);
+      const double phi4 = phi3 + knee[i];  // OpenSim's knee_angle is relative to the thigh
       th3[i] = -phi3;
       th4[i] = phi3 - phi4;
       th5[i] = -th3[i] - th4[i];

@@ -42,8 +42,12 @@ struct RecordedJoints {
   std::array<std::vector<double>, kJointCount> q;  // [rad], one entry per sample
 };
 
-// Throws InputError if an angle series does not have one entry per time.
-RecordedJoints Retarget(const GaitRecording& gait);
+// stride_scale scales each hip's flexion about its mean over the recording:
+// steps that long the robot's flat feet can take (the human rolls onto the
+// toes); the knees stay as recorded, so the swing foot's clearance does too.
+// 1 is the recording itself, to the bit. Throws InputError if an angle series
+// does not have one entry per time, or the scale is not within (0, 1].
+RecordedJoints Retarget(const GaitRecording& gait, double stride_scale = 1.0);
 
 enum class TimeScaleMode {
   kFixedPerSample,  // the paper's way: a fixed robot time per recorded sample
