@@ -180,6 +180,11 @@ std::string Summary(const opt::SwayOptimization& r, const opt::SwayOptimizeOptio
 
 }  // namespace
 
+// The 2-D margin --stride-scale auto shortens the strides for: what the main
+// job's walks need to stand in the engine with the centre of pressure spread
+// over the sole (docs/simulate.md).
+constexpr double kStrideTargetMargin = 0.005;  // [m]
+
 ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& given, const OptimizeOptions& options) {
   PipelineOptions pipeline = given;
   if (options.balance == "2d") {
@@ -204,20 +209,31 @@ ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& given, 
   opt::SwayOptimization r = opt::OptimizeSway(in.plan, o);
   // --stride-scale auto on the flat floor: shorter strides, down the ladder,
   // while no sway is found to balance the walk (infeasible, or stalled at a
-  // point that violates the constraints).
-  for (const double s : runtime::kStrideLadder) {
-    const opt::SolveStatus status = r.optimum.report.status;
-    if ((status != opt::SolveStatus::kInfeasible && status != opt::SolveStatus::kStalled) ||
-        pipeline.stride_scale != "auto" || pipeline.floor != "flat")
-      break;
-    if (s >= in.plan.stride_scale) continue;
-    PipelineOptions shorter = pipeline;
-    shorter.stride_scale = fmt::format("{}", s);
-    CommonOptions again = common;
-    again.quiet = true;  // its warnings were given
-    in = LoadInputs(again, shorter);
-    r = opt::OptimizeSway(in.plan, o);
-  }
+  // point that violates the constraints) or, maximising the margin, while it
+  // stays below kStrideTargetMargin; the best solved one is kept.
+  const auto short_of_target = [&](const opt::SwayOptimization& x) {
+    const opt::SolveStatus status = x.optimum.report.status;
+    if (status == opt::SolveStatus::kInfeasible || status == opt::SolveStatus::kStalled) return true;
+    return status == opt::SolveStatus::kSolved && o.problem.objective == opt::SwayObjective::kMaxMargin &&
+           x.optimum.margin < kStrideTargetMargin;
+  };
+  const auto better = [](const opt::SwayOptimization& a, const opt::SwayOptimization& b) {
+    const bool a_ok = a.optimum.report.status == opt::SolveStatus::kSolved;
+    const bool b_ok = b.optimum.report.status == opt::SolveStatus::kSolved;
+    return a_ok != b_ok ? a_ok : a.optimum.margin > b.optimum.margin;
+  };
+  if (pipeline.stride_scale == "auto" && pipeline.floor == "flat")
+    for (const double s : runtime::kStrideLadder) {
+      if (!short_of_target(r)) break;
+      if (s >= in.plan.stride_scale) continue;
+      PipelineOptions shorter = pipeline;
+      shorter.stride_scale = fmt::format("{}", s);
+      CommonOptions again = common;
+      again.quiet = true;  // its warnings were given
+      Inputs next = LoadInputs(again, shorter);
+      opt::SwayOptimization rn = opt::OptimizeSway(next.plan, o);
+      if (better(rn, r)) in = std::move(next), r = std::move(rn);
+    }
   if (r.optimum.report.status != opt::SolveStatus::kSolved) {
     ReportFailure(r.optimum, common.out);
     // Infeasible is an answer about the problem; an iteration limit, a stall

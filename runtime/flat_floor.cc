@@ -146,8 +146,13 @@ class Builder {
         int took = f.last, gave = f.first;
         for (int k = f.first; k <= f.last; ++k)
           if (ph_.samples[k].support == s) took = std::min(took, k), gave = std::max(gave, k);
-        f.settle_in = f.first == 0 ? 0.0 : std::min(SettleTime(f, f.t_begin), t_[took] - f.t_begin);
-        f.settle_out = f.last + 1 == static_cast<int>(n) ? 0.0 : std::min(SettleTime(f, f.t_end), f.t_end - t_[gave]);
+        // Settled a sample before it takes the support, released a sample
+        // after it gave it up: at a change of support both feet are on the
+        // floor, where the world frame (4.5) hands the standing foot over.
+        const int settled = std::max(f.first, took - 1), released = std::min(f.last, gave + 1);
+        f.settle_in = f.first == 0 ? 0.0 : std::min(SettleTime(f, f.t_begin), t_[settled] - f.t_begin);
+        f.settle_out =
+            f.last + 1 == static_cast<int>(n) ? 0.0 : std::min(SettleTime(f, f.t_end), f.t_end - t_[released]);
         prints_.push_back(f);
       }
     }

@@ -9,3 +9,8 @@ bipedgen_add_test(app_reporting_tests SOURCES reporting_test.cc LIBS bipedgen_ap
 bipedgen_add_test(app_simulate_tests SOURCES simulate_cli_test.cc LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(app_simulate_tests PRIVATE BIPEDGEN_EXE="$<TARGET_FILE:bipedgen>")
 add_dependencies(app_simulate_tests bipedgen)
+
+# Every recording in data/gait through optimize and simulate (the main job).
+bipedgen_add_test(app_gait_library_tests SOURCES gait_library_test.cc LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(app_gait_library_tests PRIVATE BIPEDGEN_EXE="$<TARGET_FILE:bipedgen>")
+add_dependencies(app_gait_library_tests bipedgen)

@@ -118,6 +118,32 @@ TEST(MotionTest, RetargetRejectsInconsistentRecording) {
   EXPECT_THROW((void)Retarget(g), InputError);
 }
 
+// The stride scale shrinks each hip's flexion about its mean and leaves the
+// knees as recorded; 1 is the recording to the bit; outside (0, 1] is refused.
+TEST(MotionTest, StrideScaleShrinksTheHipsAboutTheirMean) {
+  const GaitRecording g = ReadGait(RealMotPath());
+  const RecordedJoints one = Retarget(g, 1.0), half = Retarget(g, 0.5);
+  for (int j = 0; j < kJointCount; ++j) EXPECT_EQ(one.q[j], RealJoints().q[j]) << "joint " << j;
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    const auto& hip = side == Side::kLeft ? g.hip_flexion_left : g.hip_flexion_right;
+    double mean = 0;
+    for (const double h : hip) mean += h / hip.size();
+    const int th3 = JointIndex(side, model::JointRole::kHipPitch), th4 = JointIndex(side, model::JointRole::kKnee);
+    for (std::size_t i = 0; i < hip.size(); ++i) {
+      EXPECT_NEAR(-half.q[th3][i], mean + 0.5 * (hip[i] - mean), 1e-15) << i;
+      EXPECT_NEAR(half.q[th4][i], one.q[th4][i], 1e-15) << i;  // the knee as recorded
+    }
+  }
+  for (const double bad : {0.0, -0.5, 1.5, std::nan("")}) {
+    try {
+      (void)Retarget(g, bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.parts().what, "invalid stride scale");
+    }
+  }
+}
+
 // The paper's scale: 0.08 s per recorded sample, here 0.08 * 60 Hz = 4.8.
 TEST(MotionTest, FixedPerSampleGivesThePapersFactor) {
   const JointTrajectories traj = BuildJointTrajectories(RealJoints(), FixedPerSample(0.08));

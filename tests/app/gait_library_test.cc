@@ -1,0 +1,102 @@
+// Every recording in data/gait through the main job, as a user runs it:
+// optimize (the 2-D balance on the flat floor) and simulate. The walks differ
+// in source (OpenSim Gait2392 and Rajagopal, CMU BVH), knee convention, brief
+// touches and stride length; each must come out balanced with 5 mm to spare,
+// its standing sole on one flat floor, and standing in MuJoCo throughout.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/support/command.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using bipedgen::test_support::Bipedgen;
+using bipedgen::test_support::CommandResult;
+using bipedgen::test_support::Quote;
+using bipedgen::test_support::ReadText;
+
+std::vector<std::string> Recordings() {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(fs::path(BIPEDGEN_SOURCE_DIR) / "data" / "gait")) {
+    const std::string ext = e.path().extension().string();
+    if (ext == ".mot" || ext == ".sto" || ext == ".csv" || ext == ".bvh") names.push_back(e.path().filename());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// One column of a CSV with a header row, by name.
+std::vector<double> Column(const std::string& csv, const std::string& name) {
+  std::istringstream in(csv);
+  std::string line, field;
+  std::getline(in, line);
+  std::istringstream header(line);
+  int index = -1;
+  for (int k = 0; std::getline(header, field, ','); ++k)
+    if (field == name) index = k;
+  std::vector<double> values;
+  if (index < 0) return values;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    for (int k = 0; std::getline(row, field, ','); ++k)
+      if (k == index) values.push_back(std::stod(field));
+  }
+  return values;
+}
+
+class GaitLibrary : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GaitLibrary, BalancesOnTheFlatFloorAndStandsInMuJoCo) {
+  const fs::path out = fs::temp_directory_path() / ("bipedgen_library_" + std::to_string(::getpid()) + "_" +
+                                                     fs::path(GetParam()).stem().string());
+  fs::remove_all(out);
+  const fs::path gait = fs::path(BIPEDGEN_SOURCE_DIR) / "data" / "gait" / GetParam();
+  const CommandResult opt = Bipedgen("optimize -q --floor flat --balance 2d --oversample 2 --gait " +
+                                     Quote(gait.string()) + " --out " + Quote(out.string()));
+  ASSERT_EQ(opt.code, 0) << opt.output;
+  const auto solver = nlohmann::json::parse(ReadText(out / "solver.json"));
+  EXPECT_GE(solver["analysis_margins"]["two_d"]["min_m"].get<double>(), 0.005);
+
+  // The standing foot's F point at one height on every sample: one flat floor.
+  const std::string csv = ReadText(out / "analysis.csv");
+  const std::vector<double> support = Column(csv, "support_leg_0L_1R"), zl = Column(csv, "O_F_L_z_m"),
+                            zr = Column(csv, "O_F_R_z_m");
+  ASSERT_FALSE(support.empty());
+  ASSERT_EQ(zl.size(), support.size());
+  ASSERT_EQ(zr.size(), support.size());
+  const double floor = support[0] == 0 ? zl[0] : zr[0];
+  for (std::size_t i = 0; i < support.size(); ++i)
+    EXPECT_NEAR(support[i] == 0 ? zl[i] : zr[i], floor, 1e-9) << "sample " << i;
+
+  const CommandResult sim = Bipedgen("simulate -q --from " + Quote(out.string()));
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  const auto s = nlohmann::json::parse(ReadText(out / "sim.json"));
+  EXPECT_EQ(s["verdict"], "stands");
+  EXPECT_EQ(s["plan"]["simulated_samples"], s["plan"]["samples"]);
+  const auto inputs = nlohmann::json::parse(ReadText(out / "inputs.json"));
+  RecordProperty("stride_scale", std::to_string(inputs["pipeline"]["stride_scale_used"].get<double>()));
+  RecordProperty("cop_single_support_x_rms_mm",
+                 std::to_string(s["cop_minus_zmp_m"]["single_support"]["x"]["rms"].get<double>() * 1e3));
+  fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(DataGait, GaitLibrary, ::testing::ValuesIn(Recordings()),
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           std::string name = fs::path(p.param).stem().string();
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+}  // namespace
