@@ -18,7 +18,7 @@ void RequireSame(const RobotModel& robot, const std::string& what, double left, 
                     .where = robot.urdf_path + ": " + what,
                     .expected = "the right leg's value to mirror the left's",
                     .got = fmt::format("left {}, right {}", left, right),
-                    .hint = "the kernels share one set of lengths and masses between the legs (MODEL.md); "
+                    .hint = "the kernels share one set of lengths and masses between the legs (docs/model.md); "
                             "make the URDF symmetric"});
 }
 
@@ -59,7 +59,7 @@ ParameterVector PaperParameters(const RobotModel& robot) {
   if (left.joints[0].origin_xyz.y() <= 0.0)
     throw InputError({.what = "the left hip is not on the left",
                       .where = robot.urdf_path + ": joint '" + left.joints[0].name + "'",
-                      .expected = "origin y > 0 (y points to the left, MODEL.md)",
+                      .expected = "origin y > 0 (y points to the left, docs/model.md)",
                       .got = fmt::format("{}", left.joints[0].origin_xyz.y()),
                       .hint = "swap the legs in the role map"});
   ParameterVector p{};

@@ -1,4 +1,4 @@
-// The paper's named lengths and masses (MODEL.md) and g_Z, read from a robot:
+// The paper's named lengths and masses (docs/model.md) and g_Z, read from a robot:
 // the parameter vector every kernel takes, in the order of kernels::kParameterNames.
 #pragma once
 
@@ -19,7 +19,7 @@ struct ParameterInfo {
 };
 const std::array<ParameterInfo, kNumParams>& ParameterTable();
 
-inline constexpr double kGravityZ = -9.81;  // g_Z in R [m/s^2] (MODEL.md)
+inline constexpr double kGravityZ = -9.81;  // g_Z in R [m/s^2] (docs/model.md)
 
 // The joint whose origin's z carries each length: hip yaw l1, hip pitch l2,
 // knee l3, ankle pitch l4, ankle roll l5 (-1: none, the hip roll).

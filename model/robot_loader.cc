@@ -525,7 +525,7 @@ class Builder {
                        AxisName(spec.axis), spec.key),
            fmt::format("xyz=\"{}\"", Xyz(j->axis)),
            (axis + want).cwiseAbs().maxCoeff() <= kAxisTolerance
-               ? fmt::format("a reversed axis flips the joint's sign convention (MODEL.md); use "
+               ? fmt::format("a reversed axis flips the joint's sign convention (docs/model.md); use "
                              "{} and negate and swap the limits",
                              AxisName(spec.axis))
                : "yaw joints turn about +z, roll about +x, pitch about +y of the parent frame; "

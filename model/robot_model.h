@@ -13,7 +13,7 @@ namespace bipedgen::model {
 
 enum class Side { kLeft = 0, kRight = 1 };
 
-// sigma_L = +1, sigma_R = -1 (MODEL.md).
+// sigma_L = +1, sigma_R = -1 (docs/model.md).
 constexpr double SideSign(Side s) noexcept { return s == Side::kLeft ? 1.0 : -1.0; }
 
 // The six joints of a leg in chain order, from the body to the foot.

@@ -1,4 +1,4 @@
-// The sway problem (issue 6), stated once for any solver: choose the sway's
+// The sway problem, stated once for any solver: choose the sway's
 // amplitude(s) A and phase delta (runtime/sway.h) so the ZMP stays inside the
 // support polygon along the whole gait.
 //

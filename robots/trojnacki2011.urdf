@@ -1,8 +1,8 @@
 <?xml version="1.0"?>
-<!-- The 12-DOF, 1.515 kg biped of Trojnacki & Zielinska (2011), as in MODEL.md.
+<!-- The 12-DOF, 1.515 kg biped of Trojnacki & Zielinska (2011), as in docs/model.md.
      Point-mass model: every segment is a point mass at the middle of the length it
      spans (segment 1 at the hip joint, the body at R), so inertias are zero.
-     Joint origins and axes are exactly those of MODEL.md's chain:
+     Joint origins and axes are exactly those of the chain in docs/model.md:
      Trans(0, s d0/2, -l1) Rz(th1) Rx(th2) Trans(0,0,-l2) Ry(th3) Trans(0,0,-l3) Ry(th4)
      Trans(0,0,-l4) Ry(th5) Trans(0,0,-l5) [F] Rx(th6) Trans(0,0,-h6) [S].
      Biped roles, the foot spring and the drive limit: trojnacki2011.roles.json. -->

@@ -30,7 +30,7 @@ struct ControllerModel {
 ControllerModel MakeControllerModel(const model::RobotModel& robot, ZmpForm form = ZmpForm::kPointMasses);
 
 // Without a robot file: the kernels' defaults (kernels::kDefaultParameters,
-// the shipped robot) and MODEL.md's 0.100 m x 0.060 m sole.
+// the shipped robot) and its 0.100 m x 0.060 m sole (docs/model.md).
 ControllerModel DefaultControllerModel(ZmpForm form = ZmpForm::kPointMasses) noexcept;
 
 // The measured joint state: thL1..thL6, thR1..thR6 (motion.h's layout).

@@ -15,7 +15,7 @@ namespace bipedgen::runtime {
 enum class AngleUnit { kDegrees, kRadians };
 
 // The columns the retargeting (eq. 1) needs, by name in the file. OpenSim's
-// Gait2392 names by default: phi3 = hip_flexion, th4 = -knee_angle (MODEL.md).
+// Gait2392 names by default: phi3 = hip_flexion, th4 = -knee_angle (docs/model.md).
 struct GaitColumns {
   std::string hip_flexion_left = "hip_flexion_l";
   std::string hip_flexion_right = "hip_flexion_r";

@@ -1,6 +1,6 @@
 // Inverse kinematics of one leg: the joint angles that put its F point at a
 // point of R with the foot flat (level, turned by a yaw about z). The paper's
-// chain (MODEL.md: every offset below the hip vertical) has a closed form;
+// chain (docs/model.md: every offset below the hip vertical) has a closed form;
 // Newton steps on the derived LegKinematics kernel (F, the foot's orientation
 // and their Jacobian) then make it exact to rounding, and serve a start from
 // any nearby solution.

@@ -32,7 +32,7 @@ void CheckSeriesLength(std::size_t expected, std::size_t got, const std::string&
                     .hint = hint});
 }
 
-// "thL4" for JointIndex(kLeft, kKnee) = 3: MODEL.md's names.
+// "thL4" for JointIndex(kLeft, kKnee) = 3: the joint names of docs/model.md.
 std::string JointName(int j) {
   return fmt::format("th{}{}", j < model::kJointsPerLeg ? 'L' : 'R', j % model::kJointsPerLeg + 1);
 }

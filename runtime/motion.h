@@ -33,7 +33,7 @@ inline const model::JointModel& JointAt(const model::RobotModel& robot, int j) n
 }
 
 // The recorded gait as robot joint angles, still on the recorded time axis.
-// Eq. (1) with MODEL.md's OpenSim mapping: phi3 = hip_flexion,
+// Eq. (1) with the OpenSim mapping of docs/model.md: phi3 = hip_flexion,
 // phi4 = hip_flexion + knee_angle, so th3 = -phi3 = -hip_flexion,
 // th4 = phi3 - phi4 = -knee_angle, th5 = -th3 - th4 (foot parallel to the body);
 // th1 = th2 = th6 = 0 (the sway of section 4.3 is added later).

@@ -37,7 +37,7 @@ struct LegPoints {
 };
 
 // T_k = T_{k-1} Trans(origin_k) Rot_axis_k(th_k); a point p of segment k is at
-// T_k p. MODEL.md's chain is the case of purely vertical offsets.
+// T_k p. The chain of docs/model.md is the case of purely vertical offsets.
 template <typename T>
 LegPoints<T> LegForwardKinematics(const LegGeometry<T>& g, const std::array<T, kJoints>& th) {
   LegPoints<T> out;

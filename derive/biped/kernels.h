@@ -22,7 +22,8 @@ inline constexpr double kMinVerticalLoadFraction = 0.2;  // (zdd_CG - g_Z) / |g_
 // legs' kinematics with their Jacobians, for the leg IK.
 std::vector<symbolic::KernelSpec> BuildKernelSpecs(const BipedDerivation& d);
 
-// Only the two kernels of one support leg that BENCHMARK.md defines.
+// Only the core and full kernels of one support leg (docs/benchmarks.md, kernels in
+// controllers).
 symbolic::KernelSpec CoreKernelSpec(const BipedDerivation& d, model::Side s1);
 symbolic::KernelSpec FullKernelSpec(const BipedDerivation& d, model::Side s1);
 

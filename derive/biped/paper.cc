@@ -41,7 +41,7 @@ std::vector<Environment<double>> RandomStates(const BipedDerivation& d) {
 }
 
 // The printed terms of eq. (2) for leg sign sigma, by length; `printed`
-// selects the print as it stands, else MODEL.md's correction of (2b).
+// selects the print as it stands, else the correction of (2b) (docs/model.md, errata).
 struct Eq2Terms {
   std::array<double, 6> x{}, y{}, z{};  // indexed d0, l1, l2, l3, l4, l5
 };
@@ -101,7 +101,7 @@ PaperComparison ComparePaper(const BipedDerivation& d, const model::RobotModel& 
         std::string note;
         if (w > kAgree)
           note = fmt::format("disagrees: left leg {} m, right leg {} m", Num(worst[0]), Num(worst[1]));
-        add(fmt::format("(2{}) {} term{}", "abc"[c], length_name[t], printed ? "" : ", MODEL.md's correction"), w,
+        add(fmt::format("(2{}) {} term{}", "abc"[c], length_name[t], printed ? "" : ", corrected (docs/model.md)"), w,
             note);
       }
     }
@@ -227,7 +227,7 @@ PaperComparison ComparePaper(const BipedDerivation& d, const model::RobotModel& 
   m += "compared with the printed term. (2a) and (2c) agree term by term. Two printed terms of (2b) do not:\n";
   m += "the l2 term is `+ l2 c1 s2` for both legs (the print's `±` belongs to `d0/2` only: the right leg\n";
   m += "disagrees), and the l5 term is `- l5 (s1 s345 - c1 s2 c345)` (the print has `+`: both legs disagree).\n";
-  m += "With MODEL.md's correction every term agrees.\n";
+  m += "With the corrections of docs/model.md (errata) every term agrees.\n";
 
   m += "\n## ZMP (eq. 5, 6)\n\n";
   m += "(5) is the point on the ground where the horizontal moment of gravity and inertia of all point masses\n";

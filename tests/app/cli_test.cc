@@ -388,7 +388,7 @@ TEST(Cli, ReportWithoutTheRunsGaitWarnsAndWrites) {
 
 namespace {
 
-// Issue 19, a hostile user's options: each refused as text, before any input
+// A hostile user's options: each refused as text, before any input
 // is read or any solver runs, exit 2 naming the option; numbers shown with six
 // digits, never a 300-digit expansion.
 TEST(Cli, OptionValuesAreCheckedBeforeAnythingRuns) {

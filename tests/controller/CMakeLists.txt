@@ -1,4 +1,4 @@
-# The controller-facing side (issue 8): the tick API against Analyze, the
+# The controller-facing side: the tick API against Analyze, the
 # counting-allocator proof, the Eigen yardstick against CoreLeft, the kernels
 # built as firmware would (C++17, no exceptions, no RTTI; double and float)
 # with their stack use, and the installed package used by examples/controller.

@@ -85,7 +85,7 @@ TEST(Controller, DefaultModelIsTheShippedRobot) {
   const ControllerModel b = DefaultControllerModel();
   for (int i = 0; i < k::kNumParameters; ++i) EXPECT_DOUBLE_EQ(a.params[i], b.params[i]) << k::kParameterNames[i];
   EXPECT_NEAR(a.total_mass, b.total_mass, 1e-12);
-  EXPECT_NEAR(a.total_mass, 1.515, 1e-12);  // MODEL.md
+  EXPECT_NEAR(a.total_mass, 1.515, 1e-12);  // docs/model.md
   EXPECT_DOUBLE_EQ(a.foot_length, b.foot_length);
   EXPECT_DOUBLE_EQ(a.foot_width, b.foot_width);
 }

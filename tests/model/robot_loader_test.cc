@@ -1,6 +1,6 @@
-// Loading the shipped robot and the second test biped: every value against MODEL.md
+// Loading the shipped robot and the second test biped: every value against docs/model.md
 // or the fixture, and the leg kinematics three ways (urdfdom's own tree, the loaded
-// RobotModel, MODEL.md's chain) at 1e-12.
+// RobotModel, the chain of docs/model.md) at 1e-12.
 #include "model/robot_loader.h"
 
 #include <gtest/gtest.h>
@@ -50,7 +50,7 @@ TEST(LoadRobot, Trojnacki2011MatchesModelMd) {
   EXPECT_EQ(m.urdf_path, kDefaultUrdf);
   EXPECT_EQ(m.roles_path, kSourceDir + "/robots/trojnacki2011.roles.json");
 
-  // MODEL.md: d0, l1..l5, h6 [m].
+  // docs/model.md: d0, l1..l5, h6 [m].
   const double d0 = J(m, Side::kLeft, JointRole::kHipYaw).origin_xyz.y() -
                     J(m, Side::kRight, JointRole::kHipYaw).origin_xyz.y();
   EXPECT_NEAR(d0, 0.062, kTol);
@@ -270,7 +270,7 @@ Pose ModelFootPose(const LegModel& leg, const Q& q) {
   return t;
 }
 
-// 3. MODEL.md's chain with its printed lengths, to F and on to S.
+// 3. The chain of docs/model.md with its lengths, to F and on to S.
 Pose ModelMdF(Side s, const Q& q) {
   const double d0 = 0.062, l1 = 0.025, l2 = 0.025, l3 = 0.105, l4 = 0.105, l5 = 0.025;
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
@@ -309,11 +309,11 @@ TEST(LegKinematics, Trojnacki2011ThreeWays) {
       const Pose model_foot = ModelFootPose(leg, q);
       const Pose md_f = ModelMdF(s, q);
       ExpectPointsNear(urdf_foot.translation(), model_foot.translation(), "F urdfdom vs model");
-      ExpectPointsNear(model_foot.translation(), md_f.translation(), "F model vs MODEL.md");
-      // S = T_F Rx(th6) Trans(0,0,-h6) (MODEL.md), h6 = 0.039.
+      ExpectPointsNear(model_foot.translation(), md_f.translation(), "F model vs docs/model.md");
+      // S = T_F Rx(th6) Trans(0,0,-h6) (docs/model.md), h6 = 0.039.
       const Eigen::Vector3d md_s =
           md_f * Rot(Eigen::Vector3d::UnitX(), q[5]) * Eigen::Vector3d(0, 0, -0.039);
-      ExpectPointsNear(model_foot * leg.foot.sole_center, md_s, "S model vs MODEL.md");
+      ExpectPointsNear(model_foot * leg.foot.sole_center, md_s, "S model vs docs/model.md");
     }
   }
 }
