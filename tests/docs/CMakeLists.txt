@@ -11,3 +11,7 @@ list(JOIN _catalogue_map "," _catalogue_map)
 bipedgen_add_test(error_catalogue_tests SOURCES error_catalogue_test.cc LIBS)
 target_compile_definitions(error_catalogue_tests PRIVATE BIPEDGEN_TEST_BINARIES="${_catalogue_map}")
 add_dependencies(error_catalogue_tests ${_catalogue_binaries})
+
+# Nothing in the product, its tests or its docs refers to a file outside the
+# repository or to an issue number (bench/ excepted).
+bipedgen_add_test(standalone_tests SOURCES standalone_test.cc LIBS)
