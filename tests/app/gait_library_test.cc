@@ -12,6 +12,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -89,6 +90,50 @@ TEST_P(GaitLibrary, BalancesOnTheFlatFloorAndStandsInMuJoCo) {
   RecordProperty("cop_single_support_x_rms_mm",
                  std::to_string(s["cop_minus_zmp_m"]["single_support"]["x"]["rms"].get<double>() * 1e3));
   fs::remove_all(out);
+}
+
+// One gait cycle at 50 Hz cut from the Rajagopal overground walk (every other
+// row from t = 0.2 to 1.3 s): the left swing foot hovers within the spring's
+// travel before it lands (a brief touch), and the recording starts and ends
+// inside steps. It plans with a warning naming the touch, and the main job
+// balances it and it stands.
+TEST(GaitLibraryCycle, OneCycleWithAHoveringFootPassesWithAWarning) {
+  const fs::path dir = fs::temp_directory_path() / ("bipedgen_one_cycle_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::istringstream in(ReadText(fs::path(BIPEDGEN_SOURCE_DIR) / "data/gait/subject_walk_armless_coordinates.mot"));
+  std::string text, line;
+  bool rows = false, names = false;
+  for (int k = 0; std::getline(in, line);) {
+    if (rows && names) {
+      const double t = std::stod(line);
+      if (k++ % 2 != 0 || t < 0.2 - 1e-9 || t > 1.3 + 1e-9) continue;
+    } else if (rows) {
+      names = true;
+    }
+    if (line == "endheader") rows = true;
+    text += line + "\n";
+  }
+  const fs::path gait = dir / "one_cycle.mot";
+  std::ofstream(gait) << text;
+
+  CommandResult r = Bipedgen("analyze --gait " + Quote(gait.string()) + " --out " + Quote((dir / "a").string()));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("bipedgen: warning: 1 brief touch: left foot "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("56 samples at 50.0 Hz"), std::string::npos) << r.output;
+  const auto analysis = nlohmann::json::parse(ReadText(dir / "a" / "analysis.json"));
+  EXPECT_EQ(analysis["phases"]["brief_touches"].size(), 1u);
+  EXPECT_EQ(analysis["phases"]["double_support_windows"].size(), 2u);
+
+  r = Bipedgen("optimize -q --floor flat --balance 2d --oversample 2 --gait " + Quote(gait.string()) + " --out " +
+               Quote((dir / "o").string()));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto solver = nlohmann::json::parse(ReadText(dir / "o" / "solver.json"));
+  EXPECT_GE(solver["analysis_margins"]["two_d"]["min_m"].get<double>(), 0.005);
+  r = Bipedgen("simulate -q --from " + Quote((dir / "o").string()));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(ReadText(dir / "o" / "sim.json"))["verdict"], "stands");
+  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(DataGait, GaitLibrary, ::testing::ValuesIn(Recordings()),
