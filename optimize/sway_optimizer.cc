@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <memory>
+#include <numbers>
 
 #include "optimize/working_set.h"
 
@@ -48,8 +51,22 @@ std::string LimitedBy(const runtime::GaitPlan& plan, const SwayProblem& problem,
 // With the body offset free from the first iterate, the solver can trade the
 // sway away for offsets and stall at no sway (seen on the default walk:
 // -1.5 mm): the sway starts from the lateral problem's optimum instead.
+// lateral: the lateral problem's multi-start, if it had one.
 SwayProblemOptions StartFromLateral(const runtime::GaitPlan& plan, const SwayProblemOptions& options,
-                                    const SolverSettings& solver, int worst_count, bool working_set);
+                                    const SolverSettings& solver, int worst_count, bool working_set,
+                                    std::optional<MultiStartReport>* lateral);
+
+// The solver's iterates in the sway's terms (SwaySolution::history).
+void FillHistory(const runtime::GaitPlan& plan, SwayProblem& problem, SwaySolution& s) {
+  std::vector<double> margins(plan.t.size());
+  s.history.clear();
+  for (const Iterate& it : s.report.history) {
+    runtime::SwayParameters sway = problem.SwayAt(it.x);
+    problem.SampleMargins(it.x, margins);
+    s.history.push_back({it.index, it.round, it.objective, std::move(sway.amplitude), ReducePhase(sway.phase),
+                         *std::min_element(margins.begin(), margins.end())});
+  }
+}
 
 SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, const SolverSettings& solver,
                        int worst_count, bool working_set, bool history) {
@@ -66,14 +83,8 @@ SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, cons
     report = Solve(problem, solver);
   }
   std::vector<double> margins(plan.t.size());
-  if (history)
-    for (const Iterate& it : report.history) {
-      const runtime::SwayParameters sway = problem.SwayAt(it.x);
-      problem.SampleMargins(it.x, margins);
-      s.history.push_back({it.index, it.round, it.objective, sway.amplitude, sway.phase,
-                           *std::min_element(margins.begin(), margins.end())});
-    }
   s.sway = problem.SwayAt(report.x);
+  s.sway.phase = ReducePhase(s.sway.phase);
   s.offset = problem.OffsetAt(report.x);
   problem.SampleMargins(report.x, margins);
   s.margin = *std::min_element(margins.begin(), margins.end());
@@ -89,10 +100,158 @@ SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, cons
   s.constraints = problem.num_constraints();
   s.jacobian_nonzeros = problem.JacobianStructure().size();
   s.report = std::move(report);
+  if (history) FillHistory(plan, problem, s);
+  return s;
+}
+
+// Max-margin's verdict: a solved problem whose best margin is below zero.
+void CheckMargin(SwaySolution& s) {
+  if (s.report.status == SolveStatus::kSolved && s.margin < 0.0) {
+    s.report.status = SolveStatus::kInfeasible;
+    s.report.note = fmt::format(
+        "the best margin is {:+.2f} mm: no sway keeps the ZMP inside the support polygon at every sample",
+        s.margin * 1e3);
+  }
+}
+
+// The multi-start's order of merit: solved (a margin >= 0), then ended below
+// zero (converged, infeasible), then stopped without converging.
+int Rank(const SwaySolution& s) noexcept {
+  switch (s.report.status) {
+    case SolveStatus::kSolved: return 2;
+    case SolveStatus::kInfeasible: return 1;
+    default: return 0;
+  }
+}
+
+// Max-margin without the body offset, phase free: solved from every start of
+// MultiStarts, the best kept (SolveSway's header says which).
+SwaySolution SolveMultiStart(const runtime::GaitPlan& plan, const SwayProblemOptions& options,
+                             const SolverSettings& solver, int worst_count, bool working_set, bool history) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MultiStartReport r;
+  r.problem = "this problem";
+  r.scan = ScanPhase(plan, options);
+  r.starts = MultiStarts(options, r.scan);
+  const double tie = ConstraintTolerance(solver);
+  std::optional<SwaySolution> best;
+  std::unique_ptr<SwayProblem> best_problem;  // the winner's, for its history
+  std::size_t tried = 0;
+  for (std::size_t i = 0; i < r.starts.size(); ++i, ++tried) {
+    SwayStart& start = r.starts[i];
+    if (start.fallback && best && Rank(*best) == 2) break;
+    SwayProblemOptions o = options;
+    o.start_amplitude = start.start_amplitude;
+    o.start_phase = start.start_phase;
+    // The history of the winner only: the losers' would cost an analysis per iterate.
+    auto problem = std::make_unique<SwayProblem>(plan, o);
+    SwaySolution s = SolveOnce(plan, *problem, solver, worst_count, working_set, false);
+    CheckMargin(s);
+    start.status = s.report.status;
+    start.margin = s.margin;
+    start.amplitude = s.sway.amplitude;
+    start.phase = s.sway.phase;
+    start.iterations = s.report.iterations;
+    start.evaluations = s.report.evaluations;
+    start.seconds = s.report.seconds;
+    if (!best || Rank(s) > Rank(*best) || (Rank(s) == Rank(*best) && s.margin > best->margin + tie)) {
+      best = std::move(s);
+      best_problem = std::move(problem);
+      r.best = static_cast<int>(i);
+    }
+  }
+  r.starts.resize(tried);
+  SwaySolution s = std::move(*best);
+  if (history) FillHistory(plan, *best_problem, s);
+  const int n = static_cast<int>(r.starts.size());
+  if (s.report.status == SolveStatus::kInfeasible) {
+    const int unconverged = static_cast<int>(std::count_if(r.starts.begin(), r.starts.end(), [](const SwayStart& t) {
+      return t.status != SolveStatus::kSolved && t.status != SolveStatus::kInfeasible;
+    }));
+    s.report.note = fmt::format(
+        "the best margin is {:+.2f} mm, from start {} of {}: no sway keeps the ZMP inside the support polygon at "
+        "every sample (none of the starts over the phase's period found one{})",
+        s.margin * 1e3, r.best + 1, n,
+        unconverged > 0 ? fmt::format("; {} of them stopped without converging", unconverged) : std::string());
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  s.multi_start = std::move(r);
   return s;
 }
 
 }  // namespace
+
+double ReducePhase(double phase) noexcept {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  if (phase > -std::numbers::pi && phase <= std::numbers::pi) return phase;
+  double r = std::remainder(phase, kTwoPi);  // [-pi, pi]
+  if (r <= -std::numbers::pi) r += kTwoPi;
+  return r;
+}
+
+PhaseScan ScanPhase(const runtime::GaitPlan& plan, const SwayProblemOptions& options) {
+  PhaseScan scan;
+  scan.amplitude = std::min(kMultiStartAmplitude, 0.5 * MaxSwayAmplitude(plan));
+  SwayProblemOptions o = options;
+  o.start_amplitude = {scan.amplitude};
+  o.start_phase = std::clamp(0.0, o.phase_lower, o.phase_upper);
+  SwayProblem problem(plan, o);
+  std::vector<double> x(problem.num_variables()), margins(plan.t.size());
+  problem.InitialPoint(x);
+  for (int k = 1; k <= kScanPhases; ++k) {
+    const double phase = -std::numbers::pi + k * (2.0 * std::numbers::pi / kScanPhases);
+    if (phase < options.phase_lower || phase > options.phase_upper) continue;
+    if (problem.phase_index() >= 0) x[problem.phase_index()] = phase;
+    problem.SampleMargins(x, margins);
+    scan.phase.push_back(phase);
+    scan.margin.push_back(*std::min_element(margins.begin(), margins.end()));
+  }
+  return scan;
+}
+
+std::vector<SwayStart> MultiStarts(const SwayProblemOptions& options, const PhaseScan& scan) {
+  std::vector<SwayStart> starts(1);
+  starts[0].start_amplitude = options.start_amplitude;
+  starts[0].start_phase = options.start_phase;
+  const int n = static_cast<int>(scan.phase.size());
+  if (n == 0) return starts;
+  // The period's ends meet when the scan covers the whole turn.
+  const bool circular = n == kScanPhases;
+  std::vector<int> peaks;
+  for (int i = 0; i < n; ++i) {
+    const int prev = i > 0 ? i - 1 : (circular ? n - 1 : -1);
+    const int next = i + 1 < n ? i + 1 : (circular ? 0 : -1);
+    // A plateau counts once: its last sample.
+    const bool left = prev < 0 || scan.margin[i] >= scan.margin[prev];
+    const bool right = next < 0 || scan.margin[i] > scan.margin[next];
+    if (left && right) peaks.push_back(i);
+  }
+  if (peaks.empty())
+    peaks.push_back(static_cast<int>(std::max_element(scan.margin.begin(), scan.margin.end()) - scan.margin.begin()));
+  std::stable_sort(peaks.begin(), peaks.end(), [&](int a, int b) { return scan.margin[a] > scan.margin[b]; });
+  if (static_cast<int>(peaks.size()) > kMultiStartSeeds) peaks.resize(kMultiStartSeeds);
+  const auto listed = [&](double phase) {
+    return std::any_of(starts.begin(), starts.end(), [&](const SwayStart& t) {
+      return t.start_amplitude.size() == 1 && std::abs(t.start_amplitude[0] - scan.amplitude) <= 1e-12 &&
+             std::abs(std::remainder(t.start_phase - phase, 2.0 * std::numbers::pi)) <= 1e-12;
+    });
+  };
+  const auto add = [&](double phase, bool fallback) {
+    if (listed(phase)) return;
+    SwayStart s;
+    s.start_amplitude = {scan.amplitude};
+    s.start_phase = phase;
+    s.fallback = fallback;
+    starts.push_back(std::move(s));
+  };
+  for (const int i : peaks) add(scan.phase[i], false);
+  // The fallbacks: the scan's phases -pi + k pi/4.
+  for (int i = 0; i < n; ++i) {
+    const double k = (scan.phase[i] + std::numbers::pi) / (std::numbers::pi / 4);
+    if (std::abs(k - std::round(k)) < 1e-9) add(scan.phase[i], true);
+  }
+  return starts;
+}
 
 std::vector<WorstSample> WorstSamples(const runtime::GaitPlan& plan, std::span<const double> margin, int count) {
   std::vector<WorstSample> w;
@@ -117,8 +276,10 @@ SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& 
     // epigraph rows all active at once): solve the closest motion directly
     // from the lateral start, and only when that finds nothing ask how large
     // a margin is reachable at all.
-    SwayProblem problem(plan, StartFromLateral(plan, options, solver, worst_count, working_set));
+    std::optional<MultiStartReport> lateral;
+    SwayProblem problem(plan, StartFromLateral(plan, options, solver, worst_count, working_set, &lateral));
     SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set, history);
+    s.multi_start = std::move(lateral);
     if (s.report.status == SolveStatus::kSolved) return s;
     SwayProblemOptions first = options;
     first.objective = SwayObjective::kMaxMargin;
@@ -160,34 +321,40 @@ SwaySolution SolveSway(const runtime::GaitPlan& plan, const SwayProblemOptions& 
     SwayProblem problem(plan, second);
     SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set, history);
     s.feasibility = best.report;
+    s.multi_start = std::move(best.multi_start);
+    if (s.multi_start) s.multi_start->problem = "the largest-margin phase";
     return s;
   }
 
-  SwayProblem problem(plan, StartFromLateral(plan, options, solver, worst_count, working_set));
+  if (options.offset_spacing <= 0.0 && options.multi_start && !options.fix_phase)
+    return SolveMultiStart(plan, options, solver, worst_count, working_set, history);
+  std::optional<MultiStartReport> lateral;
+  SwayProblem problem(plan, StartFromLateral(plan, options, solver, worst_count, working_set, &lateral));
   SwaySolution s = SolveOnce(plan, problem, solver, worst_count, working_set, history);
-  if (s.report.status == SolveStatus::kSolved && s.margin < 0.0) {
-    s.report.status = SolveStatus::kInfeasible;
-    s.report.note = fmt::format(
-        "the best margin is {:+.2f} mm: no sway keeps the ZMP inside the support polygon at every sample",
-        s.margin * 1e3);
-  }
+  s.multi_start = std::move(lateral);
+  CheckMargin(s);
   return s;
 }
 
 namespace {
 
 SwayProblemOptions StartFromLateral(const runtime::GaitPlan& plan, const SwayProblemOptions& options,
-                                    const SolverSettings& solver, int worst_count, bool working_set) {
+                                    const SolverSettings& solver, int worst_count, bool working_set,
+                                    std::optional<MultiStartReport>* lateral_starts) {
   SwayProblemOptions start = options;
   if (options.offset_spacing <= 0.0 || !options.start_offset.empty()) return start;
   SwayProblemOptions lateral = options;
   lateral.objective = SwayObjective::kMaxMargin;
   lateral.polygon = SupportPolygon::kLateral;
   lateral.offset_spacing = 0.0;
-  const SwaySolution l = SolveSway(plan, lateral, solver, worst_count, working_set, false);
+  SwaySolution l = SolveSway(plan, lateral, solver, worst_count, working_set, false);
   if (l.report.status == SolveStatus::kSolved || l.report.status == SolveStatus::kInfeasible) {
     start.start_amplitude = l.sway.amplitude;
     start.start_phase = l.sway.phase;
+  }
+  if (l.multi_start) {
+    l.multi_start->problem = "the lateral problem (its optimum started this one)";
+    *lateral_starts = std::move(l.multi_start);
   }
   return start;
 }
@@ -200,6 +367,7 @@ SwayOptimization OptimizeSway(const runtime::GaitPlan& plan, const SwayOptimizeO
   if (options.compare_paper_start && options.problem.start_phase != 0.0 && !options.problem.fix_phase) {
     SwayProblemOptions p = options.problem;
     p.start_phase = 0.0;
+    p.multi_start = false;  // the comparison: what a local solve from there finds
     r.from_paper_start = SolveSway(plan, p, options.solver, options.worst_count, options.working_set, options.history);
   }
   if (options.compare_paper_phase) {

@@ -61,6 +61,10 @@ struct SwayProblemOptions {
   // The phase's bounds [rad]: one turn, so that with A >= 0 every sway is
   // reachable once.
   double phase_lower = -std::numbers::pi, phase_upper = std::numbers::pi;
+  // SolveSway, not the problem: for max-margin with a free phase and no body
+  // offset, also solve from the multi-start's fixed starts over the phase's
+  // period and keep the best (MultiStarts, sway_optimizer.h).
+  bool multi_start = true;
   // The sagittal balance: knots of b(t) at most this far apart [s]; 0: none.
   // (On the default walk 0.1 s let the optimum race the ZMP from heel to toe
   // within a step, which MuJoCo's servoed robot followed 14 mm RMS off; at
