@@ -99,6 +99,20 @@ std::string SolverLine(const opt::SwaySolution& s) {
   return line;
 }
 
+// The multi-start in a line: how many starts, which won.
+std::string StartsLine(const opt::MultiStartReport& m) {
+  const opt::SwayStart& won = m.starts[m.best];
+  std::string line = fmt::format("{} tried on {} (the given one and {} seeded by a scan of {} phases), {:.1f} ms: ",
+                                 m.starts.size(), m.problem, m.starts.size() - 1, m.scan.phase.size(),
+                                 m.seconds * 1e3);
+  if (m.best == 0) return line + "the given start won";
+  const opt::SwayStart& given = m.starts[0];
+  return line + fmt::format("start {} won (amplitude {:.4f} rad, phase {:.4f} rad: {:+.2f} mm); the given start ended "
+                            "{} at {:+.2f} mm",
+                            m.best + 1, won.start_amplitude[0], won.start_phase, won.margin * 1e3,
+                            opt::ToString(given.status), given.margin * 1e3);
+}
+
 // Why there is nothing to write: to stderr, also with --quiet.
 void ReportFailure(const opt::SwaySolution& s, const std::string& out) {
   std::fprintf(stderr, "bipedgen optimize: %s: %s\n", std::string(opt::ToString(s.report.status)).c_str(),
@@ -113,6 +127,7 @@ void ReportFailure(const opt::SwaySolution& s, const std::string& out) {
     std::fprintf(stderr, "  to change: the support polygon limits -> a longer or wider foot, or a slower walk "
                          "(--time-scale fixed --seconds-per-sample); the offset's room -> a larger --offset-room; "
                          "a joint -> its limits or drive speed in the robot file\n");
+  if (s.multi_start) std::fprintf(stderr, "  starts: %s\n", StartsLine(*s.multi_start).c_str());
   std::fprintf(stderr, "  solver: %s\n", SolverLine(s).c_str());
   if (s.report.status != opt::SolveStatus::kInfeasible)
     std::fprintf(stderr, "  the solver stopped without an answer: raise --max-iterations, or try another --solver or "
@@ -135,7 +150,7 @@ std::string Summary(const opt::SwayOptimization& r, const opt::SwayOptimizeOptio
   if (r.from_paper_start) {
     const opt::SwaySolution& p = *r.from_paper_start;
     const bool same = std::abs(p.margin - best.margin) < 1e-6;
-    s += fmt::format("start    from phase 0: {}: {}, margin {:+.2f} mm{}\n", opt::ToString(p.report.status), Sway(p),
+    s += fmt::format("start    from phase 0 alone: {}: {}, margin {:+.2f} mm{}\n", opt::ToString(p.report.status), Sway(p),
                      p.margin * 1e3, same ? " (the same optimum)" : " (a different local optimum)");
   }
   std::size_t lat = 0, sag = 0, all = 0;
@@ -174,6 +189,7 @@ std::string Summary(const opt::SwayOptimization& r, const opt::SwayOptimizeOptio
                      m.position * kDeg, names[m.position_joint], m.position_t, m.speed * kDeg, names[m.speed_joint],
                      m.speed_t);
   }
+  if (best.multi_start) s += fmt::format("starts   {}\n", StartsLine(*best.multi_start));
   s += fmt::format("solver   {}\n", SolverLine(best));
   return s;
 }

@@ -34,6 +34,28 @@ ordered_json ReportJson(const SolveReport& r) {
   return j;
 }
 
+// The starts tried, in order, and the one whose solution is reported.
+ordered_json MultiStartJson(const MultiStartReport& m) {
+  ordered_json starts = ordered_json::array();
+  for (const SwayStart& t : m.starts)
+    starts.push_back({{"start_amplitude_rad", t.start_amplitude},
+                      {"start_phase_rad", t.start_phase},
+                      {"status", ToString(t.status)},
+                      {"margin_m", t.margin},
+                      {"amplitude_rad", t.amplitude},
+                      {"phase_rad", t.phase},
+                      {"iterations", t.iterations >= 0 ? ordered_json(t.iterations) : ordered_json(nullptr)},
+                      {"evaluations", t.evaluations},
+                      {"time_s", t.seconds}});
+  return {{"problem", m.problem},
+          {"scan", {{"amplitude_rad", m.scan.amplitude}, {"phase_rad", m.scan.phase}, {"margin_m", m.scan.margin}}},
+          {"starts_tried", m.starts.size()},
+          {"best_start", m.best},
+          {"best_is_the_given_start", m.best == 0},
+          {"time_s", m.seconds},
+          {"starts", starts}};
+}
+
 ordered_json SolutionJson(const SwaySolution& s) {
   ordered_json j = ReportJson(s.report);
   j["amplitude_rad"] = s.sway.amplitude;
@@ -53,6 +75,7 @@ ordered_json SolutionJson(const SwaySolution& s) {
                        {"constraints", s.constraints},
                        {"jacobian_nonzeros", s.jacobian_nonzeros}};
   if (s.feasibility) j["feasibility_phase"] = ReportJson(*s.feasibility);
+  if (s.multi_start) j["multi_start"] = MultiStartJson(*s.multi_start);
   // The progress, one entry per iteration (Ipopt) or evaluation (NLopt); the
   // margin is the gait's smallest at that point, not the solver's variable.
   const std::string unit(ToString(s.report.history_unit));

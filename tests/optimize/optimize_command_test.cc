@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -88,6 +89,29 @@ TEST_F(OptimizeCommand, BothSolversAgreeThroughTheirReports) {
   EXPECT_NEAR(a["amplitude_rad"][0].get<double>(), b["amplitude_rad"][0].get<double>(), 1e-6);
   EXPECT_NEAR(a["phase_rad"].get<double>(), b["phase_rad"].get<double>(), 1e-6);
   EXPECT_NEAR(a["margin_m"].get<double>(), b["margin_m"].get<double>(), 1e-6);
+}
+
+// The phase is periodic: from the starts a local solver got stuck at (exit 3,
+// "infeasible"), the multi-start reaches the default start's optimum, and
+// solver.json says which start won.
+TEST_F(OptimizeCommand, EveryPhaseStartReachesTheDefaultOptimum) {
+  ASSERT_EQ(Run("", dir_ / "default"), 0) << err_;
+  const auto ref = nlohmann::json::parse(ReadText(dir_ / "default" / "solver.json"));
+  EXPECT_EQ(ref["multi_start"]["best_start"], 0);
+  for (const char* args : {"--phase-start 0", "--solver nlopt --phase-start -3"}) {
+    SCOPED_TRACE(args);
+    ASSERT_EQ(Run(args, dir_ / "out"), 0) << err_;
+    const auto s = nlohmann::json::parse(ReadText(dir_ / "out" / "solver.json"));
+    EXPECT_EQ(s["status"], "solved");
+    EXPECT_NEAR(s["margin_m"].get<double>(), ref["margin_m"].get<double>(), 1e-6);
+    EXPECT_NEAR(std::remainder(s["phase_rad"].get<double>() - ref["phase_rad"].get<double>(), 2 * M_PI), 0.0, 1e-6);
+    const auto& m = s["multi_start"];
+    EXPECT_EQ(m["starts_tried"], m["starts"].size());
+    EXPECT_GE(m["starts_tried"].get<int>(), 2);
+    EXPECT_GT(m["best_start"].get<int>(), 0);
+    EXPECT_EQ(m["starts"][0]["status"], "infeasible");
+    EXPECT_EQ(m["starts"][m["best_start"].get<int>()]["margin_m"], s["margin_m"]);
+  }
 }
 
 TEST_F(OptimizeCommand, InfeasibleExitsThreeAndWritesNothing) {
