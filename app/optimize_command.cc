@@ -102,14 +102,17 @@ std::string SolverLine(const opt::SwaySolution& s) {
 // The multi-start in a line: how many starts, which won.
 std::string StartsLine(const opt::MultiStartReport& m) {
   const opt::SwayStart& won = m.starts[m.best];
-  std::string line = fmt::format("{} tried on {} (the given one and {} seeded by a scan of {} phases), {:.1f} ms: ",
-                                 m.starts.size(), m.problem, m.starts.size() - 1, m.scan.phase.size(),
+  const auto fallbacks = std::count_if(m.starts.begin(), m.starts.end(), [](const opt::SwayStart& t) { return t.fallback; });
+  std::string line = fmt::format("{} tried on {} (the given one, {} seeded by a scan of {} phases{}), {:.1f} ms: ",
+                                 m.starts.size(), m.problem, m.starts.size() - 1 - fallbacks, m.scan.phase.size(),
+                                 fallbacks > 0 ? fmt::format(", {} fallbacks", fallbacks) : std::string(),
                                  m.seconds * 1e3);
-  if (m.best == 0) return line + "the given start won";
+  const char* verb = won.status == opt::SolveStatus::kSolved ? "won" : "came closest";
+  if (m.best == 0) return line + fmt::format("the given start {}", verb);
   const opt::SwayStart& given = m.starts[0];
-  return line + fmt::format("start {} won (amplitude {:.4f} rad, phase {:.4f} rad: {:+.2f} mm); the given start ended "
+  return line + fmt::format("start {} {} (amplitude {:.4f} rad, phase {:.4f} rad: {:+.2f} mm); the given start ended "
                             "{} at {:+.2f} mm",
-                            m.best + 1, won.start_amplitude[0], won.start_phase, won.margin * 1e3,
+                            m.best + 1, verb, won.start_amplitude[0], won.start_phase, won.margin * 1e3,
                             opt::ToString(given.status), given.margin * 1e3);
 }
 
