@@ -102,6 +102,8 @@ struct Case {
   bool working_set = true;
   IpoptHessian hessian = IpoptHessian::kLimitedMemory;
   bool two_d = false;  // the 2-D balance on FlatPlan(times - 1) (the lateral start solve included)
+  bool multi_start = true;  // SwayProblemOptions::multi_start (false: the given start alone)
+  double start_phase = SwayProblemOptions{}.start_phase;
 };
 
 // One SolveSway: the max-margin problem, no comparisons.
@@ -109,6 +111,8 @@ void Run(benchmark::State& state, const Case& c) {
   const runtime::GaitPlan& plan = c.two_d ? FlatPlan(c.times - 1) : Plan(c.times);
   SwayProblemOptions problem;
   problem.per_step = c.per_step;
+  problem.multi_start = c.multi_start;
+  problem.start_phase = c.start_phase;
   if (c.two_d) problem.polygon = SupportPolygon::kFull, problem.offset_spacing = 0.3;
   SolverSettings solver;
   solver.backend = c.backend;
@@ -127,6 +131,7 @@ void Run(benchmark::State& state, const Case& c) {
   state.counters["margin_mm"] = s.margin * 1e3;
   state.counters["solved"] = s.report.status == SolveStatus::kSolved;
   state.counters["variables"] = s.variables;
+  state.counters["starts"] = s.multi_start ? static_cast<double>(s.multi_start->starts.size()) : 1.0;
 }
 
 void BM_AmplitudePhaseIpopt(benchmark::State& state) { Run(state, {}); }
@@ -142,6 +147,17 @@ void BM_RepeatedGaitIpopt(benchmark::State& state) { Run(state, {.times = static
 void BM_RepeatedGaitPerStepIpopt(benchmark::State& state) {
   Run(state, {.times = static_cast<int>(state.range(0)), .per_step = true});
 }
+// The multi-start's cost: the same solves from the given start alone, and
+// from phase 0 (where the given start ends below zero and a seed wins).
+void BM_AmplitudePhaseIpoptSingleStart(benchmark::State& state) { Run(state, {.multi_start = false}); }
+void BM_AmplitudePhaseIpoptFromPhaseZero(benchmark::State& state) { Run(state, {.start_phase = 0.0}); }
+void BM_AmplitudePhaseNloptSingleStart(benchmark::State& state) {
+  Run(state, {.backend = Backend::kNlopt, .multi_start = false});
+}
+void BM_AmplitudePhaseNloptFromPhaseZero(benchmark::State& state) {
+  Run(state, {.backend = Backend::kNlopt, .start_phase = 0.0});
+}
+void BM_TwoDIpoptSingleStart(benchmark::State& state) { Run(state, {.two_d = true, .multi_start = false}); }
 void BM_TwoDIpopt(benchmark::State& state) { Run(state, {.two_d = true}); }
 void BM_TwoDNlopt(benchmark::State& state) { Run(state, {.backend = Backend::kNlopt, .two_d = true}); }
 // Over 2, 4 and 8 cycles of the recording.
@@ -202,6 +218,11 @@ BENCHMARK(BM_PerStepPhaseNlopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepeatedGaitIpopt)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepeatedGaitPerStepIpopt)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepeatedGaitIpoptAllRows)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AmplitudePhaseIpoptSingleStart)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AmplitudePhaseIpoptFromPhaseZero)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AmplitudePhaseNloptSingleStart)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AmplitudePhaseNloptFromPhaseZero)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TwoDIpoptSingleStart)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDNlopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CyclesTwoDIpopt)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(1);
