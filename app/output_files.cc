@@ -121,6 +121,19 @@ void WriteWhole(const fs::path& path, const std::string& content) {
   if (!os) FailWrite(path, "cannot write a temporary output file", errno);
 }
 
+// The content in a temporary beside target (its folder made if need be), to
+// be renamed onto it; the temporary is listed in temps before it is written,
+// so that a failed write is cleaned up too.
+void WriteBeside(const fs::path& target, const std::string& content, std::vector<fs::path>& temps) {
+  std::error_code ec;
+  if (!target.parent_path().empty()) fs::create_directories(target.parent_path(), ec);
+  if (ec) FailWrite(target.parent_path(), "cannot create the output folder", ec.value());
+  fs::path tmp = target;
+  tmp += ".tmp." + Pid();
+  temps.push_back(tmp);
+  WriteWhole(tmp, content);
+}
+
 }  // namespace
 
 OutputSet::OutputSet(fs::path dir, std::vector<fs::path> inputs, OutputFolder folder)
@@ -210,15 +223,7 @@ std::vector<fs::path> OutputSet::CommitFiles() {
     }
   };
   try {
-    for (const File& f : files_) {
-      std::error_code ec;
-      if (!f.target.parent_path().empty()) fs::create_directories(f.target.parent_path(), ec);
-      if (ec) FailWrite(f.target.parent_path(), "cannot create the output folder", ec.value());
-      fs::path tmp = f.target;
-      tmp += ".tmp." + Pid();
-      temps.push_back(tmp);
-      WriteWhole(tmp, f.content);
-    }
+    for (const File& f : files_) WriteBeside(f.target, f.content, temps);
     std::vector<fs::path> written;
     for (std::size_t i = 0; i < files_.size(); ++i) {
       std::error_code ec;
@@ -267,12 +272,7 @@ std::vector<fs::path> OutputSet::CommitFolder() {
         writes.insert(n);
         WriteWhole(fresh / n, f.content);
       } else {
-        if (!f.target.parent_path().empty()) fs::create_directories(f.target.parent_path(), ec);
-        if (ec) FailWrite(f.target.parent_path(), "cannot create the output folder", ec.value());
-        fs::path tmp = f.target;
-        tmp += ".tmp." + Pid();
-        temps.push_back(tmp);
-        WriteWhole(tmp, f.content);
+        WriteBeside(f.target, f.content, temps);
       }
     }
     const bool existed = fs::is_directory(folder, ec);
