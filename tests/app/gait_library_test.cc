@@ -1,5 +1,6 @@
-// Every recording in data/gait through the main job, as a user runs it:
-// optimize (the 2-D balance on the flat floor) and simulate. The walks differ
+// Every recording in data/gait as a user runs it: analyze (the paper's
+// recorded floor), then the main job: optimize (the 2-D balance on the flat
+// floor) and simulate. The walks differ
 // in source (OpenSim Gait2392 and Rajagopal, CMU BVH), knee convention, brief
 // touches and stride length; each must come out balanced with 5 mm to spare,
 // its standing sole on one flat floor, and standing in MuJoCo throughout.
@@ -63,6 +64,8 @@ TEST_P(GaitLibrary, BalancesOnTheFlatFloorAndStandsInMuJoCo) {
                                                      fs::path(GetParam()).stem().string());
   fs::remove_all(out);
   const fs::path gait = fs::path(BIPEDGEN_SOURCE_DIR) / "data" / "gait" / GetParam();
+  const CommandResult analyzed = Bipedgen("analyze -q --gait " + Quote(gait.string()) + " --out " + Quote(out.string()));
+  ASSERT_EQ(analyzed.code, 0) << analyzed.output;
   const CommandResult opt = Bipedgen("optimize -q --floor flat --balance 2d --oversample 2 --gait " +
                                      Quote(gait.string()) + " --out " + Quote(out.string()));
   ASSERT_EQ(opt.code, 0) << opt.output;
