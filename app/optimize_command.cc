@@ -249,7 +249,12 @@ ExitCode RunOptimize(const CommonOptions& common, const PipelineOptions& given, 
       shorter.stride_scale = fmt::format("{}", s);
       CommonOptions again = common;
       again.quiet = true;  // its warnings were given
-      Inputs next = LoadInputs(again, shorter);
+      Inputs next;
+      try {
+        next = LoadInputs(again, shorter);
+      } catch (const InputError&) {
+        break;  // a stride the plan refuses ends the ladder; the best so far stands
+      }
       opt::SwayOptimization rn = opt::OptimizeSway(next.plan, o);
       if (better(rn, r)) in = std::move(next), r = std::move(rn);
     }
