@@ -6,6 +6,9 @@ add_library(bipedgen_symbolic
   substitute.cc
   evaluate.cc
   kernel.cc
+  kernel_schedule.cc
+  kernel_printer.cc
+  interpret.cc
   zero_test.cc
   solve.cc
   traversal.cc)

@@ -1,0 +1,690 @@
+// The C++ printer of scheduled kernels (kernel_printer.h).
+#include "derive/symbolic/kernel_printer.h"
+
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <iterator>
+
+#include <fmt/format.h>
+
+namespace bipedgen::symbolic::internal {
+
+std::string ElementName(const KernelArgument& arg, std::size_t i) {
+  return arg.element_names.empty() ? std::string(arg.symbols[i].symbol_name()) : arg.element_names[i];
+}
+
+// ------------------------------------------------------------ printing
+// Text is appended to one string per file; no per-line temporaries.
+
+void AppendInt(std::string& out, long long v) {
+  char buf[24];
+  auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  out.append(buf, res.ptr);
+}
+
+void AppendHex16(char* out, std::uint64_t v) {
+  const char* digits = "0123456789abcdef";
+  for (int i = 15; i >= 0; --i) {
+    out[i] = digits[v & 0xf];
+    v >>= 4;
+  }
+}
+
+std::string UpperCamel(std::string_view snake) {
+  std::string out;
+  bool up = true;
+  for (char c : snake) {
+    if (c == '_') {
+      up = true;
+      continue;
+    }
+    out += up && c >= 'a' && c <= 'z' ? static_cast<char>(c - 'a' + 'A') : c;
+    up = false;
+  }
+  return out;
+}
+
+bool NeedsEscape(char c) { return c == '"' || c == '\\' || static_cast<unsigned char>(c) < 0x20; }
+
+// Whether any of the 8 bytes of w needs escaping (< 0x20, '"' or '\\').
+bool WordNeedsEscape(std::uint64_t w) {
+  constexpr std::uint64_t kOnes = 0x0101010101010101ULL, kHigh = 0x8080808080808080ULL;
+  auto has_zero = [](std::uint64_t v) { return ((v - kOnes) & ~v & kHigh) != 0; };
+  bool below_space = ((w - kOnes * 0x20) & ~w & kHigh) != 0;
+  return below_space || has_zero(w ^ (kOnes * '"')) || has_zero(w ^ (kOnes * '\\'));
+}
+
+void AppendJson(std::string& out, std::string_view s) {
+  out.reserve(out.size() + s.size() + 2);
+  out += '"';
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    while (i + 8 <= s.size()) {  // skip clean words (the common case) 8 bytes at a time
+      std::uint64_t w;
+      std::memcpy(&w, s.data() + i, 8);
+      if (WordNeedsEscape(w)) break;
+      i += 8;
+    }
+    if (i >= s.size()) break;
+    char c = s[i];
+    if (!NeedsEscape(c)) continue;
+    out.append(s.substr(start, i - start));
+    start = i + 1;
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default: {
+        char buf[8] = {'\\', 'u', '0', '0', 0, 0, 0, 0};
+        const char* digits = "0123456789abcdef";
+        auto u = static_cast<unsigned char>(c);
+        buf[4] = digits[u >> 4];
+        buf[5] = digits[u & 0xf];
+        out.append(buf, 6);
+      }
+    }
+  }
+  out.append(s.substr(start));
+  out += '"';
+}
+
+// Each line of text prefixed by `indent` "// ".
+void AppendComment(std::string& out, std::string_view text, std::string_view indent) {
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(start, end - start);
+    out += indent;
+    out += "//";
+    if (!line.empty()) out += ' ';
+    out += line;
+    out += '\n';
+    start = end + 1;
+  }
+}
+
+// Appends to a string through a raw cursor: Reserve(n) once per line, then
+// unchecked writes. The string is grown ahead and cut to size by Finish.
+class Writer {
+ public:
+  explicit Writer(std::string& s) : s_(s), p_(s.data() + s.size()), end_(p_) {}
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+  ~Writer() { Finish(); }
+
+  void Reserve(std::size_t n) {
+    if (static_cast<std::size_t>(end_ - p_) >= n) return;
+    // In steps of 16 KiB within the capacity (each page is zeroed just before
+    // it is written), doubling past it.
+    std::size_t pos = static_cast<std::size_t>(p_ - s_.data());
+    std::size_t capacity = s_.capacity();
+    std::size_t target = pos + n <= capacity ? std::min(capacity, pos + std::max<std::size_t>(n, 16384))
+                                             : std::max(pos + n, 2 * capacity);
+    s_.resize(target);
+    p_ = s_.data() + pos;
+    end_ = s_.data() + s_.size();
+  }
+  void Put(std::string_view v) {
+    std::memcpy(p_, v.data(), v.size());
+    p_ += v.size();
+  }
+  void Put(char c) { *p_++ = c; }
+  void Int(std::uint64_t v) { p_ = std::to_chars(p_, end_, v).ptr; }
+  void Finish() {
+    if (s_.data() + s_.size() != p_) s_.resize(static_cast<std::size_t>(p_ - s_.data()));
+    end_ = p_;
+  }
+
+ private:
+  std::string& s_;
+  char* p_;
+  char* end_;
+};
+
+class Printer {
+ public:
+  Printer(const KernelSpec& spec, const CompactProgram& program, bool tmpl)
+      : spec_(spec), program_(program), tmpl_(tmpl) {
+    constant_text_.reserve(program.constants.size());
+    for (double v : program.constants) {
+      constant_text_.push_back(FormatDouble(v));
+      max_operand_ = std::max(max_operand_, constant_text_.back().size() + 10);
+    }
+    for (const KernelArgument& arg : spec.arguments) max_operand_ = std::max(max_operand_, arg.name.size() + 12);
+    if (tmpl_) return;
+    // The inputs whose sine or cosine is taken, in order of first use: the
+    // source computes them together (kMathPrologue).
+    angle_slot_.assign(program.inputs.size(), -1);
+    for (const Instr& in : program.instructions) {
+      if (!TrigOfInput(in)) continue;
+      int& slot = angle_slot_[CodeIndex(in.a)];
+      if (slot >= 0) continue;
+      slot = static_cast<int>(angles_.size());
+      angles_.push_back(in.a);
+    }
+    // All of one argument's elements: the batch reads the argument in place.
+    const int first = angles_.empty() ? -1 : program.inputs[CodeIndex(angles_[0])].argument;
+    const bool whole = first >= 0 && spec.arguments[static_cast<std::size_t>(first)].symbols.size() == angles_.size() &&
+                       std::all_of(angles_.begin(), angles_.end(), [&](Code a) {
+                         return program.inputs[CodeIndex(a)].argument == first;
+                       });
+    if (whole) {
+      in_place_ = spec.arguments[static_cast<std::size_t>(first)].name;
+      for (Code a : angles_) angle_slot_[CodeIndex(a)] = program.inputs[CodeIndex(a)].element;
+    }
+  }
+
+  // A sine or cosine of a kernel input: the source's batch computes those.
+  static bool TrigOfInput(const Instr& in) {
+    return (in.op == OpCode::kSin || in.op == OpCode::kCos) && CodeKind(in.a) == 1;
+  }
+  // The slot of a sine's or cosine's input in the batch, or -1.
+  int AngleSlot(const Instr& in) const { return !tmpl_ && TrigOfInput(in) ? angle_slot_[CodeIndex(in.a)] : -1; }
+
+  // The batch: the angles, and their sines and cosines in one call.
+  void AngleBatch(Writer& out, std::string_view indent) const {
+    if (angles_.empty()) return;
+    out.Reserve(3 * indent.size() + 192 + 3 * Digits(angles_.size()) + angles_.size() * (max_operand_ + 2));
+    if (in_place_.empty()) {
+      out.Put(indent);
+      out.Put("const double bipedgen_angle[");
+      out.Int(angles_.size());
+      out.Put("] = {");
+      for (std::size_t i = 0; i < angles_.size(); ++i) {
+        if (i > 0) out.Put(", ");
+        Operand(out, angles_[i], true);
+      }
+      out.Put("};\n");
+    }
+    out.Put(indent);
+    out.Put("double bipedgen_sin[");
+    out.Int(angles_.size());
+    out.Put("], bipedgen_cos[");
+    out.Int(angles_.size());
+    out.Put("];\n");
+    out.Put(indent);
+    out.Put("bipedgen_kernel_sincos<");
+    out.Int(angles_.size());
+    out.Put(">(");
+    out.Put(in_place_.empty() ? std::string_view("bipedgen_angle") : std::string_view(in_place_));
+    out.Put(", bipedgen_sin, bipedgen_cos);\n");
+  }
+
+  // Exact lengths of what Operand and Instruction write (for reserving).
+  std::size_t OperandLength(Code o, bool first) const {
+    switch (CodeKind(o)) {
+      case 0:
+        return 1 + Digits(CodeIndex(o));
+      case 1: {
+        const InputElement& in = program_.inputs[CodeIndex(o)];
+        return spec_.arguments[static_cast<std::size_t>(in.argument)].name.size() + 2 +
+               Digits(static_cast<std::uint64_t>(in.element));
+      }
+      default: {
+        std::size_t text = constant_text_[CodeIndex(o)].size();
+        if (tmpl_) return text + 8;
+        return program_.constants[CodeIndex(o)] < 0 && !first ? text + 2 : text;
+      }
+    }
+  }
+  std::size_t InstructionLength(const Instr& in) const {
+    const std::size_t call = (tmpl_ ? 0 : 15) + 2;  // ["BIPEDGEN_MATH(" name ")"] or name, "(" a ")"
+    const std::size_t one = tmpl_ ? 9 : 3, zero = tmpl_ ? 9 : 3;
+    switch (in.op) {
+      case OpCode::kAdd:
+      case OpCode::kSub:
+      case OpCode::kMul:
+      case OpCode::kDiv:
+        return OperandLength(in.a, true) + 3 + OperandLength(in.b, false);
+      case OpCode::kNeg:
+        return 1 + OperandLength(in.a, false);
+      case OpCode::kSin:
+      case OpCode::kCos:
+        if (const int slot = AngleSlot(in); slot >= 0) return 14 + Digits(static_cast<std::uint64_t>(slot));  // "bipedgen_sin[" k "]"
+        return call + 3 + OperandLength(in.a, true);
+      case OpCode::kAbs:  // fabs in a source
+        return call + (tmpl_ ? 3 : 4) + OperandLength(in.a, true);
+      case OpCode::kSqrt:
+        return call + 4 + OperandLength(in.a, true);
+      case OpCode::kLess:  // "(" a " < " b ") ? " one " : " zero
+        return 1 + OperandLength(in.a, true) + 3 + OperandLength(in.b, false) + 4 + one + 3 + zero;
+      case OpCode::kSelect:  // "(" a " != " zero ") ? " b " : " c
+        return 1 + OperandLength(in.a, true) + 4 + zero + 4 + OperandLength(in.b, true) + 3 +
+               OperandLength(in.c, true);
+    }
+    return 0;
+  }
+  static std::size_t Digits(std::uint64_t v) {
+    std::size_t n = 1;
+    for (; v >= 10; v /= 10) ++n;
+    return n;
+  }
+
+  // The longest text of one instruction (three operands and the syntax).
+  std::size_t MaxInstruction() const { return 3 * max_operand_ + 64; }
+  std::size_t MaxOperand() const { return max_operand_; }
+
+  void Operand(Writer& out, Code o, bool first) const {
+    switch (CodeKind(o)) {
+      case 0:
+        out.Put('t');
+        out.Int(CodeIndex(o));
+        return;
+      case 1: {
+        const InputElement& in = program_.inputs[CodeIndex(o)];
+        out.Put(spec_.arguments[static_cast<std::size_t>(in.argument)].name);
+        out.Put('[');
+        out.Int(static_cast<std::uint64_t>(in.element));
+        out.Put(']');
+        return;
+      }
+      default: {
+        const std::string& text = constant_text_[CodeIndex(o)];
+        if (tmpl_) {
+          out.Put("Scalar(");
+          out.Put(text);
+          out.Put(')');
+        } else if (program_.constants[CodeIndex(o)] < 0 && !first) {
+          out.Put('(');
+          out.Put(text);
+          out.Put(')');
+        } else {
+          out.Put(text);
+        }
+      }
+    }
+  }
+
+  void Instruction(Writer& out, const Instr& in) const {
+    auto binary = [&](std::string_view op) {
+      Operand(out, in.a, true);
+      out.Put(op);
+      Operand(out, in.b, false);
+    };
+    auto call = [&](std::string_view name) {
+      if (tmpl_) {
+        out.Put(name);
+      } else {  // the source's math macro (Emit): gcc's built-in, else std::
+        out.Put("BIPEDGEN_MATH(");
+        out.Put(name == "abs" ? "fabs" : name);
+        out.Put(")");
+      }
+      out.Put('(');
+      Operand(out, in.a, true);
+      out.Put(')');
+    };
+    std::string_view one = tmpl_ ? "Scalar(1)" : "1.0";
+    std::string_view zero = tmpl_ ? "Scalar(0)" : "0.0";
+    switch (in.op) {
+      case OpCode::kAdd: binary(" + "); return;
+      case OpCode::kSub: binary(" - "); return;
+      case OpCode::kMul: binary(" * "); return;
+      case OpCode::kDiv: binary(" / "); return;
+      case OpCode::kNeg:
+        out.Put('-');
+        Operand(out, in.a, false);
+        return;
+      case OpCode::kSin:
+      case OpCode::kCos:
+        if (const int slot = AngleSlot(in); slot >= 0) {
+          out.Put(in.op == OpCode::kSin ? "bipedgen_sin[" : "bipedgen_cos[");
+          out.Int(static_cast<std::uint64_t>(slot));
+          out.Put(']');
+        } else {
+          call(in.op == OpCode::kSin ? "sin" : "cos");
+        }
+        return;
+      case OpCode::kSqrt: call("sqrt"); return;
+      case OpCode::kAbs: call("abs"); return;
+      case OpCode::kLess:
+        out.Put('(');
+        binary(" < ");
+        out.Put(") ? ");
+        out.Put(one);
+        out.Put(" : ");
+        out.Put(zero);
+        return;
+      case OpCode::kSelect:
+        out.Put('(');
+        Operand(out, in.a, true);
+        out.Put(" != ");
+        out.Put(zero);
+        out.Put(") ? ");
+        Operand(out, in.b, true);
+        out.Put(" : ");
+        Operand(out, in.c, true);
+        return;
+    }
+  }
+
+ private:
+  const KernelSpec& spec_;
+  const CompactProgram& program_;
+  bool tmpl_;
+  std::vector<std::string> constant_text_;
+  std::size_t max_operand_ = 24;  // "t" and 20 digits, with room
+  std::vector<int> angle_slot_;   // per input: its slot in the batch, or -1
+  std::vector<Code> angles_;      // the batch's inputs
+  std::string_view in_place_;     // the argument the batch reads in place, or empty
+};
+
+// How a source calls sin, cos, sqrt and fabs. The sines and cosines of the
+// kernel's inputs (the joint angles) are computed together at the top by
+// bipedgen_kernel_sincos: one branch-free loop over all of them, which the
+// compiler vectorises, and one range reduction for both functions of an
+// angle, where the C library's sincos calls ran one after the other (a third
+// of a kernel's time, docs/benchmarks.md). fdlibm's method and coefficients,
+// under 1 ulp; arguments beyond 2^19 pi/2, infinities and NaN go to the C
+// library, as do sin and cos of intermediate values. BIPEDGEN_KERNEL_LIBM
+// selects the C library's throughout. gcc's and clang's built-ins spare the
+// compiler the parse of <cmath>.
+constexpr std::string_view kMathPrologue = R"(#if defined(__GNUC__)
+#define BIPEDGEN_MATH(fn) __builtin_##fn
+#define BIPEDGEN_MEMCPY __builtin_memcpy
+#define BIPEDGEN_NOINLINE __attribute__((noinline))
+#define BIPEDGEN_RESTRICT __restrict__
+#else
+#include <cmath>
+#include <cstring>
+#define BIPEDGEN_MATH(fn) std::fn
+#define BIPEDGEN_MEMCPY std::memcpy
+#define BIPEDGEN_NOINLINE
+#define BIPEDGEN_RESTRICT
+#endif
+namespace {
+
+// The batch's own reduction needs IEEE double arithmetic as written: under
+// -ffast-math (or x87's extended precision) it would be folded away.
+#if defined(BIPEDGEN_KERNEL_LIBM) || defined(__FAST_MATH__) || (defined(__FLT_EVAL_METHOD__) && __FLT_EVAL_METHOD__ != 0)
+template <int N>
+inline void bipedgen_kernel_sincos(const double* x, double* s, double* c) noexcept {
+  for (int i = 0; i < N; ++i) {
+    s[i] = BIPEDGEN_MATH(sin)(x[i]);
+    c[i] = BIPEDGEN_MATH(cos)(x[i]);
+  }
+}
+#else
+// After fdlibm (e_rem_pio2.c, k_sin.c, k_cos.c):
+// Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
+// Developed at SunSoft, a Sun Microsystems, Inc. business.
+// Permission to use, copy, modify, and distribute this software is freely
+// granted, provided that this notice is preserved.
+inline unsigned long long bipedgen_bits(double x) noexcept {
+  unsigned long long b;
+  BIPEDGEN_MEMCPY(&b, &x, sizeof b);
+  return b;
+}
+inline double bipedgen_double(unsigned long long b) noexcept {
+  double x;
+  BIPEDGEN_MEMCPY(&x, &b, sizeof x);
+  return x;
+}
+
+// sin and cos of y0 + y1, |y0| <= pi/4 (fdlibm's __kernel_sin, __kernel_cos).
+inline double bipedgen_sin_kernel(double x, double y) noexcept {
+  const double z = x * x, v = z * x;
+  const double r = 8.33333333332248946124e-03 +
+                   z * (-1.98412698298579493134e-04 +
+                        z * (2.75573137070700676789e-06 +
+                             z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)));
+  return x - ((z * (0.5 * y - v * r) - y) - v * -1.66666666666666324348e-01);
+}
+inline double bipedgen_cos_kernel(double x, double y) noexcept {
+  const double z = x * x;
+  const double r = z * (4.16666666666666019037e-02 +
+                        z * (-1.38888888888741095749e-03 +
+                             z * (2.48015872894767294178e-05 +
+                                  z * (-2.75573143513906633035e-07 +
+                                       z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+  const double hz = 0.5 * z, w = 1.0 - hz;
+  return w + (((1.0 - w) - hz) + (z * r - x * y));
+}
+
+// s[i] = sin(x[i]), c[i] = cos(x[i]) in one loop without branches, so that
+// the compiler vectorises it. k = x 2/pi rounded to nearest by adding 1.5 2^52
+// (k's low bits, the quadrant, are then the sum's); x - k pi/2 = y0 + y1 with
+// pi/2 as three 33-bit parts and a tail (exact products for |k| < 2^20, x - k
+// p1 exact) and the rounding errors of the next two subtractions carried
+// (TwoSum): accurate also next to a multiple of pi/2. Beyond the fast path the
+// loop's results are overwritten by the C library's. Not inlined: inside a
+// kernel's body, gcc's basic-block vectoriser spends a third of the compile on
+// the kernel's loads from the batch's arrays.
+template <int N>
+BIPEDGEN_NOINLINE void bipedgen_kernel_sincos(const double* BIPEDGEN_RESTRICT x, double* BIPEDGEN_RESTRICT s,
+                                              double* BIPEDGEN_RESTRICT c) noexcept {
+  const double kMedium = 8.23549666335736e+05;  // 2^19 pi/2
+  const double kRound = 6.755399441055744e+15;  // 1.5 2^52
+  unsigned long long below = ~0ULL;             // its sign bit: every |x| < kMedium (a bool flag stops gcc's vectoriser)
+  for (int i = 0; i < N; ++i) {
+    const double xi = x[i];
+    below &= bipedgen_bits(BIPEDGEN_MATH(fabs)(xi) - kMedium);
+    const double shifted = xi * 6.36619772367581382433e-01 + kRound;
+    const unsigned long long k = bipedgen_bits(shifted);
+    const double fk = shifted - kRound;
+    const double r = xi - fk * 1.57079632673412561417e+00;
+    const double a2 = fk * 6.07710050630396597660e-11;
+    const double d2 = r - a2;
+    const double b2 = d2 - r;
+    const double e2 = (r - (d2 - b2)) - (a2 + b2);  // r - a2 = d2 + e2 exactly (TwoSum)
+    const double a3 = fk * 2.02226624871116645580e-21;
+    const double d3 = d2 - a3;
+    const double b3 = d3 - d2;
+    const double e3 = (d2 - (d3 - b3)) - (a3 + b3);  // d2 - a3 = d3 + e3 exactly
+    const double low = (e2 + e3) - fk * 8.47842766036889956997e-32;
+    const double y0 = d3 + low;
+    const double y1 = low - (y0 - d3);
+    // By the quadrant k mod 4: (s, c), (c, -s), (-s, -c), (-c, s).
+    const unsigned long long sk = bipedgen_bits(bipedgen_sin_kernel(y0, y1));
+    const unsigned long long ck = bipedgen_bits(bipedgen_cos_kernel(y0, y1));
+    const unsigned long long odd = 0ULL - (k & 1);
+    const double si = bipedgen_double(((sk & ~odd) | (ck & odd)) ^ ((k & 2) << 62));
+    s[i] = xi == 0.0 ? xi : si;  // sin(-0) = -0 (the reduction gives +0)
+    c[i] = bipedgen_double(((ck & ~odd) | (sk & odd)) ^ (((k + 1) & 2) << 62));
+  }
+  if (!(below >> 63)) {
+    for (int i = 0; i < N; ++i) {
+      if (!(BIPEDGEN_MATH(fabs)(x[i]) < kMedium)) {  // true for inf and NaN
+        s[i] = BIPEDGEN_MATH(sin)(x[i]);
+        c[i] = BIPEDGEN_MATH(cos)(x[i]);
+      }
+    }
+  }
+}
+#endif
+
+}  // namespace
+
+)";
+
+// Appends the banner with a placeholder digest; returns where the digest's
+// 16 hex digits are, to be filled by PatchDigest once the body follows.
+std::size_t AppendBanner(std::string& out, const KernelSpec& spec) {
+  const std::string& regenerate = spec.regenerate.empty() ? spec.generator : spec.regenerate;
+  out += "// Generated by ";
+  out += spec.generator;
+  out += ". Do not edit. Regenerate: ";
+  out += regenerate;
+  out += "\n// Digest: fnv1a64:";
+  std::size_t at = out.size();
+  out.append(16, '0');
+  out += '\n';
+  return at;
+}
+
+// Fills the digest of the text after body_begin; returns it.
+std::uint64_t PatchDigest(std::string& out, std::size_t digest_at, std::size_t body_begin) {
+  std::uint64_t h = Fnv1a64(std::string_view(out).substr(body_begin));
+  AppendHex16(out.data() + digest_at, h);
+  return h;
+}
+
+void AppendSignature(std::string& out, const KernelSpec& spec, std::string_view scalar) {
+  out += "void ";
+  out += spec.name;
+  out += '(';
+  for (const KernelArgument& arg : spec.arguments) {
+    out += "const ";
+    out += scalar;
+    out += "* ";
+    out += arg.name;
+    out += ", ";
+  }
+  out += scalar;
+  out += "* out) noexcept";
+}
+
+// The length of the instruction and output lines AppendBody writes (exact;
+// the few other lines are bounded by the slack callers add).
+std::size_t BodyLength(const KernelSpec& spec, const CompactProgram& program, bool tmpl, std::string_view indent) {
+  Printer printer(spec, program, tmpl);
+  const std::size_t prefix = indent.size() + 14 + 3 + 2;  // "const double t" (or Scalar) " = " ";\n"
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < program.instructions.size(); ++i) {
+    n += prefix + Printer::Digits(i) + printer.InstructionLength(program.instructions[i]);
+  }
+  for (std::size_t i = 0; i < program.outputs.size(); ++i) {
+    n += indent.size() + 10 + Printer::Digits(i) + printer.OperandLength(program.outputs[i], true);  // "out[" i "] = " ";\n"
+  }
+  return n;
+}
+
+void AppendBody(std::string& text, const KernelSpec& spec, const CompactProgram& program, bool tmpl,
+                std::string_view indent) {
+  Printer printer(spec, program, tmpl);
+  std::string_view scalar = tmpl ? "Scalar" : "double";
+  Writer out(text);
+  if (tmpl) {
+    bool uses[4] = {false, false, false, false};
+    for (const Instr& in : program.instructions) {
+      if (in.op == OpCode::kSin) uses[0] = true;
+      if (in.op == OpCode::kCos) uses[1] = true;
+      if (in.op == OpCode::kSqrt) uses[2] = true;
+      if (in.op == OpCode::kAbs) uses[3] = true;
+    }
+    const char* names[4] = {"sin", "cos", "sqrt", "abs"};
+    for (int i = 0; i < 4; ++i) {
+      if (!uses[i]) continue;
+      out.Reserve(indent.size() + 32);
+      out.Put(indent);
+      out.Put("using std::");
+      out.Put(names[i]);
+      out.Put(";\n");
+    }
+  }
+  std::vector<bool> used(spec.arguments.size(), false);
+  auto mark = [&](Code o) {
+    if (o != kNone && CodeKind(o) == 1) used[static_cast<std::size_t>(program.inputs[CodeIndex(o)].argument)] = true;
+  };
+  for (const Instr& in : program.instructions) {
+    mark(in.a);
+    mark(in.b);
+    mark(in.c);
+  }
+  for (Code o : program.outputs) mark(o);
+  for (std::size_t a = 0; a < spec.arguments.size(); ++a) {
+    if (used[a]) continue;
+    out.Reserve(indent.size() + spec.arguments[a].name.size() + 16);
+    out.Put(indent);
+    out.Put("(void)");
+    out.Put(spec.arguments[a].name);
+    out.Put(";\n");
+  }
+  printer.AngleBatch(out, indent);
+  // Each output is stored as soon as it is computed, so that it need not stay
+  // live to the end (out must not overlap an input: the signature's contract).
+  const std::size_t n = program.instructions.size();
+  std::vector<std::uint32_t> stores(program.outputs.size());  // output indices by defining instruction
+  auto defined_at = [&](std::uint32_t k) {
+    const Code o = program.outputs[k];
+    return IsTemporary(o) ? CodeIndex(o) : static_cast<std::uint32_t>(n);  // inputs and constants: at the end
+  };
+  for (std::uint32_t k = 0; k < stores.size(); ++k) stores[k] = k;
+  std::stable_sort(stores.begin(), stores.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return defined_at(a) < defined_at(b); });
+  std::size_t next_store = 0;
+  auto store_outputs_of = [&](std::size_t i) {
+    for (; next_store < stores.size() && defined_at(stores[next_store]) == i; ++next_store) {
+      out.Reserve(indent.size() + printer.MaxOperand() + 48);
+      out.Put(indent);
+      out.Put("out[");
+      out.Int(stores[next_store]);
+      out.Put("] = ");
+      printer.Operand(out, program.outputs[stores[next_store]], true);
+      out.Put(";\n");
+    }
+  };
+  const std::size_t line = indent.size() + printer.MaxInstruction() + 48;
+  for (std::size_t i = 0; i < n; ++i) {
+    out.Reserve(line);
+    out.Put(indent);
+    out.Put("const ");
+    out.Put(scalar);
+    out.Put(" t");
+    out.Int(i);
+    out.Put(" = ");
+    printer.Instruction(out, program.instructions[i]);
+    out.Put(";\n");
+    store_outputs_of(i);
+  }
+  store_outputs_of(n);
+}
+
+void AppendDeclarations(std::string& out, const KernelSpec& spec, const CompactProgram& program) {
+  auto it = std::back_inserter(out);
+  if (!spec.doc.empty()) {
+    AppendComment(out, spec.doc, "");
+    out += "//\n";
+  }
+  out += "// Arguments (element: name):\n";
+  for (const KernelArgument& arg : spec.arguments) {
+    fmt::format_to(it, "//   {}[{}]{}{}\n", arg.name, arg.symbols.size(), arg.doc.empty() ? "" : ": ", arg.doc);
+    for (std::size_t i = 0; i < arg.symbols.size(); ++i) {
+      fmt::format_to(it, "//     {}[{}]: {}\n", arg.name, i, ElementName(arg, i));
+    }
+  }
+  fmt::format_to(it, "// Outputs out[{}]:\n", spec.outputs.size());
+  for (std::size_t i = 0; i < spec.outputs.size(); ++i) {
+    const KernelOutput& o = spec.outputs[i];
+    fmt::format_to(it, "//   out[{}] {}{}{}\n", i, o.name, o.doc.empty() ? "" : ": ", o.doc);
+  }
+  const OpCounts& c = program.ops;
+  fmt::format_to(it,
+                 "// Cost: {} arithmetic operations ({} add, {} sub, {} mul, {} div, {} neg), {} sin, {} cos, {} sqrt, "
+                 "{} abs, {} compare, {} select; {} temporaries.\n",
+                 c.total_arithmetic(), c.add, c.sub, c.mul, c.div, c.neg, c.sin, c.cos, c.sqrt, c.abs, c.compare,
+                 c.select, program.instructions.size());
+  out += "// Unchecked and noexcept: every pointer must hold its Dims size; no allocation.\n";
+  out += "// out must not overlap an input: each output is stored as soon as it is computed.\n";
+  fmt::format_to(it, "struct {}Dims {{\n", spec.name);
+  for (const KernelArgument& arg : spec.arguments) {
+    fmt::format_to(it, "  static constexpr int k{} = {};\n", UpperCamel(arg.name), arg.symbols.size());
+  }
+  fmt::format_to(it, "  static constexpr int kOut = {};\n}};\n\n", spec.outputs.size());
+  fmt::format_to(it, "inline constexpr const char* k{}OutputNames[] = {{\n", spec.name);
+  for (const KernelOutput& o : spec.outputs) {
+    out += "    ";
+    AppendJson(out, o.name);  // the same escapes are valid C++
+    out += ",\n";
+  }
+  out += "};\n\n";
+}
+
+std::vector<std::string> NamespaceParts(std::string_view ns) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    std::size_t pos = ns.find("::", start);
+    parts.emplace_back(ns.substr(start, pos == std::string_view::npos ? pos : pos - start));
+    if (pos == std::string_view::npos) return parts;
+    start = pos + 2;
+  }
+}
+
+
+}  // namespace bipedgen::symbolic::internal

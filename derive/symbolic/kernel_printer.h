@@ -1,0 +1,40 @@
+// Printing a scheduled kernel as C++ text, and the text helpers the
+// emitter's manifest shares: JSON strings, integers, the banner and digest.
+// Internal to derive/symbolic (kernel.h is the interface).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "derive/symbolic/kernel_program.h"
+
+namespace bipedgen::symbolic::internal {
+
+std::string ElementName(const KernelArgument& arg, std::size_t i);
+void AppendInt(std::string& out, long long v);
+void AppendHex16(char* out, std::uint64_t v);
+// s as a JSON string, quotes included (the same escapes are valid C++).
+void AppendJson(std::string& out, std::string_view s);
+
+// The generated sources' math functions, the sine and cosine batch among
+// them, written once at the top of every kernel source.
+extern const std::string_view kMathPrologue;
+
+// Appends the banner with a placeholder digest; returns where the digest's
+// 16 hex digits are, to be filled by PatchDigest once the body follows.
+std::size_t AppendBanner(std::string& out, const KernelSpec& spec);
+// Fills the digest of the text after body_begin; returns it.
+std::uint64_t PatchDigest(std::string& out, std::size_t digest_at, std::size_t body_begin);
+void AppendSignature(std::string& out, const KernelSpec& spec, std::string_view scalar);
+// The length of the instruction and output lines AppendBody writes (exact;
+// the few other lines are bounded by the slack callers add).
+std::size_t BodyLength(const KernelSpec& spec, const CompactProgram& program, bool tmpl, std::string_view indent);
+void AppendBody(std::string& text, const KernelSpec& spec, const CompactProgram& program, bool tmpl,
+                std::string_view indent);
+void AppendDeclarations(std::string& out, const KernelSpec& spec, const CompactProgram& program);
+std::vector<std::string> NamespaceParts(std::string_view ns);
+
+}  // namespace bipedgen::symbolic::internal
