@@ -5,9 +5,11 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "derive/symbolic/kernel.h"
 
 int main(int argc, char** argv) {
   using namespace bipedgen::app;
+  bipedgen::symbolic::KeepLargeBuffersMapped();
   CLI::App app{"bipedgen-derive: derive the balance equations and emit the kernels (same as 'bipedgen derive')"};
   CommonOptions common;
   DeriveOptions options;

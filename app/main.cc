@@ -12,6 +12,7 @@
 #include "app/exit_codes.h"
 #include "app/cli.h"
 #include "app/pipeline.h"
+#include "derive/symbolic/kernel.h"
 
 #ifndef BIPEDGEN_VERSION
 #error "BIPEDGEN_VERSION must be defined by the build"
@@ -195,4 +196,7 @@ int Main(int argc, char** argv) {
 
 }  // namespace bipedgen::app
 
-int main(int argc, char** argv) { return bipedgen::app::Main(argc, argv); }
+int main(int argc, char** argv) {
+  bipedgen::symbolic::KeepLargeBuffersMapped();  // derive emits kernels one after another
+  return bipedgen::app::Main(argc, argv);
+}

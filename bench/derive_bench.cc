@@ -152,4 +152,11 @@ BENCHMARK(BM_ChainScaling)->Arg(6)->Arg(12)->Arg(24)->Arg(48)->Unit(benchmark::k
 }  // namespace
 }  // namespace bipedgen
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  bipedgen::symbolic::KeepLargeBuffersMapped();  // as bipedgen and bipedgen-derive do
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

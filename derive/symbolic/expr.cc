@@ -282,7 +282,6 @@ class Pool {
 
  private:
   Pool() {
-    PrimeAllocator();
     table_ = NewTable(table_size_);
     by_id_.reserve(1 << 12);
     Key z;
@@ -295,21 +294,6 @@ class Pool {
   }
 
   // One multiply per field, one finalising mix.
-  // Emit's texts and schedules are large buffers (100 KiB to a few MiB)
-  // freed after each kernel. glibc maps blocks above its mmap threshold
-  // (128 KiB at start) afresh each time and hands the top of its heap back to
-  // the system past its trim threshold, so a program emitting kernels one
-  // after another would fault their pages in again every time (~45 faults a
-  // core kernel, a third of its warm time on this machine; 800 for a 48-joint
-  // chain). glibc raises both thresholds itself after freeing a large block;
-  // freeing one 8 MiB block at start-up lets them settle at 8 and 16 MiB right
-  // away. Elsewhere this is a harmless allocation (it is never touched).
-  static void PrimeAllocator() {
-    static void* volatile block = nullptr;  // volatile: the pair is not elided
-    block = std::malloc(std::size_t{8} << 20);
-    std::free(block);
-  }
-
   static std::uint64_t HashKey(const Key& k) {
     constexpr std::uint64_t kMul = 0x9e3779b97f4a7c15ULL;
     std::uint64_t h = (0x51ed27f3a1c0ffeeULL ^ static_cast<std::uint64_t>(k.kind)) * kMul;

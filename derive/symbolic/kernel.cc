@@ -9,6 +9,10 @@
 
 #include <fmt/format.h>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "derive/symbolic/kernel_printer.h"
 #include "derive/symbolic/kernel_program.h"
 #include "derive/symbolic/print.h"
@@ -294,6 +298,13 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
   m += program.divisions.empty() ? "]\n" : "\n  ]\n";
   m += "}\n";
   return k;
+}
+
+void KeepLargeBuffersMapped() noexcept {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 8 << 20);
+  mallopt(M_TRIM_THRESHOLD, 16 << 20);
+#endif
 }
 
 std::string SnakeCase(std::string_view name) {

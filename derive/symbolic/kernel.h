@@ -158,6 +158,17 @@ struct EmitOptions {
 // unaudited division (naming the denominator) or a malformed spec.
 EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options = {});
 
+// Emit's texts and schedules are large buffers (100 KiB to a few MiB) freed
+// after each kernel. glibc maps blocks above its mmap threshold (128 KiB at
+// start) afresh each time and returns the top of its heap to the system past
+// its trim threshold, so a program emitting kernels one after another faults
+// their pages in again every time (~45 faults a core kernel, a third of its
+// warm time; 800 for a 48-joint chain). This raises both thresholds (to 8 and
+// 16 MiB, where glibc's own adjustment would settle) for the whole process:
+// the program's choice, so a program calls it, once, at start-up. No effect
+// without glibc.
+void KeepLargeBuffersMapped() noexcept;
+
 // "ZmpLeftSupport" -> "zmp_left_support".
 std::string SnakeCase(std::string_view name);
 // Shortest round-trip text of v, always with '.' or an exponent ("2.0").
