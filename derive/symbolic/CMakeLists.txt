@@ -2,6 +2,8 @@
 # library and fmt only.
 add_library(bipedgen_symbolic
   expr.cc
+  number.cc
+  print.cc
   differentiate.cc
   substitute.cc
   evaluate.cc
