@@ -10,18 +10,6 @@
 
 namespace bipedgen::symbolic::internal {
 
-double RationalValue(std::int64_t num, std::int64_t den) {
-  constexpr std::int64_t kExact = std::int64_t{1} << 53;
-  if (num > -kExact && num < kExact && den < kExact) {
-    return static_cast<double>(num) / static_cast<double>(den);  // correctly rounded
-  }
-  return static_cast<double>(static_cast<long double>(num) / static_cast<long double>(den));
-}
-
-Number ExactRational(std::int64_t num, std::int64_t den) {
-  return Number{true, num, den, RationalValue(num, den)};
-}
-
 Int128 Gcd(Int128 a, Int128 b) {
   if (a < 0) a = -a;
   if (b < 0) b = -b;
@@ -32,7 +20,6 @@ Int128 Gcd(Int128 a, Int128 b) {
   }
   return a;
 }
-
 
 // num/den reduced; falls back to a double when it does not fit in int64.
 Number Normalise(Int128 num, Int128 den) {
@@ -107,28 +94,6 @@ Number FromDouble(double v) {
   return Number{false, 0, 1, v};
 }
 
-bool IsZeroNumber(const Number& n) { return n.rational && n.num == 0; }
-bool IsOneNumber(const Number& n) { return n.rational && n.num == 1 && n.den == 1; }
-bool IsNegative(const Number& n) { return n.rational ? n.num < 0 : n.value < 0; }
-
-Number AddNumbers(const Number& a, const Number& b) {
-  if (IsZeroNumber(a)) return b;  // operands are normalised already
-  if (IsZeroNumber(b)) return a;
-  if (a.rational && b.rational) {
-    return Normalise(Int128{a.num} * b.den + Int128{b.num} * a.den, Int128{a.den} * b.den);
-  }
-  return FromDouble(a.value + b.value);
-}
-
-Number MulNumbers(const Number& a, const Number& b) {
-  if (IsOneNumber(a)) return b;
-  if (IsOneNumber(b)) return a;
-  if (a.rational && b.rational) {
-    return Normalise(Int128{a.num} * b.num, Int128{a.den} * b.den);
-  }
-  return FromDouble(a.value * b.value);
-}
-
 Number NegNumber(const Number& a) { return MulNumbers(a, ExactRational(-1, 1)); }
 
 Number AbsNumber(const Number& a) { return IsNegative(a) ? NegNumber(a) : a; }
@@ -160,12 +125,6 @@ Number PowNumber(Number a, int n) {
     if (fits) return Normalise(num, den);
   }
   return FromDouble(std::pow(a.value, n));
-}
-
-// 1 if a < b.
-bool LessNumbers(const Number& a, const Number& b) {
-  if (a.rational && b.rational) return Int128{a.num} * b.den < Int128{b.num} * a.den;
-  return a.value < b.value;
 }
 
 }  // namespace bipedgen::symbolic::internal
