@@ -3,7 +3,14 @@ add_library(bipedgen_model
   input_file.cc
   input_text.cc
   robot_model.cc
+  robot_kinematics.cc
   robot_loader.cc
+  loader_support.cc
+  urdf_checks.cc
+  role_map.cc
+  leg_chain.cc
+  foot_sole.cc
+  link_masses.cc
   paper_parameters.cc)
 add_library(bipedgen::model ALIAS bipedgen_model)
 target_include_directories(bipedgen_model PUBLIC

@@ -22,7 +22,29 @@ void RequireSame(const RobotModel& robot, const std::string& what, double left, 
                             "make the URDF symmetric"});
 }
 
+constexpr std::array<const char*, kJointsPerLeg> kRoleNames = {"hip yaw",    "hip roll",    "hip pitch",
+                                                                "knee", "ankle pitch", "ankle roll"};
+constexpr std::array<const char*, 3> kAxisNames = {"+x", "+y", "+z"};
+
 }  // namespace
+
+std::optional<LayoutDifference> PaperLayoutDifference(const RobotModel& robot) {
+  for (const LegModel& leg : robot.legs) {
+    for (int k = 0; k < kJointsPerLeg; ++k) {
+      const JointModel& at = leg.joints[static_cast<int>(leg.chain[k])];
+      if (leg.chain[k] != static_cast<JointRole>(k))
+        return LayoutDifference{at.name, fmt::format("the {} is joint {} of the leg from the body, the paper's {} is",
+                                                     kRoleNames[static_cast<int>(at.role)], k + 1, kRoleNames[k])};
+      const Eigen::Vector3d want = AxisVector(at.axis);
+      if ((at.axis_vector - want).cwiseAbs().maxCoeff() > kTol)
+        return LayoutDifference{
+            at.name, fmt::format("axis {:.6g} {:.6g} {:.6g} in the body's axes at the zero pose, the paper's {} is {}",
+                                 at.axis_vector.x(), at.axis_vector.y(), at.axis_vector.z(), kRoleNames[k],
+                                 kAxisNames[static_cast<int>(at.axis)])};
+    }
+  }
+  return std::nullopt;
+}
 
 const std::array<ParameterInfo, kNumParams>& ParameterTable() {
   static const std::array<ParameterInfo, kNumParams> table = {{
@@ -46,6 +68,14 @@ const std::array<ParameterInfo, kNumParams>& ParameterTable() {
 }
 
 ParameterVector PaperParameters(const RobotModel& robot) {
+  if (const std::optional<LayoutDifference> d = PaperLayoutDifference(robot))
+    throw InputError({.what = "the robot has not the paper's joint layout",
+                      .where = robot.urdf_path + ": joint '" + d->joint + "'",
+                      .expected = "legs chained hip yaw, roll, pitch, knee, ankle pitch, roll from the body, about "
+                                  "+z, +x, +y, +y, +y, +x of the body's axes at the zero pose",
+                      .got = d->what,
+                      .hint = "the kernels are derived for the paper's layout (docs/model.md); this robot loads "
+                              "(bipedgen::model::LoadRobot) but its own kernels are not derived yet"});
   const LegModel& left = robot.leg(Side::kLeft);
   const LegModel& right = robot.leg(Side::kRight);
   RequireSame(robot, "hip yaw origin y (d0/2)", left.joints[0].origin_xyz.y(), -right.joints[0].origin_xyz.y());

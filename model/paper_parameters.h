@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 
 #include "model/robot_model.h"
@@ -25,9 +26,21 @@ inline constexpr double kGravityZ = -9.81;  // g_Z in R [m/s^2] (docs/model.md)
 // knee l3, ankle pitch l4, ankle roll l5 (-1: none, the hip roll).
 inline constexpr std::array<int, kJointsPerLeg> kLengthOfJoint = {kL1, -1, kL2, kL3, kL4, kL5};
 
+// What keeps the robot from the paper's joint layout, the one the kernels'
+// derivation assumes (derive/biped/chain.h): each leg chained hip yaw, roll,
+// pitch, knee, ankle pitch, roll from the body, turning about +z, +x, +y, +y,
+// +y, +x of the body's axes at the zero pose. Empty when it has that layout;
+// otherwise the first difference, naming the joint.
+struct LayoutDifference {
+  std::string joint;  // URDF joint name
+  std::string what;   // e.g. "axis 0 0.17 0.98, not +z"
+};
+std::optional<LayoutDifference> PaperLayoutDifference(const RobotModel& robot);
+
 // d0 = 2 y of the left hip yaw origin, l_k = -z of the joint origins, h6 = -z
 // of the sole point, m0 the body, m1..m6 the segments, g_Z = kGravityZ.
-// Throws InputError when the legs are not mirror images in these values (the
+// Throws InputError when the robot has not the paper's layout
+// (PaperLayoutDifference), when the legs are not mirror images in these values (the
 // kernels share one set of lengths and masses) or the left hip is not at y > 0.
 ParameterVector PaperParameters(const RobotModel& robot);
 

@@ -2,6 +2,15 @@
 
 namespace bipedgen::model {
 
+Eigen::Vector3d AxisVector(Axis a) noexcept {
+  switch (a) {
+    case Axis::kX: return Eigen::Vector3d::UnitX();
+    case Axis::kY: return Eigen::Vector3d::UnitY();
+    case Axis::kZ: return Eigen::Vector3d::UnitZ();
+  }
+  return Eigen::Vector3d::UnitZ();
+}
+
 double RobotModel::TotalMass() const noexcept {
   double m = body.mass;
   for (const LegModel& leg : legs)

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 namespace bipedgen::model {
 
@@ -20,8 +21,9 @@ constexpr double SideSign(Side s) noexcept { return s == Side::kLeft ? 1.0 : -1.
 enum class JointRole { kHipYaw = 0, kHipRoll, kHipPitch, kKnee, kAnklePitch, kAnkleRoll };
 inline constexpr int kJointsPerLeg = 6;
 
-// The elementary axis each role must turn about: yaw z, roll x, pitch y.
+// The elementary axis of each role in the paper's layout: yaw z, roll x, pitch y.
 enum class Axis { kX, kY, kZ };
+Eigen::Vector3d AxisVector(Axis a) noexcept;
 
 // A position servo of simulate/: tau = kp (q_ref - q) + kd (qd_ref - qd),
 // clamped to the joint's effort limit. From the role map's "servo", else
@@ -35,12 +37,19 @@ inline constexpr double kServoFullEffortError = 0.015;  // [rad], 0.86 deg
 inline constexpr double kServoDampingTime = 0.01;       // [s]
 inline constexpr ServoModel kFallbackServo{.kp = 100.0, .kd = 1.0};
 
+// Frames: every link's frame is taken parallel to the body's at the zero pose
+// (the URDF's origin rotations folded in), with its origin at its joint. So a
+// joint is an offset and an axis, both in the body's axes at the zero pose,
+// and turning the joint by q turns its child about `axis_vector` by q, in the
+// URDF's own sign convention.
 struct JointModel {
   std::string name;               // URDF joint name
   JointRole role = JointRole::kHipYaw;
-  Axis axis = Axis::kZ;           // +x, +y or +z of the parent frame
-  Eigen::Vector3d origin_xyz = Eigen::Vector3d::Zero();  // in the parent link frame [m]
-  double lower = 0.0, upper = 0.0;  // position limits [rad]
+  Axis axis = Axis::kZ;           // the role's axis in the paper's layout (not the joint's: see axis_vector)
+  Eigen::Vector3d axis_vector = Eigen::Vector3d::UnitZ();  // the joint's unit axis
+  // From the previous joint along the leg (the body's R for the first) [m].
+  Eigen::Vector3d origin_xyz = Eigen::Vector3d::Zero();
+  double lower = 0.0, upper = 0.0;  // position limits [rad] (from the role map for a continuous joint)
   double velocity_limit = 0.0;      // URDF velocity limit [rad/s]
   double effort_limit = 0.0;        // URDF effort limit [N m]; 0: none given
   ServoModel servo;                 // the simulation's position servo on this joint
@@ -48,18 +57,21 @@ struct JointModel {
 
 // A point mass: the paper's segments carry no rotational inertia. The URDF's
 // inertia tensor is kept for the physics engine (simulate/), which needs one.
+// A segment or the body lumps the links rigidly fixed to it (exactly: mass,
+// centre of mass, and the inertia about it by parallel axes).
 struct PointMass {
   std::string link;  // URDF link name
   double mass = 0.0;                            // [kg]
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();  // in the link's frame [m]
-  // About the centre of mass, in the link's axes [kg m^2]; zero for a point mass.
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  // in the link's model frame [m]
+  // About the centre of mass, in the link's model axes [kg m^2]; zero for a point mass.
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
 };
 
-// The foot sole: a rectangle (URDF box collision) whose lower face carries S.
+// The foot sole: a rectangle in the body's x-y plane at the zero pose (from the
+// role map or the foot's box collisions) whose centre is S.
 struct FootModel {
   std::string link;
-  Eigen::Vector3d sole_center = Eigen::Vector3d::Zero();  // S in the foot link frame [m]
+  Eigen::Vector3d sole_center = Eigen::Vector3d::Zero();  // S in the foot's model frame [m]
   double length_x = 0.0;  // along x [m]
   double width_y = 0.0;   // along y [m]
 };
@@ -68,6 +80,9 @@ struct LegModel {
   Side side = Side::kLeft;
   std::array<JointModel, kJointsPerLeg> joints;  // indexed by JointRole
   std::array<PointMass, kJointsPerLeg> segments;  // segment i is the child link of joint i
+  // The roles in the URDF's order from the body to the foot; the paper's is yaw, roll, pitch, knee, ankle pitch, roll.
+  std::array<JointRole, kJointsPerLeg> chain = {JointRole::kHipYaw,  JointRole::kHipRoll,    JointRole::kHipPitch,
+                                                JointRole::kKnee,    JointRole::kAnklePitch, JointRole::kAnkleRoll};
   FootModel foot;
 };
 
@@ -82,7 +97,8 @@ struct RobotModel {
   std::string name;         // URDF robot name
   std::string urdf_path;    // as given to the loader
   std::string roles_path;
-  PointMass body;           // the trunk, at point R
+  PointMass body;           // the trunk at point R, with every link outside the legs lumped in
+  std::vector<std::string> body_links;  // the URDF links lumped into body, the body link first
   std::array<LegModel, 2> legs;  // indexed by Side
   SpringModel spring;
   double drive_speed_limit = 0.0;  // largest joint speed the drives reach [rad/s]

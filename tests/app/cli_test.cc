@@ -227,6 +227,26 @@ TEST(Cli, LegsThatAreNotMirrorImagesExitTwo) {
   fs::remove_all(dir);
 }
 
+// The real robots load, but the kernels are the paper's: the G1 (hip pitch, roll,
+// yaw; tilted axes) and the igus (legs not mirror images) are refused, named.
+TEST(Cli, RobotWithoutThePapersLayoutExitsTwo) {
+  const fs::path dir = TempDir("layout");
+  const std::string robots = std::string(BIPEDGEN_SOURCE_DIR) + "/robots/";
+  for (const char* command : {"analyze", "optimize", "derive"}) {
+    const CliRun r = Bipedgen(std::string(command) + " -q --robot " + robots + "unitree_g1_12dof.urdf --out " +
+                              (dir / "out").string());
+    EXPECT_EQ(r.code, 2) << command << ": " << r.output;
+    EXPECT_NE(r.output.find("joint 'left_hip_pitch_joint': the robot has not the paper's joint layout"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out"));
+  }
+  const CliRun igus = Bipedgen("analyze -q --robot " + robots + "igus_op.urdf --out " + (dir / "out").string());
+  EXPECT_EQ(igus.code, 2) << igus.output;
+  EXPECT_NE(igus.output.find("the legs are not mirror images"), std::string::npos) << igus.output;
+  fs::remove_all(dir);
+}
+
 // The legs swapped in the role map: each is a valid chain, but the "left" hip
 // is at -y.
 TEST(Cli, LegsSwappedInTheRoleMapExitTwo) {

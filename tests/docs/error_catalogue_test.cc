@@ -140,6 +140,11 @@ struct Helper {
 };
 constexpr Helper kHelpers[] = {
     {"model/robot_loader.cc", "Fail", 1},
+    {"model/urdf_checks.cc", "Fail", 1},
+    {"model/role_map.cc", "Fail", 1},
+    {"model/leg_chain.cc", "Fail", 1},
+    {"model/link_masses.cc", "Fail", 1},
+    {"model/foot_sole.cc", "Fail", 1},
     {"runtime/smoothing_spline.cc", "Fail", 0},
     {"app/output_files.cc", "FailWrite", 1},
 };
@@ -311,7 +316,7 @@ TEST(ErrorCatalogue, ReadsTheSourcesAndTheDocument) {
   EXPECT_TRUE(sites.contains({"runtime/gait_io.cc", "missing column *"}));
   EXPECT_TRUE(sites.contains({"runtime/gait_io.cc", "time repeated"}));  // a ternary's branch
   EXPECT_TRUE(sites.contains({"model/robot_loader.cc", "cannot read the * file"}));  // a variable
-  EXPECT_TRUE(sites.contains({"model/robot_loader.cc", "zero mass"}));  // a Fail helper
+  EXPECT_TRUE(sites.contains({"model/link_masses.cc", "zero mass"}));  // a Fail helper
   EXPECT_TRUE(sites.contains({"app/report/report_page.cc", "* is not installed"}));
   EXPECT_GT(sites.size(), 100u);
   EXPECT_GT(CatalogueRows().size(), 100u);

@@ -220,38 +220,38 @@ const ErrorCase kCases[] = {
     {"PrismaticJoint", {Urdf(kLKnee, "type=\"revolute\"", "type=\"prismatic\"")},
      File::kUrdf, ": joint 'L_knee'", "not revolute", "type=\"prismatic\""},
     {"ContinuousJoint", {Urdf(kLKnee, "type=\"revolute\"", "type=\"continuous\"")},
-     File::kUrdf, ": joint 'L_knee'", "not revolute", "type=\"continuous\""},
-    {"PitchAxisReversed", {Urdf(kLKnee, "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 -1 0\"/>")},
-     File::kUrdf, ": joint 'L_knee'", "wrong axis", "xyz=\"0 -1 0\""},
-    {"PitchAxisIsX",
+     File::kUrdf, ": joint 'L_knee'", "continuous joint without limits", "type=\"continuous\""},
+    {"ContinuousJointWithInvertedLimits",
+     {Urdf(kLKnee, "type=\"revolute\"", "type=\"continuous\""),
+      Roles("\"drive_speed_limit_deg_s\": 200.0",
+            "\"drive_speed_limit_deg_s\": 200.0, \"limits\": {\"L_knee\": {\"lower\": 1, \"upper\": -1, \"velocity\": 3}}")},
+     File::kRoles, ": key limits.L_knee", "empty or inverted limits", "lower 1 upper -1"},
+        {"PitchAxisIsX",
      {Urdf("<joint name=\"L_hip_pitch\"", "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"1 0 0\"/>")},
      File::kUrdf, ": joint 'L_hip_pitch'", "wrong axis", "xyz=\"1 0 0\""},
     {"AxisNotUnit",
      {Urdf("<joint name=\"R_ankle_pitch\"", "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 2 0\"/>")},
      File::kUrdf, ": joint 'R_ankle_pitch'", "wrong axis", "xyz=\"0 2 0\""},
-    {"NonZeroRpy", {Urdf("<joint name=\"L_hip_pitch\"", "rpy=\"0 0 0\"", "rpy=\"0 0.25 0\"")},
-     File::kUrdf, ": joint 'L_hip_pitch'", "non-zero origin rpy", "rpy=\"0 0.25 0\""},
+        // The left leg names the right leg's hip roll: the chain from L_hip_yaw cannot go on.
+    {"LegsCrossedInTheRoleMap", {Roles("\"hip_roll\": \"L_hip_roll\"", "\"hip_roll\": \"X\""),
+                                 Roles("\"hip_roll\": \"R_hip_roll\"", "\"hip_roll\": \"L_hip_roll\""),
+                                 Roles("\"hip_roll\": \"X\"", "\"hip_roll\": \"R_hip_roll\"")},
+     File::kUrdf, ": joint 'R_hip_roll'", "chain order", "parent link 'R_hip_upper'"},
+    {"MovableJointOnALeg",
+     {Urdf("", "</robot>",
+           "<link name=\"L_toe\"/><joint name=\"L_toe_joint\" type=\"revolute\"><parent link=\"L_foot\"/>"
+           "<child link=\"L_toe\"/><axis xyz=\"0 1 0\"/>"
+           "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>")},
+     File::kUrdf, ": joint 'L_toe_joint'", "movable joint on a leg outside its six roles", "type=\"revolute\""},
     {"BrokenChain", {Urdf(kLKnee, "<parent link=\"L_thigh\"/>", "<parent link=\"L_hip_lower\"/>")},
      File::kUrdf, ": joint 'L_knee'", "chain order", "parent link 'L_hip_lower'"},
-    {"RolesOutOfChainOrder", {Roles("\"hip_pitch\": \"L_hip_pitch\"", "\"hip_pitch\": \"L_knee\""),
-                              Roles("\"knee\": \"L_knee\"", "\"knee\": \"L_hip_pitch\"")},
-     File::kUrdf, ": joint 'L_knee'", "chain order", "parent link 'L_thigh'"},
-    {"ZeroLengthSegment", {Urdf(kLKnee, "xyz=\"0 0 -0.105\"", "xyz=\"0 0 0\"")},
-     File::kUrdf, ": joint 'L_knee'", "zero-length segment", "xyz=\"0 0 0\""},
-    {"InvertedLimits",
+            {"InvertedLimits",
      {Urdf(kLKnee, "lower=\"-0.1\" upper=\"2.2\"", "lower=\"2.2\" upper=\"-0.1\"")},
      File::kUrdf, ": joint 'L_knee'", "inverted limits", "lower=\"2.2\" upper=\"-0.1\""},
     {"ZeroVelocityLimit",
      {Urdf("<joint name=\"R_hip_roll\"", "velocity=\"3.490658503988659\"", "velocity=\"0\"")},
      File::kUrdf, ": joint 'R_hip_roll'", "velocity limit", "velocity=\"0\""},
-    {"ExtraMovableJoint",
-     {Urdf("", "</robot>",
-           "<link name=\"head\"/><joint name=\"neck\" type=\"revolute\"><parent link=\"body\"/>"
-           "<child link=\"head\"/><axis xyz=\"0 0 1\"/>"
-           "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>")},
-     File::kUrdf, ": joint 'neck'", "outside the two legs", "'neck'"},
-
-    // Links and masses.
+        // Links and masses.
     {"LinkWithoutInertial", {Urdf("<link name=\"L_shin\">", "<inertial>", "<!--"),
                              Urdf("<link name=\"L_shin\">", "</inertial>", "-->")},
      File::kUrdf, ": link 'L_shin'", "no inertial", "no <inertial>"},
@@ -268,15 +268,26 @@ const ErrorCase kCases[] = {
     {"MassNotANumber",
      {Urdf("<link name=\"L_ankle\">", "<mass value=\"0.092\"/>", "<mass value=\"nan\"/>")},
      File::kUrdf, "", "urdfdom reported errors", "mass [nan] is not a float"},
-    {"MassOutsideTheModel",
-     {Urdf("", "</robot>",
-           "<link name=\"battery\"><inertial><mass value=\"0.2\"/>"
-           "<inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>"
-           "</inertial></link>"
-           "<joint name=\"battery_mount\" type=\"fixed\"><parent link=\"body\"/>"
-           "<child link=\"battery\"/></joint></robot>")},
-     File::kUrdf, ": link 'battery'", "mass outside the model", "0.2"},
-
+        // Links outside the legs: their pose and limits in the role map.
+    {"PoseOfALegJoint", {Roles("\"drive_speed_limit_deg_s\": 200.0", "\"drive_speed_limit_deg_s\": 200.0, \"pose\": {\"L_knee\": 0.1}")},
+     File::kRoles, ": key pose.L_knee", "pose of a joint that is not a movable joint outside the legs", "a joint of a leg"},
+    {"PoseOfAMissingJoint", {Roles("\"drive_speed_limit_deg_s\": 200.0", "\"drive_speed_limit_deg_s\": 200.0, \"pose\": {\"neck\": 0.1}")},
+     File::kRoles, ": key pose.neck", "no such joint in the URDF", "'neck'"},
+    {"PoseOutsideTheLimits", {Urdf("", "</robot>", "<link name=\"head\"/><joint name=\"neck\" type=\"revolute\"><parent link=\"body\"/><child link=\"head\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>"), Roles("\"drive_speed_limit_deg_s\": 200.0", "\"drive_speed_limit_deg_s\": 200.0, \"pose\": {\"neck\": 2}")},
+     File::kRoles, ": key pose.neck", "pose outside the joint's limits", "2"},
+    {"LimitsForAJointOutsideTheLegs", {Urdf("", "</robot>", "<link name=\"head\"/><joint name=\"neck\" type=\"revolute\"><parent link=\"body\"/><child link=\"head\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>"), Roles("\"drive_speed_limit_deg_s\": 200.0", "\"drive_speed_limit_deg_s\": 200.0, \"limits\": {\"neck\": {\"lower\": -1, \"upper\": 1, \"velocity\": 1}}")},
+     File::kRoles, ": key limits.neck", "limits for a joint outside the legs' roles", "'neck'"},
+    // The sole from the role map.
+    {"SoleNotLevel", {Roles("\"foot_link\": \"L_foot\"", "\"foot_link\": \"L_foot\", \"sole\": {\"length_m\": 0.1, \"width_m\": 0.06, \"center_m\": [0, 0, -0.039], \"normal\": [1, 0, 0]}")},
+     File::kRoles, ": key legs.left.sole", "sole not level at the zero pose", "normal 1 0 0"},
+    {"SoleLinkNotFixedToTheFoot", {Roles("\"foot_link\": \"L_foot\"", "\"foot_link\": \"L_foot\", \"sole\": {\"length_m\": 0.1, \"width_m\": 0.06, \"link\": \"R_foot\"}")},
+     File::kRoles, ": key legs.left.sole.link", "sole link is not fixed to the foot", "'R_foot'"},
+    {"SoleWithoutCentreOrLink", {Roles("\"foot_link\": \"L_foot\"", "\"foot_link\": \"L_foot\", \"sole\": {\"length_m\": 0.1, \"width_m\": 0.06}")},
+     File::kRoles, ": key legs.left.sole", "sole needs its centre or its link", "neither"},
+    {"SoleCentreNotAVector", {Roles("\"foot_link\": \"L_foot\"", "\"foot_link\": \"L_foot\", \"sole\": {\"length_m\": 0.1, \"width_m\": 0.06, \"center_m\": [0, -0.039]}")},
+     File::kRoles, ": key legs.left.sole.center_m", "not a vector", "[0,-0.039]"},
+    {"SoleOfAMicrometre", {Roles("\"foot_link\": \"L_foot\"", "\"foot_link\": \"L_foot\", \"sole\": {\"length_m\": 1e-6, \"width_m\": 0.06, \"center_m\": [0, 0, -0.039]}")},
+     File::kRoles, ": key legs.left.sole", "implausible foot size", "1e-06 x 0.06 m"},
     // Feet.
     {"FootBoxZeroWidth", {Urdf(kLFoot, "size=\"0.1 0.06 0.004\"", "size=\"0.1 0 0.004\"")},
      File::kUrdf, ": link 'L_foot'", "no area", "size=\"0.1 0 0.004\""},
@@ -348,7 +359,7 @@ TEST(ParseRobotText, NamesTheInputsAsTold) {
   EXPECT_EQ(parts(urdf, "{\"format\": \"bipedgen-roles/1\"}").where, "in.roles.json: key body_link");
   std::string knee = urdf;
   const std::string axis = "<axis xyz=\"0 1 0\"/>";
-  knee.replace(knee.find(axis, knee.find(kLKnee)), axis.size(), "<axis xyz=\"0 -1 0\"/>");
+  knee.replace(knee.find(axis, knee.find(kLKnee)), axis.size(), "<axis xyz=\"1 0 0\"/>");
   EXPECT_EQ(parts(knee, roles).where, "in.urdf: joint 'L_knee'");
 }
 
@@ -481,11 +492,7 @@ const ErrorCase kMoreCases[] = {
      File::kRoles, ": key spring", "not an object", "300"},
     {"RoleNameNotAString", {Roles("\"knee\": \"L_knee\"", "\"knee\": 5")},
      File::kRoles, ": key legs.left.knee", "not a name", "5"},
-    {"FootWithTwoCollisions",
-     {Urdf(kLFoot, "<collision>",
-           "<collision><geometry><box size=\"0.1 0.06 0.004\"/></geometry></collision><collision>")},
-     File::kUrdf, ": link 'L_foot'", "several collisions", "2 <collision> elements"},
-    {"FootCollisionACylinder",
+        {"FootCollisionACylinder",
      {Urdf(kLFoot, "<box size=\"0.1 0.06 0.004\"/>", "<cylinder radius=\"0.03\" length=\"0.004\"/>")},
      File::kUrdf, ": link 'L_foot'", "not a box", "another geometry"},
     // Physical plausibility: values a double holds that no robot has.
