@@ -86,6 +86,8 @@ Rectangle BoxesSole(const urdf::Link& link, const Eigen::Matrix3d& foot_axes, co
     hi = hi.cwiseMax(f.center.head<2>() + half);
   }
   const Eigen::Vector2d mid = (lo + hi) / 2;
+  CheckSoleSize(where, hi.x() - lo.x(), hi.y() - lo.y(), 0.0,
+                fmt::format("{:.6g} x {:.6g} m around {} boxes", hi.x() - lo.x(), hi.y() - lo.y(), faces.size()));
   return {.center = {mid.x(), mid.y(), lowest}, .length = hi.x() - lo.x(), .width = hi.y() - lo.y()};
 }
 

@@ -55,6 +55,10 @@ class LegReader {
       const RoleSpec& spec = kRoles[r];
       const urdf::Joint& j = *joints[r];
       leg.joints[r] = Joint(spec, j, axes);
+      if (!(leg.joints[r].origin_xyz.cwiseAbs().maxCoeff() <= kMaxLength))  // turned, a component can grow
+        Fail(JointWhere(j.name), "implausible joint offset",
+             fmt::format("an offset within {:.6g} m along each of the body's axes", kMaxLength),
+             Xyz(leg.joints[r].origin_xyz), "check the unit (m) and the digits");
       axes = axes * ToEigen(j.parent_to_joint_origin_transform.rotation);
       leg.joints[r].axis_vector = Turn(axes, ToEigen(j.axis).normalized());
       CheckRoleAxis(spec, j, leg.joints[r].axis_vector);
@@ -157,7 +161,7 @@ class LegReader {
     return {.name = name,
             .role = spec.role,
             .axis = spec.axis,
-            .axis_vector = AxisVector(spec.axis),
+            .axis_vector = UnitVector(spec.axis),
             .origin_xyz = Turn(axes, ToEigen(origin.position)),
             .lower = lower,
             .upper = upper,
@@ -170,7 +174,7 @@ class LegReader {
   }
 
   void CheckRoleAxis(const RoleSpec& spec, const urdf::Joint& j, const Eigen::Vector3d& axis) const {
-    if (std::abs(axis.dot(AxisVector(spec.axis))) >= kMinRoleAlignment) return;
+    if (std::abs(axis.dot(UnitVector(spec.axis))) >= kMinRoleAlignment) return;
     const char* names[] = {"x", "y", "z"};
     Fail(JointWhere(j.name), "wrong axis",
          fmt::format("an axis within 45 deg of the body's {} at the zero pose (the {} role)",
@@ -189,7 +193,7 @@ class LegReader {
               Frame{axes, Eigen::Vector3d::Zero()})};
     for (const auto& [name, f] : FixedDescendants(urdf_, link, role_joints, urdf_path_))
       parts.push_back(Moved(LinkMass(urdf_, name, urdf_path_, false, ""), Frame{axes, Eigen::Vector3d::Zero()} * f));
-    return Lumped(link, parts);
+    return PlausiblyPlaced(Lumped(link, parts), urdf_path_);
   }
 
   const urdf::ModelInterface& urdf_;

@@ -92,6 +92,14 @@ PointMass Lumped(const std::string& link, const std::vector<PointMass>& parts) {
   return out;
 }
 
+PointMass PlausiblyPlaced(PointMass m, const std::string& urdf_path) {
+  if (!(m.com.cwiseAbs().maxCoeff() <= kMaxLength))
+    Fail(LinkWhere(urdf_path, m.link), "implausible centre of mass",
+         fmt::format("the lumped centre of mass within {:.6g} m of the link's joint", kMaxLength), Xyz(m.com),
+         "check the unit (m) and the digits of the links lumped into it");
+  return m;
+}
+
 std::vector<std::pair<std::string, Frame>> FixedDescendants(const urdf::ModelInterface& urdf,
                                                            const std::string& link,
                                                            const std::set<std::string>& stop_at_joints,
@@ -153,7 +161,7 @@ PointMass LumpBody(const urdf::ModelInterface& urdf, const std::string& body_lin
     body_links->push_back(name);
     parts.push_back(Moved(LinkMass(urdf, name, urdf_path, false, ""), body_from_root * f));
   }
-  return Lumped(body_link, parts);
+  return PlausiblyPlaced(Lumped(body_link, parts), urdf_path);
 }
 
 }  // namespace bipedgen::model::loader

@@ -29,6 +29,10 @@ PointMass Moved(const PointMass& m, const Frame& f);
 // massive part is returned as it is, digit for digit.
 PointMass Lumped(const std::string& link, const std::vector<PointMass>& parts);
 
+// `m` if its centre of mass is within the plausible range of its link's model
+// frame (lumping and turning frames can move it beyond what each URDF value is).
+PointMass PlausiblyPlaced(PointMass m, const std::string& urdf_path);
+
 // The links below `link` reached through fixed joints only, with their frames
 // in `link`'s; a movable joint among them is refused (it is on a leg but has
 // no role).

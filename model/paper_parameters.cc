@@ -35,7 +35,7 @@ std::optional<LayoutDifference> PaperLayoutDifference(const RobotModel& robot) {
       if (leg.chain[k] != static_cast<JointRole>(k))
         return LayoutDifference{at.name, fmt::format("the {} is joint {} of the leg from the body, the paper's {} is",
                                                      kRoleNames[static_cast<int>(at.role)], k + 1, kRoleNames[k])};
-      const Eigen::Vector3d want = AxisVector(at.axis);
+      const Eigen::Vector3d want = UnitVector(at.axis);
       if ((at.axis_vector - want).cwiseAbs().maxCoeff() > kTol)
         return LayoutDifference{
             at.name, fmt::format("axis {:.6g} {:.6g} {:.6g} in the body's axes at the zero pose, the paper's {} is {}",

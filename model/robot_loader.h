@@ -14,14 +14,13 @@ namespace bipedgen::model {
 std::string DefaultRolesPath(const std::string& urdf_path);
 
 // Reads and validates both files. roles_path empty means DefaultRolesPath(urdf_path).
-// Throws bipedgen::InputError naming the file, the element and the value for:
-// a missing or unreadable file, a URDF urdfdom rejects, a role map that is not
-// valid JSON or lacks a key, a role naming a joint or link that does not exist,
-// a joint that is not revolute or turns about the wrong axis (yaw z, roll x,
-// pitch y) or has a non-zero rpy, a chain that is not two legs of six revolute
-// joints from the body link down to the foot link in role order, inverted or
-// empty joint limits, a non-positive mass, length, foot size, spring constant or
-// speed limit, h_min >= h_max.
+// Each leg is its six role joints (revolute, or continuous with limits in the role
+// map) chained from the body link in any order, any unit axis within 45 deg of its
+// role's; origin rotations are folded into the model's frames (parallel to the body's
+// at the zero pose); every link outside the legs is lumped into the body at the role
+// map's pose, links fixed below a segment into it; the sole comes from the role map or
+// the foot's box collisions (docs/robot-files.md). Throws bipedgen::InputError naming
+// the file, the element and the value for anything else, and for implausible values.
 RobotModel LoadRobot(const std::string& urdf_path, const std::string& roles_path = "");
 
 // The same checks on the two files' contents already in memory (LoadRobot reads

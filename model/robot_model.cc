@@ -2,7 +2,7 @@
 
 namespace bipedgen::model {
 
-Eigen::Vector3d AxisVector(Axis a) noexcept {
+Eigen::Vector3d UnitVector(Axis a) noexcept {
   switch (a) {
     case Axis::kX: return Eigen::Vector3d::UnitX();
     case Axis::kY: return Eigen::Vector3d::UnitY();

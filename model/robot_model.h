@@ -23,7 +23,7 @@ inline constexpr int kJointsPerLeg = 6;
 
 // The elementary axis of each role in the paper's layout: yaw z, roll x, pitch y.
 enum class Axis { kX, kY, kZ };
-Eigen::Vector3d AxisVector(Axis a) noexcept;
+Eigen::Vector3d UnitVector(Axis a) noexcept;
 
 // A position servo of simulate/: tau = kp (q_ref - q) + kd (qd_ref - qd),
 // clamped to the joint's effort limit. From the role map's "servo", else
