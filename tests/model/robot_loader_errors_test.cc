@@ -181,6 +181,8 @@ const ErrorCase kCases[] = {
      File::kRoles, ": key legs.left.hip_pich", "unknown key", "'hip_pich'"},
     {"BodyLinkMissing", {Roles("\"body_link\": \"body\"", "\"body_link\": \"torso\"")},
      File::kRoles, ": key body_link", "no such link", "'torso'"},
+    {"FootLinkMissing", {Roles("\"foot_link\": \"L_foot\"", "\"foot_link\": \"L_fot\"")},
+     File::kRoles, ": key legs.left.foot_link", "no such link", "'L_fot'"},
     {"FootLinkNotChildOfAnkleRoll",
      {Roles("\"foot_link\": \"L_foot\"", "\"foot_link\": \"L_ankle\"")},
      File::kRoles, ": key legs.left.foot_link", "not the child", "'L_ankle'"},
@@ -504,6 +506,14 @@ const ErrorCase kMoreCases[] = {
      File::kUrdf, "", "implausible total mass", "10001.2 kg"},
     {"CentreOfMassAKilometreAway", {Urdf(kShin, "xyz=\"0 0 -0.0525\"", "xyz=\"0 0 -1000\"")},
      File::kUrdf, ": link 'L_shin'", "implausible centre of mass", "xyz=\"0 0 -1000\""},
+    // Each value within range, but the battery's mount and centre of mass add up to 190 m.
+    {"MassLumpedFarAway",
+     {Urdf("", "</robot>",
+           "<link name=\"battery\"><inertial><origin xyz=\"0 0 95\"/><mass value=\"1\"/>"
+           "<inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/></inertial></link>"
+           "<joint name=\"battery_mount\" type=\"fixed\"><origin xyz=\"0 0 95\"/><parent link=\"body\"/>"
+           "<child link=\"battery\"/></joint></robot>")},
+     File::kUrdf, ": link 'body'", "implausible centre of mass", "139.3"},
     {"InertiaBeyondAnyRobot", {Urdf(kShin, "ixx=\"0\"", "ixx=\"1e20\"")},
      File::kUrdf, ": link 'L_shin'", "implausible inertia", "ixx=1e+20"},
     {"JointOffsetOf1e300", {Urdf(kLKnee, "xyz=\"0 0 -0.105\"", "xyz=\"0 0 -1e300\"")},
