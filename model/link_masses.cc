@@ -132,7 +132,9 @@ PointMass LumpBody(const urdf::ModelInterface& urdf, const std::string& body_lin
     if (!j)
       Fail(where, "no such joint in the URDF", fmt::format("the name of a joint in {}", urdf_path), Quote(name),
            "joint names are case-sensitive");
-    if (leg_joints.contains(name) || !Movable(*j))
+    const bool turns_or_slides = j->type == urdf::Joint::REVOLUTE || j->type == urdf::Joint::CONTINUOUS ||
+                                 j->type == urdf::Joint::PRISMATIC;
+    if (leg_joints.contains(name) || !turns_or_slides)
       Fail(where, "pose of a joint that is not a movable joint outside the legs",
            "a revolute, continuous or prismatic joint outside the two legs",
            leg_joints.contains(name) ? "a joint of a leg" : fmt::format("type=\"{}\"", JointTypeName(*j)),
