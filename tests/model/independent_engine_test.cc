@@ -42,9 +42,13 @@ struct MjDeleter {
 std::unique_ptr<mjModel, MjDeleter> LoadInMujoco(const std::string& urdf_path, const std::string& name) {
   std::string xml = ReadText(urdf_path);
   const std::size_t robot = xml.find('>', xml.find("<robot"));
-  xml.insert(robot + 1, "<mujoco><compiler boundinertia=\"1e-12\" discardvisual=\"true\" fusestatic=\"false\"/></mujoco>");
-  const std::size_t later = xml.find("<mujoco>", robot + 80);
-  if (later != std::string::npos) xml.erase(later, xml.find("</mujoco>", later) + 9 - later);
+  // fusestatic off: the body link stays a body of its own, even as the root.
+  const std::string compiler =
+      "<mujoco><compiler boundinertia=\"1e-12\" discardvisual=\"true\" fusestatic=\"false\"/></mujoco>";
+  xml.insert(robot + 1, compiler);
+  // The URDF's own <mujoco> element (the G1 has one, for its meshes) would be a second.
+  const std::size_t own = xml.find("<mujoco>", robot + 1 + compiler.size());
+  if (own != std::string::npos) xml.erase(own, xml.find("</mujoco>", own) + 9 - own);
   const fs::path copy = fs::path(testing::TempDir()) / (name + "_" + std::to_string(getpid()) + ".urdf");
   std::ofstream(copy) << xml;
   char error[1000] = "";
@@ -107,7 +111,9 @@ void CheckAgainstMujoco(const Case& c, int states) {
     ASSERT_GE(body, 0);
     Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> body_axes(d->xmat + 9 * body);
     const Eigen::Vector3d body_at = V(d->xpos + 3 * body);
-    const auto in_r = [&](const Eigen::Vector3d& world) -> Eigen::Vector3d { return body_axes.transpose() * (world - body_at); };
+    const auto in_r = [&](const Eigen::Vector3d& world) -> Eigen::Vector3d {
+      return body_axes.transpose() * (world - body_at);
+    };
     for (int side = 0; side < 2; ++side) {
       const LegModel& leg = robot.legs[side];
       const LegPoint p = LegForward(leg, q[side]);
@@ -138,8 +144,8 @@ TEST(IndependentEngine, IgusOpAgreesWithMujoco) { CheckAgainstMujoco({"igus_op",
 TEST(IndependentEngine, UnitreeG1AgreesWithMujoco) { CheckAgainstMujoco({"unitree_g1_12dof", {}}, 50); }
 // The arms lumped into the trunk at a pose of the role map, MuJoCo's arms at the same angles.
 TEST(IndependentEngine, IgusOpWithItsArmsPosedAgreesWithMujoco) {
-  CheckAgainstMujoco({"igus_op", {{"left_shoulder_pitch", 0.7}, {"right_shoulder_roll", -0.5}, {"right_elbow_pitch", -0.4}}},
-                     20);
+  CheckAgainstMujoco(
+      {"igus_op", {{"left_shoulder_pitch", 0.7}, {"right_shoulder_roll", -0.5}, {"right_elbow_pitch", -0.4}}}, 20);
 }
 
 }  // namespace
