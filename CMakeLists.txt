@@ -17,6 +17,9 @@ option(BIPEDGEN_BUILD_BENCH "Build the benchmarks" ON)
 option(BIPEDGEN_FUZZ "Build only the libFuzzer targets (fuzz/); needs clang" OFF)
 # scripts/test-sanitize: e.g. address,undefined, for every target of the project.
 set(BIPEDGEN_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), empty for none")
+# The Python module (python/, docs/python.md). Off for the sanitizer build: an
+# instrumented extension cannot be loaded by an uninstrumented python3.
+option(BIPEDGEN_PYTHON "Build the Python module bipedgen (pybind11, NumPy)" ON)
 
 if(BIPEDGEN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -41,6 +44,11 @@ if(BIPEDGEN_FUZZ)
   return()
 endif()
 
+# The Python module is a shared object that links the static libraries.
+if(BIPEDGEN_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # Data flows one way (docs/architecture.md): model -> symbolic -> derive -> generated
 # (kernels) -> runtime -> optimize -> app. Each folder defines its own target.
 add_subdirectory(model)
@@ -50,6 +58,9 @@ add_subdirectory(runtime)
 add_subdirectory(optimize)
 add_subdirectory(simulate)
 add_subdirectory(app)
+if(BIPEDGEN_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(BIPEDGEN_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,7 @@
 # What both executables share: options, errors, atomic output, the derive command.
 add_library(bipedgen_app_common STATIC
   cli.cc
+  cli_commands.cc
   derive_command.cc
   output_files.cc)
 target_include_directories(bipedgen_app_common PUBLIC ${PROJECT_SOURCE_DIR})
@@ -17,17 +18,25 @@ bipedgen_target(bipedgen-derive)
 # The report's page assembly (app/report/), and the report subcommand below.
 add_subdirectory(report)
 
+# The commands' work without their files and terminal output: the bipedgen
+# command and the Python module (python/) both call it.
+add_library(bipedgen_app_jobs STATIC
+  pipeline.cc
+  input_summary.cc
+  run_folder.cc
+  optimize_job.cc
+  simulate_job.cc)
+target_link_libraries(bipedgen_app_jobs PUBLIC
+  bipedgen_app_common bipedgen::runtime bipedgen::optimize bipedgen::simulate nlohmann_json::nlohmann_json)
+bipedgen_target(bipedgen_app_jobs)
+
 add_executable(bipedgen
   main.cc
   analyze_command.cc
   optimize_command.cc
   report_command.cc
-  simulate_command.cc
-  run_folder.cc
-  input_summary.cc
-  pipeline.cc)
+  simulate_command.cc)
 target_compile_definitions(bipedgen PRIVATE BIPEDGEN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(bipedgen PRIVATE
-  bipedgen_app_common bipedgen::runtime bipedgen::optimize bipedgen::simulate nlohmann_json::nlohmann_json)
+target_link_libraries(bipedgen PRIVATE bipedgen_app_jobs)
 target_link_libraries(bipedgen PRIVATE bipedgen_report)
 bipedgen_target(bipedgen)

@@ -12,27 +12,35 @@
 
 namespace bipedgen::app {
 
-Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) {
-  Inputs in;
-  in.robot = model::LoadRobot(common.robot, common.roles);
+runtime::GaitReadOptions GaitReadOptionsOf(const CommonOptions& common) {
   runtime::GaitReadOptions read;
   read.csv_angle_unit = common.csv_angle_unit == "rad" ? runtime::AngleUnit::kRadians : runtime::AngleUnit::kDegrees;
   read.knee_sign = common.knee_sign == "negative"   ? runtime::KneeSign::kFlexionNegative
                    : common.knee_sign == "positive" ? runtime::KneeSign::kFlexionPositive
                                                     : runtime::KneeSign::kDetect;
   if (!common.bvh_map.empty()) read.bvh_joints = runtime::ReadBvhMap(common.bvh_map);
-  in.gait = runtime::ReadGait(common.gait, read);
+  return read;
+}
+
+runtime::PlanOptions PlanOptionsOf(const PipelineOptions& pipeline, const model::RobotModel& robot) {
   runtime::PlanOptions plan;
   plan.time_scale.mode =
       pipeline.time_scale == "fixed" ? runtime::TimeScaleMode::kFixedPerSample : runtime::TimeScaleMode::kDriveLimit;
   plan.time_scale.seconds_per_sample = pipeline.seconds_per_sample;
-  plan.time_scale.speed_limit = in.robot.drive_speed_limit;
+  plan.time_scale.speed_limit = robot.drive_speed_limit;
   plan.oversample = pipeline.oversample;
   plan.floor = pipeline.floor == "flat" ? runtime::Floor::kFlat : runtime::Floor::kRecorded;
   plan.offset_room = pipeline.offset_room;
   plan.stride_auto = pipeline.stride_scale == "auto";
   plan.stride_scale = plan.stride_auto ? 1.0 : std::stod(pipeline.stride_scale);  // checked by the CLI
-  in.plan = runtime::PlanGait(in.robot, in.gait, plan);
+  return plan;
+}
+
+Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) {
+  Inputs in;
+  in.robot = model::LoadRobot(common.robot, common.roles);
+  in.gait = runtime::ReadGait(common.gait, GaitReadOptionsOf(common));
+  in.plan = runtime::PlanGait(in.robot, in.gait, PlanOptionsOf(pipeline, in.robot));
   if (!common.quiet && !in.plan.phases.touches.empty())
     std::fprintf(stderr, "bipedgen: warning: %s\n", DescribeBriefTouches(in.plan.phases).c_str());
   in.form = pipeline.zmp == "eq6" ? runtime::ZmpForm::kCgOnly : runtime::ZmpForm::kPointMasses;

@@ -18,6 +18,11 @@ struct Inputs {
   runtime::ZmpForm form = runtime::ZmpForm::kPointMasses;
 };
 
+// The gait readers' options from the command's (--csv-angle-unit, --knee-sign, --bvh-map).
+runtime::GaitReadOptions GaitReadOptionsOf(const CommonOptions& common);
+// The planner's options from the pipeline's; the drive limit from the robot.
+runtime::PlanOptions PlanOptionsOf(const PipelineOptions& pipeline, const model::RobotModel& robot);
+
 // Loads and plans; warns on stderr (unless quiet) of brief touches.
 Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline);
 

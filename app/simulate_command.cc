@@ -10,6 +10,7 @@
 #include "app/output_files.h"
 #include "app/pipeline.h"
 #include "app/run_folder.h"
+#include "app/simulate_job.h"
 #include "model/input_error.h"
 #include "runtime/analysis.h"
 #include "simulate/sim_output.h"
@@ -80,19 +81,8 @@ ExitCode RunSimulate(const CommonOptions& common, const PipelineOptions& pipelin
                               "were given: run analyze or optimize again"});
   for (const std::string& f : {in.robot.urdf_path, in.robot.roles_path, in.gait.source}) read.push_back(f);
 
-  sim::SimulationOptions o;
-  o.engine.timestep = options.timestep;
-  o.engine.friction = options.friction;
-  o.fall_tilt = options.fall_tilt_deg * sim::kRadPerDeg;
-  const runtime::GaitPlan& plan = in.plan;
-  sim::PlannedMotion motion;
-  motion.samples = ws.samples;
-  motion.form = in.form;
-  motion.reference = [&plan, &sway](double t, double* q, double* qd) {
-    double qdd[runtime::kJointCount];
-    plan.joints.Evaluate(t, q, qd, qdd);
-    runtime::AddSway(plan.sway.Evaluate(t, sway), q, qd, qdd);
-  };
+  const sim::SimulationOptions o = ToSimulationOptions(options);
+  const sim::PlannedMotion motion = PlannedMotionOf(in.plan, sway, ws, in.form);
 
   if (!options.export_mjcf.empty()) {
     const fs::path file = options.export_mjcf;

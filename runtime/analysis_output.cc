@@ -102,6 +102,18 @@ std::string AnalysisCsv(const GaitPlan& /*plan*/, const Workspace& ws) {
   return s;
 }
 
+std::vector<std::string> AnalysisColumnNames() {
+  std::vector<std::string> names;
+  for (const Column& c : Columns()) names.push_back(c.name);
+  return names;
+}
+
+void AnalysisTable(const Workspace& ws, double* out) {
+  const std::vector<Column> cols = Columns();
+  for (const SampleResult& r : ws.samples)
+    for (const Column& c : cols) *out++ = c.value(r);
+}
+
 std::string AnalysisSummaryJson(const SummaryInputs& in) {
   const GaitPlan& plan = in.plan;
   const std::vector<SampleResult>& S = in.ws.samples;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "runtime/analysis.h"
 
@@ -11,6 +12,11 @@ namespace bipedgen::runtime {
 // Column names: <frame>_<quantity>_<component>_<unit>, e.g. R_ZMP5_y_m, O_R_x_m,
 // reaction_L_z_N; frame-free quantities carry only their unit.
 std::string AnalysisCsv(const GaitPlan& plan, const Workspace& ws);
+
+// The same columns as numbers: their names in order, and the samples into out
+// (ws.samples.size() rows of AnalysisColumnNames().size(), row-major).
+std::vector<std::string> AnalysisColumnNames();
+void AnalysisTable(const Workspace& ws, double* out);
 
 struct SummaryInputs {
   const GaitPlan& plan;

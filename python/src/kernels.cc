@@ -1,0 +1,166 @@
+// The generated kernels over arrays: each argument one sample, shape (k,), or
+// N samples, shape (N, k); parameters one set for all samples or one per
+// sample. The loop runs without the GIL. Refused with InputError: a wrong
+// shape, or a value that is not finite (the kernels would return NaN).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "generated/biped_kernels.h"
+#include "model/input_error.h"
+#include "python/src/bindings.h"
+
+namespace py = pybind11;
+
+namespace bipedgen::python {
+namespace {
+
+using In = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// An argument as rows of width k: its row count (0 for a single sample).
+struct Arg {
+  const double* data = nullptr;
+  py::ssize_t rows = 0;  // 0: one row, broadcast
+  bool batch = false;
+};
+
+Arg Check(const std::string& kernel, const char* name, const In& a, int k) {
+  const bool ok = (a.ndim() == 1 && a.shape(0) == k) || (a.ndim() == 2 && a.shape(1) == k);
+  if (!ok) {
+    std::string got = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) got += fmt::format("{}{}", i ? ", " : "", a.shape(i));
+    throw InputError({.what = "wrong array shape",
+                      .where = fmt::format("bipedgen.kernels.{}({})", kernel, name),
+                      .expected = fmt::format("shape ({},) or (N, {}) of float64", k, k),
+                      .got = got + (a.ndim() == 1 ? ",)" : ")"),
+                      .hint = "one sample per row, laid out as generated/<kernel>.h documents"});
+  }
+  return {a.data(), a.ndim() == 2 ? a.shape(0) : 1, a.ndim() == 2};
+}
+
+void CheckFinite(const std::string& kernel, const char* name, const Arg& a, int k) {
+  const py::ssize_t n = a.rows * k;
+  for (py::ssize_t i = 0; i < n; ++i)
+    if (!std::isfinite(a.data[i]))
+      throw InputError({.what = "a value that is not finite",
+                        .where = fmt::format("bipedgen.kernels.{}({})[{}, {}]", kernel, name, i / k, i % k),
+                        .expected = "finite numbers",
+                        .got = fmt::format("{}", a.data[i]),
+                        .hint = "the kernels are defined on finite inputs only"});
+}
+
+// Evaluates fn(row pointers..., out) over the rows: every batch argument has
+// the same row count N; the others are used for every row.
+template <typename Fn>
+py::array Evaluate(const std::string& kernel, int outputs, const std::vector<const char*>& names,
+                   const std::vector<In>& arrays, const std::vector<int>& widths, Fn fn) {
+  std::vector<Arg> args;
+  py::ssize_t n = -1;
+  for (std::size_t i = 0; i < arrays.size(); ++i) {
+    args.push_back(Check(kernel, names[i], arrays[i], widths[i]));
+    if (!args.back().batch) continue;
+    if (n >= 0 && args.back().rows != n)
+      throw InputError({.what = "arrays with different sample counts",
+                        .where = fmt::format("bipedgen.kernels.{}({})", kernel, names[i]),
+                        .expected = fmt::format("{} rows, as the arrays before it", n),
+                        .got = fmt::format("{} rows", args.back().rows),
+                        .hint = "one row per sample in every (N, k) argument"});
+    n = args.back().rows;
+  }
+  const bool batch = n >= 0;
+  const py::ssize_t rows = batch ? n : 1;
+  py::array_t<double> out = batch ? py::array_t<double>({rows, py::ssize_t(outputs)}) : py::array_t<double>(outputs);
+  double* o = out.mutable_data();
+  {
+    py::gil_scoped_release free;
+    for (std::size_t i = 0; i < args.size(); ++i) CheckFinite(kernel, names[i], args[i], widths[i]);
+    std::vector<const double*> row(args.size());
+    for (py::ssize_t r = 0; r < rows; ++r) {
+      for (std::size_t i = 0; i < args.size(); ++i) row[i] = args[i].data + (args[i].batch ? r * widths[i] : 0);
+      fn(row.data(), o + r * outputs);
+    }
+  }
+  return out;
+}
+
+py::array Defaults() {
+  return py::array_t<double>(kernels::kNumParameters, kernels::kDefaultParameters);
+}
+
+template <typename Dims, auto Kernel>
+void BindMotion(py::module_& k, const char* name, const char* const* out_names, py::dict& outputs) {
+  k.def(
+      name,
+      [name](const In& q, const In& qd, const In& qdd, py::object params) {
+        const In p = params.is_none() ? In(Defaults()) : params.cast<In>();
+        return Evaluate(name, Dims::kOut, {"q", "qd", "qdd", "params"}, {q, qd, qdd, p},
+                        {Dims::kQ, Dims::kQd, Dims::kQdd, Dims::kParams},
+                        [](const double* const* a, double* out) { Kernel(a[0], a[1], a[2], a[3], out); });
+      },
+      py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("params") = py::none());
+  outputs[name] = std::vector<std::string>(out_names, out_names + Dims::kOut);
+}
+
+template <typename Dims, auto Kernel>
+void BindPose(py::module_& k, const char* name, const char* const* out_names, py::dict& outputs) {
+  k.def(
+      name,
+      [name](const In& q, py::object params) {
+        const In p = params.is_none() ? In(Defaults()) : params.cast<In>();
+        return Evaluate(name, Dims::kOut, {"q", "params"}, {q, p}, {Dims::kQ, Dims::kParams},
+                        [](const double* const* a, double* out) { Kernel(a[0], a[1], out); });
+      },
+      py::arg("q"), py::arg("params") = py::none());
+  outputs[name] = std::vector<std::string>(out_names, out_names + Dims::kOut);
+}
+
+template <typename Dims, auto Kernel>
+void BindNewtonEuler(py::module_& k, const char* name, const char* const* out_names, py::dict& outputs) {
+  k.def(
+      name,
+      [name](const In& q, const In& qd, const In& qdd, const In& reactions, const In& contacts, py::object params) {
+        const In p = params.is_none() ? In(Defaults()) : params.cast<In>();
+        return Evaluate(name, Dims::kOut, {"q", "qd", "qdd", "reactions", "contacts", "params"},
+                        {q, qd, qdd, reactions, contacts, p},
+                        {Dims::kQ, Dims::kQd, Dims::kQdd, Dims::kReactions, Dims::kContacts, Dims::kParams},
+                        [](const double* const* a, double* out) { Kernel(a[0], a[1], a[2], a[5], a[3], a[4], out); });
+      },
+      py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("reactions"), py::arg("contacts"),
+      py::arg("params") = py::none());
+  outputs[name] = std::vector<std::string>(out_names, out_names + Dims::kOut);
+}
+
+}  // namespace
+
+void BindKernels(py::module_& m) {
+  namespace K = bipedgen::kernels;
+  py::module_ k = m.def_submodule("kernels", "The generated kernels (generated/*.h) over arrays of samples.");
+  py::dict outputs;
+  BindMotion<K::CoreLeftDims, &K::CoreLeft>(k, "core_left", K::kCoreLeftOutputNames, outputs);
+  BindMotion<K::CoreRightDims, &K::CoreRight>(k, "core_right", K::kCoreRightOutputNames, outputs);
+  BindMotion<K::FullLeftDims, &K::FullLeft>(k, "full_left", K::kFullLeftOutputNames, outputs);
+  BindMotion<K::FullRightDims, &K::FullRight>(k, "full_right", K::kFullRightOutputNames, outputs);
+  BindMotion<K::BalanceLeftDims, &K::BalanceLeft>(k, "balance_left", K::kBalanceLeftOutputNames, outputs);
+  BindMotion<K::BalanceRightDims, &K::BalanceRight>(k, "balance_right", K::kBalanceRightOutputNames, outputs);
+  BindMotion<K::ZmpSensitivityLeftDims, &K::ZmpSensitivityLeft>(k, "zmp_sensitivity_left",
+                                                                 K::kZmpSensitivityLeftOutputNames, outputs);
+  BindMotion<K::ZmpSensitivityRightDims, &K::ZmpSensitivityRight>(k, "zmp_sensitivity_right",
+                                                                   K::kZmpSensitivityRightOutputNames, outputs);
+  BindNewtonEuler<K::NewtonEulerLeftDims, &K::NewtonEulerLeft>(k, "newton_euler_left", K::kNewtonEulerLeftOutputNames,
+                                                              outputs);
+  BindNewtonEuler<K::NewtonEulerRightDims, &K::NewtonEulerRight>(k, "newton_euler_right",
+                                                                K::kNewtonEulerRightOutputNames, outputs);
+  BindPose<K::SkeletonDims, &K::Skeleton>(k, "skeleton", K::kSkeletonOutputNames, outputs);
+  BindPose<K::LegKinematicsDims, &K::LegKinematics>(k, "leg_kinematics", K::kLegKinematicsOutputNames, outputs);
+  k.attr("output_names") = outputs;
+  k.attr("parameter_names") = std::vector<std::string>(K::kParameterNames, K::kParameterNames + K::kNumParameters);
+  k.attr("default_parameters") = Defaults();
+}
+
+}  // namespace bipedgen::python

@@ -1,0 +1,7 @@
+# The Python module's tests (pytest), against the bipedgen command for the
+# default run. One ctest entry: the session fixtures run the main job once.
+add_test(NAME python_tests
+  COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}")
+set_tests_properties(python_tests PROPERTIES
+  TIMEOUT 600
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;BIPEDGEN_EXE=$<TARGET_FILE:bipedgen>;BIPEDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")

@@ -1,0 +1,73 @@
+"""The module gives the bipedgen command's numbers for the main job: the same
+files byte for byte where they are deterministic, the same values elsewhere."""
+import json
+
+import numpy as np
+
+import bipedgen
+
+# Wall-clock times and what is derived from them: they differ between any two runs.
+TIMING_KEYS = {"seconds", "wall_time_s", "realtime_factor", "ms", "time_ms", "wall_s"}
+
+
+def strip_timing(value):
+    if isinstance(value, dict):
+        return {k: strip_timing(v) for k, v in value.items() if k not in TIMING_KEYS and "seconds" not in k
+                and not k.startswith("wall")}
+    if isinstance(value, list):
+        return [strip_timing(v) for v in value]
+    return value
+
+
+def read(folder, name):
+    return (folder / name).read_text(encoding="utf-8")
+
+
+def test_the_deterministic_files_are_the_commands_byte_for_byte(main_job, cli_main_job):
+    files = main_job.files()
+    assert set(files) == {"inputs.json", "trajectory.csv", "trajectory.json", "margins.csv", "solver.json",
+                          "analysis.csv", "analysis.json"}
+    for name in ["inputs.json", "trajectory.csv", "trajectory.json", "margins.csv", "analysis.csv", "analysis.json"]:
+        assert files[name] == read(cli_main_job, name), name
+
+
+def test_the_solver_report_is_the_commands_but_for_its_times(main_job, cli_main_job):
+    cli = json.loads(read(cli_main_job, "solver.json"))
+    assert strip_timing(main_job.solver_json) == strip_timing(cli)
+    assert main_job.solver_json["status"] == cli["status"] == "solved"
+
+
+def test_the_analysis_array_holds_the_csvs_numbers_exactly(main_job, cli_main_job):
+    text = read(cli_main_job, "analysis.csv")
+    header = text.partition("\n")[0].split(",")
+    cli = np.loadtxt(cli_main_job / "analysis.csv", delimiter=",", skiprows=1)
+    table = main_job.analysis_csv
+    assert table.columns == header
+    assert table.array.shape == cli.shape
+    assert np.array_equal(table.array, cli)
+    for i, name in enumerate(header):
+        assert np.array_equal(table[name], cli[:, i]), name
+
+
+def test_the_simulation_is_the_commands_but_for_its_times(main_job_sim, cli_main_job):
+    assert main_job_sim.files()["sim.csv"] == read(cli_main_job, "sim.csv")
+    cli = json.loads(read(cli_main_job, "sim.json"))
+    assert strip_timing(main_job_sim.sim_json) == strip_timing(cli)
+    assert main_job_sim.stands == (cli["verdict"] == "stands")
+
+
+def test_the_main_job_balances_and_stands(main_job, main_job_sim):
+    # The verdicts docs/optimize.md and docs/simulate.md record for the main job.
+    assert main_job.analysis_json["zmp_margin"]["signed"]["min_m"] > 0.005
+    assert main_job_sim.stands
+    assert main_job_sim.sim_json["verdict"] == "stands"
+
+
+def test_the_verdict_checks_fail_on_a_walk_that_should_fail(unbalanced):
+    # The same checks as above on the recorded walk without sway: no margin,
+    # and it falls in MuJoCo.
+    assert not unbalanced.analysis_json["zmp_margin"]["signed"]["min_m"] > 0.005
+    sim = bipedgen.simulate(unbalanced)
+    assert not sim.stands
+    assert sim.sim_json["verdict"] == "falls"
+    assert sim.sim_json["fall"]["time_s"] > 0

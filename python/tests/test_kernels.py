@@ -1,0 +1,90 @@
+"""The kernels over arrays: shapes, dtypes, the per-sample kernel's numbers,
+and the analysis's."""
+import threading
+
+import numpy as np
+import pytest
+
+import bipedgen
+
+K = bipedgen.kernels
+MOTION = ["core_left", "core_right", "full_left", "full_right", "balance_left", "balance_right",
+          "zmp_sensitivity_left", "zmp_sensitivity_right"]
+POSE = ["skeleton", "leg_kinematics"]
+NEWTON_EULER = ["newton_euler_left", "newton_euler_right"]
+
+
+def joints(run):
+    """q, qd, qdd of every sample, (N, 12) each, from analysis.csv's columns."""
+    t = run.analysis_csv
+    names = [f"th{leg}{i}" for leg in "LR" for i in range(1, 7)]
+    return [np.column_stack([t[f"{n}{unit}"] for n in names]) for unit in ("_rad", "_rad_s", "_rad_s2")]
+
+
+def call(name, q, qd, qdd, params=None):
+    f = getattr(K, name)
+    if name in POSE:
+        return f(q, params)
+    if name in NEWTON_EULER:
+        shape = q.shape[:-1] + (6,)
+        return f(q, qd, qdd, np.full(shape, 1.0), np.full(shape, 0.01), params)
+    return f(q, qd, qdd, params)
+
+
+def test_every_kernel_is_bound_with_its_output_names():
+    assert sorted(K.output_names) == sorted(MOTION + POSE + NEWTON_EULER)
+    assert K.output_names["balance_left"][0] == "F_L_x" and len(K.output_names["balance_left"]) == 47
+    assert len(K.parameter_names) == 15 and K.default_parameters.shape == (15,)
+
+
+@pytest.mark.parametrize("name", MOTION + POSE + NEWTON_EULER)
+def test_a_batch_is_the_per_sample_kernel_row_by_row(name, main_job):
+    q, qd, qdd = (a[:40] for a in joints(main_job))
+    out = call(name, q, qd, qdd)
+    assert out.dtype == np.float64 and out.shape == (40, len(K.output_names[name]))
+    assert out.flags.c_contiguous
+    for i in (0, 17, 39):
+        one = call(name, q[i], qd[i], qdd[i])
+        assert one.shape == (len(K.output_names[name]),)
+        assert np.array_equal(one, out[i])  # bit for bit
+    assert np.all(np.isfinite(out))
+
+
+def test_balance_left_gives_the_analysis_numbers(main_job):
+    q, qd, qdd = joints(main_job)
+    out = K.balance_left(q, qd, qdd, main_job.plan.params)
+    names = K.output_names["balance_left"]
+    t = main_job.analysis_csv
+    left = t["support_leg_0L_1R"] == 0
+    for axis in "xyz":
+        assert np.array_equal(out[left, names.index(f"CG_{axis}")], t[f"R_CG_{axis}_m"][left])
+    assert np.array_equal(out[:, names.index("F_L_y")], t["R_F_L_y_m"])
+
+
+def test_parameters_per_sample_and_other_dtypes(main_job):
+    q, qd, qdd = (a[:10] for a in joints(main_job))
+    p = np.tile(K.default_parameters, (10, 1))
+    p[5, 7] *= 2  # a heavier trunk at one sample
+    out = K.core_left(q, qd, qdd, p)
+    same = K.core_left(q, qd, qdd)
+    assert np.array_equal(out[:5], same[:5]) and not np.array_equal(out[5], same[5])
+    # float32 and Fortran-ordered input are converted, not refused.
+    assert np.array_equal(K.skeleton(np.asfortranarray(q)), K.skeleton(q))
+    assert K.skeleton(q.astype(np.float32)).dtype == np.float64
+
+
+def test_threads_evaluate_at_once_with_the_same_results(main_job):
+    q, qd, qdd = (np.tile(a, (20, 1)) for a in joints(main_job))
+    expected = K.zmp_sensitivity_left(q, qd, qdd)
+    results = [None] * 4
+
+    def work(i):
+        results[i] = K.zmp_sensitivity_left(q, qd, qdd)
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(4)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    for r in results:
+        assert np.array_equal(r, expected)
