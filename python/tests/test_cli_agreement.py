@@ -6,17 +6,17 @@ import numpy as np
 
 import bipedgen
 
-# Wall-clock times and what is derived from them: they differ between any two runs.
-TIMING_KEYS = {"seconds", "wall_time_s", "realtime_factor", "ms", "time_ms", "wall_s"}
-
-
-def strip_timing(value):
+def without(value, keys):
+    """value without the keys at any depth: the wall-clock times, which differ between any two runs."""
     if isinstance(value, dict):
-        return {k: strip_timing(v) for k, v in value.items() if k not in TIMING_KEYS and "seconds" not in k
-                and not k.startswith("wall")}
+        return {k: without(v, keys) for k, v in value.items() if k not in keys}
     if isinstance(value, list):
-        return [strip_timing(v) for v in value]
+        return [without(v, keys) for v in value]
     return value
+
+
+SOLVER_TIMES = {"time_s"}  # solver.json: the solve's, each start's (never a sample time)
+SIM_TIMES = {"wall_s", "simulated_per_wall_second"}  # sim.json's engine timing
 
 
 def read(folder, name):
@@ -33,7 +33,7 @@ def test_the_deterministic_files_are_the_commands_byte_for_byte(main_job, cli_ma
 
 def test_the_solver_report_is_the_commands_but_for_its_times(main_job, cli_main_job):
     cli = json.loads(read(cli_main_job, "solver.json"))
-    assert strip_timing(main_job.solver_json) == strip_timing(cli)
+    assert without(main_job.solver_json, SOLVER_TIMES) == without(cli, SOLVER_TIMES)
     assert main_job.solver_json["status"] == cli["status"] == "solved"
 
 
@@ -52,7 +52,7 @@ def test_the_analysis_array_holds_the_csvs_numbers_exactly(main_job, cli_main_jo
 def test_the_simulation_is_the_commands_but_for_its_times(main_job_sim, cli_main_job):
     assert main_job_sim.files()["sim.csv"] == read(cli_main_job, "sim.csv")
     cli = json.loads(read(cli_main_job, "sim.json"))
-    assert strip_timing(main_job_sim.sim_json) == strip_timing(cli)
+    assert without(main_job_sim.sim_json, SIM_TIMES) == without(cli, SIM_TIMES)
     assert main_job_sim.stands == (cli["verdict"] == "stands")
 
 

@@ -42,7 +42,7 @@ def test_optimize_main_job_arrays(main_job):
     tr = r.trajectory_csv
     assert tr.array.shape == (len(r.plan.t), 25)
     assert r.solver_json["status"] == "solved"
-    assert r.trajectory_json["time_s"] == list(r.plan.t)
+    assert r.trajectory_json["time"] == list(r.plan.t)
 
 
 @pytest.mark.parametrize("solver", ["ipopt", "nlopt"])
@@ -54,11 +54,14 @@ def test_optimize_lateral_with_both_solvers(solver):
     assert r.amplitude[0] > 0
 
 
-def test_optimize_2d_with_nlopt():
-    r = bipedgen.optimize(quiet=True, solver="nlopt", floor="flat", balance="2d", time_scale="fixed",
-                          seconds_per_sample=0.02)
+@pytest.mark.parametrize("solver", ["ipopt", "nlopt"])
+def test_optimize_2d_with_both_solvers(solver):
+    # The main job without its oversampling: half the samples.
+    r = bipedgen.optimize(quiet=True, solver=solver, floor="flat", balance="2d")
     assert r.solver_json["status"] == "solved"
+    assert r.solver_json["solver"] == solver
     assert "body_offset" in r.analysis_json["sway"]
+    assert r.analysis_json["zmp_margin"]["signed"]["min_m"] > 0.005
 
 
 def test_an_optimization_without_an_answer_raises_not_solved():
