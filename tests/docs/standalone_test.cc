@@ -37,9 +37,9 @@ fs::path Root() {
 }
 
 // The folders of the product, its tests and its docs, scanned in full.
-constexpr std::array<std::string_view, 17> kFolders = {
+constexpr std::array<std::string_view, 18> kFolders = {
     "model",   "derive", "runtime", "optimize", "simulate", "app",  "generated", "cmake", "scripts",
-    "tests",   "fuzz",   "docs",    "data",     "robots",   "examples", ".ci",   ".github"};
+    "tests",   "fuzz",   "docs",    "data",     "robots",   "examples", ".ci",   ".github",   "python"};
 
 // Written in pieces so that this file does not match itself.
 const std::string kDotDot = std::string("..") + "/";
