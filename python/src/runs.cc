@@ -172,10 +172,7 @@ void BindRuns(py::module_& m) {
                                for (const runtime::DoubleSupportWindow& x : in.plan.phases.windows)
                                  w.emplace_back(x.t_begin, x.t_end, x.next == model::Side::kLeft ? "L" : "R");
                                return w;
-                             })
-      .def_property_readonly("brief_touches", [](const app::Inputs& in) {
-        return in.plan.phases.touches.empty() ? std::string() : app::DescribeBriefTouches(in.plan.phases);
-      });
+                             });
 
   m.def("load", [](const Options& o) { return app::LoadInputs(o.common, o.pipeline); }, py::arg("options"),
         "The robot, the gait and the plan, as analyze and optimize load them.");
@@ -204,8 +201,7 @@ void BindRuns(py::module_& m) {
              const app::OptimizeJob& j = r.optimization();
              const runtime::JointNames names = r.names();
              return opt::SolverJson({j.result, j.options, j.plan, *j.ws, names});
-           })
-      .def("solver_line", [](const Run& r) { return app::SolverLine(r.optimization().result.optimum); });
+           });
 
   m.def("analyze", &Analyze, py::arg("options"), "bipedgen analyze without its files");
   m.def("optimize", &Optimize, py::arg("options"), "bipedgen optimize without its files; the solve frees the GIL");

@@ -82,3 +82,11 @@ def test_simulate_returns_sim_csv_and_json(main_job_sim, main_job):
         bipedgen.simulate(main_job, amplitude=0.1)
     with pytest.raises(TypeError):
         bipedgen.simulate("out")
+
+
+def test_save_writes_the_files_the_command_writes(main_job, tmp_path):
+    main_job.save(tmp_path)
+    files = main_job.files()
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(files)
+    for name, text in files.items():
+        assert (tmp_path / name).read_text(encoding="utf-8") == text
