@@ -1,7 +1,8 @@
 // The generated kernels over arrays: each argument one sample, shape (k,), or
 // N samples, shape (N, k); parameters one set for all samples or one per
 // sample. The loop runs without the GIL. Refused with InputError: a wrong
-// shape, or a value that is not finite (the kernels would return NaN).
+// shape, a value that is not finite, or a sample outside the kernels' domain
+// (an output that is not finite), so no NaN reaches the caller.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -57,8 +58,21 @@ void CheckFinite(const std::string& kernel, const char* name, const Arg& a, int 
 
 // Evaluates fn(row pointers..., out) over the rows: every batch argument has
 // the same row count N; the others are used for every row.
+void CheckOutputs(const std::string& kernel, const double* out, py::ssize_t rows, int outputs,
+                  const std::vector<std::string>& out_names) {
+  for (py::ssize_t i = 0; i < rows * outputs; ++i)
+    if (!std::isfinite(out[i]))
+      throw InputError({.what = "a sample outside the kernels' valid domain",
+                        .where = fmt::format("bipedgen.kernels.{}: sample {}", kernel, i / outputs),
+                        .expected = "a vertical load zdd_CG - g_Z >= 0.2 |g_Z|, the feet at least 2 cm apart in y and "
+                                    "positive masses (generated/<kernel>.manifest.json)",
+                        .got = fmt::format("{} = {}", out_names[i % outputs], out[i]),
+                        .hint = "check params (kernels.parameter_names) and the sample's accelerations"});
+}
+
 template <typename Fn>
-py::array Evaluate(const std::string& kernel, int outputs, const std::vector<const char*>& names,
+py::array Evaluate(const std::string& kernel, int outputs, const std::vector<std::string>& out_names,
+                   const std::vector<const char*>& names,
                    const std::vector<In>& arrays, const std::vector<int>& widths, Fn fn) {
   std::vector<Arg> args;
   py::ssize_t n = -1;
@@ -85,6 +99,7 @@ py::array Evaluate(const std::string& kernel, int outputs, const std::vector<con
       for (std::size_t i = 0; i < args.size(); ++i) row[i] = args[i].data + (args[i].batch ? r * widths[i] : 0);
       fn(row.data(), o + r * outputs);
     }
+    CheckOutputs(kernel, o, rows, outputs, out_names);
   }
   return out;
 }
@@ -95,45 +110,49 @@ py::array Defaults() {
 
 template <typename Dims, auto Kernel>
 void BindMotion(py::module_& k, const char* name, const char* const* out_names, py::dict& outputs) {
+  const std::vector<std::string> outs(out_names, out_names + Dims::kOut);
   k.def(
       name,
-      [name](const In& q, const In& qd, const In& qdd, py::object params) {
+      [name, outs](const In& q, const In& qd, const In& qdd, py::object params) {
         const In p = params.is_none() ? In(Defaults()) : params.cast<In>();
-        return Evaluate(name, Dims::kOut, {"q", "qd", "qdd", "params"}, {q, qd, qdd, p},
+        return Evaluate(name, Dims::kOut, outs, {"q", "qd", "qdd", "params"}, {q, qd, qdd, p},
                         {Dims::kQ, Dims::kQd, Dims::kQdd, Dims::kParams},
                         [](const double* const* a, double* out) { Kernel(a[0], a[1], a[2], a[3], out); });
       },
       py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("params") = py::none());
-  outputs[name] = std::vector<std::string>(out_names, out_names + Dims::kOut);
+  outputs[name] = outs;
 }
 
 template <typename Dims, auto Kernel>
 void BindPose(py::module_& k, const char* name, const char* const* out_names, py::dict& outputs) {
+  const std::vector<std::string> outs(out_names, out_names + Dims::kOut);
   k.def(
       name,
-      [name](const In& q, py::object params) {
+      [name, outs](const In& q, py::object params) {
         const In p = params.is_none() ? In(Defaults()) : params.cast<In>();
-        return Evaluate(name, Dims::kOut, {"q", "params"}, {q, p}, {Dims::kQ, Dims::kParams},
+        return Evaluate(name, Dims::kOut, outs, {"q", "params"}, {q, p}, {Dims::kQ, Dims::kParams},
                         [](const double* const* a, double* out) { Kernel(a[0], a[1], out); });
       },
       py::arg("q"), py::arg("params") = py::none());
-  outputs[name] = std::vector<std::string>(out_names, out_names + Dims::kOut);
+  outputs[name] = outs;
 }
 
 template <typename Dims, auto Kernel>
 void BindNewtonEuler(py::module_& k, const char* name, const char* const* out_names, py::dict& outputs) {
+  const std::vector<std::string> outs(out_names, out_names + Dims::kOut);
   k.def(
       name,
-      [name](const In& q, const In& qd, const In& qdd, const In& reactions, const In& contacts, py::object params) {
+      [name, outs](const In& q, const In& qd, const In& qdd, const In& reactions, const In& contacts,
+                   py::object params) {
         const In p = params.is_none() ? In(Defaults()) : params.cast<In>();
-        return Evaluate(name, Dims::kOut, {"q", "qd", "qdd", "reactions", "contacts", "params"},
+        return Evaluate(name, Dims::kOut, outs, {"q", "qd", "qdd", "reactions", "contacts", "params"},
                         {q, qd, qdd, reactions, contacts, p},
                         {Dims::kQ, Dims::kQd, Dims::kQdd, Dims::kReactions, Dims::kContacts, Dims::kParams},
                         [](const double* const* a, double* out) { Kernel(a[0], a[1], a[2], a[5], a[3], a[4], out); });
       },
       py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("reactions"), py::arg("contacts"),
       py::arg("params") = py::none());
-  outputs[name] = std::vector<std::string>(out_names, out_names + Dims::kOut);
+  outputs[name] = outs;
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
 """The module gives the bipedgen command's numbers for the main job: the same
 files byte for byte where they are deterministic, the same values elsewhere."""
 import json
+import subprocess
 
 import numpy as np
 
 import bipedgen
+from conftest import bipedgen_exe
 
 def without(value, keys):
     """value without the keys at any depth: the wall-clock times, which differ between any two runs."""
@@ -71,3 +73,21 @@ def test_the_verdict_checks_fail_on_a_walk_that_should_fail(unbalanced):
     assert not sim.stands
     assert sim.sim_json["verdict"] == "falls"
     assert sim.sim_json["fall"]["time_s"] > 0
+
+
+def test_the_default_analysis_is_the_commands_byte_for_byte(tmp_path):
+    subprocess.run([bipedgen_exe(), "analyze", "-q", "--out", str(tmp_path)], check=True)
+    files = bipedgen.analyze(quiet=True).files()
+    assert sorted(files) == sorted(p.name for p in tmp_path.iterdir())
+    for name, text in files.items():
+        assert text == read(tmp_path, name), name
+
+
+def test_the_comparison_fails_on_a_run_that_differs(main_job, cli_main_job):
+    # The same checks against another run (without the oversampling) must fail.
+    other = bipedgen.optimize(quiet=True, floor="flat", balance="2d")
+    files = other.files()
+    for name in ["analysis.csv", "analysis.json", "margins.csv", "inputs.json"]:
+        assert files[name] != read(cli_main_job, name), name
+    cli = json.loads(read(cli_main_job, "solver.json"))
+    assert without(other.solver_json, SOLVER_TIMES) != without(cli, SOLVER_TIMES)

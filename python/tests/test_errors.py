@@ -94,3 +94,16 @@ def test_a_kernel_argument_that_is_not_finite():
         bipedgen.kernels.skeleton(q)
     assert e.value.where == "bipedgen.kernels.skeleton(q)[2, 4]"
     assert e.value.got == "nan"
+
+
+def test_a_sample_outside_the_kernels_domain_is_refused_not_nan():
+    params = bipedgen.kernels.default_parameters.copy()
+    params[bipedgen.kernels.parameter_names.index("gZ")] = 0.0  # no vertical load to divide by
+    q = np.zeros((2, 12))
+    with pytest.raises(bipedgen.InputError) as e:
+        bipedgen.kernels.balance_left(q, q, q, params)
+    assert e.value.what == "a sample outside the kernels' valid domain"
+    assert e.value.where == "bipedgen.kernels.balance_left: sample 0"
+    assert "nan" in e.value.got
+    # With the shipped parameters the same samples are inside the domain.
+    assert np.all(np.isfinite(bipedgen.kernels.balance_left(q, q, q)))
