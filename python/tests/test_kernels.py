@@ -1,6 +1,7 @@
 """The kernels over arrays: shapes, dtypes, the per-sample kernel's numbers,
 and the analysis's."""
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -88,3 +89,27 @@ def test_threads_evaluate_at_once_with_the_same_results(main_job):
         th.join()
     for r in results:
         assert np.array_equal(r, expected)
+
+
+def test_the_loop_runs_without_the_gil(main_job):
+    # While one thread is inside a long kernel call, this one keeps running
+    # Python. With the GIL held through the call, its largest pause is the
+    # whole call (seen: 0.15-0.22 s of 0.17-0.23 s); released, a few ms.
+    q, qd, qdd = (np.tile(a, (1000, 1)) for a in joints(main_job))  # 211k samples
+    span = {}
+
+    def work():
+        span["begin"] = time.perf_counter()
+        K.balance_left(q, qd, qdd)
+        span["end"] = time.perf_counter()
+
+    ticks = []
+    th = threading.Thread(target=work)
+    th.start()
+    while th.is_alive():
+        ticks.append(time.perf_counter())
+    th.join()
+    begin, end = span["begin"], span["end"]
+    points = [begin] + [t for t in ticks if begin < t < end] + [end]
+    pause = max(b - a for a, b in zip(points, points[1:]))
+    assert pause < 0.5 * (end - begin), f"paused {pause:.3f} s of a {end - begin:.3f} s call"
