@@ -27,15 +27,10 @@ endforeach()
 add_custom_target(bipedgen_python_package ALL DEPENDS ${_copies})
 add_dependencies(_bipedgen bipedgen_python_package)
 
-# Where Debian's python3 looks under the prefix: /usr/lib/python3/dist-packages
-# for /usr, <prefix>/lib/python3.X/dist-packages otherwise (/usr/local's is on
-# its path; another prefix needs PYTHONPATH).
-if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
-  set(_pydir "lib/python3/dist-packages")
-else()
-  set(_pydir "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages")
-endif()
-set(BIPEDGEN_INSTALL_PYTHONDIR "${_pydir}" CACHE STRING "Where the Python package goes, relative to the install prefix")
+# Where Debian's python3 looks under /usr and /usr/local alike (both
+# <prefix>/lib/python3.X/dist-packages are on its path); another prefix needs PYTHONPATH.
+set(BIPEDGEN_INSTALL_PYTHONDIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+    CACHE STRING "Where the Python package goes, relative to the install prefix")
 install(TARGETS _bipedgen LIBRARY DESTINATION "${BIPEDGEN_INSTALL_PYTHONDIR}/bipedgen")
 install(FILES ${_sources} DESTINATION "${BIPEDGEN_INSTALL_PYTHONDIR}/bipedgen")
 
