@@ -46,8 +46,17 @@ def _args(options):
     return args
 
 
-def _options(command, options):
+def _options(command, options, only=None):
+    """The command's parsed options; only: the keywords this function takes, if not all of the command's."""
+    if only is not None and set(options) - set(only):
+        raise TypeError(f"takes the keywords {sorted(only)}, not {sorted(set(options) - set(only))}")
+    if "out" in options:
+        raise TypeError("out: nothing is written here; Run.save(folder) writes the command's files")
     return _core.parse_options(command, _args(options))
+
+
+_ROBOT = ("robot", "roles")
+_GAIT = ("gait", "csv_angle_unit", "knee_sign", "bvh_map")
 
 
 class Table(dict):
@@ -68,7 +77,7 @@ def _csv_table(text):
 
 def load_robot(**options):
     """The robot (robot, roles) as inputs.json's "robot" summarises it."""
-    return json.loads(_core.load_robot_json(_options("analyze", options)))
+    return json.loads(_core.load_robot_json(_options("analyze", options, _ROBOT)))
 
 
 class Gait:
@@ -91,7 +100,7 @@ class Gait:
 
 
 def read_gait(**options):
-    return Gait(_core.read_gait(_options("analyze", options)))
+    return Gait(_core.read_gait(_options("analyze", options, _GAIT)))
 
 
 class Plan:
@@ -211,17 +220,14 @@ def simulate(run, **options):
     """bipedgen simulate on a Run from analyze or optimize: timestep, friction, fall_tilt."""
     if not isinstance(run, Run):
         raise TypeError("simulate takes the Run that analyze() or optimize() returned")
-    allowed = {"timestep", "friction", "fall_tilt"}
-    if set(options) - allowed:
-        raise TypeError(f"simulate takes {sorted(allowed)} besides the run, not {sorted(set(options) - allowed)}")
-    return Simulation(_core.simulate(run._run, _options("simulate", options)))
+    return Simulation(_core.simulate(run._run, _options("simulate", options, ("timestep", "friction", "fall_tilt"))))
 
 
 def derive(**options):
     """bipedgen derive for the robot (robot, roles): {"files": {path: text}, "kernels": [...], ...}."""
-    return _core.derive(_options("analyze", options))
+    return _core.derive(_options("analyze", options, _ROBOT))
 
 
 def derive_check(folder, **options):
     """bipedgen derive --check: {"stale", "missing", "differing", "extra"} for the folder."""
-    return _core.derive_check(_options("analyze", options), os.fspath(folder))
+    return _core.derive_check(_options("analyze", options, _ROBOT), os.fspath(folder))

@@ -107,3 +107,24 @@ def test_a_sample_outside_the_kernels_domain_is_refused_not_nan():
     assert "nan" in e.value.got
     # With the shipped parameters the same samples are inside the domain.
     assert np.all(np.isfinite(bipedgen.kernels.balance_left(q, q, q)))
+
+
+def test_keywords_a_function_does_not_take_are_type_errors(main_job):
+    with pytest.raises(TypeError):
+        bipedgen.load_robot(gait="walk.mot")
+    with pytest.raises(TypeError):
+        bipedgen.read_gait(robot="r.urdf")
+    with pytest.raises(TypeError):
+        bipedgen.derive(amplitude=0.1)
+    with pytest.raises(TypeError):
+        bipedgen.analyze(out="somewhere")  # nothing is written: Run.save is the way
+    with pytest.raises(TypeError):
+        bipedgen.simulate(main_job, gait="walk.mot")
+
+
+def test_simulate_refuses_options_the_command_refuses(main_job):
+    with pytest.raises(bipedgen.InputError) as e:
+        bipedgen.simulate(main_job, fall_tilt=95)
+    assert "--fall-tilt" in e.value.what
+    with pytest.raises(bipedgen.InputError):
+        bipedgen.simulate(main_job, timestep=-1e-4)
