@@ -16,7 +16,7 @@ from . import _bipedgen as _core
 from ._bipedgen import InputError, NotSolvedError, kernels, __version__
 
 __all__ = ["InputError", "NotSolvedError", "kernels", "load_robot", "read_gait", "plan", "analyze", "optimize",
-           "simulate", "derive", "derive_check", "Table", "Plan", "Run", "Simulation", "__version__"]
+           "simulate", "derive", "derive_check", "Table", "Gait", "Plan", "Run", "Simulation", "__version__"]
 
 
 def _text(value):
