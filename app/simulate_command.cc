@@ -9,9 +9,7 @@
 #include "app/commands.h"
 #include "app/output_files.h"
 #include "app/pipeline.h"
-#include "app/run_folder.h"
 #include "app/simulate_job.h"
-#include "model/input_error.h"
 #include "runtime/analysis.h"
 #include "simulate/sim_output.h"
 #include "simulate/simulation.h"
@@ -55,31 +53,12 @@ std::string Summary(const sim::SimulationResult& r, const runtime::JointNames& n
 
 ExitCode RunSimulate(const CommonOptions& common, const PipelineOptions& pipeline, const SimulateOptions& options) {
   // The plan: a run's folder, or an analysis here with the given sway.
-  CommonOptions c = common;
-  PipelineOptions p = pipeline;
-  runtime::SwayParameters sway{options.amplitude, options.phase};
-  std::vector<fs::path> read;
-  std::size_t run_samples = 0;
   const bool here = !options.amplitude.empty();
-  RunInputs run;
-  if (!here) {
-    run = ReadRunInputs(options.from, common, pipeline);
-    c = run.common, p = run.pipeline, sway = run.sway, read = run.read, run_samples = run.samples;
-  }
-  Inputs in = LoadInputs(c, p);
-  ApplyBodyOffset(run, in.plan);
-  CheckSway(in, sway);
-  runtime::Workspace ws(in.plan);
-  runtime::Analyze(in.plan, sway, in.form, ws);
-  if (!here && ws.samples.size() != run_samples)
-    throw InputError({.what = "the run's folder does not match the inputs it names",
-                      .where = (fs::path(options.from) / "analysis.json").string(),
-                      .expected = fmt::format("{} samples, as the plan rebuilt from {} and {} has", ws.samples.size(),
-                                              c.robot, c.gait),
-                      .got = fmt::format("{} samples", run_samples),
-                      .hint = "the robot or gait changed since the run, or other --time-scale/--oversample options "
-                              "were given: run analyze or optimize again"});
-  for (const std::string& f : {in.robot.urdf_path, in.robot.roles_path, in.gait.source}) read.push_back(f);
+  PlanToSimulate planned = LoadPlanToSimulate(common, pipeline, options);
+  const Inputs& in = planned.in;
+  const runtime::SwayParameters& sway = planned.sway;
+  const runtime::Workspace& ws = *planned.ws;
+  const std::vector<fs::path>& read = planned.read;
 
   const sim::SimulationOptions o = ToSimulationOptions(options);
   const sim::PlannedMotion motion = PlannedMotionOf(in.plan, sway, ws, in.form);

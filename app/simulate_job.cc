@@ -1,8 +1,44 @@
 #include "app/simulate_job.h"
 
+#include <fmt/format.h>
+
+#include "app/run_folder.h"
+#include "model/input_error.h"
+
 namespace bipedgen::app {
 
+namespace fs = std::filesystem;
 namespace sim = bipedgen::simulate;
+
+PlanToSimulate LoadPlanToSimulate(const CommonOptions& common, const PipelineOptions& pipeline,
+                                  const SimulateOptions& options) {
+  CommonOptions c = common;
+  PlanToSimulate r;
+  r.pipeline = pipeline;
+  r.sway = {options.amplitude, options.phase};
+  std::size_t run_samples = 0;
+  const bool here = !options.amplitude.empty();
+  RunInputs run;
+  if (!here) {
+    run = ReadRunInputs(options.from, common, pipeline);
+    c = run.common, r.pipeline = run.pipeline, r.sway = run.sway, r.read = run.read, run_samples = run.samples;
+  }
+  r.in = LoadInputs(c, r.pipeline);
+  ApplyBodyOffset(run, r.in.plan);
+  CheckSway(r.in, r.sway);
+  const runtime::Workspace& ws = r.ws.emplace(r.in.plan);
+  runtime::Analyze(r.in.plan, r.sway, r.in.form, *r.ws);
+  if (!here && ws.samples.size() != run_samples)
+    throw InputError({.what = "the run's folder does not match the inputs it names",
+                      .where = (fs::path(options.from) / "analysis.json").string(),
+                      .expected = fmt::format("{} samples, as the plan rebuilt from {} and {} has", ws.samples.size(),
+                                              c.robot, c.gait),
+                      .got = fmt::format("{} samples", run_samples),
+                      .hint = "the robot or gait changed since the run, or other --time-scale/--oversample options "
+                              "were given: run analyze or optimize again"});
+  for (const std::string& f : {r.in.robot.urdf_path, r.in.robot.roles_path, r.in.gait.source}) r.read.push_back(f);
+  return r;
+}
 
 sim::SimulationOptions ToSimulationOptions(const SimulateOptions& options) {
   sim::SimulationOptions o;

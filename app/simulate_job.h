@@ -2,11 +2,29 @@
 // options on the library's terms and a plan's walk as the planned motion.
 #pragma once
 
+#include <filesystem>
+#include <optional>
+#include <vector>
+
 #include "app/commands.h"
+#include "app/pipeline.h"
 #include "runtime/analysis.h"
 #include "simulate/simulation.h"
 
 namespace bipedgen::app {
+
+// The walk simulate replays: a run's folder (options.from, its inputs.json
+// and analysis.json) or, with options.amplitude, an analysis here. Throws
+// InputError for a folder whose plan no longer matches it.
+struct PlanToSimulate {
+  Inputs in;                 // the plan with the run's body offset
+  PipelineOptions pipeline;  // the run's
+  runtime::SwayParameters sway;
+  std::optional<runtime::Workspace> ws;     // the plan analysed with the sway
+  std::vector<std::filesystem::path> read;  // the files read
+};
+PlanToSimulate LoadPlanToSimulate(const CommonOptions& common, const PipelineOptions& pipeline,
+                                  const SimulateOptions& options);
 
 simulate::SimulationOptions ToSimulationOptions(const SimulateOptions& options);
 

@@ -198,11 +198,13 @@ def optimize(**options):
 
 
 class Simulation:
-    """A run's walk in MuJoCo: sim.csv as sim_csv (a Table), sim.json as sim_json."""
+    """A walk in MuJoCo: sim.csv as sim_csv (a Table), sim.json as sim_json, and
+    the Run it replayed."""
 
-    def __init__(self, sim):
+    def __init__(self, sim, run=None):
         self._sim = sim
         self.stands = sim.stands
+        self.run = run if run is not None else Run(sim.run)
 
     @cached_property
     def sim_csv(self):
@@ -216,11 +218,20 @@ class Simulation:
         return {"sim.csv": self._sim.sim_csv(), "sim.json": self._sim.sim_json()}
 
 
+_SIMULATE = ("timestep", "friction", "fall_tilt")
+_PIPELINE = ("time_scale", "seconds_per_sample", "zmp", "oversample", "floor", "stride_scale")
+
+
 def simulate(run, **options):
-    """bipedgen simulate on a Run from analyze or optimize: timestep, friction, fall_tilt."""
-    if not isinstance(run, Run):
-        raise TypeError("simulate takes the Run that analyze() or optimize() returned")
-    return Simulation(_core.simulate(run._run, _options("simulate", options, ("timestep", "friction", "fall_tilt"))))
+    """bipedgen simulate: run is a Run from analyze() or optimize(), or a run's folder
+    (what the command or Run.save wrote), as bipedgen simulate --from folder takes it
+    with the other options. timestep, friction, fall_tilt as the command's."""
+    if isinstance(run, Run):
+        return Simulation(_core.simulate(run._run, _options("simulate", options, _SIMULATE)), run)
+    if isinstance(run, (str, os.PathLike)):
+        only = ("from", "quiet") + _SIMULATE + _ROBOT + _GAIT + _PIPELINE
+        return Simulation(_core.simulate_folder(_options("simulate", {"from": run, **options}, only)))
+    raise TypeError("simulate takes the Run that analyze() or optimize() returned, or a run's folder")
 
 
 def derive(**options):

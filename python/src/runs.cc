@@ -106,6 +106,18 @@ std::shared_ptr<Simulation> Simulate(std::shared_ptr<const Run> run, const Optio
   return s;
 }
 
+// bipedgen simulate --from folder: the run rebuilt from its folder, then simulated.
+std::shared_ptr<Simulation> SimulateFolder(const Options& o) {
+  auto r = std::make_shared<Run>();
+  r->options = o;
+  app::PlanToSimulate planned = app::LoadPlanToSimulate(o.common, o.pipeline, o.simulate);
+  r->options.pipeline = planned.pipeline;
+  r->in = std::move(planned.in);
+  r->sway = planned.sway;
+  r->own_ws.emplace(std::move(*planned.ws));
+  return Simulate(r, o);
+}
+
 std::string SimJson(const Simulation& s) {
   const auto& samples = s.run->ws().samples;
   const runtime::JointNames names = s.run->names();
@@ -208,10 +220,13 @@ void BindRuns(py::module_& m) {
 
   py::class_<Simulation, std::shared_ptr<Simulation>>(m, "Simulation", "A run's walk replayed in MuJoCo.")
       .def_property_readonly("stands", [](const Simulation& s) { return s.result.verdict.stands; })
+      .def_property_readonly("run", [](const Simulation& s) { return std::const_pointer_cast<Run>(s.run); })
       .def("sim_json", &SimJson)
       .def("sim_csv", [](const Simulation& s) { return sim::SimCsv(s.result, s.run->names()); });
   m.def("simulate", &Simulate, py::arg("run"), py::arg("options"),
         "bipedgen simulate on a run, without its files; the engine frees the GIL");
+  m.def("simulate_folder", &SimulateFolder, py::arg("options"),
+        "bipedgen simulate --from <folder> (options.from), without its files");
 }
 
 }  // namespace bipedgen::python

@@ -58,6 +58,17 @@ def test_the_simulation_is_the_commands_but_for_its_times(main_job_sim, cli_main
     assert main_job_sim.stands == (cli["verdict"] == "stands")
 
 
+def test_simulating_the_commands_folder_gives_the_commands_simulation(main_job_sim, cli_main_job, tmp_path):
+    # The command's run folder, simulated from Python (simulate --from), and the
+    # Python run saved and simulated by the command: both as the command's own.
+    from_folder = bipedgen.simulate(cli_main_job)
+    assert from_folder.files()["sim.csv"] == read(cli_main_job, "sim.csv")
+    assert from_folder.run.files()["analysis.csv"] == read(cli_main_job, "analysis.csv")
+    main_job_sim.run.save(tmp_path)
+    subprocess.run([bipedgen_exe(), "simulate", "-q", "--from", str(tmp_path)], check=True)
+    assert read(tmp_path, "sim.csv") == read(cli_main_job, "sim.csv")
+
+
 def test_the_main_job_balances_and_stands(main_job, main_job_sim):
     # The verdicts docs/optimize.md and docs/simulate.md record for the main job.
     assert main_job.analysis_json["zmp_margin"]["signed"]["min_m"] > 0.005

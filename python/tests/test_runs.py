@@ -81,7 +81,10 @@ def test_simulate_returns_sim_csv_and_json(main_job_sim, main_job):
     with pytest.raises(TypeError):
         bipedgen.simulate(main_job, amplitude=0.1)
     with pytest.raises(TypeError):
-        bipedgen.simulate("out")
+        bipedgen.simulate(42)
+    with pytest.raises(bipedgen.InputError) as e:
+        bipedgen.simulate("no-such-run-folder")
+    assert e.value.where == "no-such-run-folder" and e.value.what == "not a folder"
 
 
 def test_save_writes_the_files_the_command_writes(main_job, tmp_path):
