@@ -7,7 +7,8 @@ target_include_directories(report_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(report_tests PRIVATE
   BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BIPEDGEN_EXE="$<TARGET_FILE:bipedgen>"
-  BIPEDGEN_REPORT_ARTIFACT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  BIPEDGEN_REPORT_ARTIFACT_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  BIPEDGEN_REPORT_SELFTEST_JS="${CMAKE_CURRENT_SOURCE_DIR}/report_selftest.js")
 add_dependencies(report_tests bipedgen)
 bipedgen_target(report_tests)
 

@@ -1,12 +1,14 @@
-// bipedgen report in headless Chromium: the page, opened with "#selftest",
-// renders every figure, plays the animation, checks itself and writes its
-// verdict into document.title ("REPORT-OK {json}"); this test reads it with
+// bipedgen report in headless Chromium: the page, with the self-test
+// (report_selftest.js) appended, renders every figure, plays the animation,
+// checks itself and writes the verdict into document.title ("REPORT-OK
+// {json}"); this test reads it with
 // --dump-dom, compares the points the charts plot with the CSV (sim.csv's
 // masked rows as gaps), and saves a screenshot. Chromium is installed by this test's fixture only
 // (setup_chromium.sh); without it the test is skipped, never passed.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <set>
 
 #include "tests/report/report_test_util.h"
@@ -14,6 +16,9 @@
 
 #ifndef BIPEDGEN_REPORT_ARTIFACT_DIR
 #error "BIPEDGEN_REPORT_ARTIFACT_DIR must name the folder for the screenshot"
+#endif
+#ifndef BIPEDGEN_REPORT_SELFTEST_JS
+#error "BIPEDGEN_REPORT_SELFTEST_JS must name the page's self-test script"
 #endif
 
 namespace bipedgen::report_test {
@@ -67,7 +72,13 @@ TEST(ReportBrowser, PageRendersPlaysAndPlotsTheCsvNumbers) {
   MakeSimFixture(dir).Write(dir);
   const CommandResult report = Bipedgen("report -q --from " + Quote(dir.string()) + " --out " + Quote(dir.string()));
   ASSERT_EQ(report.code, 0) << report.output;
-  const std::string url = "file://" + (dir / "report.html").string() + "#selftest";
+  // The page as shipped, with the self-test after its own script.
+  std::string tested = ReadText(dir / "report.html");
+  const std::size_t body_end = tested.rfind("</body>");
+  ASSERT_NE(body_end, std::string::npos);
+  tested.insert(body_end, "<script>\n" + ReadText(BIPEDGEN_REPORT_SELFTEST_JS) + "</script>\n");
+  std::ofstream(dir / "report_selftest.html", std::ios::binary) << tested;
+  const std::string url = "file://" + (dir / "report_selftest.html").string();
 
   // The verdict, from the DOM after the page has run its self-test.
   const fs::path dom = dir / "dom.html";
