@@ -150,7 +150,10 @@ std::string RenderPage(const ReportInputs& in, const Libraries& libs) {
     else if (name == "THREE_JS") page += EscapeScript(three);
     else if (name == "THREE_JS_NOTE") page += note(libs.three_js_path, "three.js (Debian libjs-three)");
     else if (name == "DATA") page += data;
-    else if (name == "APP_JS") page += EscapeScript(assets::kReportJs);
+    else if (name == "APP_JS")
+      for (const std::string_view js : {assets::kCommonJs, assets::kRobotJs, assets::kFiguresJs, assets::kViewsJs,
+                                        assets::kView3dJs, assets::kReportJs})
+        page += EscapeScript(js);
     else {
       page += t.substr(i, length);  // not ours: keep it
     }

@@ -1,5 +1,5 @@
 // The report as one self-contained HTML page: the page template, its style
-// and script (app/report/page.html, report.css, report.js, embedded in the
+// and scripts (app/report/page.html, report.css, js/*.js, report.js, embedded in the
 // binary at build time), the plotting libraries read from their Debian
 // packages and inlined, and the run's data as a JSON block. Nothing on the
 // page is fetched from the network.

@@ -95,7 +95,7 @@ std::vector<const json*> PhysicsFigures(const json& data) {
 
 using Point = std::optional<std::pair<double, double>>;
 
-// The points a column dataset plots, as report.js's dataset() makes them from
+// The points a column dataset plots, as js/figures.js's dataset() makes them from
 // the embedded tables: row i at (sx * x[i], oy + sy * y[i]), none where the
 // mask column is 0.
 std::vector<Point> Plotted(const json& data, const json& d) {
