@@ -173,11 +173,11 @@ OptimizeJob SolveOptimize(const CommonOptions& common, const PipelineOptions& gi
       if (s >= in.plan.stride_scale) continue;
       PipelineOptions shorter = pipeline;
       shorter.stride_scale = fmt::format("{}", s);
-      CommonOptions again = common;
-      again.quiet = true;  // its warnings were given
       Inputs next;
+      next.robot = in.robot;
+      next.gait = in.gait;
       try {
-        next = LoadInputs(again, shorter);
+        PlanInputs(next, shorter);
       } catch (const InputError&) {
         break;  // a stride the plan refuses ends the ladder; the best so far stands
       }

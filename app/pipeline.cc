@@ -40,11 +40,15 @@ Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) 
   Inputs in;
   in.robot = model::LoadRobot(common.robot, common.roles);
   in.gait = runtime::ReadGait(common.gait, GaitReadOptionsOf(common));
-  in.plan = runtime::PlanGait(in.robot, in.gait, PlanOptionsOf(pipeline, in.robot));
+  PlanInputs(in, pipeline);
   if (!common.quiet && !in.plan.phases.touches.empty())
     std::fprintf(stderr, "bipedgen: warning: %s\n", DescribeBriefTouches(in.plan.phases).c_str());
-  in.form = pipeline.zmp == "eq6" ? runtime::ZmpForm::kCgOnly : runtime::ZmpForm::kPointMasses;
   return in;
+}
+
+void PlanInputs(Inputs& in, const PipelineOptions& pipeline) {
+  in.plan = runtime::PlanGait(in.robot, in.gait, PlanOptionsOf(pipeline, in.robot));
+  in.form = pipeline.zmp == "eq6" ? runtime::ZmpForm::kCgOnly : runtime::ZmpForm::kPointMasses;
 }
 
 std::string DescribeBriefTouches(const runtime::Phases& phases) {

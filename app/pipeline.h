@@ -25,6 +25,9 @@ runtime::PlanOptions PlanOptionsOf(const PipelineOptions& pipeline, const model:
 
 // Loads and plans; warns on stderr (unless quiet) of brief touches.
 Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline);
+// The plan (and ZMP form) of in's robot and gait for other pipeline options,
+// without reading the files again. Throws InputError as PlanGait does.
+void PlanInputs(Inputs& in, const PipelineOptions& pipeline);
 
 // The warning for a plan's brief touches: which foot, when, and what they count as.
 std::string DescribeBriefTouches(const runtime::Phases& phases);
