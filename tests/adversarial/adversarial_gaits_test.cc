@@ -24,6 +24,7 @@
 #include "optimize/sway_optimizer.h"
 #include "runtime/analysis.h"
 #include "runtime/gait_io.h"
+#include "tests/support/temp_dir.h"
 #include "tests/support/command.h"
 
 namespace bipedgen {
@@ -399,15 +400,9 @@ TEST(AdversarialGait, TimeScaleBeyondDoublePrecisionIsNamed) {
 using CliRun = test_support::CommandResult;
 using test_support::Bipedgen;
 
-class AdversarialCli : public ::testing::Test {
+class AdversarialCli : public test_support::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("bipedgen_adversarial_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  AdversarialCli() : TempDirTest("bipedgen_adversarial") {}
 
   // The recording as an OpenSim file in radians, every digit kept.
   fs::path Write(const GaitRecording& g, const std::string& name) const {
@@ -469,8 +464,6 @@ class AdversarialCli : public ::testing::Test {
         EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "temporary left behind: " << e.path();
     }
   }
-
-  fs::path dir_;
 };
 
 TEST_F(AdversarialCli, FootThatNeverLiftsExitsTwo) {

@@ -14,6 +14,7 @@
 #include <vector>
 #include <string>
 
+#include "tests/support/temp_dir.h"
 #include "tests/support/command.h"
 #include "tests/support/recording_text.h"
 
@@ -25,12 +26,7 @@ using CliRun = bipedgen::test_support::CommandResult;
 using bipedgen::test_support::Bipedgen;
 using bipedgen::test_support::ReadText;
 
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("bipedgen_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path TempDir(const std::string& name) { return bipedgen::test_support::FreshTempDir("bipedgen_cli", name); }
 
 TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(Bipedgen("--version").code, 0);

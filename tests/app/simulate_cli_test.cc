@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include "tests/support/temp_dir.h"
 #include "tests/support/command.h"
 
 namespace {
@@ -19,12 +20,7 @@ using bipedgen::test_support::Quote;
 using bipedgen::test_support::ReadText;
 using nlohmann::json;
 
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("bipedgen_sim_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path TempDir(const std::string& name) { return bipedgen::test_support::FreshTempDir("bipedgen_sim", name); }
 
 // The default optimized walk, made once per process.
 // The main job's optimization, as scripts/run runs it.

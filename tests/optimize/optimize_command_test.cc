@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/temp_dir.h"
 #include "tests/support/command.h"
 
 namespace bipedgen::optimize {
@@ -19,15 +20,9 @@ namespace fs = std::filesystem;
 
 using test_support::ReadText;
 
-class OptimizeCommand : public ::testing::Test {
+class OptimizeCommand : public test_support::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("bipedgen_optimize_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  OptimizeCommand() : TempDirTest("bipedgen_optimize") {}
 
   // Runs bipedgen optimize with args; returns its exit code, its output in err_.
   int Run(const std::string& args, const fs::path& out) {
@@ -37,7 +32,6 @@ class OptimizeCommand : public ::testing::Test {
     return r.code;
   }
 
-  fs::path dir_;
   std::string err_;
 };
 

@@ -23,6 +23,7 @@
 #include "model/input_error.h"
 #include "runtime/bvh_map.h"
 #include "runtime/gait_io.h"
+#include "tests/support/temp_dir.h"
 
 namespace bipedgen::runtime {
 namespace {
@@ -290,21 +291,9 @@ TEST(BvhAngles, CommonSkeletonNamesAreFound) {
 
 // --- the role map ---------------------------------------------------------------------
 
-class BvhMapTest : public ::testing::Test {
+class BvhMapTest : public test_support::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / fmt::format("bipedgen_bvh_{}_{}", ::getpid(), info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Write(const std::string& name, const std::string& text) const {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << text;
-    return path;
-  }
-  fs::path dir_;
+  BvhMapTest() : TempDirTest("bipedgen_bvh") {}
 };
 
 TEST_F(BvhMapTest, MapNamesTheRolesOfAnotherSkeleton) {

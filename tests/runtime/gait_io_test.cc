@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "model/input_error.h"
+#include "tests/support/temp_dir.h"
 #include "tests/support/recording_text.h"
 
 namespace bipedgen::runtime {
@@ -38,24 +39,9 @@ std::string ReadText(const std::string& path) {
 }
 
 // Each test writes its files into its own directory, removed afterwards.
-class GaitIoTest : public ::testing::Test {
+class GaitIoTest : public test_support::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ =
-        fs::temp_directory_path() / fmt::format("bipedgen_gait_io_{}_{}", ::getpid(), info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Write(const std::string& name, const std::string& text) const {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << text;
-    return path;
-  }
-
-  fs::path dir_;
+  GaitIoTest() : TempDirTest("bipedgen_gait_io") {}
 };
 
 // A small OpenSim file: lines 1-4 header (inDegrees=yes on line 3, endheader on
