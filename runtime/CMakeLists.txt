@@ -2,6 +2,7 @@ add_library(bipedgen_runtime
   gait_text.cc
   gait_io.cc
   knee_convention.cc
+  bvh_skeleton.cc
   bvh_reader.cc
   bvh_map.cc
   motion.cc
