@@ -10,6 +10,7 @@
 add_library(bipedgen_fuzz_gait_io STATIC
   ${PROJECT_SOURCE_DIR}/runtime/gait_text.cc
   ${PROJECT_SOURCE_DIR}/runtime/gait_io.cc
+  ${PROJECT_SOURCE_DIR}/runtime/bvh_skeleton.cc
   ${PROJECT_SOURCE_DIR}/runtime/bvh_reader.cc
   ${PROJECT_SOURCE_DIR}/runtime/bvh_map.cc
   ${PROJECT_SOURCE_DIR}/runtime/knee_convention.cc)
