@@ -9,6 +9,8 @@
 #include "app/output_files.h"
 #include "derive/biped/paper.h"
 #include "derive/generate.h"
+#include "derive/package.h"
+#include "model/input_error.h"
 #include "model/robot_loader.h"
 
 namespace bipedgen::app {
@@ -16,12 +18,32 @@ namespace bipedgen::app {
 ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
   const model::RobotModel robot = model::LoadRobot(common.robot, common.roles);
   const biped::BipedDerivation derivation = biped::DeriveBiped(robot);
-  const derive::Generated gen = derive::EmitKernels(robot, derivation);
+  derive::Generated gen = derive::EmitKernels(robot, derivation);
+  // The paper's robot fills the repository's generated/; any other robot gets
+  // its kernels as a CMake package of their own (derive/package.h).
+  const bool package = !derivation.parameters.paper_layout;
+  if (package) {
+    if (common.out == "generated")
+      throw InputError({.what = "no output folder for this robot's kernel package",
+                        .where = "--out",
+                        .expected = "--out DIR for a robot other than the paper's",
+                        .got = "the default, generated/ (the paper's robot's kernels)",
+                        .hint = "bipedgen derive --robot " + common.robot + " --out <folder>"});
+    if (!options.compare_paper.empty())
+      throw InputError({.what = "--compare-paper is for the paper's robot",
+                        .where = "--compare-paper " + options.compare_paper,
+                        .expected = "the paper's joint layout and mirror-image legs (docs/derivation.md)",
+                        .got = "robot '" + robot.name + "' (" + common.robot + ")",
+                        .hint = "leave --compare-paper out"});
+    gen.files = derive::PackageFiles(robot, gen);
+  }
 
   if (options.check) {
     const derive::Staleness s = derive::CompareWithFolder(gen, common.out);
     if (!s.stale()) {
-      if (!common.quiet) std::printf("generated/ is up to date: %zu files in %s\n", gen.files.size(), common.out.c_str());
+      if (!common.quiet)
+        std::printf("%s is up to date: %zu files in %s\n", package ? "the package" : "generated/", gen.files.size(),
+                    common.out.c_str());
       return ExitCode::kOk;
     }
     std::fprintf(stderr, "bipedgen: %s is stale against the derivation for %s\n", common.out.c_str(),
@@ -60,6 +82,9 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
       std::printf("  %-22s %3d outputs %5d arithmetic ops %3d divisions %4d temporaries\n", k.name.c_str(), k.outputs,
                   k.ops.total_arithmetic(), k.divisions, k.temporaries);
     std::printf("wrote  %zu files to %s\n", gen.files.size(), common.out.c_str());
+    if (package)
+      std::printf("CMake package %s: add_subdirectory(%s) or find_package(%s) once installed\n",
+                  derive::PackageName(robot).c_str(), common.out.c_str(), derive::PackageName(robot).c_str());
   }
   return ExitCode::kOk;
 }

@@ -172,7 +172,8 @@ int Main(int argc, char** argv) {
   CommonOptions derive_opts;
   DeriveOptions derive_flags;
   CLI::App* derive = app.add_subcommand(
-      "derive", "derive the balance equations for the robot and emit the kernels into generated/");
+      "derive", "derive the balance equations for the robot and emit the kernels: the paper's robot into generated/, "
+      "any other robot as a CMake package into --out");
   AddCommonOptions(*derive, derive_opts, "generated");
   AddDeriveOptions(*derive, derive_flags);
   // The (5)-(6) distance is shown along the default gait with the half-step sway.

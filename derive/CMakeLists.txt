@@ -7,7 +7,8 @@ add_library(bipedgen_derive
   biped/derivation.cc
   biped/kernels.cc
   biped/paper.cc
-  generate.cc)
+  generate.cc
+  package.cc)
 add_library(bipedgen::derive ALIAS bipedgen_derive)
 target_include_directories(bipedgen_derive PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(bipedgen_derive PUBLIC bipedgen::symbolic bipedgen::model PRIVATE fmt::fmt)

@@ -23,14 +23,19 @@ std::string UmbrellaHeader(const model::RobotModel& robot, const biped::RobotPar
   s += "#pragma once\n\n";
   for (const std::string& h : headers) s += fmt::format("#include \"generated/{}\"\n", h);
   s += "\nnamespace bipedgen::kernels {\n\n";
-  s += fmt::format("inline constexpr int kNumParameters = {};\n", biped::kNumParams);
+  const std::vector<int>& kp = params.kernel_params;
+  s += fmt::format("inline constexpr int kNumParameters = {};\n", kp.size());
   s += fmt::format("inline constexpr int kNumJoints = {};  // thL1..thL6, thR1..thR6\n", biped::kQ);
+  if (!params.paper_layout)
+    s += "// Indexed by role (1 hip yaw, 2 hip roll, 3 hip pitch, 4 knee, 5 ankle pitch, 6 ankle roll), each in the\n"
+         "// URDF's sign convention; the robot's lengths, axes and masses are constants in the kernels.\n";
   s += "inline constexpr const char* kParameterNames[kNumParameters] = {";
-  for (int p = 0; p < biped::kNumParams; ++p) s += fmt::format("{}\"{}\"", p ? ", " : "", biped::ParameterTable()[p].name);
+  for (std::size_t i = 0; i < kp.size(); ++i) s += fmt::format("{}\"{}\"", i ? ", " : "", biped::ParameterTable()[kp[i]].name);
   s += "};\n";
   s += fmt::format("// The values in {}, the kernels' defaults.\n", fs::path(robot.urdf_path).filename().string());
   s += "inline constexpr double kDefaultParameters[kNumParameters] = {";
-  for (int p = 0; p < biped::kNumParams; ++p) s += fmt::format("{}{}", p ? ", " : "", symbolic::FormatDouble(params.defaults[p]));
+  for (std::size_t i = 0; i < kp.size(); ++i)
+    s += fmt::format("{}{}", i ? ", " : "", symbolic::FormatDouble(params.defaults[kp[i]]));
   s += "};\n\n";
   s += "// The valid domain the bounded divisions rely on (see each manifest).\n";
   s += fmt::format("inline constexpr double kMinFootSeparation = {};  // |y_FL - y_FR| [m]\n",

@@ -15,11 +15,14 @@ namespace bipedgen::biped {
 inline constexpr int kJoints = 6;  // per leg: hip yaw, roll, pitch, knee, ankle pitch, roll
 
 // One leg's geometry and masses, every entry a scalar so lengths and masses
-// can be kernel parameters (symbols) or numbers.
+// can be kernel parameters (symbols) or numbers. Indexed by the position k
+// along the chain from the body (the URDF's order); role[k] is the joint's
+// role (model::JointRole), which indexes the kernels' q.
 template <typename T>
 struct LegGeometry {
+  std::array<int, kJoints> role = {0, 1, 2, 3, 4, 5};
   std::array<Vec3<T>, kJoints> joint_origin;  // joint k's origin in its parent frame
-  std::array<Axis3, kJoints> axis{};          // joint k turns about this axis of its own frame
+  std::array<JointAxis, kJoints> axis{};      // joint k turns about this axis of its own frame
   std::array<Vec3<T>, kJoints> com;           // segment k (child of joint k) CoM in its frame
   std::array<T, kJoints> mass{};              // segment k mass
   Vec3<T> sole;                               // S in the foot (segment 5) frame

@@ -45,10 +45,11 @@ BipedDerivation DeriveBiped(const model::RobotModel& robot) {
   std::array<Vec3<Expr>, 2> momentum;  // relative to R, per leg
   for (int j = 0; j < 2; ++j) {
     std::array<Expr, kJoints> th, thd, thdd;
-    for (int k = 0; k < kJoints; ++k) {
-      th[k] = s.q[j * kJoints + k];
-      thd[k] = s.qd[j * kJoints + k];
-      thdd[k] = s.qdd[j * kJoints + k];
+    for (int k = 0; k < kJoints; ++k) {  // along the chain; q is indexed by role
+      const int i = j * kJoints + g.legs[j].role[k];
+      th[k] = s.q[i];
+      thd[k] = s.qd[i];
+      thdd[k] = s.qdd[i];
     }
     d.points[j] = LegForwardKinematics(g.legs[j], th);
     const LegRates<Expr> rates = LegRatesLinkByLink(g.legs[j], d.points[j], thd, thdd);
@@ -86,7 +87,7 @@ BipedDerivation DeriveBiped(const model::RobotModel& robot) {
     const Vec3<Expr> v_R = zero - d.F_velocity[s1];
     sq.v_cg = v_R + d.v_cg_rel;
     sq.a_cg = sq.a_R + d.a_cg_rel;
-    sq.Oz_R = g.h6 - d.points[s1].F().z;
+    sq.Oz_R = g.leg_h6[s1] - d.points[s1].F().z;
     sq.zdd_cg_minus_gZ = sq.a_cg.z - g.gZ;
     sq.vertical_load = g.total_mass * sq.zdd_cg_minus_gZ;
 
@@ -115,10 +116,14 @@ BipedDerivation DeriveBiped(const model::RobotModel& robot) {
       bind[stage.xF[k]] = d.points[legs[k]].F().x;
       bind[stage.yF[k]] = d.points[legs[k]].F().y;
       bind[stage.zF[k]] = d.points[legs[k]].F().z;
+      // The stage's one h6 is s1's; a leg with another h6 has its F raised by
+      // the difference so that z_F - h6 stays its sole's height (eq. 13).
+      if (!(g.leg_h6[legs[k]] == g.leg_h6[s1]))
+        bind[stage.zF[k]] = d.points[legs[k]].F().z + (g.leg_h6[s1] - g.leg_h6[legs[k]]);
     }
     bind[stage.m] = g.total_mass;
     bind[stage.gZ] = g.gZ;
-    bind[stage.h6] = g.h6;
+    bind[stage.h6] = g.leg_h6[s1];
     // The stage's divisors must be the very nodes the kernels audit.
     sq.double_support = Compose(d.double_support, bind);
   }

@@ -30,22 +30,33 @@ KernelArgument Argument(const std::string& name, const std::array<Expr, kQ>& sym
   return a;
 }
 
-KernelArgument ParamsArgument(const BipedSymbols& s) {
-  KernelArgument a{"params", {s.params.begin(), s.params.end()}, {}, ""};
+// The paper's robot takes all its named parameters; a general robot only g_Z
+// (its numbers are constants in the kernels: parameters.h).
+KernelArgument ParamsArgument(const BipedDerivation& d) {
+  KernelArgument a{"params", {}, {}, ""};
   std::string doc = "robot parameters:";
-  for (const ParameterInfo& p : ParameterTable()) {
-    a.element_names.push_back(p.name);
-    doc += fmt::format(" {} [{}]", p.name, p.unit);
+  for (int p : d.parameters.kernel_params) {
+    const ParameterInfo& info = ParameterTable()[p];
+    a.symbols.push_back(d.symbols.params[p]);
+    a.element_names.push_back(info.name);
+    doc += fmt::format(" {} [{}]", info.name, info.unit);
   }
   a.doc = doc + " (layout and defaults: bipedgen::kernels::kParameterNames / kDefaultParameters)";
   return a;
 }
 
-std::vector<KernelArgument> StateArguments(const BipedSymbols& s) {
-  return {Argument("q", s.q, "joint angles thL1..thL6, thR1..thR6 [rad]"),
+std::string JointsDoc(const BipedDerivation& d) {
+  if (d.parameters.paper_layout) return "joint angles thL1..thL6, thR1..thR6 [rad]";
+  return "joint angles thL1..thL6, thR1..thR6 by role (hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll), "
+         "in the URDF's sign convention [rad]";
+}
+
+std::vector<KernelArgument> StateArguments(const BipedDerivation& d) {
+  const BipedSymbols& s = d.symbols;
+  return {Argument("q", s.q, JointsDoc(d)),
           Argument("qd", s.qd, "joint speeds [rad/s]"),
           Argument("qdd", s.qdd, "joint accelerations [rad/s^2]"),
-          ParamsArgument(s)};
+          ParamsArgument(d)};
 }
 
 void AddVec(std::vector<KernelOutput>& out, const std::string& name, const Vec3<Expr>& v, const std::string& doc) {
@@ -175,12 +186,11 @@ KernelSpec BalanceKernelSpec(const BipedDerivation& d, Side s1) {
   return Spec(d, fmt::format("Balance{}", SupportName(s1)),
               "Everything the runtime needs per sample: the core and full outputs, the single-support reaction, "
               "the moment forms and contact flags of double support, the height of R. " + SupportDoc(s1),
-              StateArguments(d.symbols), std::move(out), sq);
+              StateArguments(d), std::move(out), sq);
 }
 
 KernelSpec NewtonEulerKernelSpec(const BipedDerivation& d, Side s1) {
   const SupportQuantities& sq = d.support[static_cast<int>(s1)];
-  const BipedSymbols& s = d.symbols;
   std::array<Expr, 6> reaction, contact;
   std::array<std::string, 6> rnames, cnames;
   for (int j = 0; j < 2; ++j)
@@ -190,7 +200,7 @@ KernelSpec NewtonEulerKernelSpec(const BipedDerivation& d, Side s1) {
       reaction[3 * j + c] = Expr::Symbol(rnames[3 * j + c]);
       contact[3 * j + c] = Expr::Symbol(cnames[3 * j + c]);
     }
-  std::vector<KernelArgument> args = StateArguments(s);
+  std::vector<KernelArgument> args = StateArguments(d);
   args.push_back({"reactions", {reaction.begin(), reaction.end()}, {rnames.begin(), rnames.end()},
                   "reactions on the legs R_L, R_R (positive up) [N]"});
   args.push_back({"contacts", {contact.begin(), contact.end()}, {cnames.begin(), cnames.end()},
@@ -254,7 +264,7 @@ KernelSpec SensitivityKernelSpec(const BipedDerivation& d, Side s1) {
               "angle th2 (eq. 3: th2L = th2R = th2, th6j = -th2j) and its rates: a sway parameter p changes them "
               "by sum_l d/dl dl/dp; then their gradient with respect to every joint angle, speed and "
               "acceleration. " + SupportDoc(s1),
-              StateArguments(s), std::move(out), sq);
+              StateArguments(d), std::move(out), sq);
 }
 
 // Every joint origin and sole point of both legs in R, for drawing the robot.
@@ -266,8 +276,8 @@ KernelSpec SkeletonKernelSpec(const BipedDerivation& d) {
              fmt::format("origin of joint {} of leg {} in R [m]", k + 1, LegName(j)));
     AddVec(out, fmt::format("S_{}", LegName(j)), d.points[j].S, fmt::format("sole point S_{} in R [m]", LegName(j)));
   }
-  std::vector<KernelArgument> args = {Argument("q", d.symbols.q, "joint angles thL1..thL6, thR1..thR6 [rad]"),
-                                      ParamsArgument(d.symbols)};
+  std::vector<KernelArgument> args = {Argument("q", d.symbols.q, JointsDoc(d)),
+                                      ParamsArgument(d)};
   return Spec(d, "Skeleton", "Joint origins (J6 is F) and sole points of both legs in R, for drawing the robot.",
               std::move(args), std::move(out), d.support[0]);
 }
@@ -288,17 +298,20 @@ KernelSpec LegKinematicsKernelSpec(const BipedDerivation& d) {
     const std::vector<Expr> f = {p.F().x, p.F().y, p.F().z};
     const std::vector<Expr> th(d.symbols.q.begin() + j * kJoints, d.symbols.q.begin() + (j + 1) * kJoints);
     const std::vector<std::vector<Expr>> jac = symbolic::Jacobian(f, th);
+    const LegGeometry<Expr>& geometry = d.geometry.legs[j];
     for (int k = 0; k < kJoints; ++k) {
       const std::string q(th[k].symbol_name());
       for (int c = 0; c < 3; ++c)
         out.push_back({fmt::format("dF_{}_{}_d{}", leg, "xyz"[c], q), jac[c][k],
                        fmt::format("partial derivative of F_{} {} with respect to {} [m/rad]", leg, "xyz"[c], q)});
-      AddVec(out, fmt::format("axis_{}", q), Column(p.frame[k], d.geometry.legs[j].axis[k]),
+      int at = 0;  // the chain position of role k
+      while (geometry.role[at] != k) ++at;
+      AddVec(out, fmt::format("axis_{}", q), Column(p.frame[at], geometry.axis[at]),
              fmt::format("axis of {} in R (the foot's angular velocity per unit speed of {})", q, q));
     }
   }
-  std::vector<KernelArgument> args = {Argument("q", d.symbols.q, "joint angles thL1..thL6, thR1..thR6 [rad]"),
-                                      ParamsArgument(d.symbols)};
+  std::vector<KernelArgument> args = {Argument("q", d.symbols.q, JointsDoc(d)),
+                                      ParamsArgument(d)};
   return Spec(d, "LegKinematics",
               "Each leg's F and foot orientation in R with the geometric Jacobian of the foot with respect to "
               "that leg's joints (linear: dF/dth; angular: the joint axes in R).",
@@ -312,7 +325,7 @@ KernelSpec CoreKernelSpec(const BipedDerivation& d, Side s1) {
   return Spec(d, fmt::format("Core{}", SupportName(s1)),
               "The benchmark's core kernel (docs/benchmarks.md, kernels in controllers): F and S points, CG position, absolute "
               "velocity and acceleration, ZMP by eq. (6) and (5). " + SupportDoc(s1),
-              StateArguments(d.symbols), CoreOutputs(d, sq), sq);
+              StateArguments(d), CoreOutputs(d, sq), sq);
 }
 
 KernelSpec FullKernelSpec(const BipedDerivation& d, Side s1) {
@@ -322,7 +335,7 @@ KernelSpec FullKernelSpec(const BipedDerivation& d, Side s1) {
   return Spec(d, fmt::format("Full{}", SupportName(s1)),
               "The benchmark's full kernel: core plus the double-support distribution (eq. 16, 17, 20a, 20b "
               "derived, 22), reactions positive up. " + SupportDoc(s1),
-              StateArguments(d.symbols), std::move(out), sq);
+              StateArguments(d), std::move(out), sq);
 }
 
 std::vector<KernelSpec> BuildKernelSpecs(const BipedDerivation& d) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "model/input_error.h"
+
 namespace bipedgen::biped {
 namespace {
 
@@ -18,28 +20,30 @@ Axis3 ToAxis(model::Axis a) {
 
 Entry Constant(double v) { return {.param = -1, .scale = 0.0, .constant = v}; }
 Entry Scaled(int param, double scale) { return {.param = param, .scale = scale, .constant = 0.0}; }
+std::array<Entry, 3> Constants(const Eigen::Vector3d& v) { return {Constant(v.x()), Constant(v.y()), Constant(v.z())}; }
 
-}  // namespace
-
-RobotParameters ReadParameters(const model::RobotModel& robot) {
+// Today's map of the paper's robot: its named lengths and masses as parameters.
+RobotParameters PaperMap(const model::RobotModel& robot, const model::ParameterVector& defaults) {
   RobotParameters out;
-  out.defaults = model::PaperParameters(robot);
+  out.defaults = defaults;
+  for (int p = 0; p < kNumParams; ++p) out.kernel_params.push_back(p);
   for (int side = 0; side < 2; ++side) {
     const model::LegModel& leg = robot.legs[side];
     const double sigma = model::SideSign(leg.side);
     ParameterMap::Leg& m = out.map.legs[side];
     for (int k = 0; k < kJoints; ++k) {
       const Eigen::Vector3d& o = leg.joints[k].origin_xyz;
-      m.axis[k] = ToAxis(leg.joints[k].axis);
-      m.joint_origin[k] = {Constant(o.x()), Constant(o.y()), Constant(o.z())};
+      m.axis[k].elementary = ToAxis(leg.joints[k].axis);
+      m.joint_origin[k] = Constants(o);
       if (k == 0) m.joint_origin[k][1] = Scaled(kD0, 0.5 * sigma);
       if (model::kLengthOfJoint[k] >= 0) m.joint_origin[k][2] = Scaled(model::kLengthOfJoint[k], -1.0);
+      m.mass[k] = Scaled(kM1 + k, 1.0);
     }
     // Segment k spans from its joint to the next joint (or to the sole): a CoM
     // at the middle of that span scales with the span's length.
     for (int k = 0; k < kJoints; ++k) {
       const Eigen::Vector3d& c = leg.segments[k].com;
-      m.com[k] = {Constant(c.x()), Constant(c.y()), Constant(c.z())};
+      m.com[k] = Constants(c);
       const int span = k + 1 < kJoints ? model::kLengthOfJoint[k + 1] : kH6;
       const double span_z = k + 1 < kJoints ? leg.joints[k + 1].origin_xyz.z() : leg.foot.sole_center.z();
       if (span >= 0 && c.z() != 0.0 && std::abs(c.z() - 0.5 * span_z) <= kTol) m.com[k][2] = Scaled(span, -0.5);
@@ -47,9 +51,56 @@ RobotParameters ReadParameters(const model::RobotModel& robot) {
     const Eigen::Vector3d& s = leg.foot.sole_center;
     m.sole = {Constant(s.x()), Constant(s.y()), Scaled(kH6, -1.0)};
   }
-  const Eigen::Vector3d& b = robot.body.com;
-  out.map.body_com = {Constant(b.x()), Constant(b.y()), Constant(b.z())};
+  out.map.body_com = Constants(robot.body.com);
+  out.map.body_mass = Scaled(kM0, 1.0);
+  out.map.shared_legs = true;
   return out;
+}
+
+// Any other robot: each leg's own joints in its chain order, every number a
+// constant; only g_Z is a parameter.
+RobotParameters GeneralMap(const model::RobotModel& robot) {
+  RobotParameters out;
+  out.paper_layout = false;
+  out.defaults[kGZ] = model::kGravityZ;
+  out.kernel_params = {kGZ};
+  for (int side = 0; side < 2; ++side) {
+    const model::LegModel& leg = robot.legs[side];
+    ParameterMap::Leg& m = out.map.legs[side];
+    for (int k = 0; k < kJoints; ++k) {
+      const int role = static_cast<int>(leg.chain[k]);
+      const model::JointModel& j = leg.joints[role];
+      m.role[k] = role;
+      m.joint_origin[k] = Constants(j.origin_xyz);
+      m.axis[k] = JointAxis::Of({j.axis_vector.x(), j.axis_vector.y(), j.axis_vector.z()});
+      m.com[k] = Constants(leg.segments[role].com);
+      m.mass[k] = Constant(leg.segments[role].mass);
+    }
+    // The foot is the last link of the chain: the sole is in its frame.
+    m.sole = Constants(leg.foot.sole_center);
+  }
+  out.map.body_com = Constants(robot.body.com);
+  out.map.body_mass = Constant(robot.body.mass);
+  out.map.shared_legs = false;
+  return out;
+}
+
+bool HasPaperParameters(const model::RobotModel& robot, model::ParameterVector& p) {
+  if (model::PaperLayoutDifference(robot)) return false;
+  try {
+    p = model::PaperParameters(robot);
+  } catch (const InputError&) {  // legs not mirror images, or the left hip at y <= 0
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+RobotParameters ReadParameters(const model::RobotModel& robot) {
+  model::ParameterVector p{};
+  if (HasPaperParameters(robot, p)) return PaperMap(robot, p);
+  return GeneralMap(robot);
 }
 
 }  // namespace bipedgen::biped

@@ -1,12 +1,15 @@
-// How the robot's geometry enters the kernels: the paper's lengths and masses
-// (model/paper_parameters.h) as parameters, with the URDF's values as
-// defaults, so one set of kernels serves every robot of the same build.
-// Offsets the paper does not name (a joint set forward, a centre of mass off
-// the segment's middle) are read from the URDF and enter as constants.
+// How the robot's geometry enters the kernels. A robot with the paper's layout
+// and mirror-image legs (model::PaperParameters accepts it): the paper's
+// lengths and masses as parameters, with the URDF's values as defaults, so one
+// set of kernels serves every robot of the same build; offsets the paper does
+// not name enter as constants. Any other robot (docs/derivation.md, general
+// robots): every length, axis and mass of each leg is a constant and only g_Z
+// stays a parameter.
 #pragma once
 
 #include <array>
 #include <span>
+#include <vector>
 
 #include "derive/biped/chain.h"
 #include "model/paper_parameters.h"
@@ -26,6 +29,7 @@ struct BipedGeometry {
   std::array<LegGeometry<T>, 2> legs;
   T total_mass{};
   T h6{};  // height of F above the sole: O z_F = h6 on the ground
+  std::array<T, 2> leg_h6;  // the same per leg (h6 for both in the paper's case)
   T gZ{};
 };
 
@@ -37,25 +41,36 @@ struct Entry {
 };
 struct ParameterMap {
   struct Leg {
+    std::array<int, kJoints> role = {0, 1, 2, 3, 4, 5};  // along the chain
     std::array<std::array<Entry, 3>, kJoints> joint_origin;
-    std::array<Axis3, kJoints> axis{};
+    std::array<JointAxis, kJoints> axis{};
     std::array<std::array<Entry, 3>, kJoints> com;
+    std::array<Entry, kJoints> mass;
     std::array<Entry, 3> sole;
   };
   std::array<Leg, 2> legs;
   std::array<Entry, 3> body_com;
+  Entry body_mass;
+  // The paper's case: both legs take m1..m6 and h6, m = m0 + 2 (m1 + ... + m6).
+  bool shared_legs = true;
 };
 
 struct RobotParameters {
-  model::ParameterVector defaults{};  // the URDF's values
+  model::ParameterVector defaults{};  // the URDF's values (only g_Z for a general robot, the rest 0)
+  // The parameters the kernels take, in their order: all of them in the
+  // paper's case, g_Z alone otherwise.
+  std::vector<int> kernel_params;
+  bool paper_layout = true;  // the paper's parameters (not a general robot)
   ParameterMap map;
 };
-// Throws InputError when the legs are not mirror images (PaperParameters).
+// The paper's map when model::PaperParameters accepts the robot, else the
+// general one: the robot's numbers as constants.
 RobotParameters ReadParameters(const model::RobotModel& robot);
 
 template <typename T>
 T Apply(const Entry& e, std::span<const T> params) {
   if (e.param < 0) return T(e.constant);
+  if (e.scale == 1.0) return params[e.param];
   return T(e.scale) * params[e.param];
 }
 
@@ -65,26 +80,39 @@ Vec3<T> Apply(const std::array<Entry, 3>& e, std::span<const T> params) {
 }
 
 // Symbols give the derivation, numbers its numeric twin.
+// Only the expressions the kernels use are built (the engine's pool is
+// shared, and the paper's kernels must stay byte-identical).
 template <typename T>
 BipedGeometry<T> MakeGeometry(const ParameterMap& map, std::span<const T> params) {
   BipedGeometry<T> g;
-  g.body_mass = params[kM0];
+  g.body_mass = Apply(map.body_mass, params);
   g.body_com = Apply(map.body_com, params);
   for (int side = 0; side < 2; ++side) {
     const ParameterMap::Leg& m = map.legs[side];
     LegGeometry<T>& leg = g.legs[side];
+    leg.role = m.role;
     for (int k = 0; k < kJoints; ++k) {
       leg.joint_origin[k] = Apply(m.joint_origin[k], params);
       leg.axis[k] = m.axis[k];
       leg.com[k] = Apply(m.com[k], params);
-      leg.mass[k] = params[kM1 + k];
+      leg.mass[k] = Apply(m.mass[k], params);
     }
     leg.sole = Apply(m.sole, params);
   }
-  T legs_mass = params[kM1];
-  for (int k = 1; k < kJoints; ++k) legs_mass = legs_mass + params[kM1 + k];
-  g.total_mass = params[kM0] + T(2.0) * legs_mass;
-  g.h6 = params[kH6];
+  if (map.shared_legs) {
+    T legs_mass = params[kM1];
+    for (int k = 1; k < kJoints; ++k) legs_mass = legs_mass + params[kM1 + k];
+    g.total_mass = params[kM0] + T(2.0) * legs_mass;
+    g.h6 = params[kH6];
+    g.leg_h6 = {g.h6, g.h6};
+  } else {
+    T total = g.body_mass;
+    for (const LegGeometry<T>& leg : g.legs)
+      for (const T& m : leg.mass) total = total + m;
+    g.total_mass = total;
+    for (int side = 0; side < 2; ++side) g.leg_h6[side] = T(-map.legs[side].sole[2].constant);
+    g.h6 = g.leg_h6[0];
+  }
   g.gZ = params[kGZ];
   return g;
 }

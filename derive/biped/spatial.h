@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 
 namespace bipedgen::biped {
 
@@ -75,6 +76,77 @@ Rot3<T> RotateAbout(const Rot3<T>& r, Axis3 axis, const T& angle) {
     out.m[i][a] = c * r.m[i][a] + s * r.m[i][b];
     out.m[i][b] = c * r.m[i][b] - s * r.m[i][a];
   }
+  return out;
+}
+
+// A joint's unit axis in its parent's frame (every frame is parallel to the
+// body's at the zero pose, so this is the URDF axis in the body's axes).
+// Exactly +x, +y or +z keeps the elementary form above, so the paper's
+// kernels stay as small as eq. (2); any other axis (tilted, signed) turns by
+// Rodrigues' formula with the axis's numbers as constants.
+struct JointAxis {
+  std::optional<Axis3> elementary;
+  std::array<double, 3> u{0.0, 0.0, 1.0};
+
+  static JointAxis Of(const std::array<double, 3>& v) {
+    JointAxis a;
+    a.u = v;
+    for (int c = 0; c < 3; ++c)
+      if (v[c] == 1.0 && v[(c + 1) % 3] == 0.0 && v[(c + 2) % 3] == 0.0)
+        a.elementary = c == 0 ? Axis3::kX : c == 1 ? Axis3::kY : Axis3::kZ;
+    return a;
+  }
+};
+
+// The axis in the frame r is turned to: r u.
+template <typename T>
+Vec3<T> Column(const Rot3<T>& r, const JointAxis& axis) {
+  if (axis.elementary) return Column(r, *axis.elementary);
+  Vec3<T> out{T(0.0), T(0.0), T(0.0)};
+  const auto& u = axis.u;
+  for (int c = 0; c < 3; ++c) {
+    if (u[c] == 0.0) continue;
+    out.x = out.x + T(u[c]) * r.m[0][c];
+    out.y = out.y + T(u[c]) * r.m[1][c];
+    out.z = out.z + T(u[c]) * r.m[2][c];
+  }
+  return out;
+}
+
+// R * Rot(u, angle) with Rot = u u^T + c (I - u u^T) + s [u]x; each entry's
+// three coefficients are numbers, and zero ones add no term.
+template <typename T>
+Rot3<T> RotateAbout(const Rot3<T>& r, const JointAxis& axis, const T& angle) {
+  if (axis.elementary) return RotateAbout(r, *axis.elementary, angle);
+  using std::cos;
+  using std::sin;
+  const T c = cos(angle);
+  const T s = sin(angle);
+  const auto& u = axis.u;
+  const double k[3][3] = {{0.0, -u[2], u[1]}, {u[2], 0.0, -u[0]}, {-u[1], u[0], 0.0}};
+  Rot3<T> out;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      T sum{};
+      bool any = false;
+      for (int l = 0; l < 3; ++l) {
+        const double a = u[l] * u[j], b = (l == j ? 1.0 : 0.0) - u[l] * u[j], d = k[l][j];
+        if (a == 0.0 && b == 0.0 && d == 0.0) continue;
+        T m{};
+        bool has = false;
+        const auto add = [&](const T& term) {
+          m = has ? m + term : term;
+          has = true;
+        };
+        if (a != 0.0) add(T(a));
+        if (b != 0.0) add(T(b) * c);
+        if (d != 0.0) add(T(d) * s);
+        const T term = r.m[i][l] * m;
+        sum = any ? sum + term : term;
+        any = true;
+      }
+      out.m[i][j] = any ? sum : T(0.0);
+    }
   return out;
 }
 
