@@ -1,4 +1,4 @@
-// Speed of the derivation and emission (issue 3, ../shared/BENCHMARK.md):
+// Speed of the derivation and emission (docs/benchmarks.md):
 //   derive_bench --benchmark_repetitions=5
 // The node pool is process-wide and interned, so after the first iteration a
 // re-derivation finds its nodes already made ("warm"); BM_*Cold runs each
@@ -75,6 +75,64 @@ void BM_GenerateAllKernels(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(derive::GenerateKernels(Robot()).files.size());
 }
 BENCHMARK(BM_GenerateAllKernels)->Unit(benchmark::kMillisecond);
+
+// A general robot (docs/derivation.md): the Unitree G1's 12 leg joints, the
+// roles in pitch, roll, yaw order, tilted axes, its numbers as constants.
+const model::RobotModel& G1() {
+  static const model::RobotModel robot =
+      model::LoadRobot(std::string(BIPEDGEN_SOURCE_DIR) + "/robots/unitree_g1_12dof.urdf");
+  return robot;
+}
+
+// Runs f in a fresh child process (an empty node pool) and returns its time.
+template <typename F>
+double ColdSeconds(F f) {
+  int fd[2];
+  if (pipe(fd) != 0) return -1.0;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const ssize_t n = write(fd[1], &s, sizeof s);
+    _exit(n == sizeof s ? 0 : 1);
+  }
+  double seconds = 0.0;
+  const ssize_t n = read(fd[0], &seconds, sizeof seconds);
+  close(fd[0]);
+  close(fd[1]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return n == sizeof seconds && status == 0 ? seconds : -1.0;
+}
+
+// Every expression of every kernel (biped::DeriveBiped), first time in a process.
+void BM_G1DeriveCold(benchmark::State& state) {
+  G1();
+  for (auto _ : state) {
+    const double s = ColdSeconds([] { benchmark::DoNotOptimize(biped::DeriveBiped(G1()).r_cg.x); });
+    if (s < 0) state.SkipWithError("child failed");
+    state.SetIterationTime(s);
+  }
+}
+BENCHMARK(BM_G1DeriveCold)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+
+// What `bipedgen derive --robot unitree_g1_12dof.urdf` computes before writing:
+// the derivation and all 12 kernels emitted, first time in a process.
+void BM_G1GenerateAllKernelsCold(benchmark::State& state) {
+  G1();
+  for (auto _ : state) {
+    const double s = ColdSeconds([] { benchmark::DoNotOptimize(derive::GenerateKernels(G1()).files.size()); });
+    if (s < 0) state.SkipWithError("child failed");
+    state.SetIterationTime(s);
+  }
+}
+BENCHMARK(BM_G1GenerateAllKernelsCold)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
+
+void BM_G1DeriveWarm(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(biped::DeriveBiped(G1()).r_cg.x);
+}
+BENCHMARK(BM_G1DeriveWarm)->Unit(benchmark::kMillisecond);
 
 // Scaling: a leg of n joints (axes z, x, y, y, ... repeating), CG and the ZMP
 // of eq. (5) and (6) with the chain-rule accelerations, emitted as one kernel.

@@ -280,6 +280,38 @@ PaperComparison ComparePaper(const BipedDerivation& d, const model::RobotModel& 
   m += "the directions (15) fix the horizontal forces instead), and it satisfies (12b) at the F points but not at\n";
   m += "the shifted contact points: the y offsets of (20b) carry the inertial moment that the static (9) drops,\n";
   m += "`Σ R_Zk dy_k = m (z_CG ydd_CG - y_CG zdd_CG)` on flat ground with (6)'s ZMP.\n";
+  m += R"(
+## Other robots: the general derivation
+
+Everything above is the paper's special case: each leg chained hip yaw, roll, pitch, knee, ankle
+pitch, roll from the body, turning about exactly +z, +x, +y, +y, +y, +x of R at the zero pose, the legs
+mirror images (`model::PaperParameters` accepts the robot). Its kernels take the named lengths and
+masses `d0, l1..l5, h6, m0..m6, gZ` as parameters, the URDF's values their defaults (`generated/`).
+
+`bipedgen derive --robot R.urdf --out DIR` derives the same quantities for any other robot the loader
+accepts (docs/robot-files.md), from its own model (`derive/biped/parameters.cc`, `GeneralMap`):
+
+- each leg's chain in the URDF's order (`LegModel::chain`): `T_k = T_{k-1} Trans(o_k) Rot(u_k, th_k)`,
+  `o_k` the joint's offset and `u_k` its unit axis in R's axes at the zero pose (tilted or signed),
+  `Rot` by Rodrigues' formula with the axis's numbers as constants (an axis exactly +x, +y or +z keeps
+  the elementary rotation of eq. 2); intersecting axes are a zero offset;
+- the kernels' joint inputs stay indexed by role (`thL1..thL6` = hip yaw, hip roll, hip pitch, knee,
+  ankle pitch, ankle roll), each angle in the URDF's sign convention;
+- each leg its own offsets, centres of mass, masses and sole point (the legs need not be mirror images),
+  the body with every link outside the legs lumped in;
+- the rates link by link, the CG (eq. 4), the ZMP (eq. 5, 6), single support (eq. 10) and the staged
+  double support as above; the stage's `h6` is the standing foot's, and a foot with another `h6` has
+  its F raised by the difference, so that each contact lies on its own sole (eq. 13).
+
+The robot's numbers are constants in its kernels and only `gZ` stays a parameter
+(`kNumParameters = 1`). The emitter prints shortest round-trip doubles, so the kernels hold the URDF's
+values exactly. Parameters would buy little: with tilted axes no length is one coordinate, so each leg
+would need every coordinate of every offset and centre of mass (over 80 numbers), none of which could
+change alone without the URDF changing too; as numbers, the engine folds their zeros and ones away.
+Another robot is another `derive`. The package in DIR is the same kernel set with its manifests and a
+CMake library (docs/robot-files.md, "Kernels for another robot"). `--compare-paper` is refused for
+such a robot: the printed equations are the paper robot's.
+)";
   out.markdown = std::move(m);
   return out;
 }

@@ -227,12 +227,13 @@ TEST(Cli, LegsThatAreNotMirrorImagesExitTwo) {
   fs::remove_all(dir);
 }
 
-// The real robots load, but the kernels are the paper's: the G1 (hip pitch, roll,
-// yaw; tilted axes) and the igus (legs not mirror images) are refused, named.
+// The real robots load and derive, but analyze and optimize run the paper's
+// kernels: the G1 (hip pitch, roll, yaw; tilted axes) and the igus (legs not
+// mirror images) are refused there, named.
 TEST(Cli, RobotWithoutThePapersLayoutExitsTwo) {
   const fs::path dir = TempDir("layout");
   const std::string robots = std::string(BIPEDGEN_SOURCE_DIR) + "/robots/";
-  for (const char* command : {"analyze", "optimize", "derive"}) {
+  for (const char* command : {"analyze", "optimize"}) {
     const CliRun r = Bipedgen(std::string(command) + " -q --robot " + robots + "unitree_g1_12dof.urdf --out " +
                               (dir / "out").string());
     EXPECT_EQ(r.code, 2) << command << ": " << r.output;
@@ -244,6 +245,46 @@ TEST(Cli, RobotWithoutThePapersLayoutExitsTwo) {
   const CliRun igus = Bipedgen("analyze -q --robot " + robots + "igus_op.urdf --out " + (dir / "out").string());
   EXPECT_EQ(igus.code, 2) << igus.output;
   EXPECT_NE(igus.output.find("the legs are not mirror images"), std::string::npos) << igus.output;
+  fs::remove_all(dir);
+}
+
+// Another robot's kernels come as a CMake package in --out: written whole,
+// checked with --check; without --out, or with --compare-paper (the paper's
+// printed equations are the paper robot's), nothing is written.
+TEST(Cli, DeriveARobotPackage) {
+  const fs::path dir = TempDir("package");
+  const std::string g1 = std::string(BIPEDGEN_SOURCE_DIR) + "/robots/unitree_g1_12dof.urdf";
+  const fs::path out = dir / "g1";
+  CliRun r = Bipedgen("derive --robot " + g1 + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("CMake package bipedgen_g1_12dof_kernels"), std::string::npos) << r.output;
+  for (const char* f : {"CMakeLists.txt", "bipedgen_g1_12dof_kernelsConfig.cmake", "biped_kernels.h", "core_left.cc",
+                        "core_left.manifest.json", "leg_kinematics.h"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_NE(ReadText(out / "CMakeLists.txt").find("add_library(bipedgen_g1_12dof::kernels ALIAS"), std::string::npos);
+  EXPECT_NE(ReadText(out / "biped_kernels.h").find("kParameterNames[kNumParameters] = {\"gZ\"}"),
+            std::string::npos);
+  EXPECT_EQ(Bipedgen("derive -q --check --robot " + g1 + " --out " + out.string()).code, 0);
+  std::ofstream(out / "core_left.cc", std::ios::app) << "// edited by hand\n";
+  EXPECT_EQ(Bipedgen("derive -q --check --robot " + g1 + " --out " + out.string()).code, 4);
+
+  r = Bipedgen("derive -q --robot " + g1 + " --out " + (dir / "cmp").string() + " --compare-paper " +
+               (dir / "cmp.md").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--compare-paper is for the paper's robot"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "cmp"));
+  EXPECT_FALSE(fs::exists(dir / "cmp.md"));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, DeriveARobotPackageNeedsAnOutputFolder) {
+  const fs::path dir = TempDir("package_out");
+  const std::string g1 = std::string(BIPEDGEN_SOURCE_DIR) + "/robots/unitree_g1_12dof.urdf";
+  const CliRun r = bipedgen::test_support::Shell("cd " + bipedgen::test_support::Quote(dir.string()) + " && " +
+                                                 bipedgen::test_support::Quote(BIPEDGEN_EXE) + " derive -q --robot " + g1);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--out: no output folder for this robot's kernel package"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "generated"));
   fs::remove_all(dir);
 }
 
