@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <string>
 
 #include "derive/biped/chain.h"
@@ -84,36 +85,43 @@ const model::RobotModel& G1() {
   return robot;
 }
 
-// Runs f in a fresh child process (an empty node pool) and returns its time.
+// Runs f in a fresh child process (an empty node pool): its wall time and, as
+// the counter cpu_ms, its own CPU time (what a shared machine's load does not inflate).
 template <typename F>
-double ColdSeconds(F f) {
-  int fd[2];
-  if (pipe(fd) != 0) return -1.0;
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const ssize_t n = write(fd[1], &s, sizeof s);
-    _exit(n == sizeof s ? 0 : 1);
+void RunCold(benchmark::State& state, F f) {
+  double cpu = 0.0;
+  for (auto _ : state) {
+    int fd[2];
+    if (pipe(fd) != 0) state.SkipWithError("pipe failed");
+    const pid_t pid = fork();
+    if (pid == 0) {
+      timespec c0{}, c1{};
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+      const auto t0 = std::chrono::steady_clock::now();
+      f();
+      const double times[2] = {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                               (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1), (c1.tv_sec - c0.tv_sec) +
+                                                                                  1e-9 * (c1.tv_nsec - c0.tv_nsec))};
+      const ssize_t n = write(fd[1], times, sizeof times);
+      _exit(n == sizeof times ? 0 : 1);
+    }
+    double times[2] = {0.0, 0.0};
+    const ssize_t n = read(fd[0], times, sizeof times);
+    close(fd[0]);
+    close(fd[1]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (n != sizeof times || status != 0) state.SkipWithError("child failed");
+    state.SetIterationTime(times[0]);
+    cpu += times[1];
   }
-  double seconds = 0.0;
-  const ssize_t n = read(fd[0], &seconds, sizeof seconds);
-  close(fd[0]);
-  close(fd[1]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return n == sizeof seconds && status == 0 ? seconds : -1.0;
+  state.counters["cpu_ms"] = benchmark::Counter(1e3 * cpu / static_cast<double>(state.iterations()));
 }
 
 // Every expression of every kernel (biped::DeriveBiped), first time in a process.
 void BM_G1DeriveCold(benchmark::State& state) {
   G1();
-  for (auto _ : state) {
-    const double s = ColdSeconds([] { benchmark::DoNotOptimize(biped::DeriveBiped(G1()).r_cg.x); });
-    if (s < 0) state.SkipWithError("child failed");
-    state.SetIterationTime(s);
-  }
+  RunCold(state, [] { benchmark::DoNotOptimize(biped::DeriveBiped(G1()).r_cg.x); });
 }
 BENCHMARK(BM_G1DeriveCold)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
 
@@ -121,11 +129,7 @@ BENCHMARK(BM_G1DeriveCold)->UseManualTime()->Unit(benchmark::kMillisecond)->Iter
 // the derivation and all 12 kernels emitted, first time in a process.
 void BM_G1GenerateAllKernelsCold(benchmark::State& state) {
   G1();
-  for (auto _ : state) {
-    const double s = ColdSeconds([] { benchmark::DoNotOptimize(derive::GenerateKernels(G1()).files.size()); });
-    if (s < 0) state.SkipWithError("child failed");
-    state.SetIterationTime(s);
-  }
+  RunCold(state, [] { benchmark::DoNotOptimize(derive::GenerateKernels(G1()).files.size()); });
 }
 BENCHMARK(BM_G1GenerateAllKernelsCold)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
 
