@@ -20,6 +20,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "derive/biped/derivation.h"
@@ -383,6 +384,43 @@ TEST(RobotPackage, AWrongAxisSignIsCaught) {
     else
       EXPECT_GT(most, 1e-3) << worst;
   }
+}
+
+// A signed axis as the URDF states it (the G1's left hip yaw turned to 0 0 -1,
+// its knee to 0 -1 0, the limits mirrored): the loader, the derivation and
+// MuJoCo read the same edited file, and agree.
+TEST(RobotPackage, SignedAxesInTheUrdfAgreeWithMujoco) {
+  std::string text = ReadText(kSourceDir + "/robots/unitree_g1_12dof.urdf");
+  for (const auto& [joint, from, to] :
+       {std::tuple{"left_hip_yaw_joint", "<axis xyz=\"0 0 1\"", "<axis xyz=\"0 0 -1\""},
+        std::tuple{"left_knee_joint", "<axis xyz=\"0 1 0\"", "<axis xyz=\"0 -1 0\""}}) {
+    const std::size_t at = text.find(std::string("<joint name=\"") + joint + "\"");
+    ASSERT_NE(at, std::string::npos) << joint;
+    const std::size_t axis = text.find(from, at);
+    ASSERT_LT(axis, text.find("</joint>", at)) << joint;
+    text.replace(axis, std::string(from).size(), to);
+    // Mirror the limits too, so the joint reaches the same poses.
+    const std::size_t lower = text.find("lower=\"", at) + 7, upper = text.find("upper=\"", at) + 7;
+    const double lo = std::stod(text.substr(lower)), hi = std::stod(text.substr(upper));
+    const std::string limits = fmt::format("lower=\"{}\" upper=\"{}\"", -hi, -lo);
+    text.replace(lower - 7, text.find('"', upper) + 1 - (lower - 7), limits);
+  }
+  const fs::path dir = fs::path(testing::TempDir()) / ("bipedgen_signed_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "g1_signed.urdf") << text;
+  fs::copy_file(kSourceDir + "/robots/unitree_g1_12dof.roles.json", dir / "g1_signed.roles.json",
+                fs::copy_options::overwrite_existing);
+  const RobotModel robot = model::LoadRobot((dir / "g1_signed.urdf").string());
+  EXPECT_LT(robot.legs[0].joints[0].axis_vector.z(), -0.9);  // tilted, and now signed
+  MujocoReference ref(robot, (dir / "g1_signed.urdf").string(), "g1_signed");
+  ASSERT_TRUE(ref.ok());
+  const std::vector<State> states = RandomStates(robot, 10);
+  const biped::BipedDerivation d = biped::DeriveBiped(robot);
+  std::vector<BothSupports> got;
+  for (const State& x : states) got.push_back(Interpreted(d, x));
+  std::string worst;
+  EXPECT_LT(WorstOver(got, ref, states, worst), kTol) << worst;
+  fs::remove_all(dir);
 }
 
 }  // namespace
