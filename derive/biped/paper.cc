@@ -308,7 +308,9 @@ The robot's numbers are constants in its kernels and only `gZ` stays a parameter
 values exactly. Parameters would buy little: with tilted axes no length is one coordinate, so each leg
 would need every coordinate of every offset and centre of mass (over 80 numbers), none of which could
 change alone without the URDF changing too; as numbers, the engine folds their zeros and ones away.
-Another robot is another `derive`. The package in DIR is the same kernel set with its manifests and a
+Another robot is another `derive`. The sway directions of `ZmpSensitivity` (+1 hip roll, -1 ankle
+roll, eq. 3) are taken in the URDF's signs: for a robot whose roll axes point otherwise they are not
+the paper's sway, and the full gradient beside them is what to use. The package in DIR is the same kernel set with its manifests and a
 CMake library (docs/robot-files.md, "Kernels for another robot"). `--compare-paper` is refused for
 such a robot: the printed equations are the paper robot's.
 )";
