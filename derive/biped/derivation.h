@@ -60,7 +60,8 @@ struct BipedDerivation {
   DoubleSupportDerivation double_support;    // on stage symbols, with the singular form
 };
 
-// Throws InputError when the robot's legs are not mirror images (parameters.h).
+// Any robot the loader accepts: the paper's with its named parameters, any
+// other with its numbers as constants (parameters.h, docs/derivation.md).
 BipedDerivation DeriveBiped(const model::RobotModel& robot);
 
 }  // namespace bipedgen::biped
