@@ -1,5 +1,7 @@
 #include "derive/biped/parameters.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "model/input_error.h"
@@ -57,9 +59,24 @@ RobotParameters PaperMap(const model::RobotModel& robot, const model::ParameterV
   return out;
 }
 
+// The kernels name the legs L and R (the separation's audit, the outputs):
+// the left foot must be on the left, as PaperParameters asks of the hips.
+void RequireLeftOnTheLeft(const model::RobotModel& robot) {
+  std::array<double, 2> y{};
+  for (int side = 0; side < 2; ++side)
+    for (const model::JointModel& j : robot.legs[side].joints) y[side] += j.origin_xyz.y();
+  if (y[0] > y[1]) return;
+  throw InputError({.what = "the left leg is not on the left",
+                    .where = robot.urdf_path + ": legs",
+                    .expected = "the left leg's F at a larger y than the right's at the zero pose (y points left)",
+                    .got = fmt::format("left {}, right {}", y[0], y[1]),
+                    .hint = "swap the legs in the role map"});
+}
+
 // Any other robot: each leg's own joints in its chain order, every number a
 // constant; only g_Z is a parameter.
 RobotParameters GeneralMap(const model::RobotModel& robot) {
+  RequireLeftOnTheLeft(robot);
   RobotParameters out;
   out.paper_layout = false;
   out.defaults[kGZ] = model::kGravityZ;

@@ -7,9 +7,11 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "derive/biped/derivation.h"
 #include "derive/symbolic/evaluate.h"
+#include "model/input_error.h"
 #include "model/robot_loader.h"
 
 namespace bipedgen::biped {
@@ -23,6 +25,17 @@ TEST(GeneralDerivation, OnlyThePapersRobotKeepsItsParameters) {
     const BipedDerivation d = DeriveBiped(model::LoadRobot(Source(urdf)));
     EXPECT_FALSE(d.parameters.paper_layout) << urdf;
     EXPECT_EQ(d.parameters.kernel_params, std::vector<int>{model::kGZ}) << urdf;
+  }
+}
+
+TEST(GeneralDerivation, RefusesALeftLegOnTheRight) {
+  model::RobotModel robot = model::LoadRobot(Source("robots/unitree_g1_12dof.urdf"));
+  std::swap(robot.legs[0], robot.legs[1]);
+  try {
+    DeriveBiped(robot);
+    ADD_FAILURE() << "derived a robot whose left leg is on the right";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the left leg is not on the left"), std::string::npos) << e.what();
   }
 }
 

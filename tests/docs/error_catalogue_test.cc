@@ -1,6 +1,6 @@
 // docs/errors.md is the catalogue of every error bipedgen reports, message by
 // message, with the test that triggers it. This keeps it honest, both ways:
-//  - every InputError message raised in model/, runtime/, optimize/, simulate/ and app/
+//  - every InputError message raised in model/, runtime/, optimize/, simulate/, app/ and derive/biped/
 //    (the `what` of each throw site, placeholders as *) has a row in the
 //    "Bad input" section naming the file it is raised in, and every such row's
 //    message is raised in the file it names;
@@ -153,7 +153,7 @@ using Site = std::pair<std::string, std::string>;  // file, pattern
 
 std::set<Site> SourceSites() {
   std::set<Site> sites;
-  for (const char* dir : {"model", "runtime", "optimize", "simulate", "app"}) {
+  for (const char* dir : {"model", "runtime", "optimize", "simulate", "app", "derive/biped"}) {
     for (const auto& entry : fs::recursive_directory_iterator(kSource / dir)) {
       if (entry.path().extension() != ".cc") continue;
       const std::string file = fs::relative(entry.path(), kSource).generic_string();
