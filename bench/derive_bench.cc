@@ -1,4 +1,4 @@
-// Speed of the derivation and emission (issue 3, ../shared/BENCHMARK.md):
+// Speed of the derivation and emission (docs/benchmarks.md):
 //   derive_bench --benchmark_repetitions=5
 // The node pool is process-wide and interned, so after the first iteration a
 // re-derivation finds its nodes already made ("warm"); BM_*Cold runs each
@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <string>
 
 #include "derive/biped/chain.h"
@@ -75,6 +76,67 @@ void BM_GenerateAllKernels(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(derive::GenerateKernels(Robot()).files.size());
 }
 BENCHMARK(BM_GenerateAllKernels)->Unit(benchmark::kMillisecond);
+
+// A general robot (docs/derivation.md): the Unitree G1's 12 leg joints, the
+// roles in pitch, roll, yaw order, tilted axes, its numbers as constants.
+const model::RobotModel& G1() {
+  static const model::RobotModel robot =
+      model::LoadRobot(std::string(BIPEDGEN_SOURCE_DIR) + "/robots/unitree_g1_12dof.urdf");
+  return robot;
+}
+
+// Runs f in a fresh child process (an empty node pool): its wall time and, as
+// the counter cpu_ms, its own CPU time (what a shared machine's load does not inflate).
+template <typename F>
+void RunCold(benchmark::State& state, F f) {
+  double cpu = 0.0;
+  for (auto _ : state) {
+    int fd[2];
+    if (pipe(fd) != 0) state.SkipWithError("pipe failed");
+    const pid_t pid = fork();
+    if (pid == 0) {
+      timespec c0{}, c1{};
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+      const auto t0 = std::chrono::steady_clock::now();
+      f();
+      const double times[2] = {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                               (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1), (c1.tv_sec - c0.tv_sec) +
+                                                                                  1e-9 * (c1.tv_nsec - c0.tv_nsec))};
+      const ssize_t n = write(fd[1], times, sizeof times);
+      _exit(n == sizeof times ? 0 : 1);
+    }
+    double times[2] = {0.0, 0.0};
+    const ssize_t n = read(fd[0], times, sizeof times);
+    close(fd[0]);
+    close(fd[1]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (n != sizeof times || status != 0) state.SkipWithError("child failed");
+    state.SetIterationTime(times[0]);
+    cpu += times[1];
+  }
+  state.counters["cpu_ms"] = benchmark::Counter(1e3 * cpu / static_cast<double>(state.iterations()));
+}
+
+// Every expression of every kernel (biped::DeriveBiped), first time in a process.
+void BM_G1DeriveCold(benchmark::State& state) {
+  G1();
+  RunCold(state, [] { benchmark::DoNotOptimize(biped::DeriveBiped(G1()).r_cg.x); });
+}
+BENCHMARK(BM_G1DeriveCold)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+
+// What `bipedgen derive --robot unitree_g1_12dof.urdf` computes before writing:
+// the derivation and all 12 kernels emitted, first time in a process.
+void BM_G1GenerateAllKernelsCold(benchmark::State& state) {
+  G1();
+  RunCold(state, [] { benchmark::DoNotOptimize(derive::GenerateKernels(G1()).files.size()); });
+}
+BENCHMARK(BM_G1GenerateAllKernelsCold)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
+
+void BM_G1DeriveWarm(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(biped::DeriveBiped(G1()).r_cg.x);
+}
+BENCHMARK(BM_G1DeriveWarm)->Unit(benchmark::kMillisecond);
 
 // Scaling: a leg of n joints (axes z, x, y, y, ... repeating), CG and the ZMP
 // of eq. (5) and (6) with the chain-rule accelerations, emitted as one kernel.
