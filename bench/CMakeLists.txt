@@ -63,6 +63,12 @@ if(BIPEDGEN_ANCHOR_DIR)
   target_compile_definitions(kernel_bench PRIVATE BIPEDGEN_HAVE_O2_COPIES)
 endif()
 
+# The batch kernels against a loop of per-sample calls (issue 21).
+add_executable(batch_bench batch_bench.cc)
+target_link_libraries(batch_bench PRIVATE bipedgen::kernels)
+target_include_directories(batch_bench PRIVATE ${PROJECT_SOURCE_DIR})
+bipedgen_target(batch_bench)
+
 # The sway optimization's speed (issue 6).
 add_executable(optimize_bench optimize_bench.cc)
 target_link_libraries(optimize_bench PRIVATE bipedgen::optimize benchmark::benchmark)

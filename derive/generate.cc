@@ -92,6 +92,9 @@ Generated EmitKernels(const model::RobotModel& robot, const biped::BipedDerivati
   for (const symbolic::KernelSpec& spec : specs) {
     symbolic::EmitOptions options;
     options.include_prefix = "generated/";
+    // The batch variant for the kernels the runtime evaluates over whole
+    // recordings; the others stay per-sample (code size, compile time).
+    options.batch = spec.name.starts_with("Balance") || spec.name.starts_with("ZmpSensitivity");
     const symbolic::EmittedKernel k = symbolic::Emit(spec, options);
     const std::string stem = symbolic::SnakeCase(spec.name);
     out.files.push_back({k.header_name, k.header});

@@ -84,17 +84,28 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
   plan.t.resize(n);
   for (int i = 0; i < n; ++i) plan.t[i] = std::min(plan.joints.t_end, i * dt);
 
-  // Phases of the recorded motion, from the F points' heights in R.
+  // Phases of the recorded motion, from the F points' heights in R: the
+  // whole recording in one batch call (structure of arrays, element e of
+  // sample i at [e * n + i]), bit-identical to BalanceLeft per sample.
   {
-    std::vector<double> zL(n), zR(n);
-    double q[kJointCount], qd[kJointCount], qdd[kJointCount], out[k::BalanceOut::kCount];
-    for (int i = 0; i < n; ++i) {
+    const std::size_t m = static_cast<std::size_t>(n);
+    std::vector<double> Q(kJointCount * m), Qd(kJointCount * m), Qdd(kJointCount * m),
+        P(k::kNumParameters * m), out(k::BalanceOut::kCount * m);
+    double q[kJointCount], qd[kJointCount], qdd[kJointCount];
+    for (std::size_t i = 0; i < m; ++i) {
       plan.joints.Evaluate(plan.t[i], q, qd, qdd);
-      CheckFiniteMotion(plan, i, q, qd, qdd);
-      k::BalanceLeft(q, qd, qdd, plan.params.data(), out);
-      zL[i] = out[k::BalanceOut::kF_L_z];
-      zR[i] = out[k::BalanceOut::kF_R_z];
+      CheckFiniteMotion(plan, static_cast<int>(i), q, qd, qdd);
+      for (std::size_t j = 0; j < static_cast<std::size_t>(kJointCount); ++j) {
+        Q[j * m + i] = q[j];
+        Qd[j * m + i] = qd[j];
+        Qdd[j * m + i] = qdd[j];
+      }
+      for (std::size_t j = 0; j < static_cast<std::size_t>(k::kNumParameters); ++j) P[j * m + i] = plan.params[j];
     }
+    k::BalanceLeftBatch(n, Q.data(), Qd.data(), Qdd.data(), P.data(), out.data());
+    const auto row = [&](int output) { return out.begin() + static_cast<std::ptrdiff_t>(output * m); };
+    const std::vector<double> zL(row(k::BalanceOut::kF_L_z), row(k::BalanceOut::kF_L_z) + n),
+        zR(row(k::BalanceOut::kF_R_z), row(k::BalanceOut::kF_R_z) + n);
     plan.phases = DetectPhases(plan.t, zL, zR, robot.spring.h_max - robot.spring.h_min);
   }
   plan.floor = options.floor;

@@ -10,6 +10,7 @@ add_library(bipedgen_symbolic
   kernel.cc
   kernel_schedule.cc
   kernel_printer.cc
+  kernel_batch.cc
   interpret.cc
   zero_test.cc
   solve.cc

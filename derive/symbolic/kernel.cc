@@ -165,6 +165,10 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
   } else {
     AppendSignature(header, spec, "double");
     header += ";\n";
+    if (options.batch) {
+      header += '\n';
+      AppendBatchDeclaration(header, spec);
+    }
   }
   header += '\n';
   header += close;
@@ -188,7 +192,12 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
     source += " {\n";
     AppendBody(source, spec, program, false, "  ");
     source += "}\n\n";
+    if (options.batch) {
+      AppendBatchSource(source, spec, program);
+      source += '\n';
+    }
     source += close;
+    if (options.batch) source += "\n#undef BIPEDGEN_BATCH_SIMD\n#undef BIPEDGEN_BATCH_CLONES\n#undef BIPEDGEN_LOAD\n#undef BIPEDGEN_SPLAT\n#undef BIPEDGEN_LESS\n#undef BIPEDGEN_SELECT\n#undef BIPEDGEN_LANEWISE";
     source += "\n#undef BIPEDGEN_MATH\n#undef BIPEDGEN_MEMCPY\n#undef BIPEDGEN_NOINLINE\n#undef BIPEDGEN_RESTRICT\n";
     AppendHex16(source_digest, PatchDigest(source, digest_at, begin));
   }

@@ -152,6 +152,9 @@ struct EmittedKernel {
 struct EmitOptions {
   bool header_only_template = false;  // template <typename Scalar> in the header instead of double in .h/.cc
   std::string include_prefix = "generated/";  // how the .cc includes its header
+  // Also NameBatch(n, args..., out): n samples in structure-of-arrays layout,
+  // bit-identical to the per-sample kernel (the header's comment). Sources only.
+  bool batch = false;
 };
 
 // Schedules and prints the kernel. Throws std::invalid_argument for an

@@ -35,6 +35,12 @@ std::size_t BodyLength(const KernelSpec& spec, const CompactProgram& program, bo
 void AppendBody(std::string& text, const KernelSpec& spec, const CompactProgram& program, bool tmpl,
                 std::string_view indent);
 void AppendDeclarations(std::string& out, const KernelSpec& spec, const CompactProgram& program);
+// The batch entry point (kernel_batch.cc): its declaration with the layout
+// comment for the header, and its definition for the source (after the
+// per-sample kernel, which its scalar fallback calls).
+void AppendBatchSignature(std::string& out, const KernelSpec& spec);
+void AppendBatchDeclaration(std::string& out, const KernelSpec& spec);
+void AppendBatchSource(std::string& out, const KernelSpec& spec, const CompactProgram& program);
 std::vector<std::string> NamespaceParts(std::string_view ns);
 
 }  // namespace bipedgen::symbolic::internal

@@ -27,3 +27,6 @@ add_dependencies(kernels_tests kernels_plain_cxx17)
 # generated/ is what `bipedgen derive` gives for the default robot (exit 4 when stale).
 add_test(NAME generated_is_fresh
   COMMAND $<TARGET_FILE:bipedgen> derive --check --out ${PROJECT_SOURCE_DIR}/generated -q)
+
+# The batch kernels (NameBatch) against the per-sample ones, bit for bit.
+bipedgen_add_test(kernel_batch_tests SOURCES batch_test.cc LIBS bipedgen::kernels)

@@ -1,0 +1,84 @@
+// Batch kernels (issue 21):   batch_bench [reps]
+// Per kernel with a batch variant and N = 1000, 10000: ns per sample of
+// NameBatch over N samples (structure of arrays) and of a loop of N calls of
+// Name (each sample's arguments contiguous), interleaved in one run; prints
+// the medians over reps and their ratio. Inputs as kernel_bench's (q within
+// +-0.4 rad, qd +-2 rad/s, qdd +-10 rad/s^2, the default parameters).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+#include "generated/biped_kernels.h"
+
+namespace {
+
+namespace k = bipedgen::kernels;
+using Single = void (*)(const double*, const double*, const double*, const double*, double*) noexcept;
+using Batch = void (*)(int, const double*, const double*, const double*, const double*, double*) noexcept;
+
+struct Kernel {
+  const char* name;
+  Single single;
+  Batch batch;
+  int outputs;
+};
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+volatile double sink;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::atoi(argv[1]) : 21;
+  const Kernel kernels[] = {
+      {"BalanceLeft", k::BalanceLeft, k::BalanceLeftBatch, k::BalanceLeftDims::kOut},
+      {"ZmpSensitivityLeft", k::ZmpSensitivityLeft, k::ZmpSensitivityLeftBatch, k::ZmpSensitivityLeftDims::kOut},
+  };
+  std::printf("%-20s %6s %12s %12s %7s\n", "kernel", "N", "loop ns/smp", "batch ns/smp", "ratio");
+  for (const Kernel& kernel : kernels) {
+    for (int n : {1000, 10000}) {
+      std::mt19937_64 rng(42);
+      std::uniform_real_distribution<double> angle(-0.4, 0.4), speed(-2.0, 2.0), accel(-10.0, 10.0);
+      const int J = k::kNumJoints, P = k::kNumParameters, O = kernel.outputs;
+      std::vector<double> q(J * n), qd(J * n), qdd(J * n), p(P * n), out(static_cast<std::size_t>(O) * n);
+      for (double& x : q) x = angle(rng);
+      for (double& x : qd) x = speed(rng);
+      for (double& x : qdd) x = accel(rng);
+      for (int s = 0; s < n; ++s)
+        for (int e = 0; e < P; ++e) p[e * n + s] = k::kDefaultParameters[e];
+      // The same values, sample-major, for the per-sample loop.
+      std::vector<double> aq(q.size()), aqd(q.size()), aqdd(q.size()), ap(p.size());
+      for (int s = 0; s < n; ++s) {
+        for (int e = 0; e < J; ++e) {
+          aq[s * J + e] = q[e * n + s];
+          aqd[s * J + e] = qd[e * n + s];
+          aqdd[s * J + e] = qdd[e * n + s];
+        }
+        for (int e = 0; e < P; ++e) ap[s * P + e] = p[e * n + s];
+      }
+      std::vector<double> loop_ns, batch_ns;
+      using Clock = std::chrono::steady_clock;
+      for (int r = 0; r < reps; ++r) {
+        auto t0 = Clock::now();
+        for (int s = 0; s < n; ++s) kernel.single(&aq[s * J], &aqd[s * J], &aqdd[s * J], &ap[s * P], &out[static_cast<std::size_t>(s) * O]);
+        auto t1 = Clock::now();
+        sink = out[0];
+        kernel.batch(n, q.data(), qd.data(), qdd.data(), p.data(), out.data());
+        auto t2 = Clock::now();
+        sink = out[0];
+        loop_ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / n);
+        batch_ns.push_back(std::chrono::duration<double, std::nano>(t2 - t1).count() / n);
+      }
+      const double l = Median(loop_ns), b = Median(batch_ns);
+      std::printf("%-20s %6d %12.1f %12.1f %6.2fx\n", kernel.name, n, l, b, l / b);
+    }
+  }
+  return 0;
+}
