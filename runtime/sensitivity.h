@@ -36,8 +36,12 @@ using StateGradient = Eigen::Matrix<double, 6, 3 * kJointCount>;
 struct SensitivityWorkspace {
   std::vector<SwaySample> samples;
   std::vector<StateGradient> state_gradient;  // filled when with_state_gradient
-  explicit SensitivityWorkspace(const GaitPlan& plan, bool with_state_gradient = false)
-      : samples(plan.t.size()), state_gradient(with_state_gradient ? plan.t.size() : 0) {}
+  // The batch kernels' arguments and outputs (structure of arrays), the
+  // left-support samples first, then the right-support ones; column[i] is
+  // sample i's place in its group (set by each call).
+  std::vector<double> batch_in, batch_out;
+  std::vector<int> column;
+  explicit SensitivityWorkspace(const GaitPlan& plan, bool with_state_gradient = false);
 };
 
 // Parameters are ordered amplitudes 0 .. n-1, then the phase (index n).
