@@ -2,7 +2,8 @@
 # The kernels' objects may call the math library and nothing else: no
 # operator new, malloc, exception machinery or I/O. The batch kernels'
 # target_clones add libgcc's CPU detection (__cpu_model, read once by the
-# ifunc resolver; __cpu_indicator_init fills it at load time).
+# ifunc resolver through the GOT, _GLOBAL_OFFSET_TABLE_; __cpu_indicator_init
+# fills it at load time).
 string(REPLACE "|" ";" LIBS "${LIBS}")
 foreach(_lib IN LISTS LIBS)
   execute_process(COMMAND ${NM} -u -C ${_lib} OUTPUT_VARIABLE _out RESULT_VARIABLE _rc)
@@ -14,7 +15,7 @@ foreach(_lib IN LISTS LIBS)
   list(REMOVE_DUPLICATES _undef)
   message(STATUS "${_lib}: calls ${_undef}")
   foreach(_s IN LISTS _undef)
-    if(NOT _s MATCHES "^(sin|cos|sqrt|sinf|cosf|sqrtf|sincos|sincosf|__cpu_model|__cpu_indicator_init)$")
+    if(NOT _s MATCHES "^(sin|cos|sqrt|sinf|cosf|sqrtf|sincos|sincosf|__cpu_model|__cpu_indicator_init|_GLOBAL_OFFSET_TABLE_)$")
       message(FATAL_ERROR "${_lib} references ${_s}: kernels may call the math library only")
     endif()
   endforeach()

@@ -1,7 +1,7 @@
 # cmake -DDIRS=<dir> -DLIMIT=<bytes> -DMANIFESTS=<generated/> -P report_stack_usage.cmake
 # Prints gcc's -fstack-usage figure of every kernel (double and float builds)
 # beside its manifest's stack figure (the values live at once, in bytes), and
-# fails when one exceeds LIMIT or is not static (a VLA or alloca).
+# fails when one exceeds LIMIT or is unbounded (a VLA or alloca).
 file(GLOB_RECURSE _su ${DIRS}/*.su)
 if(NOT _su)
   message(FATAL_ERROR "no .su files under ${DIRS}: build kernels_cxx17_double and kernels_cxx17_float first")
@@ -29,7 +29,9 @@ foreach(_f IN LISTS _su)
       string(JSON _live GET "${_manifest}" stack "max_live_bytes_${_scalar}")
     endif()
     message(STATUS "${_dir}: ${_fn}: ${_bytes} bytes (${_kind}); manifest: ${_live} bytes live at once")
-    if(_bytes GREATER LIMIT OR NOT _kind STREQUAL "static")
+    # "dynamic,bounded": the stack is realigned (the batch kernels' 32-byte
+    # vectors) and the figure is the bound; a VLA or alloca is unbounded.
+    if(_bytes GREATER LIMIT OR NOT _kind MATCHES "^(static|dynamic,bounded)$")
       string(APPEND _bad "${_fn} ${_bytes} ${_kind}\n")
     endif()
   endforeach()
