@@ -84,6 +84,11 @@ std::string Summary(const opt::SwayOptimization& r, const opt::SwayOptimizeOptio
                      m.position * kDeg, names[m.position_joint], m.position_t, m.speed * kDeg, names[m.speed_joint],
                      m.speed_t);
   }
+  const runtime::TorqueMargin tm = runtime::ComputeTorqueMargin(plan, ws);
+  if (std::isfinite(tm.margin))
+    s += fmt::format("torques  every joint {:.3f} N m within its effort or more ({} at t = {:.3f} s: {:+.3f} of {:.3f} N m){}\n",
+                     tm.margin, names[tm.joint], tm.t, tm.torque, plan.joint_effort[tm.joint],
+                     tm.margin < 0 ? ": BEYOND the drive's effort" : "");
   if (best.multi_start) s += fmt::format("starts   {}\n", StartsLine(*best.multi_start));
   s += fmt::format("solver   {}\n", SolverLine(best));
   return s;

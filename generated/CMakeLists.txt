@@ -5,11 +5,13 @@ add_library(bipedgen_kernels
   full_left.cc
   balance_left.cc
   newton_euler_left.cc
+  joint_torques_left.cc
   zmp_sensitivity_left.cc
   core_right.cc
   full_right.cc
   balance_right.cc
   newton_euler_right.cc
+  joint_torques_right.cc
   zmp_sensitivity_right.cc
   skeleton.cc
   leg_kinematics.cc

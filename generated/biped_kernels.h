@@ -6,11 +6,13 @@
 #include "generated/full_left.h"
 #include "generated/balance_left.h"
 #include "generated/newton_euler_left.h"
+#include "generated/joint_torques_left.h"
 #include "generated/zmp_sensitivity_left.h"
 #include "generated/core_right.h"
 #include "generated/full_right.h"
 #include "generated/balance_right.h"
 #include "generated/newton_euler_right.h"
+#include "generated/joint_torques_right.h"
 #include "generated/zmp_sensitivity_right.h"
 #include "generated/skeleton.h"
 #include "generated/leg_kinematics.h"
@@ -168,6 +170,25 @@ struct NewtonEulerOut {
     kmoment_y = 4,
     kmoment_z = 5,
     kCount = 6
+  };
+};
+
+// Output indices of JointTorquesLeft and JointTorquesRight.
+struct JointTorquesOut {
+  enum : int {
+    ktau_thL1 = 0,
+    ktau_thL2 = 1,
+    ktau_thL3 = 2,
+    ktau_thL4 = 3,
+    ktau_thL5 = 4,
+    ktau_thL6 = 5,
+    ktau_thR1 = 6,
+    ktau_thR2 = 7,
+    ktau_thR3 = 8,
+    ktau_thR4 = 9,
+    ktau_thR5 = 10,
+    ktau_thR6 = 11,
+    kCount = 12
   };
 };
 
@@ -651,6 +672,6 @@ struct LegKinematicsOut {
 };
 
 // Every kernel of this folder.
-inline constexpr const char* kKernelNames[] = {"CoreLeft", "FullLeft", "BalanceLeft", "NewtonEulerLeft", "ZmpSensitivityLeft", "CoreRight", "FullRight", "BalanceRight", "NewtonEulerRight", "ZmpSensitivityRight", "Skeleton", "LegKinematics"};
+inline constexpr const char* kKernelNames[] = {"CoreLeft", "FullLeft", "BalanceLeft", "NewtonEulerLeft", "JointTorquesLeft", "ZmpSensitivityLeft", "CoreRight", "FullRight", "BalanceRight", "NewtonEulerRight", "JointTorquesRight", "ZmpSensitivityRight", "Skeleton", "LegKinematics"};
 
 }  // namespace bipedgen::kernels

@@ -184,6 +184,7 @@ JointMargins ComputeJointMargins(const runtime::GaitPlan& plan, const runtime::W
       const double s = v - std::abs(r.qd[j]);
       if (s < m.speed) m.speed = s, m.speed_joint = j, m.speed_t = r.t;
     }
+  m.torque = runtime::ComputeTorqueMargin(plan, ws);
   return m;
 }
 
@@ -247,7 +248,14 @@ std::string SolverJson(const SolverReportInputs& in) {
     const JointMargins jm = ComputeJointMargins(in.plan, in.ws);
     j["joint_margins"] = {
         {"position_rad", {{"min", jm.position}, {"joint", in.names[jm.position_joint]}, {"t_s", jm.position_t}}},
-        {"speed_rad_s", {{"min", jm.speed}, {"joint", in.names[jm.speed_joint]}, {"t_s", jm.speed_t}}}};
+        {"speed_rad_s", {{"min", jm.speed}, {"joint", in.names[jm.speed_joint]}, {"t_s", jm.speed_t}}},
+        {"torque_nm",
+         {{"min", jm.torque.margin},
+          {"joint", in.names[jm.torque.joint]},
+          {"t_s", jm.torque.t},
+          {"torque", jm.torque.torque},
+          {"effort", in.plan.joint_effort[jm.torque.joint]},
+          {"peak_per_joint", jm.torque.peak}}}};
   }
   return j.dump(2) + "\n";
 }

@@ -8,6 +8,7 @@
 
 #include "optimize/sway_optimizer.h"
 #include "runtime/analysis.h"
+#include "runtime/joint_torques.h"
 
 namespace bipedgen::optimize {
 
@@ -50,12 +51,14 @@ struct JointDeviation {
 };
 JointDeviation ComputeJointDeviation(const runtime::GaitPlan& plan, const runtime::Workspace& ws);
 
-// The smallest distance of any joint to its position limits [rad] and of any
-// joint speed to the drive limit [rad/s] (negative: beyond), where.
+// The smallest distance of any joint to its position limits [rad], of any
+// joint speed to the drive limit [rad/s] and of any joint torque to its effort
+// limit (negative: beyond), where.
 struct JointMargins {
   double position = 0, speed = 0;
   int position_joint = 0, speed_joint = 0;
   double position_t = 0, speed_t = 0;
+  runtime::TorqueMargin torque;
 };
 JointMargins ComputeJointMargins(const runtime::GaitPlan& plan, const runtime::Workspace& ws);
 

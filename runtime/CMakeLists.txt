@@ -11,6 +11,7 @@ add_library(bipedgen_runtime
   sway.cc
   analysis.cc
   analysis_output.cc
+  joint_torques.cc
   leg_ik.cc
   flat_floor.cc
   body_offset.cc

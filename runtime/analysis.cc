@@ -229,8 +229,10 @@ GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, con
   plan.ankle_roll_upper = std::min(robot.joint(Side::kLeft, JointRole::kAnkleRoll).upper,
                                    robot.joint(Side::kRight, JointRole::kAnkleRoll).upper);
 
-  for (int j = 0; j < kJointCount; ++j)
-    plan.joint_lower[j] = JointAt(robot, j).lower, plan.joint_upper[j] = JointAt(robot, j).upper;
+  for (int j = 0; j < kJointCount; ++j) {
+    const model::JointModel& joint = JointAt(robot, j);
+    plan.joint_lower[j] = joint.lower, plan.joint_upper[j] = joint.upper, plan.joint_effort[j] = joint.effort_limit;
+  }
   TimeScaleOptions ts = options.time_scale;
   if (ts.speed_limit <= 0.0) ts.speed_limit = robot.drive_speed_limit;
   if (options.floor == Floor::kFlat && options.offset_room > 0.0) ts.speed_limit *= kSampledSpeedShare;

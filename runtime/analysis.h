@@ -62,6 +62,7 @@ struct GaitPlan {
   double hip_roll_lower = 0, hip_roll_upper = 0;   // th2 limits [rad] (both legs)
   double ankle_roll_lower = 0, ankle_roll_upper = 0;  // th6 limits
   std::array<double, kJointCount> joint_lower{}, joint_upper{};  // every joint's limits, q order [rad]
+  std::array<double, kJointCount> joint_effort{};  // the URDF's effort limits, q order [N m]; 0: none given
   JointTrajectories joints;  // recorded joints in robot time (th2 = th6 = 0)
   std::vector<double> t;     // analysis sample times [s]
   Phases phases;             // from the recorded motion; the sway keeps z_FL - z_FR's sign (th2L = th2R)

@@ -183,6 +183,11 @@ ordered_json SolverRows(const ordered_json& solver) {
     rows.push_back({"joint speed margin to the drive limit (min)",
                     Cell(solver, {"joint_margins", "speed_rad_s", "min"}, kDeg, " deg/s") + " (" +
                         Cell(solver, {"joint_margins", "speed_rad_s", "joint"}) + ")"});
+    rows.push_back({"joint torque margin to the effort limit (min)",
+                    Cell(solver, {"joint_margins", "torque_nm", "min"}, 1.0, " N m") + " (" +
+                        Cell(solver, {"joint_margins", "torque_nm", "joint"}) + ", " +
+                        Cell(solver, {"joint_margins", "torque_nm", "torque"}, 1.0, " N m") + " of " +
+                        Cell(solver, {"joint_margins", "torque_nm", "effort"}, 1.0, " N m") + ")"});
   }
   return rows;
 }

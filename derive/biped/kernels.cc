@@ -189,8 +189,12 @@ KernelSpec BalanceKernelSpec(const BipedDerivation& d, Side s1) {
               StateArguments(d), std::move(out), sq);
 }
 
-KernelSpec NewtonEulerKernelSpec(const BipedDerivation& d, Side s1) {
-  const SupportQuantities& sq = d.support[static_cast<int>(s1)];
+// The reactions on both legs and their contact points as kernel arguments
+// (after the state's), for the kernels that take the force distribution as given.
+struct ContactSymbols {
+  std::array<Vec3<Expr>, 2> reaction, contact;  // L, R
+};
+ContactSymbols AddContactArguments(std::vector<KernelArgument>& args, const std::string& reaction_doc) {
   std::array<Expr, 6> reaction, contact;
   std::array<std::string, 6> rnames, cnames;
   for (int j = 0; j < 2; ++j)
@@ -200,13 +204,22 @@ KernelSpec NewtonEulerKernelSpec(const BipedDerivation& d, Side s1) {
       reaction[3 * j + c] = Expr::Symbol(rnames[3 * j + c]);
       contact[3 * j + c] = Expr::Symbol(cnames[3 * j + c]);
     }
-  std::vector<KernelArgument> args = StateArguments(d);
-  args.push_back({"reactions", {reaction.begin(), reaction.end()}, {rnames.begin(), rnames.end()},
-                  "reactions on the legs R_L, R_R (positive up) [N]"});
+  args.push_back({"reactions", {reaction.begin(), reaction.end()}, {rnames.begin(), rnames.end()}, reaction_doc});
   args.push_back({"contacts", {contact.begin(), contact.end()}, {cnames.begin(), cnames.end()},
                   "contact points of R_L, R_R in R [m]"});
-  const Vec3<Expr> rl{reaction[0], reaction[1], reaction[2]}, rr{reaction[3], reaction[4], reaction[5]};
-  const Vec3<Expr> cl{contact[0], contact[1], contact[2]}, cr{contact[3], contact[4], contact[5]};
+  ContactSymbols out;
+  for (int j = 0; j < 2; ++j) {
+    out.reaction[j] = {reaction[3 * j], reaction[3 * j + 1], reaction[3 * j + 2]};
+    out.contact[j] = {contact[3 * j], contact[3 * j + 1], contact[3 * j + 2]};
+  }
+  return out;
+}
+
+KernelSpec NewtonEulerKernelSpec(const BipedDerivation& d, Side s1) {
+  const SupportQuantities& sq = d.support[static_cast<int>(s1)];
+  std::vector<KernelArgument> args = StateArguments(d);
+  const ContactSymbols cs = AddContactArguments(args, "reactions on the legs R_L, R_R (positive up) [N]");
+  const Vec3<Expr>&rl = cs.reaction[0], &rr = cs.reaction[1], &cl = cs.contact[0], &cr = cs.contact[1];
   const BipedGeometry<Expr>& g = d.geometry;
   std::vector<KernelOutput> out;
   AddVec(out, "force", ForceResidual(g.total_mass, sq.a_cg, g.gZ, rl, rr),
@@ -338,6 +351,50 @@ KernelSpec FullKernelSpec(const BipedDerivation& d, Side s1) {
               StateArguments(d), std::move(out), sq);
 }
 
+// The joint torques the planned motion needs, from each leg's Newton-Euler
+// equations: the segments beyond joint k (toward the foot) are moved by the
+// joint's wrench, gravity and the foot's reaction, so the drive's torque on
+// them about its axis u_k is
+//   tau_k = u_k . [sum_i (r_i - p_k) x m_i (a_i - g) - (c - p_k) x R]
+// with R the reaction on the leg at its contact point c (zero for a foot in
+// the air) and a_i absolute (R's acceleration plus the segment's relative).
+// Positive tau turns the child segment positively about the URDF's axis.
+KernelSpec JointTorqueKernelSpec(const BipedDerivation& d, Side s1) {
+  const SupportQuantities& sq = d.support[static_cast<int>(s1)];
+  const BipedGeometry<Expr>& g = d.geometry;
+  std::vector<KernelArgument> args = StateArguments(d);
+  const ContactSymbols cs =
+      AddContactArguments(args, "reactions on the legs R_L, R_R (positive up) [N]; zero for a foot in the air");
+  const Vec3<Expr> gravity{Expr(0.0), Expr(0.0), g.gZ};
+  std::array<Expr, kQ> tau;
+  for (int j = 0; j < 2; ++j) {
+    const LegPoints<Expr>& p = d.points[j];
+    const LegGeometry<Expr>& leg = g.legs[j];
+    const Vec3<Expr>&r = cs.reaction[j], &c = cs.contact[j];
+    // Walking inward from the foot, the distal sums grow by one segment per
+    // joint: sum m_i (a_i - g) and sum r_i x m_i (a_i - g), so that the moment
+    // about p_k is sum r_i x f_i - p_k x sum f_i.
+    Vec3<Expr> force{}, moment{};
+    for (int k = kJoints; k-- > 0;) {
+      const Vec3<Expr> f = leg.mass[k] * (sq.a_R + d.com_acceleration[j][k] - gravity);
+      force += f;
+      moment += Cross(p.com[k], f);
+      const Vec3<Expr>& pk = p.joint[k];
+      const Vec3<Expr> about = moment - Cross(pk, force) - Cross(c - pk, r);
+      tau[j * kJoints + leg.role[k]] = Dot(Column(p.frame[k], leg.axis[k]), about);
+    }
+  }
+  std::vector<KernelOutput> out;
+  for (int i = 0; i < kQ; ++i)
+    out.push_back({fmt::format("tau_{}", d.symbols.q[i].symbol_name()), tau[i],
+                   fmt::format("torque of the drive of {} on its child segment, about the joint's axis [N m]",
+                               d.symbols.q[i].symbol_name())});
+  return Spec(d, fmt::format("JointTorques{}", SupportName(s1)),
+              "Joint torques (Newton-Euler of each leg's segments beyond the joint) of given reactions and contact "
+              "points, point masses. " + SupportDoc(s1),
+              std::move(args), std::move(out), sq);
+}
+
 std::vector<KernelSpec> BuildKernelSpecs(const BipedDerivation& d) {
   std::vector<KernelSpec> specs;
   for (Side s1 : {Side::kLeft, Side::kRight}) {
@@ -345,6 +402,7 @@ std::vector<KernelSpec> BuildKernelSpecs(const BipedDerivation& d) {
     specs.push_back(FullKernelSpec(d, s1));
     specs.push_back(BalanceKernelSpec(d, s1));
     specs.push_back(NewtonEulerKernelSpec(d, s1));
+    specs.push_back(JointTorqueKernelSpec(d, s1));
     specs.push_back(SensitivityKernelSpec(d, s1));
   }
   specs.push_back(SkeletonKernelSpec(d));

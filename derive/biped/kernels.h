@@ -17,7 +17,7 @@ inline constexpr double kMinVerticalLoadFraction = 0.2;  // (zdd_CG - g_Z) / |g_
 
 // Every kernel, in emission order: core and full (the benchmark kernels of
 // docs/benchmarks.md), balance (what the runtime evaluates per sample),
-// Newton-Euler residuals, ZMP sensitivities for the optimizer, each for both
+// Newton-Euler residuals, joint torques, ZMP sensitivities for the optimizer, each for both
 // support legs (suffix Left / Right: s1); the skeleton, for drawing; and the
 // legs' kinematics with their Jacobians, for the leg IK.
 std::vector<symbolic::KernelSpec> BuildKernelSpecs(const BipedDerivation& d);
@@ -26,5 +26,7 @@ std::vector<symbolic::KernelSpec> BuildKernelSpecs(const BipedDerivation& d);
 // controllers).
 symbolic::KernelSpec CoreKernelSpec(const BipedDerivation& d, model::Side s1);
 symbolic::KernelSpec FullKernelSpec(const BipedDerivation& d, model::Side s1);
+// The joint torques of given reactions and contact points (one support leg).
+symbolic::KernelSpec JointTorqueKernelSpec(const BipedDerivation& d, model::Side s1);
 
 }  // namespace bipedgen::biped

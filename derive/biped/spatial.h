@@ -28,6 +28,11 @@ Vec3<T> Cross(const Vec3<T>& a, const Vec3<T>& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
+template <typename T>
+T Dot(const Vec3<T>& a, const Vec3<T>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
 // Row-major 3x3 rotation; columns are the rotated frame's axes.
 template <typename T>
 struct Rot3 {

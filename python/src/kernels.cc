@@ -138,7 +138,7 @@ void BindPose(py::module_& k, const char* name, const char* const* out_names, py
 }
 
 template <typename Dims, auto Kernel>
-void BindNewtonEuler(py::module_& k, const char* name, const char* const* out_names, py::dict& outputs) {
+void BindWithReactions(py::module_& k, const char* name, const char* const* out_names, py::dict& outputs) {
   const std::vector<std::string> outs(out_names, out_names + Dims::kOut);
   k.def(
       name,
@@ -171,10 +171,14 @@ void BindKernels(py::module_& m) {
                                                                  K::kZmpSensitivityLeftOutputNames, outputs);
   BindMotion<K::ZmpSensitivityRightDims, &K::ZmpSensitivityRight>(k, "zmp_sensitivity_right",
                                                                    K::kZmpSensitivityRightOutputNames, outputs);
-  BindNewtonEuler<K::NewtonEulerLeftDims, &K::NewtonEulerLeft>(k, "newton_euler_left", K::kNewtonEulerLeftOutputNames,
+  BindWithReactions<K::NewtonEulerLeftDims, &K::NewtonEulerLeft>(k, "newton_euler_left", K::kNewtonEulerLeftOutputNames,
                                                               outputs);
-  BindNewtonEuler<K::NewtonEulerRightDims, &K::NewtonEulerRight>(k, "newton_euler_right",
+  BindWithReactions<K::NewtonEulerRightDims, &K::NewtonEulerRight>(k, "newton_euler_right",
                                                                 K::kNewtonEulerRightOutputNames, outputs);
+  BindWithReactions<K::JointTorquesLeftDims, &K::JointTorquesLeft>(k, "joint_torques_left",
+                                                                  K::kJointTorquesLeftOutputNames, outputs);
+  BindWithReactions<K::JointTorquesRightDims, &K::JointTorquesRight>(k, "joint_torques_right",
+                                                                    K::kJointTorquesRightOutputNames, outputs);
   BindPose<K::SkeletonDims, &K::Skeleton>(k, "skeleton", K::kSkeletonOutputNames, outputs);
   BindPose<K::LegKinematicsDims, &K::LegKinematics>(k, "leg_kinematics", K::kLegKinematicsOutputNames, outputs);
   k.attr("output_names") = outputs;

@@ -12,7 +12,7 @@ K = bipedgen.kernels
 MOTION = ["core_left", "core_right", "full_left", "full_right", "balance_left", "balance_right",
           "zmp_sensitivity_left", "zmp_sensitivity_right"]
 POSE = ["skeleton", "leg_kinematics"]
-NEWTON_EULER = ["newton_euler_left", "newton_euler_right"]
+WITH_REACTIONS = ["newton_euler_left", "newton_euler_right", "joint_torques_left", "joint_torques_right"]
 
 
 def joints(run):
@@ -26,19 +26,19 @@ def call(name, q, qd, qdd, params=None):
     f = getattr(K, name)
     if name in POSE:
         return f(q, params)
-    if name in NEWTON_EULER:
+    if name in WITH_REACTIONS:
         shape = q.shape[:-1] + (6,)
         return f(q, qd, qdd, np.full(shape, 1.0), np.full(shape, 0.01), params)
     return f(q, qd, qdd, params)
 
 
 def test_every_kernel_is_bound_with_its_output_names():
-    assert sorted(K.output_names) == sorted(MOTION + POSE + NEWTON_EULER)
+    assert sorted(K.output_names) == sorted(MOTION + POSE + WITH_REACTIONS)
     assert K.output_names["balance_left"][0] == "F_L_x" and len(K.output_names["balance_left"]) == 47
     assert len(K.parameter_names) == 15 and K.default_parameters.shape == (15,)
 
 
-@pytest.mark.parametrize("name", MOTION + POSE + NEWTON_EULER)
+@pytest.mark.parametrize("name", MOTION + POSE + WITH_REACTIONS)
 def test_a_batch_is_the_per_sample_kernel_row_by_row(name, main_job):
     q, qd, qdd = (a[:40] for a in joints(main_job))
     out = call(name, q, qd, qdd)

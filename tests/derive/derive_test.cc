@@ -291,7 +291,7 @@ TEST_P(Derivation, ForcesSatisfyTheBalancesTheyWereDerivedFrom) {
 TEST_P(Derivation, EveryDivisionIsAudited) {
   // Building the specs proves each divisor is an audited quantity (or throws).
   const std::vector<symbolic::KernelSpec> specs = BuildKernelSpecs(d_);
-  EXPECT_EQ(specs.size(), 12u);
+  EXPECT_EQ(specs.size(), 14u);
   for (const symbolic::KernelSpec& s : specs) EXPECT_NO_THROW(symbolic::Emit(s)) << s.name;
 }
 

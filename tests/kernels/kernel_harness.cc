@@ -44,27 +44,29 @@ void CallSensitivity(const KernelInputs& in, double* out) {
         }                                                                                              \
   }
 
+// The kernels that take the force distribution: reactions and contact points.
+#define BIPEDGEN_REACTION_KERNEL(Name, Fam, Side_)                                                     \
+  CompiledKernel {                                                                                     \
+    #Name, Family::Fam, Side::Side_, k::Name##Dims::kOut, k::k##Name##OutputNames,                     \
+        [](const KernelInputs& in, double* out) {                                                      \
+          k::Name(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), in.reactions.data(),     \
+                  in.contacts.data(), out);                                                            \
+        }                                                                                              \
+  }
+
 const CompiledKernel kKernels[] = {
     BIPEDGEN_STATE_KERNEL(CoreLeft, kCore, kLeft),
     BIPEDGEN_STATE_KERNEL(FullLeft, kFull, kLeft),
     BIPEDGEN_STATE_KERNEL(BalanceLeft, kBalance, kLeft),
-    {"NewtonEulerLeft", Family::kNewtonEuler, Side::kLeft, k::NewtonEulerLeftDims::kOut,
-     k::kNewtonEulerLeftOutputNames,
-     [](const KernelInputs& in, double* out) {
-       k::NewtonEulerLeft(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), in.reactions.data(),
-                          in.contacts.data(), out);
-     }},
+    BIPEDGEN_REACTION_KERNEL(NewtonEulerLeft, kNewtonEuler, kLeft),
+    BIPEDGEN_REACTION_KERNEL(JointTorquesLeft, kJointTorques, kLeft),
     {"ZmpSensitivityLeft", Family::kZmpSensitivity, Side::kLeft, k::ZmpSensitivityLeftDims::kOut,
      k::kZmpSensitivityLeftOutputNames, &CallSensitivity<&k::ZmpSensitivityLeft>},
     BIPEDGEN_STATE_KERNEL(CoreRight, kCore, kRight),
     BIPEDGEN_STATE_KERNEL(FullRight, kFull, kRight),
     BIPEDGEN_STATE_KERNEL(BalanceRight, kBalance, kRight),
-    {"NewtonEulerRight", Family::kNewtonEuler, Side::kRight, k::NewtonEulerRightDims::kOut,
-     k::kNewtonEulerRightOutputNames,
-     [](const KernelInputs& in, double* out) {
-       k::NewtonEulerRight(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), in.reactions.data(),
-                           in.contacts.data(), out);
-     }},
+    BIPEDGEN_REACTION_KERNEL(NewtonEulerRight, kNewtonEuler, kRight),
+    BIPEDGEN_REACTION_KERNEL(JointTorquesRight, kJointTorques, kRight),
     {"ZmpSensitivityRight", Family::kZmpSensitivity, Side::kRight, k::ZmpSensitivityRightDims::kOut,
      k::kZmpSensitivityRightOutputNames, &CallSensitivity<&k::ZmpSensitivityRight>},
     // Positions only: the same for either support; listed under the left.
@@ -75,6 +77,7 @@ const CompiledKernel kKernels[] = {
 };
 
 #undef BIPEDGEN_STATE_KERNEL
+#undef BIPEDGEN_REACTION_KERNEL
 
 }  // namespace
 

@@ -28,14 +28,14 @@ static_assert(std::string_view(kernels::kParameterNames[kParamGZ]) == "gZ");
 struct KernelInputs {
   std::array<double, kernels::kNumJoints> q{}, qd{}, qdd{};
   std::array<double, kernels::kNumParameters> params{};
-  std::array<double, 6> reactions{}, contacts{};  // NewtonEuler only
+  std::array<double, 6> reactions{}, contacts{};  // NewtonEuler and JointTorques only
   std::array<double, 3> dsway{};                  // ZmpSensitivity, if it takes a sway direction
 
   // The values of a kernel argument, by its name in the KernelSpec.
   std::span<const double> Argument(const std::string& name) const;
 };
 
-enum class Family { kCore, kFull, kBalance, kNewtonEuler, kZmpSensitivity, kSkeleton, kLegKinematics };
+enum class Family { kCore, kFull, kBalance, kNewtonEuler, kJointTorques, kZmpSensitivity, kSkeleton, kLegKinematics };
 
 struct CompiledKernel {
   const char* name;

@@ -13,6 +13,7 @@
 #include "model/robot_loader.h"
 #include "runtime/analysis.h"
 #include "runtime/gait_io.h"
+#include "runtime/joint_torques.h"
 #include "runtime/sensitivity.h"
 #include "tests/support/counting_allocator.h"
 
@@ -65,6 +66,27 @@ TEST_F(DefaultGait, ReportedForcesSatisfyNewtonEuler) {
     }
   }
   EXPECT_GT(double_support, 10);
+}
+
+// The planned torques' margin to the drives' efforts: the URDF's 1.5 N m
+// leaves room; the same walk with one drive's effort below its peak torque is
+// reported beyond it, at that drive; without any effort there is no margin.
+TEST_F(DefaultGait, TorqueMarginFindsTheDriveBeyondItsEffort) {
+  Workspace ws(*plan_);
+  Analyze(*plan_, sway_, ZmpForm::kPointMasses, ws);
+  const TorqueMargin urdf = ComputeTorqueMargin(*plan_, ws);
+  ASSERT_GT(urdf.margin, 0.0);
+  EXPECT_DOUBLE_EQ(urdf.margin, plan_->joint_effort[urdf.joint] - std::abs(urdf.torque));
+  for (int j = 0; j < kJointCount; ++j) EXPECT_GE(plan_->joint_effort[j] - urdf.peak[j], urdf.margin - 1e-15);
+  GaitPlan weak = *plan_;
+  const int knee = 3;  // thL4
+  ASSERT_GT(urdf.peak[knee], 0.1);
+  weak.joint_effort[knee] = 0.5 * urdf.peak[knee];
+  const TorqueMargin beyond = ComputeTorqueMargin(weak, ws);
+  EXPECT_EQ(beyond.joint, knee);
+  EXPECT_DOUBLE_EQ(beyond.margin, -0.5 * urdf.peak[knee]);
+  weak.joint_effort.fill(0.0);
+  EXPECT_TRUE(std::isinf(ComputeTorqueMargin(weak, ws).margin));
 }
 
 // Eq. (11) and (12): the ZMP of eq. (5) is the centre of pressure of the
