@@ -51,6 +51,9 @@ endif()
 
 # Data flows one way (docs/architecture.md): model -> symbolic -> derive -> generated
 # (kernels) -> runtime -> optimize -> app. Each folder defines its own target.
+# The shipped robots and gaits, laid out in the build tree as in an installed
+# one (<prefix>/share/bipedgen), where the tools find them beside themselves.
+set(BIPEDGEN_DATA_BUILD_DIR "${PROJECT_BINARY_DIR}/share/bipedgen")
 add_subdirectory(model)
 add_subdirectory(derive)
 add_subdirectory(generated)

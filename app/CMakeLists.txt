@@ -2,13 +2,27 @@
 add_library(bipedgen_app_common STATIC
   cli.cc
   cli_commands.cc
+  data_dir.cc
   derive_command.cc
   output_files.cc)
 target_include_directories(bipedgen_app_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(bipedgen_app_common PRIVATE BIPEDGEN_DATA_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bipedgen_app_common PUBLIC
-  bipedgen::model bipedgen::derive CLI11::CLI11 fmt::fmt)
+  bipedgen::model bipedgen::derive CLI11::CLI11 fmt::fmt ${CMAKE_DL_LIBS})
 bipedgen_target(bipedgen_app_common)
+
+# The data folder of the build tree (BIPEDGEN_DATA_BUILD_DIR), copied afresh
+# whenever a shipped file changes; installed as <prefix>/share/bipedgen.
+file(GLOB_RECURSE _shipped CONFIGURE_DEPENDS
+  "${PROJECT_SOURCE_DIR}/robots/*" "${PROJECT_SOURCE_DIR}/data/gait/*")
+add_custom_command(OUTPUT "${BIPEDGEN_DATA_BUILD_DIR}/.copied"
+  COMMAND ${CMAKE_COMMAND} -E rm -rf "${BIPEDGEN_DATA_BUILD_DIR}"
+  COMMAND ${CMAKE_COMMAND} -E copy_directory "${PROJECT_SOURCE_DIR}/robots" "${BIPEDGEN_DATA_BUILD_DIR}/robots"
+  COMMAND ${CMAKE_COMMAND} -E copy_directory "${PROJECT_SOURCE_DIR}/data/gait" "${BIPEDGEN_DATA_BUILD_DIR}/data/gait"
+  COMMAND ${CMAKE_COMMAND} -E touch "${BIPEDGEN_DATA_BUILD_DIR}/.copied"
+  DEPENDS ${_shipped}
+  COMMENT "Copying the shipped robots and gaits to ${BIPEDGEN_DATA_BUILD_DIR}")
+add_custom_target(bipedgen_data ALL DEPENDS "${BIPEDGEN_DATA_BUILD_DIR}/.copied")
+add_dependencies(bipedgen_app_common bipedgen_data)
 
 # bipedgen-derive needs no runtime: it regenerates generated/ whatever state it is in.
 add_executable(bipedgen-derive derive_main.cc)

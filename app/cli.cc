@@ -12,22 +12,12 @@
 #include <optional>
 #include <regex>
 
+#include "app/data_dir.h"
 #include "model/input_error.h"
 #include "model/input_text.h"
 
-#ifndef BIPEDGEN_DATA_DIR
-#error "BIPEDGEN_DATA_DIR must be defined by the build"
-#endif
-
 namespace bipedgen::app {
 namespace {
-
-// The shipped robot and gait live in the data folder; BIPEDGEN_DATA_DIR in the
-// environment points elsewhere (an installed tree, a user's copy).
-std::string DataDir() {
-  const char* env = std::getenv("BIPEDGEN_DATA_DIR");
-  return env && *env ? env : BIPEDGEN_DATA_DIR;
-}
 
 // The value as a finite decimal number, or the reason it is not one.
 std::optional<double> Decimal(const std::string& text, std::string& why) {

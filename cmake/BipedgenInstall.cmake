@@ -6,7 +6,8 @@
 #   <prefix>/lib/libbipedgen_{kernels,model,runtime}.a
 #   <prefix>/lib/cmake/bipedgen/bipedgenConfig.cmake (+ Version, two target files)
 #   <prefix>/share/bipedgen/generated/*.manifest.json           op counts, divisions
-#   <prefix>/share/bipedgen/robots/                             the default robot
+#   <prefix>/share/bipedgen/robots/, data/gait/                 the shipped robots and gaits
+#   <prefix>/bin/bipedgen, bipedgen-derive                      the command-line tools
 #
 # Downstream: find_package(bipedgen CONFIG REQUIRED [COMPONENTS kernels runtime])
 # and link bipedgen::kernels (the standard library only) or bipedgen::runtime
@@ -22,20 +23,6 @@ include(CMakePackageConfigHelpers)
 set(BIPEDGEN_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/bipedgen" CACHE STRING
     "Where bipedgenConfig.cmake goes, relative to the install prefix")
 set(_bipedgen_incdir "${CMAKE_INSTALL_INCLUDEDIR}/bipedgen")
-
-# The project's warning policy is linked PRIVATE (bipedgen_target); for a static
-# library CMake records that as $<LINK_ONLY:bipedgen_warnings> in the interface,
-# which would make the flags' target part of the package. It carries no link
-# item, so it is dropped from what is exported (the build keeps using it).
-# The proper fix is one line in cmake/BipedgenWarnings.cmake:
-#   target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:bipedgen_warnings>)
-foreach(_t IN ITEMS bipedgen_kernels bipedgen_model bipedgen_runtime)
-  get_target_property(_libs ${_t} INTERFACE_LINK_LIBRARIES)
-  if(_libs)
-    list(REMOVE_ITEM _libs "$<LINK_ONLY:bipedgen_warnings>")
-    set_target_properties(${_t} PROPERTIES INTERFACE_LINK_LIBRARIES "${_libs}")
-  endif()
-endforeach()
 
 set_target_properties(bipedgen_kernels PROPERTIES EXPORT_NAME kernels)
 set_target_properties(bipedgen_model PROPERTIES EXPORT_NAME model)
@@ -59,7 +46,9 @@ foreach(_dir IN ITEMS generated runtime model)
 endforeach()
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/generated/" DESTINATION "${CMAKE_INSTALL_DATADIR}/bipedgen/generated"
         FILES_MATCHING PATTERN "*.manifest.json")
-install(DIRECTORY "${PROJECT_SOURCE_DIR}/robots/" DESTINATION "${CMAKE_INSTALL_DATADIR}/bipedgen/robots")
+install(DIRECTORY "${BIPEDGEN_DATA_BUILD_DIR}/" DESTINATION "${CMAKE_INSTALL_DATADIR}/bipedgen")
+# The command-line tools, which find their robot and gait in ../share/bipedgen (app/data_dir.h).
+install(TARGETS bipedgen bipedgen-derive RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 install(EXPORT bipedgenKernelsTargets NAMESPACE bipedgen:: DESTINATION ${BIPEDGEN_INSTALL_CMAKEDIR})
 install(EXPORT bipedgenRuntimeTargets NAMESPACE bipedgen:: DESTINATION ${BIPEDGEN_INSTALL_CMAKEDIR})

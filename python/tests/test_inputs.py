@@ -1,4 +1,5 @@
 """load_robot, read_gait and plan: the readers and the planner the command uses."""
+import filecmp
 import os
 
 import numpy as np
@@ -43,4 +44,6 @@ def test_plan_gives_the_sample_times_windows_and_parameters():
     assert p.double_support_windows and all(w["t_begin_s"] < w["t_end_s"] for w in p.double_support_windows)
     once = bipedgen.plan()
     assert len(p.t) > len(once.t)  # oversampled
-    assert os.path.samefile(p.urdf_path, os.path.join(source_dir(), "robots", "trojnacki2011.urdf"))
+    # The shipped robot from the data folder beside the extension (a copy of the source tree's).
+    assert p.urdf_path.endswith(os.path.join("share", "bipedgen", "robots", "trojnacki2011.urdf"))
+    assert filecmp.cmp(p.urdf_path, os.path.join(source_dir(), "robots", "trojnacki2011.urdf"), shallow=False)

@@ -14,3 +14,10 @@ add_dependencies(app_simulate_tests bipedgen)
 bipedgen_add_test(app_gait_library_tests SOURCES gait_library_test.cc LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(app_gait_library_tests PRIVATE BIPEDGEN_EXE="$<TARGET_FILE:bipedgen>")
 add_dependencies(app_gait_library_tests bipedgen)
+
+# The installed tools find their data without a built-in path.
+add_test(NAME app_installed_cli_finds_its_data
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/installed_cli -DBUILD_TYPE=$<CONFIG>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_cli.cmake)
+set_tests_properties(app_installed_cli_finds_its_data PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
