@@ -95,6 +95,16 @@ void AddSimulateOptions(CLI::App& cmd, SimulateOptions& o) {
   cmd.add_option("--friction", o.friction, "friction coefficient of the soles on the floor")
       ->check(PositiveReal())
       ->capture_default_str();
+  cmd.add_option("--foot-spring-gain", o.foot_spring_gain,
+                 "the replayed controller raises a landing foot by this share of how much further its spring is "
+                 "compressed than planned (0: off)")
+      ->check(RealIn(0.0, 10.0))
+      ->capture_default_str();
+  cmd.add_option("--foot-compliance", o.foot_compliance,
+                 "and by this much per newton of its vertical load above the plan's [m/N] (0: off; both 0: the "
+                 "servos replay the joint trajectories alone)")
+      ->check(RealIn(0.0, 0.01, "m/N"))
+      ->capture_default_str();
   cmd.add_option("--fall-tilt", o.fall_tilt_deg,
                        "the trunk tilted this far from upright has fallen [deg]")
       ->check(RealIn(1.0, 89.0, "deg"))

@@ -87,6 +87,9 @@ struct SimulateOptions {
   double timestep = 1e-4;              // [s]
   double friction = 1.0;
   double fall_tilt_deg = 30.0;
+  // The feet's give under load (simulate/foot_admittance.h); both 0: a pure replay.
+  double foot_spring_gain = 1.0;
+  double foot_compliance = 3e-4;  // [m/N]
 };
 
 ExitCode RunAnalyze(const CommonOptions& common, const PipelineOptions& pipeline, const AnalyzeOptions& options);

@@ -45,6 +45,8 @@ sim::SimulationOptions ToSimulationOptions(const SimulateOptions& options) {
   o.engine.timestep = options.timestep;
   o.engine.friction = options.friction;
   o.fall_tilt = options.fall_tilt_deg * sim::kRadPerDeg;
+  o.feet.spring_gain = options.foot_spring_gain;
+  o.feet.compliance = options.foot_compliance;
   return o;
 }
 

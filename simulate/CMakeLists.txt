@@ -3,6 +3,7 @@ add_library(bipedgen_simulate
   mjcf.cc
   engine.cc
   simulation.cc
+  foot_admittance.cc
   verdict.cc
   sim_output.cc)
 add_library(bipedgen::simulate ALIAS bipedgen_simulate)

@@ -64,12 +64,23 @@ double Tilt(const mjtNum* xmat) { return std::acos(std::clamp(xmat[8], -1.0, 1.0
 double TiltX(const mjtNum* xmat) { return std::atan2(xmat[7], xmat[8]); }
 double TiltY(const mjtNum* xmat) { return std::atan2(-xmat[6], std::hypot(xmat[7], xmat[8])); }
 
+// Eq. (21)'s spring of leg j as the plan has it: extended by its F point's
+// height above the standing foot's, up to the travel (SpringState::kAsPlanned).
+double PlannedExtension(const model::RobotModel& robot, const runtime::SampleResult& s, int j) {
+  return std::clamp(s.F[j].z - s.F[s.support].z, 0.0, robot.spring.h_max - robot.spring.h_min);
+}
+
+// The servos' inputs for the references q, qd.
+void SetServos(const Engine& e, const model::RobotModel& robot, const double* q, const double* qd) {
+  mjData* d = e.data();
+  for (int j = 0; j < kJointCount; ++j) d->ctrl[e.actuator(j)] = ServoControl(JointAt(robot, j).servo, q[j], qd[j]);
+}
+
 // The servos' inputs for the plan's reference at t, which is left in q, qd.
 void SetControls(const Engine& e, const model::RobotModel& robot, const PlannedMotion& plan, double t, double* q,
                  double* qd) {
   plan.reference(t, q, qd);
-  mjData* d = e.data();
-  for (int j = 0; j < kJointCount; ++j) d->ctrl[e.actuator(j)] = ServoControl(JointAt(robot, j).servo, q[j], qd[j]);
+  SetServos(e, robot, q, qd);
 }
 
 // The contact forces on both soles at the engine's current contacts.
@@ -186,12 +197,9 @@ void SetPlannedState(const Engine& e, const model::RobotModel& robot, const runt
   base[0] = s.O_R.x, base[1] = s.O_R.y, base[2] = s.O_R.z;
   base[3] = 1.0, base[4] = base[5] = base[6] = 0.0;
   for (int j = 0; j < kJointCount; ++j) d->qpos[e.qpos(j)] = s.q[j], d->qvel[e.dof(j)] = s.qd[j];
-  const double travel = robot.spring.h_max - robot.spring.h_min;
-  for (int j : kSides) {
-    const double lift = s.F[j].z - s.F[s.support].z;
+  for (int j : kSides)
     d->qpos[e.foot(static_cast<Side>(j)).spring_qpos] =
-        springs == SpringState::kCompressed ? 0.0 : std::clamp(lift, 0.0, travel);
-  }
+        springs == SpringState::kCompressed ? 0.0 : PlannedExtension(robot, s, j);
   mj_kinematics(m, d);
   mj_comPos(m, d);
   // The standing foot's velocity with the trunk at rest, then the trunk's
@@ -232,6 +240,8 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
   ContactSum window;
   int count = 0;
   bool fell = false;
+  ContactSum last_step = Contacts(e);  // the floor's forces of the step before
+  FootAdmittance feet(options.feet);
   for (std::size_t i = 0; i < n && !fell; ++i) {
     d->time = P[i].t;  // no drift from summing the steps
     SimSample s = Snapshot(e, robot, plan, P[i]);
@@ -248,7 +258,21 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
     for (int k = 0; k < steps; ++k) {
       const double tau = d->time;
       double q_ref[kJointCount], qd_ref[kJointCount];
-      SetControls(e, robot, plan, tau, q_ref, qd_ref);
+      plan.reference(tau, q_ref, qd_ref);
+      if (options.feet.active()) {
+        // The plan between its samples, linearly, and the last step's forces.
+        const runtime::SampleResult& a = P[i];
+        const runtime::SampleResult& b = P[std::min(i + 1, n - 1)];
+        const double w = t_next > a.t ? std::clamp((tau - a.t) / (t_next - a.t), 0.0, 1.0) : 0.0;
+        FootLoads loads;
+        for (int j : kSides) {
+          loads.planned_extension[j] = (1.0 - w) * PlannedExtension(robot, a, j) + w * PlannedExtension(robot, b, j);
+          loads.planned_load[j] = (1.0 - w) * a.reaction[j].z + w * b.reaction[j].z;
+          loads.measured_load[j] = last_step.force[j].z;
+        }
+        feet.Adjust(e, loads, h, q_ref);
+      }
+      SetServos(e, robot, q_ref, qd_ref);
       mj_step(m, d);  // forward at tau, then integrate: contacts and forces are tau's
       if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQPOS].number > 0 ||
           d->warning[mjWARN_BADQVEL].number > 0)
@@ -263,6 +287,7 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
         if (effort > 0 && tq >= effort * (1.0 - 1e-9)) r.joints[j].saturated += 1;  // steps; a share in Compare
       }
       const ContactSum c = Contacts(e);
+      last_step = c;
       if (tau < 0.5 * (P[i].t + t_next)) window.Add(c), ++count;
       else next_window.Add(c), ++next_count;
       ++r.steps;

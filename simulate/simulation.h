@@ -13,6 +13,7 @@
 
 #include "model/robot_model.h"
 #include "runtime/analysis.h"
+#include "simulate/foot_admittance.h"
 #include "simulate/mjcf.h"
 
 namespace bipedgen::simulate {
@@ -27,6 +28,9 @@ struct SimulationOptions {
   double slip_distance = 0.005;      // a loaded sole that slides this far has slipped [m]
   double strike_height = 0.005;      // a sole that touches down while the plan has it this far
                                      // beyond its spring's reach strikes early [m]
+  // The feet's give under load (foot_admittance.h); both zero: a pure replay
+  // of the joint trajectories. The defaults: docs/simulate.md.
+  FootAdmittanceGains feet{.spring_gain = 1.0, .compliance = 3e-4, .lag = 0.05};
 };
 
 // What the servos track: the joints' reference angles and speeds at any time

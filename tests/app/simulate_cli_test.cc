@@ -63,6 +63,25 @@ TEST(SimulateCli, TheDefaultOptimizedWalkGivesTheVerdictTheDocsRecord) {
   EXPECT_EQ(j["joints"].size(), 12u);
 }
 
+// The feet's give (simulate/foot_admittance.h) on the default optimized walk:
+// the double support's CoP follows the plan more closely than the servos'
+// replay alone does, in both directions, and the single support no worse.
+TEST(SimulateCli, TheFeetsGiveBringsTheDoubleSupportCopCloser) {
+  const auto cop = [](const fs::path& out, const char* phase, const char* axis) {
+    return json::parse(ReadText(out / "sim.json"))["cop_minus_zmp_m"][phase][axis]["rms"].get<double>();
+  };
+  const fs::path given = TempDir("give"), replay = TempDir("replay");
+  ASSERT_EQ(Bipedgen("simulate -q --from " + Quote(OptimizedRun().string()) + " --out " + Quote(given.string())).code, 0);
+  ASSERT_EQ(Bipedgen("simulate -q --foot-spring-gain 0 --foot-compliance 0 --from " + Quote(OptimizedRun().string()) +
+                     " --out " + Quote(replay.string()))
+                .code,
+            0);
+  for (const char* axis : {"x", "y"}) {
+    EXPECT_LT(cop(given, "double_support", axis), cop(replay, "double_support", axis) - 1e-3) << axis;
+    EXPECT_LT(cop(given, "single_support", axis), cop(replay, "single_support", axis)) << axis;
+  }
+}
+
 // Without --from the plan is made here with the given sway, as analyze would.
 TEST(SimulateCli, SimulatesAWalkPlannedHereWithAGivenSway) {
   const fs::path out = TempDir("here");

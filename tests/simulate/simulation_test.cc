@@ -34,6 +34,15 @@ SimulationResult Replay(const testing::SyntheticPlan& plan) {
   return Simulate(DefaultRobot(), plan.Planned(), SimulationOptions{});
 }
 
+// The servos alone, without the feet's give: the verdict's reading of a fall
+// (which edge, what first) is checked on the motion as planned. With the give,
+// a foot tipping over its toes is also moved by it, and slides first.
+SimulationResult PureReplay(const testing::SyntheticPlan& plan) {
+  SimulationOptions o;
+  o.feet = {};
+  return Simulate(DefaultRobot(), plan.Planned(), o);
+}
+
 TEST(Simulate, StandsWithTheCgOverTheSoles) {
   const auto plan = MakePlan(DefaultRobot(), Lean(0.0), 1, true, 2.0, 0.02);
   const SimulationResult r = Replay(plan);
@@ -55,13 +64,17 @@ TEST(Simulate, StandsLeaningWithTheCgStillOverTheSoles) {
 TEST(Simulate, FallsForwardOverTheToesWhenTheCgIsBeyondThem) {
   const auto plan = MakePlan(DefaultRobot(), Lean(0.55), 1, true, 2.0, 0.02);
   ASSERT_GT(plan.samples[0].O_zmp5.x - plan.samples[0].O_F[1].x, 0.055);  // the ZMP beyond the toes
-  const SimulationResult r = Replay(plan);
+  const SimulationResult r = PureReplay(plan);
   ASSERT_FALSE(r.verdict.stands);
   EXPECT_EQ(r.verdict.direction, "forward");
   EXPECT_NE(r.verdict.edge.find("toe"), std::string::npos) << r.verdict.edge;
   ASSERT_TRUE(r.verdict.has_cause);
   EXPECT_EQ(r.verdict.cause.kind, SimEvent::Kind::kTip);
   EXPECT_LT(r.verdict.fall_time, 2.0);
+  // The feet's give does not hold what no foot can.
+  const SimulationResult given = Replay(plan);
+  EXPECT_FALSE(given.verdict.stands);
+  EXPECT_EQ(given.verdict.direction, "forward");
 }
 
 TEST(Simulate, FallsBackwardOverTheHeelsWhenTheCgIsBehindThem) {
