@@ -1,7 +1,7 @@
 // Batch kernels (issue 21):   batch_bench [reps]
-// Per kernel with a batch variant and N = 1000, 10000: ns per sample of
-// NameBatch over N samples (structure of arrays) and of a loop of N calls of
-// Name (each sample's arguments contiguous), interleaved in one run; prints
+// Per kernel with a batch variant (kBatchKernels, the Left ones) and N = 1000,
+// 10000: ns per sample of NameBatch over N samples (structure of arrays) and
+// of a loop of N calls of Name (each sample's arguments contiguous), interleaved in one run; prints
 // the medians over reps and their ratio. Inputs as kernel_bench's (q within
 // +-0.4 rad, qd +-2 rad/s, qdd +-10 rad/s^2, the default parameters).
 #include <algorithm>
@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <string_view>
 #include <vector>
 
 #include "generated/biped_kernels.h"
@@ -16,15 +17,7 @@
 namespace {
 
 namespace k = bipedgen::kernels;
-using Single = void (*)(const double*, const double*, const double*, const double*, double*) noexcept;
-using Batch = void (*)(int, const double*, const double*, const double*, const double*, double*) noexcept;
-
-struct Kernel {
-  const char* name;
-  Single single;
-  Batch batch;
-  int outputs;
-};
+using Kernel = k::BatchKernel;  // the table of the batch kernels, generated/biped_kernels.h
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -37,12 +30,9 @@ volatile double sink;
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::atoi(argv[1]) : 21;
-  const Kernel kernels[] = {
-      {"BalanceLeft", k::BalanceLeft, k::BalanceLeftBatch, k::BalanceLeftDims::kOut},
-      {"ZmpSensitivityLeft", k::ZmpSensitivityLeft, k::ZmpSensitivityLeftBatch, k::ZmpSensitivityLeftDims::kOut},
-  };
   std::printf("%-20s %6s %12s %12s %7s\n", "kernel", "N", "loop ns/smp", "batch ns/smp", "ratio");
-  for (const Kernel& kernel : kernels) {
+  for (const Kernel& kernel : k::kBatchKernels) {
+    if (!std::string_view(kernel.name).ends_with("Left")) continue;  // the Right ones mirror them
     for (int n : {1000, 10000}) {
       std::mt19937_64 rng(42);
       std::uniform_real_distribution<double> angle(-0.4, 0.4), speed(-2.0, 2.0), accel(-10.0, 10.0);

@@ -1,10 +1,6 @@
-// The kernels' own sines and cosines (the batch every generated source
-// carries, derive/symbolic/kernel.cc) for kernel_bench's row beside the C
-// library's. The namespace of the Skeleton kernel this brings along is
-// renamed so that it does not collide with the library's.
-#define kernels kernels_sincos_copy
-#include "generated/skeleton.cc"
-#undef kernels
+// The kernels' own sines and cosines (generated/kernel_math.h, which every
+// generated source includes) for kernel_bench's row beside the C library's.
+#include "generated/kernel_math.h"
 
 namespace bipedgen::bench {
 

@@ -34,7 +34,8 @@ struct Generated {
 
 // Derives every kernel for the robot and renders generated/'s files:
 // per kernel a header, a source and a manifest; an umbrella header with the
-// parameter layout and the robot's defaults; the folder's CMakeLists.txt.
+// parameter layout, the robot's defaults and the table of the batch kernels;
+// kernel_math.h, which every source includes; the folder's CMakeLists.txt.
 // Deterministic: the same robot gives the same bytes.
 Generated GenerateKernels(const model::RobotModel& robot);
 // The same from a derivation already made (derive_seconds is then 0).

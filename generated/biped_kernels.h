@@ -653,4 +653,19 @@ struct LegKinematicsOut {
 // Every kernel of this folder.
 inline constexpr const char* kKernelNames[] = {"CoreLeft", "FullLeft", "BalanceLeft", "NewtonEulerLeft", "ZmpSensitivityLeft", "CoreRight", "FullRight", "BalanceRight", "NewtonEulerRight", "ZmpSensitivityRight", "Skeleton", "LegKinematics"};
 
+// The kernels with a batch entry point, beside their per-sample form (same
+// arguments; the batch's in structure of arrays, after the count n).
+struct BatchKernel {
+  const char* name;
+  void (*single)(const double* /*q*/, const double* /*qd*/, const double* /*qdd*/, const double* /*params*/, double* /*out*/) noexcept;
+  void (*batch)(int /*n*/, const double* /*q*/, const double* /*qd*/, const double* /*qdd*/, const double* /*params*/, double* /*out*/) noexcept;
+  int outputs;
+};
+inline constexpr BatchKernel kBatchKernels[] = {
+    {"BalanceLeft", BalanceLeft, BalanceLeftBatch, BalanceLeftDims::kOut},
+    {"ZmpSensitivityLeft", ZmpSensitivityLeft, ZmpSensitivityLeftBatch, ZmpSensitivityLeftDims::kOut},
+    {"BalanceRight", BalanceRight, BalanceRightBatch, BalanceRightDims::kOut},
+    {"ZmpSensitivityRight", ZmpSensitivityRight, ZmpSensitivityRightBatch, ZmpSensitivityRightDims::kOut},
+};
+
 }  // namespace bipedgen::kernels

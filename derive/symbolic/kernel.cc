@@ -177,15 +177,17 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
   char source_digest[16];
   if (!options.header_only_template) {
     std::string& source = k.source;
-    source.reserve(2048 + kMathPrologue.size() + 2 * spec.name.size() + 2 * spec.ns.size() + spec.generator.size() + spec.regenerate.size() +
+    source.reserve(2048 + 2 * spec.name.size() + 2 * spec.ns.size() + spec.generator.size() + spec.regenerate.size() +
                    options.include_prefix.size() + 32 * spec.arguments.size() + BodyLength(spec, program, false, "  "));
     std::size_t digest_at = AppendBanner(source, spec);
     const std::size_t begin = source.size();
     source += "#include \"";
     source += options.include_prefix;
     source += k.header_name;
+    source += "\"\n#include \"";
+    source += options.include_prefix;
+    source += kKernelMathHeaderName;
     source += "\"\n\n";
-    source += kMathPrologue;
     source += open;
     source += '\n';
     AppendSignature(source, spec, "double");
@@ -197,8 +199,6 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
       source += '\n';
     }
     source += close;
-    if (options.batch) source += "\n#undef BIPEDGEN_BATCH_SIMD\n#undef BIPEDGEN_BATCH_CLONES\n#undef BIPEDGEN_LOAD\n#undef BIPEDGEN_SPLAT\n#undef BIPEDGEN_LESS\n#undef BIPEDGEN_SELECT\n#undef BIPEDGEN_LANEWISE";
-    source += "\n#undef BIPEDGEN_MATH\n#undef BIPEDGEN_MEMCPY\n#undef BIPEDGEN_NOINLINE\n#undef BIPEDGEN_RESTRICT\n";
     AppendHex16(source_digest, PatchDigest(source, digest_at, begin));
   }
 
@@ -314,6 +314,28 @@ void KeepLargeBuffersMapped() noexcept {
   mallopt(M_MMAP_THRESHOLD, 8 << 20);
   mallopt(M_TRIM_THRESHOLD, 16 << 20);
 #endif
+}
+
+std::string KernelMathHeader(std::string_view generator, std::string_view regenerate) {
+  KernelSpec banner;
+  banner.generator = std::string(generator);
+  banner.regenerate = std::string(regenerate);
+  std::string h;
+  h.reserve(1024 + kMathPrologue.size() + kBatchPrologue.size() + generator.size() + regenerate.size());
+  const std::size_t digest_at = AppendBanner(h, banner);
+  const std::size_t begin = h.size();
+  h += "// The kernels' math, included by every kernel source of this folder (not by\n"
+       "// the kernels' headers): BIPEDGEN_MATH(fn) (gcc's and clang's built-ins, std::\n"
+       "// elsewhere), bipedgen_kernel_sincos<N> (the input angles' sines and cosines,\n"
+       "// fdlibm's method) and, for the batch entry points, the 4-lane vector type,\n"
+       "// its helpers and bipedgen_kernel_vsincos<K>, the same sines and cosines bit\n"
+       "// for bit in vector lanes. Internal linkage throughout: each source has its\n"
+       "// own copy. noexcept, no allocation, no state.\n"
+       "#pragma once\n\n";
+  h += kMathPrologue;
+  h += kBatchPrologue;
+  PatchDigest(h, digest_at, begin);
+  return h;
 }
 
 std::string SnakeCase(std::string_view name) {

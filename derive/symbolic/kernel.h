@@ -158,8 +158,20 @@ struct EmitOptions {
 };
 
 // Schedules and prints the kernel. Throws std::invalid_argument for an
-// unaudited division (naming the denominator) or a malformed spec.
+// unaudited division (naming the denominator) or a malformed spec. The source
+// includes include_prefix + kKernelMathHeaderName, which the caller writes
+// once beside the kernels (KernelMathHeader).
 EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options = {});
+
+// The header every emitted source includes (never a kernel's own header): the
+// math macros (BIPEDGEN_MATH: gcc's and clang's built-ins, std:: elsewhere),
+// the sine and cosine of the kernels' input angles (fdlibm's method, scalar
+// and, for the batch blocks, in 4-lane vectors with the same bits), and the
+// batch kernels' vector helpers. Its definitions have internal linkage (an
+// anonymous namespace), so each source has its own copy, as before they were
+// one header. generator and regenerate go into the banner, as a KernelSpec's.
+inline constexpr std::string_view kKernelMathHeaderName = "kernel_math.h";
+std::string KernelMathHeader(std::string_view generator, std::string_view regenerate = {});
 
 // Emit's texts and schedules are large buffers (100 KiB to a few MiB) freed
 // after each kernel. glibc maps blocks above its mmap threshold (128 KiB at

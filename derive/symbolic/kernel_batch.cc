@@ -12,15 +12,16 @@
 #include "derive/symbolic/kernel_printer.h"
 
 namespace bipedgen::symbolic::internal {
-namespace {
 
-constexpr int kLanes = 4;
-
-// The vector helpers, once per source. Macros, not functions: a function
-// taking a 32-byte vector changes the ABI between the SSE2 and AVX2 clones
+// The second part of the kernels' header (kernel_math.h, KernelMathHeader
+// in kernel.cc): the batch kernels' vector helpers and the vector sine and
+// cosine. Macros, not functions, where a vector is passed: a function taking
+// a 32-byte vector changes the ABI between the SSE2 and AVX2 clones
 // (-Wpsabi); __extension__ keeps -Wpedantic quiet about GNU statement
-// expressions.
-constexpr std::string_view kBatchPrologue = R"(#if defined(__GNUC__) && !defined(BIPEDGEN_KERNEL_SCALAR_BATCH)
+// expressions. The vector sine and cosine takes pointers and is always
+// inlined, so each clone has its own copy in its instruction set.
+constexpr std::string_view kBatchPrologue = R"(
+#if defined(__GNUC__) && !defined(BIPEDGEN_KERNEL_SCALAR_BATCH)
 #define BIPEDGEN_BATCH_SIMD 1
 namespace {
 // Sizes from the element type, and the mask type from a comparison, so that
@@ -50,8 +51,93 @@ typedef decltype(bipedgen_v{} < bipedgen_v{}) bipedgen_m;
 #else
 #define BIPEDGEN_BATCH_CLONES
 #endif
+namespace {
+
+#if defined(BIPEDGEN_SINCOS_LIBM)
+// s[i] = sin(x[i]), c[i] = cos(x[i]) lane by lane with the C library's, as
+// bipedgen_kernel_sincos does here.
+template <int K>
+__attribute__((always_inline)) inline void bipedgen_kernel_vsincos(const bipedgen_v* x, bipedgen_v* s,
+                                                                   bipedgen_v* c) noexcept {
+  for (int i = 0; i < K; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      s[i][j] = BIPEDGEN_MATH(sin)(x[i][j]);
+      c[i][j] = BIPEDGEN_MATH(cos)(x[i][j]);
+    }
+  }
+}
+#else
+typedef unsigned long long bipedgen_vu __attribute__((vector_size(4 * sizeof(unsigned long long))));
+
+// The same for the batch kernels' blocks: x[i] holds angle i of 4 samples.
+// Each lane takes the scalar loop's operations in its order, so each result
+// is bipedgen_kernel_sincos's bit for bit; the lanes beyond the fast path get
+// the C library's as there. Inlined into each clone of a block (AVX2 and the
+// baseline), whose instruction set it then uses.
+template <int K>
+__attribute__((always_inline)) inline void bipedgen_kernel_vsincos(const bipedgen_v* x, bipedgen_v* s,
+                                                                   bipedgen_v* c) noexcept {
+  const bipedgen_v kMedium = BIPEDGEN_SPLAT(8.23549666335736e+05);  // 2^19 pi/2
+  const bipedgen_v kRound = BIPEDGEN_SPLAT(6.755399441055744e+15);  // 1.5 2^52
+  bipedgen_m far = {0, 0, 0, 0};                                    // lanes with !(|x| < kMedium): inf and NaN too
+  for (int i = 0; i < K; ++i) {
+    const bipedgen_v xi = x[i];
+    far |= ~(bipedgen_m)((bipedgen_v)((bipedgen_vu)xi & 0x7fffffffffffffffULL) < kMedium);
+    const bipedgen_v shifted = xi * 6.36619772367581382433e-01 + kRound;
+    const bipedgen_vu k = (bipedgen_vu)shifted;
+    const bipedgen_v fk = shifted - kRound;
+    const bipedgen_v r = xi - fk * 1.57079632673412561417e+00;
+    const bipedgen_v a2 = fk * 6.07710050630396597660e-11;
+    const bipedgen_v d2 = r - a2;
+    const bipedgen_v b2 = d2 - r;
+    const bipedgen_v e2 = (r - (d2 - b2)) - (a2 + b2);
+    const bipedgen_v a3 = fk * 2.02226624871116645580e-21;
+    const bipedgen_v d3 = d2 - a3;
+    const bipedgen_v b3 = d3 - d2;
+    const bipedgen_v e3 = (d2 - (d3 - b3)) - (a3 + b3);
+    const bipedgen_v low = (e2 + e3) - fk * 8.47842766036889956997e-32;
+    const bipedgen_v y0 = d3 + low;
+    const bipedgen_v y1 = low - (y0 - d3);
+    const bipedgen_v z = y0 * y0;
+    const bipedgen_v v = z * y0;
+    const bipedgen_v rs = 8.33333333332248946124e-03 +
+                          z * (-1.98412698298579493134e-04 +
+                               z * (2.75573137070700676789e-06 +
+                                    z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)));
+    const bipedgen_v sin_y = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * -1.66666666666666324348e-01);
+    const bipedgen_v rc = z * (4.16666666666666019037e-02 +
+                               z * (-1.38888888888741095749e-03 +
+                                    z * (2.48015872894767294178e-05 +
+                                         z * (-2.75573143513906633035e-07 +
+                                              z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+    const bipedgen_v hz = 0.5 * z;
+    const bipedgen_v w = 1.0 - hz;
+    const bipedgen_v cos_y = w + (((1.0 - w) - hz) + (z * rc - y0 * y1));
+    const bipedgen_vu sk = (bipedgen_vu)sin_y, ck = (bipedgen_vu)cos_y;
+    const bipedgen_vu odd = 0ULL - (k & 1ULL);
+    const bipedgen_vu si = ((sk & ~odd) | (ck & odd)) ^ ((k & 2ULL) << 62);
+    const bipedgen_vu zero = (bipedgen_vu)(xi == BIPEDGEN_SPLAT(0.0));  // sin(-0) = -0
+    s[i] = (bipedgen_v)(((bipedgen_vu)xi & zero) | (si & ~zero));
+    c[i] = (bipedgen_v)(((ck & ~odd) | (sk & odd)) ^ (((k + 1ULL) & 2ULL) << 62));
+  }
+  if (far[0] | far[1] | far[2] | far[3]) {
+    for (int i = 0; i < K; ++i) {
+      for (int j = 0; j < 4; ++j) {
+        if (!(BIPEDGEN_MATH(fabs)(x[i][j]) < 8.23549666335736e+05)) {
+          s[i][j] = BIPEDGEN_MATH(sin)(x[i][j]);
+          c[i][j] = BIPEDGEN_MATH(cos)(x[i][j]);
+        }
+      }
+    }
+  }
+}
+#endif
+
+}  // namespace
 #endif
 )";
+
+namespace {
 
 std::string Lit(double v) {
   std::string s = FormatDouble(v);
@@ -132,7 +218,8 @@ class BatchPrinter {
   }
 
   // One block of 4 samples from s: loads, the sines and cosines of the
-  // angles in one call (the per-sample kernel's function), the body, stores.
+  // angles in 4-lane vectors (bipedgen_kernel_vsincos, the per-sample
+  // kernel's bits), the body, stores.
   void Block(std::string& out, const std::string& ind) const {
     for (std::uint32_t i = 0; i < p_.inputs.size(); ++i) {
       if (!used_[i]) continue;
@@ -140,16 +227,11 @@ class BatchPrinter {
       out += ind + "BIPEDGEN_LOAD(" + InputName(i) + ", " + InputRow(i) + ");\n";
     }
     const std::string k = std::to_string(angles_.size());
-    const std::string k4 = std::to_string(kLanes * angles_.size());
     if (!angles_.empty()) {
-      out += ind + "double bipedgen_angle[" + k4 + "], bipedgen_sin[" + k4 + "], bipedgen_cos[" + k4 + "];\n";
+      out += ind + "bipedgen_v bipedgen_vangle[" + k + "], bipedgen_vsin[" + k + "], bipedgen_vcos[" + k + "];\n";
       for (std::size_t a = 0; a < angles_.size(); ++a)
-        out += ind + "BIPEDGEN_MEMCPY(bipedgen_angle + " + std::to_string(kLanes * a) + ", " + InputRow(angles_[a]) +
-               ", sizeof(bipedgen_v));\n";
-      out += ind + "bipedgen_kernel_sincos<" + k4 + ">(bipedgen_angle, bipedgen_sin, bipedgen_cos);\n";
-      out += ind + "bipedgen_v bipedgen_vsin[" + k + "], bipedgen_vcos[" + k + "];\n";
-      out += ind + "BIPEDGEN_MEMCPY(bipedgen_vsin, bipedgen_sin, sizeof bipedgen_vsin);\n";
-      out += ind + "BIPEDGEN_MEMCPY(bipedgen_vcos, bipedgen_cos, sizeof bipedgen_vcos);\n";
+        out += ind + "BIPEDGEN_LOAD(bipedgen_vangle[" + std::to_string(a) + "], " + InputRow(angles_[a]) + ");\n";
+      out += ind + "bipedgen_kernel_vsincos<" + k + ">(bipedgen_vangle, bipedgen_vsin, bipedgen_vcos);\n";
     }
     const std::size_t n = p_.instructions.size();
     std::vector<std::vector<std::uint32_t>> stores(n + 1);
@@ -209,8 +291,7 @@ void AppendBatchDeclaration(std::string& out, const KernelSpec& spec) {
 
 void AppendBatchSource(std::string& out, const KernelSpec& spec, const CompactProgram& program) {
   const std::string blocks = "bipedgen_" + SnakeCase(spec.name) + "_blocks";
-  out += kBatchPrologue;
-  out += "\n#if defined(BIPEDGEN_BATCH_SIMD)\nnamespace {\n\n";
+  out += "#if defined(BIPEDGEN_BATCH_SIMD)\nnamespace {\n\n";
   out += "// The samples [0, n - n % 4) in blocks of 4 (n as long long: k * n + s\n// must not overflow).\nBIPEDGEN_BATCH_CLONES void " + blocks + "(";
   AppendBatchParameters(out, spec, "long long");
   out += ") noexcept {\n";

@@ -374,8 +374,10 @@ class Printer {
   std::string_view in_place_;     // the argument the batch reads in place, or empty
 };
 
-// How a source calls sin, cos, sqrt and fabs. The sines and cosines of the
-// kernel's inputs (the joint angles) are computed together at the top by
+// The first part of the kernels' header (kernel_math.h, KernelMathHeader in
+// kernel.cc): how a source calls sin, cos, sqrt and fabs. The sines and
+// cosines of the kernel's inputs (the joint angles) are computed together at
+// the top by
 // bipedgen_kernel_sincos: one branch-free loop over all of them, which the
 // compiler vectorises, and one range reduction for both functions of an
 // angle, where the C library's sincos calls ran one after the other (a third
@@ -402,6 +404,7 @@ namespace {
 // The batch's own reduction needs IEEE double arithmetic as written: under
 // -ffast-math (or x87's extended precision) it would be folded away.
 #if defined(BIPEDGEN_KERNEL_LIBM) || defined(__FAST_MATH__) || (defined(__FLT_EVAL_METHOD__) && __FLT_EVAL_METHOD__ != 0)
+#define BIPEDGEN_SINCOS_LIBM 1
 template <int N>
 inline void bipedgen_kernel_sincos(const double* x, double* s, double* c) noexcept {
   for (int i = 0; i < N; ++i) {
@@ -499,7 +502,6 @@ BIPEDGEN_NOINLINE void bipedgen_kernel_sincos(const double* BIPEDGEN_RESTRICT x,
 #endif
 
 }  // namespace
-
 )";
 
 // Appends the banner with a placeholder digest; returns where the digest's

@@ -19,9 +19,12 @@ void AppendHex16(char* out, std::uint64_t v);
 // s as a JSON string, quotes included (the same escapes are valid C++).
 void AppendJson(std::string& out, std::string_view s);
 
-// The generated sources' math functions, the sine and cosine batch among
-// them, written once at the top of every kernel source.
+// The two parts of the kernels' header (KernelMathHeader, kernel.cc): the
+// math macros with the scalar sine and cosine batch (kernel_printer.cc), then
+// the batch kernels' vector helpers with the vector sine and cosine
+// (kernel_batch.cc).
 extern const std::string_view kMathPrologue;
+extern const std::string_view kBatchPrologue;
 
 // Appends the banner with a placeholder digest; returns where the digest's
 // 16 hex digits are, to be filled by PatchDigest once the body follows.

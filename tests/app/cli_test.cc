@@ -255,12 +255,14 @@ TEST(Cli, DeriveARobotPackage) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("CMake package bipedgen_g1_12dof_kernels"), std::string::npos) << r.output;
   for (const char* f : {"CMakeLists.txt", "bipedgen_g1_12dof_kernelsConfig.cmake", "biped_kernels.h", "core_left.cc",
-                        "core_left.manifest.json", "leg_kinematics.h"})
+                        "core_left.manifest.json", "leg_kinematics.h", "kernel_math.h"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_NE(ReadText(out / "CMakeLists.txt").find("add_library(bipedgen_g1_12dof::kernels ALIAS"), std::string::npos);
   EXPECT_NE(ReadText(out / "biped_kernels.h").find("kParameterNames[kNumParameters] = {\"gZ\"}"),
             std::string::npos);
   EXPECT_EQ(Bipedgen("derive -q --check --robot " + g1 + " --out " + out.string()).code, 0);
+  std::ofstream(out / "kernel_math.h", std::ios::app) << "// edited by hand\n";  // the shared header is checked too
+  EXPECT_EQ(Bipedgen("derive -q --check --robot " + g1 + " --out " + out.string()).code, 4);
   std::ofstream(out / "core_left.cc", std::ios::app) << "// edited by hand\n";
   EXPECT_EQ(Bipedgen("derive -q --check --robot " + g1 + " --out " + out.string()).code, 4);
 

@@ -1,14 +1,16 @@
-// The emitted kernels' own sine and cosine (kMathPrologue in
-// derive/symbolic/kernel.cc) against long double sinl/cosl: under 1 ulp on
-// every range the fast path takes, next to multiples of pi/2 included, and the
-// C library's results exactly where it hands over (huge, infinite, NaN).
-// The prologue is reached by compiling a generated source into this test.
-#include "generated/skeleton.cc"
+// The emitted kernels' own sine and cosine (generated/kernel_math.h, from
+// kMathPrologue and kBatchPrologue in derive/symbolic/) against long double
+// sinl/cosl: under 1 ulp on every range the fast path takes, next to multiples
+// of pi/2 included, and the C library's results exactly where it hands over
+// (huge, infinite, NaN). The batch blocks' vector form equals the scalar one
+// bit for bit, in the AVX2 clone and in the baseline.
+#include "generated/kernel_math.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -110,5 +112,78 @@ TEST(KernelSinCos, HandsOverToTheCLibraryOutsideTheMediumRange) {
   }
   EXPECT_LT(UlpError(s[7], sinl(8.2e5L)), 1.0);  // still the fast path
 }
+
+#if defined(BIPEDGEN_BATCH_SIMD)
+// The vector sine and cosine over x (a multiple of 16 values: 4 angles of 4
+// lanes a call), in the clone the CPU takes, or with baseline the default one.
+BIPEDGEN_BATCH_CLONES void VectorSinCos(long long n, const double* x, double* s, double* c) {
+  for (long long b = 0; b + 16 <= n; b += 16) {
+    bipedgen_v vx[4], vs[4], vc[4];
+    for (int i = 0; i < 4; ++i) BIPEDGEN_LOAD(vx[i], x + b + 4 * i);
+    bipedgen_kernel_vsincos<4>(vx, vs, vc);
+    std::memcpy(s + b, vs, sizeof vs);
+    std::memcpy(c + b, vc, sizeof vc);
+  }
+}
+__attribute__((noinline)) void BaselineVectorSinCos(long long n, const double* x, double* s, double* c) {
+  for (long long b = 0; b + 16 <= n; b += 16) {
+    bipedgen_v vx[4], vs[4], vc[4];
+    for (int i = 0; i < 4; ++i) BIPEDGEN_LOAD(vx[i], x + b + 4 * i);
+    bipedgen_kernel_vsincos<4>(vx, vs, vc);
+    std::memcpy(s + b, vs, sizeof vs);
+    std::memcpy(c + b, vc, sizeof vc);
+  }
+}
+
+// Every argument class: zeros, subnormals, tiny, next to multiples of pi/4
+// (the quadrant boundaries are the odd ones), random in ranges up to the fast
+// path's end and beyond it, the end itself, huge, infinite and NaN.
+std::vector<double> EdgeArguments() {
+  std::vector<double> xs = {0.0, -0.0, 5e-324, -5e-324, 2.2250738585072014e-308, -2.2250738585072009e-308,
+                            1e-300, 1e-20, -1e-8, 1e5, -1e5, 1e22, -1e22, 1e300,
+                            std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                            std::nan(""), -std::nan("")};
+  for (double end : {8.23549666335736e+05, -8.23549666335736e+05}) {  // 2^19 pi/2, the fast path's end
+    double below = end, above = end;
+    xs.push_back(end);
+    for (int d = 0; d < 3; ++d) {
+      below = std::nextafter(below, 0.0);
+      above = std::nextafter(above, 2 * end);
+      xs.push_back(below);
+      xs.push_back(above);
+    }
+  }
+  for (int k = -4000; k <= 4000; ++k) {
+    const double x = static_cast<double>(k * (3.14159265358979323846264338327950288L / 4));
+    xs.push_back(x);
+    xs.push_back(std::nextafter(x, -INFINITY));
+    xs.push_back(std::nextafter(x, INFINITY));
+  }
+  std::mt19937_64 rng(21);
+  for (double range : {1e-6, 0.8, 4.0, 1e3, 8.2e5, 1e7, 1e22}) {
+    std::uniform_real_distribution<double> u(-range, range);
+    for (int i = 0; i < 20000; ++i) xs.push_back(u(rng));
+  }
+  while (xs.size() % 16 != 0) xs.push_back(0.5);
+  return xs;
+}
+
+TEST(KernelSinCos, VectorFormEqualsTheScalarBitForBit) {
+  const std::vector<double> xs = EdgeArguments();
+  const std::size_t n = xs.size();
+  std::vector<double> s(n), c(n), vs(n), vc(n), bs(n), bc(n);
+  for (std::size_t i = 0; i < n; i += 16) bipedgen_kernel_sincos<16>(xs.data() + i, s.data() + i, c.data() + i);
+  VectorSinCos(static_cast<long long>(n), xs.data(), vs.data(), vc.data());
+  BaselineVectorSinCos(static_cast<long long>(n), xs.data(), bs.data(), bc.data());
+  int bad = 0;
+  for (std::size_t i = 0; i < n && bad < 10; ++i) {
+    const bool same = std::memcmp(&s[i], &vs[i], 8) == 0 && std::memcmp(&c[i], &vc[i], 8) == 0 &&
+                      std::memcmp(&s[i], &bs[i], 8) == 0 && std::memcmp(&c[i], &bc[i], 8) == 0;
+    if (!same) ++bad;
+    EXPECT_TRUE(same) << "x = " << xs[i] << ": scalar " << s[i] << ", " << c[i] << "; vector " << vs[i] << ", "
+                      << vc[i] << "; baseline " << bs[i] << ", " << bc[i];
+  }
+}
+#endif
 
 }  // namespace

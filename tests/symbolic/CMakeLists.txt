@@ -9,7 +9,7 @@ bipedgen_target(symbolic_kernel_gen)
 
 set(gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(gen_shuffled ${CMAKE_CURRENT_BINARY_DIR}/gen_shuffled)
-set(gen_names sym_test_trig.h sym_test_trig.cc sym_test_trig.json
+set(gen_names kernel_math.h sym_test_trig.h sym_test_trig.cc sym_test_trig.json
   sym_test_mech.h sym_test_mech.cc sym_test_mech.json sym_test_mech_t.h sym_test_mech_t.json)
 list(TRANSFORM gen_names PREPEND ${gen}/ OUTPUT_VARIABLE gen_files)
 list(TRANSFORM gen_names PREPEND ${gen_shuffled}/ OUTPUT_VARIABLE gen_shuffled_files)

@@ -1,5 +1,5 @@
-// Build-time generator for the emission tests: writes the test kernels into
-// the directory given as argv[1]. With --shuffled the same kernels are built
+// Build-time generator for the emission tests: writes the test kernels (and
+// the kernel_math.h their sources include) into the directory given as argv[1]. With --shuffled the same kernels are built
 // in a different construction order (in this fresh process, so node ids
 // differ from any other run); the tests require byte-identical output.
 #include <cstdio>
@@ -39,6 +39,11 @@ int main(int argc, char** argv) {
   Job jobs[] = {{testing::MakeTrigKernel(shuffled), options},
                 {testing::MakeMechKernel(shuffled), options},
                 {testing::MakeMechTemplateKernel(shuffled), tmpl}};
+  // The sources include gen/kernel_math.h: written once beside them.
+  if (!Write(dir + "/" + std::string(kKernelMathHeaderName), KernelMathHeader(jobs[0].spec.generator))) {
+    std::cerr << "symbolic_kernel_gen: cannot write into " << dir << "\n";
+    return 1;
+  }
   for (const Job& job : jobs) {
     EmittedKernel k = Emit(job.spec, job.options);
     std::string stem = dir + "/" + SnakeCase(job.spec.name);
