@@ -2,7 +2,8 @@
 // Per kernel with a batch variant (kBatchKernels, the Left ones) and N = 1000,
 // 10000: ns per sample of NameBatch over N samples (structure of arrays) and
 // of a loop of N calls of Name (each sample's arguments contiguous), interleaved in one run; prints
-// the medians over reps and their ratio. Inputs as kernel_bench's (q within
+// the medians over reps and their ratio, by wall time and by the thread's CPU
+// time. Inputs as kernel_bench's (q within
 // +-0.4 rad, qd +-2 rad/s, qdd +-10 rad/s^2, the default parameters).
 #include <algorithm>
 #include <chrono>
@@ -10,6 +11,7 @@
 #include <cstdlib>
 #include <random>
 #include <string_view>
+#include <time.h>
 #include <vector>
 
 #include "generated/biped_kernels.h"
@@ -24,13 +26,21 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The calling thread's CPU time [ns].
+double ThreadCpuNs() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e9 * static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec);
+}
+
 volatile double sink;
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::atoi(argv[1]) : 21;
-  std::printf("%-20s %6s %12s %12s %7s\n", "kernel", "N", "loop ns/smp", "batch ns/smp", "ratio");
+  std::printf("%-20s %6s %12s %12s %7s %12s %12s %7s\n", "kernel", "N", "loop ns/smp", "batch ns/smp", "ratio",
+              "loop cpu ns", "batch cpu ns", "ratio");
   for (const Kernel& kernel : k::kBatchKernels) {
     if (!std::string_view(kernel.name).ends_with("Left")) continue;  // the Right ones mirror them
     for (int n : {1000, 10000}) {
@@ -53,21 +63,30 @@ int main(int argc, char** argv) {
         }
         for (int e = 0; e < P; ++e) ap[s * P + e] = p[e * n + s];
       }
-      std::vector<double> loop_ns, batch_ns;
+      // Wall time, and the thread's CPU time: on a shared host a pass longer
+      // than the scheduler's slice (a few ms) is stretched by other
+      // processes' turns in wall time, not in CPU time.
+      std::vector<double> loop_ns, batch_ns, loop_cpu, batch_cpu;
       using Clock = std::chrono::steady_clock;
       for (int r = 0; r < reps; ++r) {
+        const double c0 = ThreadCpuNs();
         auto t0 = Clock::now();
         for (int s = 0; s < n; ++s) kernel.single(&aq[s * J], &aqd[s * J], &aqdd[s * J], &ap[s * P], &out[static_cast<std::size_t>(s) * O]);
         auto t1 = Clock::now();
+        const double c1 = ThreadCpuNs();
         sink = out[0];
         kernel.batch(n, q.data(), qd.data(), qdd.data(), p.data(), out.data());
         auto t2 = Clock::now();
+        const double c2 = ThreadCpuNs();
         sink = out[0];
         loop_ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / n);
         batch_ns.push_back(std::chrono::duration<double, std::nano>(t2 - t1).count() / n);
+        loop_cpu.push_back((c1 - c0) / n);
+        batch_cpu.push_back((c2 - c1) / n);
       }
-      const double l = Median(loop_ns), b = Median(batch_ns);
-      std::printf("%-20s %6d %12.1f %12.1f %6.2fx\n", kernel.name, n, l, b, l / b);
+      const double l = Median(loop_ns), b = Median(batch_ns), lc = Median(loop_cpu), bc = Median(batch_cpu);
+      std::printf("%-20s %6d %12.1f %12.1f %6.2fx %12.1f %12.1f %6.2fx\n", kernel.name, n, l, b, l / b, lc, bc,
+                  lc / bc);
     }
   }
   return 0;

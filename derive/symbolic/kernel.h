@@ -168,8 +168,9 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options = {});
 // the sine and cosine of the kernels' input angles (fdlibm's method, scalar
 // and, for the batch blocks, in 4-lane vectors with the same bits), and the
 // batch kernels' vector helpers. Its definitions have internal linkage (an
-// anonymous namespace), so each source has its own copy, as before they were
-// one header. generator and regenerate go into the banner, as a KernelSpec's.
+// anonymous namespace), so each source has its own copy, as when they were
+// pasted into each source. generator and regenerate go into the banner, as a
+// KernelSpec's.
 inline constexpr std::string_view kKernelMathHeaderName = "kernel_math.h";
 std::string KernelMathHeader(std::string_view generator, std::string_view regenerate = {});
 
