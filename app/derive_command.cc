@@ -10,6 +10,7 @@
 #include "derive/biped/paper.h"
 #include "derive/generate.h"
 #include "derive/package.h"
+#include "derive/symbolic/graph.h"
 #include "model/input_error.h"
 #include "model/robot_loader.h"
 
@@ -17,6 +18,9 @@ namespace bipedgen::app {
 
 ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
   const model::RobotModel robot = model::LoadRobot(common.robot, common.roles);
+  // Every expression of this derivation (kernels and comparison) lives in it.
+  symbolic::Graph graph;
+  symbolic::GraphScope scope(graph);
   const biped::BipedDerivation derivation = biped::DeriveBiped(robot);
   derive::Generated gen = derive::EmitKernels(robot, derivation);
   // The paper's robot fills the repository's generated/; any other robot gets

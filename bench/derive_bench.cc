@@ -1,8 +1,11 @@
 // Speed of the derivation and emission (docs/benchmarks.md):
 //   derive_bench --benchmark_repetitions=5
-// The node pool is process-wide and interned, so after the first iteration a
+// The benchmarks that call biped::DeriveBiped build in the thread's default
+// graph, which lives as long as the process, so after the first iteration a
 // re-derivation finds its nodes already made ("warm"); BM_*Cold runs each
 // iteration in a fresh child process to measure a first derivation.
+// derive::GenerateKernels makes a graph of its own per call, so
+// BM_GenerateAllKernels is a first derivation each iteration.
 #include <benchmark/benchmark.h>
 #include <sys/wait.h>
 #include <unistd.h>

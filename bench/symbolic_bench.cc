@@ -79,14 +79,25 @@ void DagCounters(benchmark::State& state, std::span<const Expr> roots) {
   state.counters["edges"] = static_cast<double>(edges);
 }
 
-// Building and differentiating (after the first iteration the nodes exist:
-// this is the hash-consing look-up path).
+// Building and differentiating in the thread's default graph (after the first
+// iteration the nodes exist: this is the hash-consing look-up path).
 void BM_BuildChain(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(MakeChain(static_cast<int>(state.range(0))).outputs.size());
   Chain c = MakeChain(static_cast<int>(state.range(0)));
   DagCounters(state, c.outputs);
 }
 BENCHMARK(BM_BuildChain)->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
+
+// The same into a graph of its own per iteration, freed after it: every node
+// is made, none looked up (what a derivation in its own Graph pays).
+void BM_BuildChainOwnGraph(benchmark::State& state) {
+  for (auto _ : state) {
+    Graph graph;
+    GraphScope scope(graph);
+    benchmark::DoNotOptimize(MakeChain(static_cast<int>(state.range(0))).outputs.size());
+  }
+}
+BENCHMARK(BM_BuildChainOwnGraph)->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
 
 void BM_ScheduleChain(benchmark::State& state) {
   const Chain c = MakeChain(static_cast<int>(state.range(0)));

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "derive/biped/kernels.h"
+#include "derive/symbolic/graph.h"
 
 namespace bipedgen::derive {
 namespace {
@@ -80,6 +81,10 @@ std::string CMakeLists(const std::vector<std::string>& sources) {
 using Clock = std::chrono::steady_clock;
 
 Generated GenerateKernels(const model::RobotModel& robot) {
+  // The derivation's own graph: its expressions are freed when this returns,
+  // and a derivation on another thread does not share them.
+  symbolic::Graph graph;
+  symbolic::GraphScope scope(graph);
   const auto t0 = Clock::now();
   const biped::BipedDerivation d = biped::DeriveBiped(robot);
   const auto t1 = Clock::now();

@@ -35,9 +35,12 @@ struct Generated {
 // Derives every kernel for the robot and renders generated/'s files:
 // per kernel a header, a source and a manifest; an umbrella header with the
 // parameter layout and the robot's defaults; the folder's CMakeLists.txt.
-// Deterministic: the same robot gives the same bytes.
+// Deterministic: the same robot gives the same bytes. The derivation builds
+// in a symbolic::Graph of its own, freed on return, so calls on two threads
+// run independently.
 Generated GenerateKernels(const model::RobotModel& robot);
-// The same from a derivation already made (derive_seconds is then 0).
+// The same from a derivation already made (derive_seconds is then 0), in the
+// current graph of the thread (the derivation's).
 Generated EmitKernels(const model::RobotModel& robot, const biped::BipedDerivation& derivation);
 
 struct Staleness {

@@ -1,6 +1,7 @@
 # bipedgen::symbolic: the expression engine (docs/symbolic.md). Standard
 # library and fmt only.
 add_library(bipedgen_symbolic
+  graph.cc
   expr.cc
   number.cc
   print.cc

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "derive/symbolic/expr_internal.h"
+#include "derive/symbolic/node_pool.h"
 #include "derive/symbolic/number.h"
 #include "derive/symbolic/print.h"
 #include "derive/symbolic/small_vec.h"
@@ -22,7 +23,12 @@
 
 namespace bipedgen::symbolic {
 
+using detail::ConstantOf;
+using detail::ConstantPayload;
+using detail::CurrentPool;
+using detail::NameOf;
 using detail::Node;
+using detail::NodePool;
 using detail::SmallVec;
 using namespace internal;  // NOLINT(google-build-using-namespace)
 
@@ -36,239 +42,22 @@ namespace {
 
 Expr Wrap(const Node* n) { return ExprFactory::Wrap(n); }
 
-// ---------------------------------------------------------------- the pool
-
-
-// What follows a node's header: the arguments of an operation, or these.
-struct ConstantPayload {
-  std::int64_t num;  // rational constants
-  std::int64_t den;
-  double value;  // rounded value of num/den if rational
-};
-struct SymbolPayload {
-  const char* name;
-  std::size_t size;
-};
-
-const ConstantPayload& ConstantOf(const Node* n) {
-  return *std::launder(reinterpret_cast<const ConstantPayload*>(n + 1));
-}
-std::string_view NameOf(const Node* n) {
-  const auto& p = *std::launder(reinterpret_cast<const SymbolPayload*>(n + 1));
-  return {p.name, p.size};
-}
-
-// Hash-consing pool. Each node is its 32-byte header followed by its
-// arguments (or constant / symbol payload, the name's characters after it),
-// bump-allocated in large chunks: nodes made together sit together, and no
-// node costs a heap allocation of its own. Nothing is ever freed.
-class Pool {
- public:
-  static Pool& Get() {
-    static Pool* pool = new Pool();  // never destroyed: Exprs may outlive statics
-    return *pool;
-  }
-
-  struct Key {
-    Kind kind = Kind::kConstant;
-    bool rational = false;
-    std::int32_t exponent = 0;
-    std::int64_t num = 0;
-    std::int64_t den = 1;
-    double value = 0.0;
-    std::string_view name;
-    std::span<const Expr> args;
-  };
-
-  const Node* Intern(const Key& key) {
-    std::uint64_t h = HashKey(key);
-    std::size_t mask = table_size_ - 1;
-    std::size_t slot = h & mask;
-    while (const Node* n = table_[slot]) {
-      if (n->hash == h && Matches(*n, key)) return n;
-      slot = (slot + 1) & mask;
-    }
-    const Node* n = Create(key, h);
-    table_[slot] = n;
-    if (++count_ * 2 > table_size_) Rehash();
-    return n;
-  }
-
-  std::uint32_t size() const { return static_cast<std::uint32_t>(by_id_.size()); }
-  const Node* ById(std::uint32_t id) const { return by_id_.at(id); }
-
-  const Node* zero() const { return zero_; }
-  const Node* one() const { return one_; }
-
- private:
-  Pool() {
-    table_ = NewTable(table_size_);
-    by_id_.reserve(1 << 12);
-    Key z;
-    z.kind = Kind::kConstant;
-    z.rational = true;
-    zero_ = Intern(z);
-    z.num = 1;
-    z.value = 1.0;
-    one_ = Intern(z);
-  }
-
-  // One multiply per field, one finalising mix.
-  static std::uint64_t HashKey(const Key& k) {
-    constexpr std::uint64_t kMul = 0x9e3779b97f4a7c15ULL;
-    std::uint64_t h = (0x51ed27f3a1c0ffeeULL ^ static_cast<std::uint64_t>(k.kind)) * kMul;
-    auto add = [&h](std::uint64_t v) {
-      h = (h ^ v) * kMul;
-      h ^= h >> 32;
-    };
-    switch (k.kind) {
-      case Kind::kConstant:
-        if (k.rational) {
-          add(static_cast<std::uint64_t>(k.num));
-          add(static_cast<std::uint64_t>(k.den));
-        } else {
-          add(std::bit_cast<std::uint64_t>(k.value) ^ 0xd1b54a32d192ed03ULL);
-        }
-        break;
-      case Kind::kSymbol:
-        add(std::hash<std::string_view>{}(k.name));
-        break;
-      case Kind::kPow:
-        add(static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.exponent)));
-        break;
-      default:
-        break;
-    }
-    for (const Expr& a : k.args) add(a.id());
-    return Mix(0, h);
-  }
-
-  static bool Matches(const Node& n, const Key& k) {
-    if (n.kind != k.kind || n.num_args != k.args.size()) return false;
-    switch (k.kind) {
-      case Kind::kConstant: {
-        if (n.rational != k.rational) return false;
-        const ConstantPayload& c = ConstantOf(&n);
-        if (k.rational) return c.num == k.num && c.den == k.den;
-        return std::bit_cast<std::uint64_t>(c.value) == std::bit_cast<std::uint64_t>(k.value);
-      }
-      case Kind::kSymbol:
-        return NameOf(&n) == k.name;
-      case Kind::kPow:
-        if (n.exponent != k.exponent) return false;
-        break;
-      default:
-        break;
-    }
-    const Expr* args = std::launder(reinterpret_cast<const Expr*>(&n + 1));
-    for (std::size_t i = 0; i < k.args.size(); ++i) {
-      if (!(args[i] == k.args[i])) return false;
-    }
-    return true;
-  }
-
-  static constexpr std::size_t Round8(std::size_t n) { return (n + 7) & ~std::size_t{7}; }
-
-  const Node* Create(const Key& k, std::uint64_t h) {
-    if (by_id_.size() >= std::numeric_limits<std::uint32_t>::max()) {
-      throw std::logic_error("symbolic: node pool exhausted (2^32 nodes)");
-    }
-    std::size_t bytes = sizeof(Node);
-    if (k.kind == Kind::kConstant) {
-      bytes += sizeof(ConstantPayload);
-    } else if (k.kind == Kind::kSymbol) {
-      bytes += sizeof(SymbolPayload) + Round8(k.name.size());
-    } else {
-      bytes += k.args.size() * sizeof(Expr);
-    }
-    std::byte* memory = Allocate(bytes);
-    Node* n = ::new (static_cast<void*>(memory)) Node;
-    n->kind = k.kind;
-    n->rational = k.rational;
-    n->reserved = 0;
-    n->num_args = static_cast<std::uint32_t>(k.args.size());
-    n->id = static_cast<std::uint32_t>(by_id_.size());
-    n->exponent = k.exponent;
-    n->hash = h;
-    n->term_base = nullptr;
-    std::byte* tail = memory + sizeof(Node);
-    if (k.kind == Kind::kConstant) {
-      ::new (static_cast<void*>(tail)) ConstantPayload{k.num, k.den, k.value};
-    } else if (k.kind == Kind::kSymbol) {
-      char* name = reinterpret_cast<char*>(tail + sizeof(SymbolPayload));
-      std::memcpy(name, k.name.data(), k.name.size());
-      ::new (static_cast<void*>(tail)) SymbolPayload{name, k.name.size()};
-    } else {
-      std::uninitialized_copy(k.args.begin(), k.args.end(), reinterpret_cast<Expr*>(tail));
-    }
-    by_id_.push_back(n);
-    return n;
-  }
-
-  // 8-byte aligned, uninitialised (never zero-filled: pages are touched only
-  // when nodes are written into them).
-  std::byte* Allocate(std::size_t bytes) {
-    if (bytes > arena_left_) {
-      std::size_t chunk = std::max<std::size_t>(bytes, std::size_t{1} << 18);
-      arena_.push_back(std::unique_ptr<std::byte[]>(new std::byte[chunk]));
-      arena_next_ = arena_.back().get();
-      arena_left_ = chunk;
-    }
-    std::byte* out = arena_next_;
-    arena_next_ += bytes;
-    arena_left_ -= bytes;
-    return out;
-  }
-
-  // The table lives in zero pages (all slots null), touched as slots fill.
-  static const Node** NewTable(std::size_t size) {
-    return static_cast<const Node**>(detail::ZeroedAllocate(size * sizeof(const Node*)));
-  }
-
-  void Rehash() {
-    std::size_t size = table_size_ * 2;
-    const Node** table = NewTable(size);
-    std::size_t mask = size - 1;
-    for (std::size_t i = 0; i < table_size_; ++i) {
-      const Node* n = table_[i];
-      if (!n) continue;
-      std::size_t slot = n->hash & mask;
-      while (table[slot]) slot = (slot + 1) & mask;
-      table[slot] = n;
-    }
-    detail::ZeroedFree(table_, table_size_ * sizeof(const Node*));
-    table_ = table;
-    table_size_ = size;
-  }
-
-  const Node** table_ = nullptr;
-  std::size_t table_size_ = std::size_t{1} << 13;
-  std::size_t count_ = 0;
-  std::vector<const Node*> by_id_;
-  std::vector<std::unique_ptr<std::byte[]>> arena_;
-  std::byte* arena_next_ = nullptr;
-  std::size_t arena_left_ = 0;
-  const Node* zero_ = nullptr;
-  const Node* one_ = nullptr;
-};
-
-
 Expr MakeConstant(const Number& v) {
-  Pool::Key k;
+  NodePool::Key k;
   k.kind = Kind::kConstant;
   k.rational = v.rational;
   k.num = v.rational ? v.num : 0;
   k.den = v.rational ? v.den : 1;
   k.value = v.value;
-  return Wrap(Pool::Get().Intern(k));
+  return Wrap(CurrentPool().Intern(k));
 }
 
 Expr InternOp(Kind kind, std::span<const Expr> args, std::int32_t exponent = 0) {
-  Pool::Key k;
+  NodePool::Key k;
   k.kind = kind;
   k.exponent = exponent;
   k.args = args;
-  return Wrap(Pool::Get().Intern(k));
+  return Wrap(CurrentPool().Intern(k));
 }
 
 
@@ -559,17 +348,17 @@ std::string_view KindName(Kind kind) {
   return "Unknown";
 }
 
-Expr::Expr() : node_(Pool::Get().zero()) {}
+Expr::Expr() : node_(CurrentPool().zero()) {}
 Expr::Expr(double v) : node_(MakeConstant(FromDouble(v)).node_) {}
-Expr::Expr(int v) : node_(v == 0 ? Pool::Get().zero() : v == 1 ? Pool::Get().one()
+Expr::Expr(int v) : node_(v == 0 ? CurrentPool().zero() : v == 1 ? CurrentPool().one()
                                                                : MakeConstant(ExactRational(v, 1)).node_) {}
 
 Expr Expr::Symbol(std::string_view name) {
   if (name.empty()) throw std::invalid_argument("symbolic: Expr::Symbol needs a non-empty name");
-  Pool::Key k;
+  NodePool::Key k;
   k.kind = Kind::kSymbol;
   k.name = name;
-  return Expr(Pool::Get().Intern(k));
+  return Expr(CurrentPool().Intern(k));
 }
 
 Expr Expr::Rational(std::int64_t num, std::int64_t den) {
@@ -580,13 +369,13 @@ Expr Expr::Rational(std::int64_t num, std::int64_t den) {
 }
 
 Expr Expr::FromId(std::uint32_t id) {
-  if (id >= Pool::Get().size()) {
+  if (id >= CurrentPool().size()) {
     throw std::invalid_argument(fmt::format("symbolic: no node with id {}", id));
   }
-  return Expr(Pool::Get().ById(id));
+  return Expr(CurrentPool().ById(id));
 }
 
-std::uint32_t NodeCount() { return Pool::Get().size(); }
+std::uint32_t NodeCount() { return CurrentPool().size(); }
 
 double Expr::constant_value() const {
   if (!is_constant()) WrongKind("constant_value", *this);
@@ -615,8 +404,6 @@ std::int64_t Expr::denominator() const {
   return ConstantOf(node_).den;
 }
 
-bool Expr::IsZero() const { return node_ == Pool::Get().zero(); }
-bool Expr::IsOne() const { return node_ == Pool::Get().one(); }
 
 std::string_view Expr::symbol_name() const {
   if (!is_symbol()) WrongKind("symbol_name", *this);

@@ -1,11 +1,12 @@
 // Symbolic expressions: a cheap value type over immutable, interned nodes.
 //
-// Every Expr is one pointer to a node in a process-wide pool. Nodes are
-// hash-consed: building the same structure twice yields the same node, so
-// operator== is pointer identity and equals structural equality of canonical
-// forms. Ids are given in creation order and never reused; the pool never
-// shrinks (nodes live until the process ends). The pool is NOT thread-safe:
-// build and traverse expressions from one thread at a time.
+// Every Expr is one pointer to a node of a Graph (derive/symbolic/graph.h):
+// the current graph of the thread that built it, which owns it and frees it
+// when destroyed. Nodes are hash-consed within their graph: building the same
+// structure twice yields the same node, so operator== is pointer identity and
+// equals structural equality of canonical forms. Ids are given in creation
+// order within a graph and never reused. A graph is used by one thread at a
+// time; two threads with their own graphs build independently.
 //
 // Errors: bad caller input (an empty symbol name, a non-finite constant, a
 // division by the constant zero, an unbound symbol, mismatched sizes) throws
@@ -62,6 +63,8 @@
 #include <string_view>
 #include <vector>
 
+#include "derive/symbolic/graph.h"
+
 namespace bipedgen::symbolic {
 
 enum class Kind : std::uint8_t {
@@ -88,9 +91,10 @@ namespace detail {
 // num_args arguments (an operation) or by its payload (a constant's value, a
 // symbol's name). Immutable after creation except the cached term_base.
 struct Node {
+  enum Flags : std::uint16_t { kZero = 1, kOne = 2 };  // the constants 0 and 1
   Kind kind;
   bool rational;          // constants: num/den exact
-  std::uint16_t reserved;
+  std::uint16_t flags;
   std::uint32_t num_args;
   std::uint32_t id;
   std::int32_t exponent;  // kPow
@@ -111,7 +115,7 @@ class Expr {
   static Expr Symbol(std::string_view name);
   // The exact constant num/den. Precondition: den != 0.
   static Expr Rational(std::int64_t num, std::int64_t den);
-  // The node with this id. Precondition: id < NodeCount().
+  // The node with this id in the current graph. Precondition: id < NodeCount().
   static Expr FromId(std::uint32_t id);
 
   Kind kind() const { return node_->kind; }
@@ -128,8 +132,8 @@ class Expr {
   std::int64_t numerator() const;           // rational constants only
   std::int64_t denominator() const;         // rational constants only
   // Structural: true only for the constants 0 and 1.
-  bool IsZero() const;
-  bool IsOne() const;
+  bool IsZero() const { return (node_->flags & detail::Node::kZero) != 0; }
+  bool IsOne() const { return (node_->flags & detail::Node::kOne) != 0; }
 
   std::string_view symbol_name() const;  // symbols only
   std::span<const Expr> args() const {
@@ -153,7 +157,7 @@ class Expr {
   const detail::Node* node_;
 };
 
-// Number of nodes ever created (ids are 0 .. NodeCount()-1).
+// Number of nodes of the current graph (ids are 0 .. NodeCount()-1).
 std::uint32_t NodeCount();
 
 Expr operator+(Expr a, Expr b);

@@ -27,7 +27,7 @@ void* ZeroedGrow(void* p, std::size_t old_bytes, std::size_t new_bytes);
 void ZeroedFree(void* p, std::size_t bytes);
 
 // Backing store for NodeMap: one slot (generation stamp and value) per id, so a
-// look-up touches one cache line; recycled through a per-type free list so a
+// look-up touches one cache line; recycled through a per-type, per-thread free list so a
 // pass costs O(its DAG), not O(pool). The slots are zeroed pages: zero stamps
 // mean "absent" (generations start at 1) and values are written before they
 // are read, so nothing is initialised by hand and only the pages of the ids a
@@ -59,9 +59,10 @@ struct NodeMapStorage {
   std::uint32_t generation = 0;
 };
 
+// Per thread: the storages are reused by the passes of one thread only.
 template <typename T>
 std::vector<std::unique_ptr<NodeMapStorage<T>>>& NodeMapFreeList() {
-  static std::vector<std::unique_ptr<NodeMapStorage<T>>> list;
+  thread_local std::vector<std::unique_ptr<NodeMapStorage<T>>> list;
   return list;
 }
 

@@ -36,7 +36,7 @@ target_compile_options(symbolic_gen_kernels PRIVATE
   -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror)
 
 bipedgen_add_test(symbolic_tests
-  SOURCES expr_test.cc differentiate_test.cc kernel_test.cc solve_test.cc print_test.cc test_kernels.cc
+  SOURCES expr_test.cc graph_test.cc differentiate_test.cc kernel_test.cc solve_test.cc print_test.cc test_kernels.cc
   LIBS bipedgen::symbolic symbolic_gen_kernels)
 add_dependencies(symbolic_tests symbolic_gen_files)
 target_compile_definitions(symbolic_tests PRIVATE
