@@ -161,7 +161,7 @@ int DeriveChain(int n) {
       qdd.push_back(Expr::Symbol("qdd" + s));
       rates[q.back()] = qd.back();
       rates[qd.back()] = qdd.back();
-      const biped::Axis3 axis = k % 4 == 0 ? biped::Axis3::kZ : k % 4 == 1 ? biped::Axis3::kX : biped::Axis3::kY;
+      const model::Axis axis = k % 4 == 0 ? model::Axis::kZ : k % 4 == 1 ? model::Axis::kX : model::Axis::kY;
       r = biped::RotateAbout(r, axis, q.back());
       const Expr l = Expr::Symbol("l" + s), m = Expr::Symbol("m" + s);
       const Vec3<Expr> com = p + r * Vec3<Expr>{Expr(0.0), Expr(0.0), Expr(-0.5) * l};

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "model/axis.h"
+
 namespace bipedgen::model {
 
 enum class Side { kLeft = 0, kRight = 1 };
@@ -21,8 +23,7 @@ constexpr double SideSign(Side s) noexcept { return s == Side::kLeft ? 1.0 : -1.
 enum class JointRole { kHipYaw = 0, kHipRoll, kHipPitch, kKnee, kAnklePitch, kAnkleRoll };
 inline constexpr int kJointsPerLeg = 6;
 
-// The elementary axis of each role in the paper's layout: yaw z, roll x, pitch y.
-enum class Axis { kX, kY, kZ };
+// The unit vector of an elementary axis (model/axis.h).
 Eigen::Vector3d UnitVector(Axis a) noexcept;
 
 // A position servo of simulate/: tau = kp (q_ref - q) + kd (qd_ref - qd),

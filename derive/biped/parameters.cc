@@ -11,15 +11,6 @@ namespace {
 
 constexpr double kTol = 1e-12;
 
-Axis3 ToAxis(model::Axis a) {
-  switch (a) {
-    case model::Axis::kX: return Axis3::kX;
-    case model::Axis::kY: return Axis3::kY;
-    case model::Axis::kZ: return Axis3::kZ;
-  }
-  return Axis3::kZ;
-}
-
 Entry Constant(double v) { return {.param = -1, .scale = 0.0, .constant = v}; }
 Entry Scaled(int param, double scale) { return {.param = param, .scale = scale, .constant = 0.0}; }
 std::array<Entry, 3> Constants(const Eigen::Vector3d& v) { return {Constant(v.x()), Constant(v.y()), Constant(v.z())}; }
@@ -35,7 +26,7 @@ RobotParameters PaperMap(const model::RobotModel& robot, const model::ParameterV
     ParameterMap::Leg& m = out.map.legs[side];
     for (int k = 0; k < kJoints; ++k) {
       const Eigen::Vector3d& o = leg.joints[k].origin_xyz;
-      m.axis[k].elementary = ToAxis(leg.joints[k].axis);
+      m.axis[k].elementary = leg.joints[k].axis;
       m.joint_origin[k] = Constants(o);
       if (k == 0) m.joint_origin[k][1] = Scaled(kD0, 0.5 * sigma);
       if (model::kLengthOfJoint[k] >= 0) m.joint_origin[k][2] = Scaled(model::kLengthOfJoint[k], -1.0);

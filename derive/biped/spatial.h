@@ -6,6 +6,8 @@
 #include <cmath>
 #include <optional>
 
+#include "model/axis.h"
+
 namespace bipedgen::biped {
 
 template <typename T>
@@ -49,19 +51,17 @@ struct Rot3 {
   }
 };
 
-enum class Axis3 { kX, kY, kZ };
-
 // The axis's direction in the frame r is turned to: r's column for it.
 template <typename T>
-Vec3<T> Column(const Rot3<T>& r, Axis3 axis) {
-  const int c = axis == Axis3::kX ? 0 : axis == Axis3::kY ? 1 : 2;
+Vec3<T> Column(const Rot3<T>& r, model::Axis axis) {
+  const int c = axis == model::Axis::kX ? 0 : axis == model::Axis::kY ? 1 : 2;
   return {r.m[0][c], r.m[1][c], r.m[2][c]};
 }
 
 // R * Rot_axis(angle), touching only the two columns the rotation mixes, so a
 // symbolic chain stays as small as the hand-written eq. (2).
 template <typename T>
-Rot3<T> RotateAbout(const Rot3<T>& r, Axis3 axis, const T& angle) {
+Rot3<T> RotateAbout(const Rot3<T>& r, model::Axis axis, const T& angle) {
   using std::cos;
   using std::sin;
   const T c = cos(angle);
@@ -69,8 +69,8 @@ Rot3<T> RotateAbout(const Rot3<T>& r, Axis3 axis, const T& angle) {
   // Columns (a, b) rotate as a' = c a + s b, b' = -s a + c b for the pairs
   // x: (y, z), y: (z, x), z: (x, y) — right-handed elementary rotations.
   int a = 1, b = 2;
-  if (axis == Axis3::kY) a = 2, b = 0;
-  if (axis == Axis3::kZ) a = 0, b = 1;
+  if (axis == model::Axis::kY) a = 2, b = 0;
+  if (axis == model::Axis::kZ) a = 0, b = 1;
   Rot3<T> out = r;
   for (int i = 0; i < 3; ++i) {
     out.m[i][a] = c * r.m[i][a] + s * r.m[i][b];
@@ -85,7 +85,7 @@ Rot3<T> RotateAbout(const Rot3<T>& r, Axis3 axis, const T& angle) {
 // kernels stay as small as eq. (2); any other axis (tilted, signed) turns by
 // Rodrigues' formula with the axis's numbers as constants.
 struct JointAxis {
-  std::optional<Axis3> elementary;
+  std::optional<model::Axis> elementary;
   std::array<double, 3> u{0.0, 0.0, 1.0};
 
   static JointAxis Of(const std::array<double, 3>& v) {
@@ -93,7 +93,7 @@ struct JointAxis {
     a.u = v;
     for (int c = 0; c < 3; ++c)
       if (v[c] == 1.0 && v[(c + 1) % 3] == 0.0 && v[(c + 2) % 3] == 0.0)
-        a.elementary = c == 0 ? Axis3::kX : c == 1 ? Axis3::kY : Axis3::kZ;
+        a.elementary = c == 0 ? model::Axis::kX : c == 1 ? model::Axis::kY : model::Axis::kZ;
     return a;
   }
 };
