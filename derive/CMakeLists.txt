@@ -7,6 +7,7 @@ add_library(bipedgen_derive
   biped/derivation.cc
   biped/kernels.cc
   biped/paper.cc
+  biped/paper_document.cc
   generate.cc
   package.cc)
 add_library(bipedgen::derive ALIAS bipedgen_derive)

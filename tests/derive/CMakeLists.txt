@@ -1,5 +1,5 @@
 bipedgen_add_test(derive_tests
-  SOURCES derive_test.cc general_derivation_test.cc concurrent_derivation_test.cc
+  SOURCES derive_test.cc general_derivation_test.cc concurrent_derivation_test.cc paper_test.cc
   LIBS bipedgen::derive Eigen3::Eigen)
 # A general robot's package built with the system compiler and checked against
 # MuJoCo's URDF import (about a minute: it compiles two robots' kernels).
