@@ -5,7 +5,7 @@ bipedgen_add_test(runtime_gait_io_tests
 
 # The BVH reader and its role map: known angles, every error, the CMU walks.
 bipedgen_add_test(runtime_bvh_reader_tests
-  SOURCES bvh_reader_test.cc
+  SOURCES bvh_reader_test.cc bvh_errors_test.cc
   LIBS bipedgen::runtime GTest::gmock fmt::fmt)
 
 bipedgen_add_test(runtime_analysis_tests
