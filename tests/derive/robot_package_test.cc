@@ -29,6 +29,7 @@
 #include "derive/package.h"
 #include "derive/symbolic/evaluate.h"
 #include "model/robot_loader.h"
+#include "tests/support/mujoco_urdf.h"
 
 namespace bipedgen::derive {
 namespace {
@@ -85,26 +86,11 @@ double Difference(const Core& got, const Core& ref, std::string& worst) {
   return most;
 }
 
-struct MjDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
+using test_support::MjModelPtr;
 
-// As tests/model/independent_engine_test.cc: MuJoCo's import of the same file.
-std::unique_ptr<mjModel, MjDeleter> LoadInMujoco(const std::string& urdf_path, const std::string& name) {
-  std::string xml = ReadText(urdf_path);
-  const std::size_t robot = xml.find('>', xml.find("<robot"));
-  const std::string compiler =
-      "<mujoco><compiler boundinertia=\"1e-12\" discardvisual=\"true\" fusestatic=\"false\"/></mujoco>";
-  xml.insert(robot + 1, compiler);
-  const std::size_t own = xml.find("<mujoco>", robot + 1 + compiler.size());
-  if (own != std::string::npos) xml.erase(own, xml.find("</mujoco>", own) + 9 - own);
-  const fs::path copy = fs::path(testing::TempDir()) / (name + "_pkg_" + std::to_string(getpid()) + ".urdf");
-  std::ofstream(copy) << xml;
-  char error[1000] = "";
-  std::unique_ptr<mjModel, MjDeleter> m(mj_loadXML(copy.c_str(), nullptr, error, sizeof error));
-  fs::remove(copy);
-  EXPECT_TRUE(m) << error;
+// MuJoCo's import of the same file, without gravity and contacts.
+MjModelPtr LoadInMujoco(const std::string& urdf_path, const std::string& name) {
+  MjModelPtr m = test_support::LoadUrdfInMujoco(urdf_path, name + "_pkg");
   if (m) {
     mju_zero(m->opt.gravity, 3);  // MuJoCo's accelerations then carry no gravity term
     m->opt.disableflags |= mjDSBL_CONTACT;
@@ -219,8 +205,8 @@ class MujocoReference {
 
  private:
   const RobotModel& robot_;
-  std::unique_ptr<mjModel, MjDeleter> m_;
-  std::unique_ptr<mjData, MjDeleter> d_;
+  MjModelPtr m_;
+  test_support::MjDataPtr d_;
   std::array<int, 12> dof_{};
   std::array<double, 2> h6_{};
 };

@@ -17,6 +17,7 @@
 
 #include "model/robot_kinematics.h"
 #include "model/robot_loader.h"
+#include "tests/support/mujoco_urdf.h"
 
 namespace bipedgen::model {
 namespace {
@@ -32,31 +33,9 @@ std::string ReadText(const std::string& path) {
   return s.str();
 }
 
-struct MjDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-
-// MuJoCo refuses bodies without inertia (the paper's point masses); a lower bound
-// on the inertia changes no position and no centre of mass.
-std::unique_ptr<mjModel, MjDeleter> LoadInMujoco(const std::string& urdf_path, const std::string& name) {
-  std::string xml = ReadText(urdf_path);
-  const std::size_t robot = xml.find('>', xml.find("<robot"));
-  // fusestatic off: the body link stays a body of its own, even as the root.
-  const std::string compiler =
-      "<mujoco><compiler boundinertia=\"1e-12\" discardvisual=\"true\" fusestatic=\"false\"/></mujoco>";
-  xml.insert(robot + 1, compiler);
-  // The URDF's own <mujoco> element (the G1 has one, for its meshes) would be a second.
-  const std::size_t own = xml.find("<mujoco>", robot + 1 + compiler.size());
-  if (own != std::string::npos) xml.erase(own, xml.find("</mujoco>", own) + 9 - own);
-  const fs::path copy = fs::path(testing::TempDir()) / (name + "_" + std::to_string(getpid()) + ".urdf");
-  std::ofstream(copy) << xml;
-  char error[1000] = "";
-  std::unique_ptr<mjModel, MjDeleter> m(mj_loadXML(copy.c_str(), nullptr, error, sizeof error));
-  fs::remove(copy);
-  EXPECT_TRUE(m) << error;
-  return m;
-}
+using test_support::LoadUrdfInMujoco;
+using test_support::MjDataPtr;
+using test_support::MjModelPtr;
 
 Eigen::Vector3d V(const mjtNum* p) { return {p[0], p[1], p[2]}; }
 
@@ -85,9 +64,9 @@ void CheckAgainstMujoco(const Case& c, int states) {
   const std::string roles = RolesWithPose(c);
   const RobotModel robot = LoadRobot(urdf, roles);
   if (!c.pose.empty()) fs::remove(roles);
-  const std::unique_ptr<mjModel, MjDeleter> m = LoadInMujoco(urdf, c.stem);
+  const MjModelPtr m = LoadUrdfInMujoco(urdf, c.stem);
   ASSERT_TRUE(m);
-  const std::unique_ptr<mjData, MjDeleter> d(mj_makeData(m.get()));
+  const MjDataPtr d(mj_makeData(m.get()));
   std::mt19937 rng(17);
   for (int n = 0; n < states; ++n) {
     std::array<LegAngles, 2> q{};
