@@ -6,11 +6,8 @@
 //
 // Scanned: every file under the product's, tests' and docs' folders and the files
 // at the top of the repository. Not scanned: bench/ (its scripts run the outside
-// comparison when the shared folder is present), build folders, .git.
-//
-// The one exception: docs/benchmarks.md may name the shared folder's anchors and
-// benchmark definition, because it documents that outside comparison, which
-// bench/ runs when the folder is present; any other mention in it still fails.
+// comparison when the shared folder is present), build folders, .git. The docs
+// describe that comparison (docs/benchmarks.md) without pointing into the folder.
 //
 // BIPEDGEN_STANDALONE_ROOT in the environment scans another tree instead of the
 // source tree (e.g. an export of an older commit, to see the test fail there).
@@ -53,12 +50,6 @@ const std::array<std::string, 6> kNeedles = {
     std::string("DESIGN") + ".md",
 };
 
-// docs/benchmarks.md's mentions of the outside comparison (see the top).
-const std::array<std::string, 2> kBenchmarksAllowed = {
-    kDotDot + kShared + "anchors",
-    kDotDot + kShared + "BENCHMARK" + ".md",
-};
-
 // The word for a tracker entry, case-insensitive, then an optional 's', spaces,
 // an optional '#' and a digit (the cases are in IssueNumbersAreFound). Returns
 // the column or npos.
@@ -89,19 +80,13 @@ std::string ReadBytes(const fs::path& p) {
 // "file:line: what" for each reference to the outside in one file.
 void Scan(const fs::path& root, const fs::path& file, std::vector<std::string>& found) {
   const std::string rel = fs::relative(file, root).generic_string();
-  const bool benchmarks_doc = rel == "docs/benchmarks.md";
   std::istringstream text(ReadBytes(file));
   std::string line;
   for (int n = 1; std::getline(text, line); ++n) {
-    std::string checked = line;
-    if (benchmarks_doc)
-      for (const std::string& allowed : kBenchmarksAllowed)
-        for (std::size_t at = checked.find(allowed); at != std::string::npos; at = checked.find(allowed, at))
-          checked.replace(at, allowed.size(), "<outside comparison>");
     std::string what;
     for (const std::string& needle : kNeedles)
-      if (checked.find(needle) != std::string::npos) what += (what.empty() ? "" : ", ") + ("'" + needle + "'");
-    if (FindIssueNumber(checked) != std::string::npos) what += std::string(what.empty() ? "" : ", ") + "an issue number";
+      if (line.find(needle) != std::string::npos) what += (what.empty() ? "" : ", ") + ("'" + needle + "'");
+    if (FindIssueNumber(line) != std::string::npos) what += std::string(what.empty() ? "" : ", ") + "an issue number";
     if (!what.empty()) {
       const std::string shown = line.size() > 160 ? line.substr(0, 160) + "..." : line;
       found.push_back(rel + ":" + std::to_string(n) + ": " + what + ": " + shown);
