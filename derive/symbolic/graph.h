@@ -36,7 +36,8 @@ class Graph {
 
   // Nodes made so far (ids are 0 .. node_count()-1).
   std::uint32_t node_count() const;
-  // Memory held for the nodes and their table.
+  // Memory held for the nodes (their arena chunks) and the hash table; the id
+  // index (a pointer a node, an ordinary vector) is not counted.
   std::size_t bytes() const;
 
  private:
@@ -57,7 +58,7 @@ class GraphScope {
   detail::NodePool* previous_;
 };
 
-// Memory held by every graph of the process (what tests of release read).
+// Graph::bytes() summed over every graph of the process (what tests of release read).
 std::size_t LiveGraphBytes();
 
 }  // namespace bipedgen::symbolic
