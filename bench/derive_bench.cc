@@ -1,8 +1,11 @@
 // Speed of the derivation and emission (docs/benchmarks.md):
 //   derive_bench --benchmark_repetitions=5
-// The node pool is process-wide and interned, so after the first iteration a
+// The benchmarks that call biped::DeriveBiped build in the thread's default
+// graph, which lives as long as the process, so after the first iteration a
 // re-derivation finds its nodes already made ("warm"); BM_*Cold runs each
 // iteration in a fresh child process to measure a first derivation.
+// derive::GenerateKernels makes a graph of its own per call, so
+// BM_GenerateAllKernels is a first derivation each iteration.
 #include <benchmark/benchmark.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -158,7 +161,7 @@ int DeriveChain(int n) {
       qdd.push_back(Expr::Symbol("qdd" + s));
       rates[q.back()] = qd.back();
       rates[qd.back()] = qdd.back();
-      const biped::Axis3 axis = k % 4 == 0 ? biped::Axis3::kZ : k % 4 == 1 ? biped::Axis3::kX : biped::Axis3::kY;
+      const model::Axis axis = k % 4 == 0 ? model::Axis::kZ : k % 4 == 1 ? model::Axis::kX : model::Axis::kY;
       r = biped::RotateAbout(r, axis, q.back());
       const Expr l = Expr::Symbol("l" + s), m = Expr::Symbol("m" + s);
       const Vec3<Expr> com = p + r * Vec3<Expr>{Expr(0.0), Expr(0.0), Expr(-0.5) * l};

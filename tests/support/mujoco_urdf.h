@@ -1,5 +1,5 @@
-// A URDF loaded by MuJoCo's own importer, as the independent engine the tests
-// compare the loader, the derivation and the kernels with.
+// MuJoCo's own import of a URDF, as an engine independent of the loader: the
+// tests that check model/ and derive/ against it load the robot with this.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -21,9 +21,10 @@ struct MjDeleter {
 using MjModelPtr = std::unique_ptr<mjModel, MjDeleter>;
 using MjDataPtr = std::unique_ptr<mjData, MjDeleter>;
 
-// MuJoCo refuses bodies without inertia (the paper's point masses); a lower
-// bound on the inertia changes no position and no centre of mass. The root link
-// is fixed in MuJoCo's world. Fails the test and returns null if MuJoCo refuses.
+// The URDF at urdf_path as MuJoCo compiles it, or null (with a test failure
+// carrying MuJoCo's error). MuJoCo refuses bodies without inertia (the paper's
+// point masses); a lower bound on the inertia changes no position and no centre
+// of mass. name makes the temporary copy's file name unique per robot.
 inline MjModelPtr LoadUrdfInMujoco(const std::string& urdf_path, const std::string& name) {
   std::ifstream in(urdf_path, std::ios::binary);
   std::ostringstream text;
@@ -38,7 +39,7 @@ inline MjModelPtr LoadUrdfInMujoco(const std::string& urdf_path, const std::stri
   const std::size_t own = xml.find("<mujoco>", robot + 1 + compiler.size());
   if (own != std::string::npos) xml.erase(own, xml.find("</mujoco>", own) + 9 - own);
   const std::filesystem::path copy =
-      std::filesystem::path(testing::TempDir()) / (name + "_" + std::to_string(getpid()) + ".urdf");
+      std::filesystem::path(testing::TempDir()) / (name + "_" + std::to_string(::getpid()) + ".urdf");
   std::ofstream(copy) << xml;
   char error[1000] = "";
   MjModelPtr m(mj_loadXML(copy.c_str(), nullptr, error, sizeof error));
