@@ -67,6 +67,11 @@ void AddOptimizeOptions(CLI::App& cmd, OptimizeOptions& o) {
                        "anywhere within it")
       ->check(RealIn(1e-4, 0.2, "m"))
       ->capture_default_str();
+  cmd.add_option("--compare", o.compare,
+                       "the comparison solves besides the optimum: all (the paper's phase 0 fixed, and a local solve "
+                       "started at phase 0), paper-phase, none; auto: all with --balance lateral, paper-phase with 2d")
+      ->check(CLI::IsMember({"auto", "all", "paper-phase", "none"}))
+      ->capture_default_str();
 }
 
 void AddSimulateOptions(CLI::App& cmd, SimulateOptions& o) {

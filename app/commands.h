@@ -76,6 +76,10 @@ struct OptimizeOptions {
   std::string balance = "lateral";          // or "2d": also the body's forward offset (needs --floor flat)
   double offset_spacing = 0.3;              // [s] the offset's knots at most this far apart (2d)
   double offset_room = 0.05;                // [m] the offset's bound; the legs lowered to reach within it (2d)
+  // The comparison solves besides the optimum: "auto" (lateral: both, 2d:
+  // paper-phase), "all" (the paper's phase fixed, and the same problem
+  // started at phase 0), "paper-phase", or "none".
+  std::string compare = "auto";
 };
 
 // bipedgen simulate (docs/simulate.md): the planned walk in MuJoCo.

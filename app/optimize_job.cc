@@ -48,8 +48,12 @@ opt::SwayOptimizeOptions ToLibrary(const OptimizeOptions& o, runtime::ZmpForm fo
   if (o.balance == "2d") {
     p.polygon = opt::SupportPolygon::kFull;
     p.offset_spacing = o.offset_spacing;
-    r.compare_paper_start = false;  // a second 2-D solve would double the job for a comparison
   }
+  // --compare: auto is all for the lateral problem, paper-phase for 2d (a
+  // second 2-D solve from phase 0 would double the job for a comparison).
+  const std::string compare = o.compare == "auto" ? (o.balance == "2d" ? "paper-phase" : "all") : o.compare;
+  r.compare_paper_start = compare == "all";
+  r.compare_paper_phase = compare != "none";
   r.solver.backend = ipopt ? opt::Backend::kIpopt : opt::Backend::kNlopt;
   r.solver.ipopt.max_iterations = o.max_iterations;
   r.solver.ipopt.hessian =

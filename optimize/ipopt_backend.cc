@@ -233,7 +233,8 @@ SolveReport SolveWithIpopt(Nlp& nlp, const IpoptSettings& settings) {
   // the default walk, the same 39 iterations. The lateral problem's results
   // are the same byte for byte (its ordering was AMF already; AMD, 0, changes
   // them in the 16th digit).
-  o.SetIntegerValue("mumps_pivot_order", 2);
+  // The 2-D balance's larger system: SCOTCH (3), about twice as fast again (IpoptSettings).
+  o.SetIntegerValue("mumps_pivot_order", settings.mumps_pivot_order);
   // Ipopt relaxes every bound by this (relative) before solving; keep it below
   // the tolerance the result is checked against.
   o.SetNumericValue("bound_relax_factor", 0.1 * settings.constraint_tolerance);

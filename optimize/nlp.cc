@@ -11,6 +11,17 @@ std::string Nlp::VariableName(int i) const {
   return name;
 }
 
+void Nlp::JacobianValuesOfRows(std::span<const double> x, std::span<const int> rows, std::span<double> values) {
+  const SparsityPattern& p = JacobianStructure();
+  std::vector<double> all(p.size());
+  JacobianValues(x, all);
+  std::vector<char> in(num_constraints(), 0);
+  for (const int r : rows) in[r] = 1;
+  std::size_t k = 0;
+  for (int e = 0; e < p.size(); ++e)
+    if (in[p.rows[e]]) values[k++] = all[e];
+}
+
 double MaxViolation(Nlp& nlp, std::span<const double> x) {
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   std::vector<double> lo(n), hi(n), g(m), glo(m), ghi(m);

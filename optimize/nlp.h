@@ -40,6 +40,10 @@ class Nlp {
   virtual void Constraints(std::span<const double> x, std::span<double> g) = 0;
   virtual const SparsityPattern& JacobianStructure() const noexcept = 0;
   virtual void JacobianValues(std::span<const double> x, std::span<double> values) = 0;
+  // The values of the entries whose row is in rows (ascending), in the order
+  // of JacobianStructure; a working set (working_set.h) asks for its rows only.
+  // The default computes every entry and picks; a problem may compute fewer.
+  virtual void JacobianValuesOfRows(std::span<const double> x, std::span<const int> rows, std::span<double> values);
 
   // For reports: "amplitude", "phase", "margin", ...
   virtual std::string VariableName(int i) const;  // "x<i>" unless overridden

@@ -67,6 +67,11 @@ struct IpoptSettings {
   int max_iterations = 1000;
   double tolerance = 1e-10;            // Ipopt's "tol" (scaled NLP error)
   double constraint_tolerance = 1e-8;  // "constr_viol_tol", and the final check [the rows' units]
+  // MUMPS's fill-reducing ordering ("mumps_pivot_order"): 2 AMF, 3 SCOTCH.
+  // AMF suits the sway problem's few columns; the 2-D balance's KKT system
+  // (thousands of rows over banded offset columns) factorizes about twice as
+  // fast with SCOTCH (SolveSway picks it there; docs/benchmarks.md).
+  int mumps_pivot_order = 2;
 };
 
 enum class NloptAlgorithm { kSlsqp, kMma, kCobyla };

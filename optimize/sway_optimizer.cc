@@ -57,20 +57,22 @@ SwayProblemOptions StartFromLateral(const runtime::GaitPlan& plan, const SwayPro
                                     std::optional<MultiStartReport>* lateral);
 
 // The solver's iterates in the sway's terms (SwaySolution::history).
-void FillHistory(const runtime::GaitPlan& plan, SwayProblem& problem, SwaySolution& s) {
-  std::vector<double> margins(plan.t.size());
+void FillHistory(SwayProblem& problem, SwaySolution& s) {
   s.history.clear();
   for (const Iterate& it : s.report.history) {
     runtime::SwayParameters sway = problem.SwayAt(it.x);
-    problem.SampleMargins(it.x, margins);
     s.history.push_back({it.index, it.round, it.objective, std::move(sway.amplitude), ReducePhase(sway.phase),
-                         *std::min_element(margins.begin(), margins.end())});
+                         problem.SmallestMargin(it.x)});
   }
 }
 
-SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, const SolverSettings& solver,
+SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, const SolverSettings& given,
                        int worst_count, bool working_set, bool history) {
   SwaySolution s;
+  SolverSettings solver = given;
+  // The body offset's KKT system: MUMPS with SCOTCH's ordering took 0.6 times
+  // the CPU of AMF's on the main job, the same 42 iterations (IpoptSettings).
+  if (problem.num_offsets() > 0) solver.ipopt.mumps_pivot_order = 3;
   SolveReport report;
   if (working_set) {
     std::vector<double> x0(problem.num_variables());
@@ -100,7 +102,7 @@ SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, cons
   s.constraints = problem.num_constraints();
   s.jacobian_nonzeros = problem.JacobianStructure().size();
   s.report = std::move(report);
-  if (history) FillHistory(plan, problem, s);
+  if (history) FillHistory(problem, s);
   return s;
 }
 
@@ -162,7 +164,7 @@ SwaySolution SolveMultiStart(const runtime::GaitPlan& plan, const SwayProblemOpt
   }
   r.starts.resize(tried);
   SwaySolution s = std::move(*best);
-  if (history) FillHistory(plan, *best_problem, s);
+  if (history) FillHistory(*best_problem, s);
   const int n = static_cast<int>(r.starts.size());
   if (s.report.status == SolveStatus::kInfeasible) {
     const int unconverged = static_cast<int>(std::count_if(r.starts.begin(), r.starts.end(), [](const SwayStart& t) {

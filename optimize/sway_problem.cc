@@ -315,33 +315,45 @@ void SwayProblem::Constraints(std::span<const double> x, std::span<double> g) {
 void SwayProblem::JacobianValues(std::span<const double> x, std::span<double> values) {
   Update(x);
   UpdateOffsetJacobian(x);
-  for (std::size_t r = 0; r < rows_.size(); ++r) {
-    const int i = rows_[r].sample;
-    const SwaySample& s = ws_.samples[i];
-    const RowKind kind = rows_[r].kind;
-    int k = row_begin_[r];
-    for (int j = 0; j < s.n_nonzero && !IsJointRow(kind); ++j) {
-      if (VariableOf(s.param[j]) < 0) continue;
-      assert(jacobian_.cols[k] == VariableOf(s.param[j]));
+  for (std::size_t r = 0; r < rows_.size(); ++r) RowJacobian(static_cast<int>(r), values.data() + row_begin_[r]);
+}
+
+void SwayProblem::JacobianValuesOfRows(std::span<const double> x, std::span<const int> rows, std::span<double> values) {
+  Update(x);
+  UpdateOffsetJacobian(x);
+  double* v = values.data();
+  for (const int r : rows) {
+    RowJacobian(r, v);
+    v += row_begin_[r + 1] - row_begin_[r];
+  }
+}
+
+void SwayProblem::RowJacobian(int r, double* values) const {
+  const int i = rows_[r].sample;
+  const SwaySample& s = ws_.samples[i];
+  const RowKind kind = rows_[r].kind;
+  int k = 0;
+  for (int j = 0; j < s.n_nonzero && !IsJointRow(kind); ++j) {
+    if (VariableOf(s.param[j]) < 0) continue;
+    assert(jacobian_.cols[row_begin_[r] + k] == VariableOf(s.param[j]));
+    switch (kind) {
+      case RowKind::kRollLimit: values[k++] = s.d_th2[j]; break;
+      case RowKind::kSpeedLimit: values[k++] = s.d_th2d[j]; break;
+      default: values[k++] = RowDerivative(s, kind, j);
+    }
+  }
+  if (DependsOnOffset(kind))
+    for (int m = coef_lo_[i]; m <= coef_hi_[i]; ++m) {
+      const OffsetEffect& e = effect_[effect_begin_[i] + m - coef_lo_[i]];
+      const auto& d = e.d_polygon;
       switch (kind) {
-        case RowKind::kRollLimit: values[k++] = s.d_th2[j]; break;
-        case RowKind::kSpeedLimit: values[k++] = s.d_th2d[j]; break;
-        default: values[k++] = RowDerivative(s, kind, j);
+        case RowKind::kJointLimit: values[k++] = e.d_q[PitchSlot(rows_[r].joint)]; break;
+        case RowKind::kJointSpeed: values[k++] = e.d_qd[PitchSlot(rows_[r].joint)]; break;
+        default: values[k++] = PolygonDerivative(s, kind, {d[0], d[1]}, {Vec2{d[2], d[3]}, Vec2{d[4], d[5]}});
       }
     }
-    if (DependsOnOffset(kind))
-      for (int m = coef_lo_[i]; m <= coef_hi_[i]; ++m) {
-        const OffsetEffect& e = effect_[effect_begin_[i] + m - coef_lo_[i]];
-        const auto& d = e.d_polygon;
-        switch (kind) {
-          case RowKind::kJointLimit: values[k++] = e.d_q[PitchSlot(rows_[r].joint)]; break;
-          case RowKind::kJointSpeed: values[k++] = e.d_qd[PitchSlot(rows_[r].joint)]; break;
-          default: values[k++] = PolygonDerivative(s, kind, {d[0], d[1]}, {Vec2{d[2], d[3]}, Vec2{d[4], d[5]}});
-        }
-      }
-    if (margin_var_ >= 0 && IsPolygonRow(kind)) values[k++] = -1.0;
-    assert(k == row_begin_[r + 1]);
-  }
+  if (margin_var_ >= 0 && IsPolygonRow(kind)) values[k++] = -1.0;
+  assert(k == row_begin_[r + 1] - row_begin_[r]);
 }
 
 std::string SwayProblem::VariableName(int i) const {
@@ -370,6 +382,20 @@ void SwayProblem::SampleMargins(std::span<const double> x, std::span<double> mar
   std::fill(margin.begin(), margin.end(), kInfinity);
   for (const RowInfo& r : rows_)
     if (IsPolygonRow(r.kind)) margin[r.sample] = std::min(margin[r.sample], RowValue(ws_.samples[r.sample], r.kind));
+}
+
+double SwayProblem::SmallestRowValue() const {
+  double smallest = kInfinity;
+  for (const RowInfo& r : rows_)
+    if (IsPolygonRow(r.kind)) smallest = std::min(smallest, RowValue(ws_.samples[r.sample], r.kind));
+  return smallest;
+}
+
+double SwayProblem::SmallestMargin(std::span<const double> x) {
+  for (const auto& [point, smallest] : smallest_)
+    if (point.size() == x.size() && std::equal(x.begin(), x.end(), point.begin())) return smallest;
+  Update(x);
+  return SmallestRowValue();
 }
 
 std::vector<int> SwayProblem::CandidateRows(std::span<const double> x) {
@@ -408,6 +434,7 @@ void SwayProblem::Update(std::span<const double> x) {
   sway_.phase = phase_var_ >= 0 ? x[phase_var_] : options_.start_phase;
   if (n_off_ == 0) {
     runtime::AnalyzeSensitivity(*plan_, sway_, options_.form, ws_);
+    if (!rows_.empty()) smallest_.emplace_back(cached_x_, SmallestRowValue());
     return;
   }
   try {
@@ -424,6 +451,7 @@ void SwayProblem::Update(std::span<const double> x) {
     for (std::size_t jj = 0; jj < kPitchJoints.size(); ++jj)
       pitch_state_[i][jj] = q[kPitchJoints[jj]], pitch_state_[i][6 + jj] = qd[kPitchJoints[jj]];
   }
+  if (!rows_.empty()) smallest_.emplace_back(cached_x_, SmallestRowValue());
 }
 
 // Coefficient m moves the body by B_m(t_i) at sample i, so the joints the IK

@@ -122,6 +122,8 @@ class SwayProblem final : public Nlp {
   void Constraints(std::span<const double> x, std::span<double> g) override;
   const SparsityPattern& JacobianStructure() const noexcept override { return jacobian_; }
   void JacobianValues(std::span<const double> x, std::span<double> values) override;
+  // The pattern is row by row: the rows' entries in turn, only theirs computed.
+  void JacobianValuesOfRows(std::span<const double> x, std::span<const int> rows, std::span<double> values) override;
   std::string VariableName(int i) const override;
 
   const SwayProblemOptions& options() const noexcept { return options_; }
@@ -140,6 +142,10 @@ class SwayProblem final : public Nlp {
   // the constraints see it [m] (lateral: the lateral margin; full: the 2-D
   // margin where the ZMP is inside, a lower bound on it outside).
   void SampleMargins(std::span<const double> x, std::span<double> margin);
+  // The smallest of SampleMargins over the gait, the same number; remembered
+  // for every point the problem analysed (a solver's iterates are among
+  // them), so a solve's history costs no analysis.
+  double SmallestMargin(std::span<const double> x);
   // Rows to start a working set with (working_set.h): for each row kind (and
   // joint), the rows whose slack (distance to the nearer bound) is a local
   // minimum over time at x. The active rows at an optimum are among such
@@ -150,6 +156,9 @@ class SwayProblem final : public Nlp {
 
  private:
   void Update(std::span<const double> x);
+  // Row r's Jacobian entries at the point Update and UpdateOffsetJacobian were last given.
+  void RowJacobian(int r, double* values) const;
+  double SmallestRowValue() const;  // the smallest polygon row's h at the analysed point
   // The offset coefficients' effect on every sample (OffsetEffect).
   void UpdateOffsetJacobian(std::span<const double> x);
   // h of a polygon row and its derivative along the sample's j-th parameter.
@@ -173,6 +182,8 @@ class SwayProblem final : public Nlp {
   runtime::SensitivityWorkspace ws_;
   runtime::SwayParameters sway_;
   std::vector<double> x0_, cached_x_;
+  // SmallestMargin's memory: the points analysed and their smallest margin.
+  std::vector<std::pair<std::vector<double>, double>> smallest_;
 
   // The sagittal balance.
   int offset_var_ = -1, n_off_ = 0;

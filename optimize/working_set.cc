@@ -25,7 +25,6 @@ RowSubset::RowSubset(Nlp& base, std::vector<int> rows, std::vector<double> x0)
   upper_.resize(m);
   base.ConstraintBounds(lower_, upper_);
   g_.resize(m);
-  values_.resize(p.size());
 }
 
 void RowSubset::VariableBounds(std::span<double> lower, std::span<double> upper) const {
@@ -44,8 +43,8 @@ void RowSubset::Constraints(std::span<const double> x, std::span<double> g) {
 }
 
 void RowSubset::JacobianValues(std::span<const double> x, std::span<double> values) {
-  base_.JacobianValues(x, values_);
-  for (std::size_t i = 0; i < entries_.size(); ++i) values[i] = values_[entries_[i]];
+  // The kept entries are the base's entries of rows_, in the base's order.
+  base_.JacobianValuesOfRows(x, rows_, values);
 }
 
 namespace {
