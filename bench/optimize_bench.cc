@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,10 @@ struct Case {
   bool two_d = false;  // the 2-D balance on FlatPlan(times - 1) (the lateral start solve included)
   bool multi_start = true;  // SwayProblemOptions::multi_start (false: the given start alone)
   double start_phase = SwayProblemOptions{}.start_phase;
+  // Ipopt's linear algebra (IpoptSettings): unset, SolveSway's choice. The
+  // 2-D balance's before issue 16: AMF (2) and Sherman-Morrison (false).
+  std::optional<int> mumps_pivot_order = std::nullopt;
+  std::optional<bool> extended_low_rank = std::nullopt;
 };
 
 // One SolveSway: the max-margin problem, no comparisons.
@@ -117,12 +122,17 @@ void Run(benchmark::State& state, const Case& c) {
   SolverSettings solver;
   solver.backend = c.backend;
   solver.ipopt.hessian = c.hessian;
+  solver.ipopt.mumps_pivot_order = c.mumps_pivot_order;
+  solver.ipopt.extended_low_rank = c.extended_low_rank;
   SwaySolution s;
   for (auto _ : state) {
     s = SolveSway(plan, problem, solver, 5, c.working_set, /*history=*/false);
     benchmark::ClobberMemory();  // not DoNotOptimize(double&): its "+r" constraint garbles doubles in benchmark 1.7
   }
   state.counters["samples"] = static_cast<double>(plan.t.size());
+  state.counters["s_per_sample"] =
+      benchmark::Counter(static_cast<double>(plan.t.size()), benchmark::Counter::kIsIterationInvariantRate |
+                                                                benchmark::Counter::kInvert);
   state.counters["events"] = plan.sway.num_events();
   state.counters["iterations"] = s.report.iterations;
   state.counters["evaluations"] = s.report.evaluations;
@@ -159,10 +169,19 @@ void BM_AmplitudePhaseNloptFromPhaseZero(benchmark::State& state) {
 }
 void BM_TwoDIpoptSingleStart(benchmark::State& state) { Run(state, {.two_d = true, .multi_start = false}); }
 void BM_TwoDIpopt(benchmark::State& state) { Run(state, {.two_d = true}); }
+// The same with Ipopt's linear algebra as before issue 16 (AMF ordering,
+// Sherman-Morrison low-rank solves), for the ratio in one session.
+void BM_TwoDIpoptBefore(benchmark::State& state) {
+  Run(state, {.two_d = true, .mumps_pivot_order = 2, .extended_low_rank = false});
+}
 void BM_TwoDNlopt(benchmark::State& state) { Run(state, {.backend = Backend::kNlopt, .two_d = true}); }
 // Over 2, 4 and 8 cycles of the recording.
 void BM_CyclesTwoDIpopt(benchmark::State& state) {
   Run(state, {.times = static_cast<int>(state.range(0)) + 1, .two_d = true});
+}
+void BM_CyclesTwoDIpoptBefore(benchmark::State& state) {
+  Run(state, {.times = static_cast<int>(state.range(0)) + 1, .two_d = true, .mumps_pivot_order = 2,
+              .extended_low_rank = false});
 }
 void BM_RepeatedGaitIpoptAllRows(benchmark::State& state) {
   Run(state, {.times = static_cast<int>(state.range(0)), .working_set = false});
@@ -224,8 +243,10 @@ BENCHMARK(BM_AmplitudePhaseNloptSingleStart)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AmplitudePhaseNloptFromPhaseZero)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpoptSingleStart)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TwoDIpoptBefore)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDNlopt)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CyclesTwoDIpopt)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_CyclesTwoDIpopt)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_CyclesTwoDIpoptBefore)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_SensitivityPass)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IpoptOneVariable)->Unit(benchmark::kMillisecond);
 

@@ -233,8 +233,10 @@ SolveReport SolveWithIpopt(Nlp& nlp, const IpoptSettings& settings) {
   // the default walk, the same 39 iterations. The lateral problem's results
   // are the same byte for byte (its ordering was AMF already; AMD, 0, changes
   // them in the 16th digit).
-  // The 2-D balance's larger system: SCOTCH (3), about twice as fast again (IpoptSettings).
-  o.SetIntegerValue("mumps_pivot_order", settings.mumps_pivot_order);
+  // The 2-D balance's larger system: SCOTCH (3) and the extended low-rank
+  // system, which SolveSway sets there (IpoptSettings; docs/benchmarks.md).
+  o.SetIntegerValue("mumps_pivot_order", settings.mumps_pivot_order.value_or(2));
+  if (settings.extended_low_rank.value_or(false)) o.SetStringValue("limited_memory_aug_solver", "extended");
   // Ipopt relaxes every bound by this (relative) before solving; keep it below
   // the tolerance the result is checked against.
   o.SetNumericValue("bound_relax_factor", 0.1 * settings.constraint_tolerance);

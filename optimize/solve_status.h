@@ -2,6 +2,7 @@
 // beside it (ifopt/TOWR), and the settings each backend accepts.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -67,11 +68,17 @@ struct IpoptSettings {
   int max_iterations = 1000;
   double tolerance = 1e-10;            // Ipopt's "tol" (scaled NLP error)
   double constraint_tolerance = 1e-8;  // "constr_viol_tol", and the final check [the rows' units]
-  // MUMPS's fill-reducing ordering ("mumps_pivot_order"): 2 AMF, 3 SCOTCH.
-  // AMF suits the sway problem's few columns; the 2-D balance's KKT system
-  // (thousands of rows over banded offset columns) factorizes about twice as
-  // fast with SCOTCH (SolveSway picks it there; docs/benchmarks.md).
-  int mumps_pivot_order = 2;
+  // MUMPS's fill-reducing ordering ("mumps_pivot_order"): 2 AMF, 3 SCOTCH;
+  // and L-BFGS's low-rank part (extended_low_rank): false, Sherman-Morrison
+  // (Ipopt's default: 2 x 6 more solves with the factor per iteration), true,
+  // "extended" (limited_memory_aug_solver: the low-rank vectors as extra rows
+  // of the factorized system). Unset: SolveSway chooses per problem (AMF and
+  // Sherman-Morrison for the sway alone, SCOTCH and extended for the 2-D
+  // balance, whose KKT system of thousands of rows over banded offset columns
+  // each makes about twice as fast: docs/benchmarks.md); Solve on its own
+  // takes 2 and false.
+  std::optional<int> mumps_pivot_order = std::nullopt;
+  std::optional<bool> extended_low_rank = std::nullopt;
 };
 
 enum class NloptAlgorithm { kSlsqp, kMma, kCobyla };

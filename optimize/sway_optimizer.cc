@@ -70,9 +70,14 @@ SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, cons
                        int worst_count, bool working_set, bool history) {
   SwaySolution s;
   SolverSettings solver = given;
-  // The body offset's KKT system: MUMPS with SCOTCH's ordering took 0.6 times
-  // the CPU of AMF's on the main job, the same 42 iterations (IpoptSettings).
-  if (problem.num_offsets() > 0) solver.ipopt.mumps_pivot_order = 3;
+  // Unless the caller chose (IpoptSettings): the body offset's KKT system
+  // with MUMPS's SCOTCH ordering and L-BFGS's low-rank part inside the
+  // factorized system. On the main job they took the job's CPU from 1.06 s to
+  // 0.67 s and 0.52 s, the same 42 iterations, the margin the same to 1e-14 m
+  // (docs/benchmarks.md). The sway alone keeps what it had, byte for byte.
+  const bool two_d = problem.num_offsets() > 0;
+  if (!solver.ipopt.mumps_pivot_order) solver.ipopt.mumps_pivot_order = two_d ? 3 : 2;
+  if (!solver.ipopt.extended_low_rank) solver.ipopt.extended_low_rank = two_d;
   SolveReport report;
   if (working_set) {
     std::vector<double> x0(problem.num_variables());

@@ -445,11 +445,11 @@ void SwayProblem::Update(std::span<const double> x) {
     throw;
   }
   runtime::AnalyzeSensitivity(*moved_, sway_, options_.form, ws_);
-  double q[runtime::kJointCount], qd[runtime::kJointCount], qdd[runtime::kJointCount];
+  // The pitch joints' state as the analysis evaluated it (the sway moves the roll joints only).
   for (std::size_t i = 0; i < plan_->t.size(); ++i) {
-    moved_->joints.Evaluate(plan_->t[i], q, qd, qdd);
+    const auto& state = ws_.state[i];
     for (std::size_t jj = 0; jj < kPitchJoints.size(); ++jj)
-      pitch_state_[i][jj] = q[kPitchJoints[jj]], pitch_state_[i][6 + jj] = qd[kPitchJoints[jj]];
+      pitch_state_[i][jj] = state[kPitchJoints[jj]], pitch_state_[i][6 + jj] = state[runtime::kJointCount + kPitchJoints[jj]];
   }
   if (!rows_.empty()) smallest_.emplace_back(cached_x_, SmallestRowValue());
 }

@@ -1,5 +1,7 @@
 #include "runtime/sensitivity.h"
 
+#include <algorithm>
+
 #include "generated/biped_kernels.h"
 
 namespace bipedgen::runtime {
@@ -24,6 +26,7 @@ std::array<int, 2> Group(const GaitPlan& plan, std::vector<int>& column) {
 SensitivityWorkspace::SensitivityWorkspace(const GaitPlan& plan, bool with_state_gradient)
     : samples(plan.t.size()),
       state_gradient(with_state_gradient ? plan.t.size() : 0),
+      state(with_state_gradient ? plan.t.size() : 0),
       batch_in(kArgs * plan.t.size()),
       batch_out(k::ZmpSensitivityOut::kCount * plan.t.size()),
       column(plan.t.size()) {}
@@ -55,6 +58,10 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
     }
     s.th2 = v.q;
     s.th2d = v.qd;
+    if (!ws.state.empty()) {
+      std::copy(q, q + kJointCount, ws.state[i].begin());
+      std::copy(qd, qd + kJointCount, ws.state[i].begin() + kJointCount);
+    }
     const int g = ph.support == model::Side::kLeft ? 0 : 1;
     const std::size_t m = static_cast<std::size_t>(group[g]), c = static_cast<std::size_t>(ws.column[i]);
     double* in = in_of(g);

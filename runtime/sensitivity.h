@@ -36,6 +36,9 @@ using StateGradient = Eigen::Matrix<double, 6, 3 * kJointCount>;
 struct SensitivityWorkspace {
   std::vector<SwaySample> samples;
   std::vector<StateGradient> state_gradient;  // filled when with_state_gradient
+  // With the state gradient, per sample: the state the kernels were given,
+  // q then qd (the sway added), so a caller need not evaluate the joints again.
+  std::vector<std::array<double, 2 * kJointCount>> state;
   // The batch kernels' arguments and outputs (structure of arrays), the
   // left-support samples first, then the right-support ones; column[i] is
   // sample i's place in its group (set by each call).
