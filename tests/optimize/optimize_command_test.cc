@@ -149,6 +149,27 @@ TEST_F(OptimizeCommand, BalanceLateralIsTheDefaultByteForByte) {
   EXPECT_FALSE(a.contains("body_offset"));
 }
 
+// --compare chooses the comparison solves; the optimum and its files stay the
+// same (auto, the default, is all for the lateral problem).
+TEST_F(OptimizeCommand, CompareChoosesTheComparisonSolvesAndLeavesTheOptimum) {
+  ASSERT_EQ(Run("", dir_ / "auto"), 0) << err_;
+  ASSERT_EQ(Run("--compare all", dir_ / "all"), 0) << err_;
+  ASSERT_EQ(Run("--compare paper-phase", dir_ / "paper"), 0) << err_;
+  ASSERT_EQ(Run("--compare none", dir_ / "none"), 0) << err_;
+  for (const char* run : {"all", "paper", "none"})
+    for (const char* f : {"trajectory.csv", "trajectory.json", "margins.csv", "analysis.csv", "analysis.json"})
+      EXPECT_EQ(ReadText(dir_ / "auto" / f), ReadText(dir_ / run / f)) << run << " " << f;
+  const auto json = [&](const char* run) { return nlohmann::json::parse(ReadText(dir_ / run / "solver.json")); };
+  const auto a = json("auto"), all = json("all"), paper = json("paper"), none = json("none");
+  EXPECT_TRUE(a.contains("paper_phase") && a.contains("from_paper_phase_start"));
+  EXPECT_EQ(a["from_paper_phase_start"]["margin_m"], all["from_paper_phase_start"]["margin_m"]);
+  EXPECT_TRUE(paper.contains("paper_phase"));
+  EXPECT_FALSE(paper.contains("from_paper_phase_start"));
+  EXPECT_FALSE(none.contains("paper_phase") || none.contains("from_paper_phase_start"));
+  for (const char* k : {"amplitude_rad", "phase_rad", "margin_m", "iterations"}) EXPECT_EQ(a[k], none[k]) << k;
+  EXPECT_EQ(Run("--compare some", dir_ / "bad"), 2);
+}
+
 TEST_F(OptimizeCommand, TwoDBalanceNeedsTheFlatFloor) {
   EXPECT_EQ(Run("--balance 2d", dir_ / "out"), 2);
   EXPECT_NE(err_.find("the 2-D balance needs the flat floor"), std::string::npos) << err_;

@@ -124,6 +124,31 @@ TEST(SagittalBalance, JacobianMatchesCentralDifferences) {
   }
 }
 
+// A working set asks for its rows' entries only (JacobianValuesOfRows): the
+// same numbers as the whole Jacobian's, bit for bit; and SmallestMargin is
+// the smallest of SampleMargins, remembered or not.
+TEST(SagittalBalance, RowsJacobianAndSmallestMarginAreTheWholeProblems) {
+  SwayProblem p(FlatPlan(), TwoD());
+  const std::vector<double> x = TestPoint(p);
+  const SparsityPattern& s = p.JacobianStructure();
+  std::vector<double> all(s.size());
+  p.JacobianValues(x, all);
+  std::vector<int> rows;
+  for (int r = 0; r < p.num_constraints(); r += 3) rows.push_back(r);
+  std::vector<double> picked, some(s.size());
+  for (int k = 0; k < s.size(); ++k)
+    if (s.rows[k] % 3 == 0) picked.push_back(all[k]);
+  p.JacobianValuesOfRows(x, rows, some);
+  some.resize(picked.size());
+  EXPECT_EQ(some, picked);
+  std::vector<double> margins(FlatPlan().t.size());
+  p.SampleMargins(x, margins);
+  const double smallest = *std::min_element(margins.begin(), margins.end());
+  EXPECT_EQ(p.SmallestMargin(x), smallest);  // remembered from the analysis at x
+  SwayProblem fresh(FlatPlan(), TwoD());
+  EXPECT_EQ(fresh.SmallestMargin(x), smallest);  // analysed anew
+}
+
 // The default walk needs the sagittal part: the sway alone leaves the ZMP
 // outside the feet along x; with the body offset every sample keeps 5 mm,
 // hand-overs included, and the analysis of the result agrees with the
