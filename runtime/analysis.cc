@@ -342,9 +342,13 @@ PolygonMargin SupportMargin(const Vec2& p, const std::array<Point3, 2>& soles, b
 
 void EvaluateBalance(const double* q, const double* qd, const double* qdd, const double* params, int support,
                      bool double_support, double* out, BalanceSample& s) noexcept {
+  (support == 0 ? k::BalanceLeft : k::BalanceRight)(q, qd, qdd, params, out);
+  ReadBalance(out, params, support, double_support, s);
+}
+
+void ReadBalance(const double* out, const double* params, int support, bool double_support, BalanceSample& s) noexcept {
   using Out = k::BalanceOut;
   const double h6 = params[model::kH6], gZ = params[model::kGZ];
-  (support == 0 ? k::BalanceLeft : k::BalanceRight)(q, qd, qdd, params, out);
   s.F = {At(out, Out::kF_L_x), At(out, Out::kF_R_x)};
   s.S = {At(out, Out::kS_L_x), At(out, Out::kS_R_x)};
   s.cg = At(out, Out::kCG_x);
@@ -379,13 +383,58 @@ void EvaluateBalance(const double* q, const double* qd, const double* qdd, const
                 std::abs(s.F[0].y - s.F[1].y) >= k::kMinFootSeparation;
 }
 
+BalanceBlock::BalanceBlock()
+    : q(kJointCount * kBalanceBlock),
+      qd(kJointCount * kBalanceBlock),
+      qdd(kJointCount * kBalanceBlock),
+      params(k::kNumParameters * kBalanceBlock),
+      out(k::BalanceOut::kCount * kBalanceBlock),
+      sample(kBalanceBlock) {}
+
+namespace {
+
+// The Balance kernel of one support leg on every sample that stands on it,
+// kBalanceBlock at a time, each sample read as EvaluateBalance reads it (the
+// batch kernels give the per-sample kernels' bits).
+void BalanceOfSupport(const GaitPlan& plan, int support, Workspace& ws) noexcept {
+  BalanceBlock& b = ws.block;
+  const double* params = plan.params.data();
+  const std::size_t n = ws.samples.size();
+  std::size_t i = 0;
+  while (i < n) {
+    // The block's samples first: their count is the arrays' stride.
+    std::size_t count = 0;
+    for (; i < n && count < static_cast<std::size_t>(kBalanceBlock); ++i)
+      if (ws.samples[i].support == support) b.sample[count++] = i;
+    if (count == 0) continue;
+    for (std::size_t s = 0; s < count; ++s) {
+      const SampleResult& r = ws.samples[b.sample[s]];
+      for (std::size_t j = 0; j < static_cast<std::size_t>(kJointCount); ++j) {
+        b.q[j * count + s] = r.q[j];
+        b.qd[j * count + s] = r.qd[j];
+        b.qdd[j * count + s] = r.qdd[j];
+      }
+      for (std::size_t j = 0; j < static_cast<std::size_t>(k::kNumParameters); ++j)
+        b.params[j * count + s] = params[j];
+    }
+    (support == 0 ? k::BalanceLeftBatch : k::BalanceRightBatch)(static_cast<int>(count), b.q.data(), b.qd.data(),
+                                                                b.qdd.data(), b.params.data(), b.out.data());
+    double out[k::BalanceOut::kCount];
+    for (std::size_t s = 0; s < count; ++s) {
+      for (std::size_t e = 0; e < static_cast<std::size_t>(k::BalanceOut::kCount); ++e) out[e] = b.out[e * count + s];
+      SampleResult& r = ws.samples[b.sample[s]];
+      ReadBalance(out, params, support, r.double_support, r);
+    }
+  }
+}
+
+}  // namespace
+
 void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Workspace& ws) noexcept {
   const double* params = plan.params.data();
   const double h6 = params[model::kH6], gZ = params[model::kGZ], m = plan.total_mass;
-  double out[k::BalanceOut::kCount];
-  Point3 O_Fs1{};
-  int prev_support = -1;
-  for (std::size_t i = 0; i < plan.t.size(); ++i) {
+  const std::size_t n = plan.t.size();
+  for (std::size_t i = 0; i < n; ++i) {
     SampleResult& r = ws.samples[i];
     const PhaseSample& ph = plan.phases.samples[i];
     r.t = plan.t[i];
@@ -394,7 +443,13 @@ void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Wor
     r.support = static_cast<int>(ph.support);
     r.contact = {ph.contact_left, ph.contact_right};
     r.double_support = ph.double_support();
-    EvaluateBalance(r.q.data(), r.qd.data(), r.qdd.data(), params, r.support, r.double_support, out, r);
+  }
+  for (int support : {0, 1}) BalanceOfSupport(plan, support, ws);
+
+  Point3 O_Fs1{};
+  int prev_support = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    SampleResult& r = ws.samples[i];
     const double Oz_R = r.Oz_R;
 
     double skeleton[k::SkeletonOut::kCount];

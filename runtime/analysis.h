@@ -126,6 +126,8 @@ struct BalanceSample {
 // the staged split (16-20) in double support.
 void EvaluateBalance(const double* q, const double* qd, const double* qdd, const double* params, int support,
                      bool double_support, double* out, BalanceSample& s) noexcept;
+// EvaluateBalance's reading of the kernel's outputs out (kernels::BalanceOut::kCount values).
+void ReadBalance(const double* out, const double* params, int support, bool double_support, BalanceSample& s) noexcept;
 
 // One sample of a gait: the balance quantities and what needs the gait's
 // history (the world frame O, the spring), the margin, the residual.
@@ -145,8 +147,20 @@ struct SampleResult : BalanceSample {
   double force_residual = 0;       // |(eq. 7)| of the reported reactions [N]
 };
 
+// Analyze evaluates the Balance kernels on blocks of this many samples of one
+// support leg at once (the batch kernels, structure of arrays).
+inline constexpr int kBalanceBlock = 256;
+
+// A block's inputs and outputs, element e of block sample b at [e * count + b].
+struct BalanceBlock {
+  std::vector<double> q, qd, qdd, params, out;
+  std::vector<std::size_t> sample;  // the block's samples
+  BalanceBlock();
+};
+
 struct Workspace {
   std::vector<SampleResult> samples;
+  BalanceBlock block;
   explicit Workspace(const GaitPlan& plan) : samples(plan.t.size()) {}
 };
 

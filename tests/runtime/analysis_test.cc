@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <string>
 
@@ -66,6 +67,33 @@ TEST_F(DefaultGait, ReportedForcesSatisfyNewtonEuler) {
     }
   }
   EXPECT_GT(double_support, 10);
+}
+
+// Analyze evaluates the Balance kernels in blocks (the batch kernels); every
+// sample must read exactly what the per-sample step gives for its state.
+TEST_F(DefaultGait, BlocksGiveThePerSampleStepsBits) {
+  Workspace ws(*plan_);
+  Analyze(*plan_, sway_, ZmpForm::kPointMasses, ws);
+  const auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  const auto same3 = [&](const Point3& a, const Point3& b) { return same(a.x, b.x) && same(a.y, b.y) && same(a.z, b.z); };
+  double out[k::BalanceOut::kCount];
+  int left = 0, right = 0;
+  for (const SampleResult& r : ws.samples) {
+    BalanceSample s;
+    EvaluateBalance(r.q.data(), r.qd.data(), r.qdd.data(), plan_->params.data(), r.support, r.double_support, out, s);
+    (r.support == 0 ? left : right) += 1;
+    bool equal = same3(r.cg, s.cg) && same3(r.v_cg, s.v_cg) && same3(r.a_cg, s.a_cg) && same(r.zmp5.x, s.zmp5.x) &&
+                 same(r.zmp5.y, s.zmp5.y) && same(r.zmp6.x, s.zmp6.x) && same(r.zmp6.y, s.zmp6.y) &&
+                 same(r.Oz_R, s.Oz_R) && r.in_domain == s.in_domain;
+    for (int j = 0; j < 2; ++j)
+      equal = equal && same3(r.F[j], s.F[j]) && same3(r.S[j], s.S[j]) && same3(r.reaction[j], s.reaction[j]) &&
+              same3(r.contact_point[j], s.contact_point[j]) && same(r.reaction_moment_x[j], s.reaction_moment_x[j]) &&
+              same(r.reaction_moment_y[j], s.reaction_moment_y[j]) && same(r.mu[j], s.mu[j]) &&
+              r.contact_point_valid[j] == s.contact_point_valid[j];
+    ASSERT_TRUE(equal) << "t = " << r.t << ", support " << r.support;
+  }
+  EXPECT_GT(left, 4);  // blocks of both legs, wider than the kernels' 4 lanes
+  EXPECT_GT(right, 4);
 }
 
 // The planned torques' margin to the drives' efforts: the URDF's 1.5 N m
