@@ -21,12 +21,16 @@ list(LENGTH _binaries _count)
 if(_count LESS 2)
   message(FATAL_ERROR "expected bin/bipedgen, bin/bipedgen-derive (and the Python extension), found: ${_binaries}")
 endif()
-foreach(_b IN LISTS _binaries)
-  file(STRINGS ${_b} _hits REGEX "${SOURCE_DIR}")
-  if(_hits)
-    message(FATAL_ERROR "${_b} carries a source path: ${_hits}")
-  endif()
-endforeach()
+# Debug information records the sources' paths by design (Debug, RelWithDebInfo:
+# the sanitizer build); the code itself must not, which a build without it shows.
+if(BUILD_TYPE MATCHES "^(Release|MinSizeRel)$")
+  foreach(_b IN LISTS _binaries)
+    file(STRINGS ${_b} _hits REGEX "${SOURCE_DIR}")
+    if(_hits)
+      message(FATAL_ERROR "${_b} carries a source path: ${_hits}")
+    endif()
+  endforeach()
+endif()
 
 # ENV: the caller's BIPEDGEN_DATA_DIR must not steer the run.
 set(_run ${CMAKE_COMMAND} -E env --unset=BIPEDGEN_DATA_DIR ${_prefix}/bin/bipedgen)
