@@ -32,6 +32,7 @@ if(BIPEDGEN_FUZZ)
 endif()
 
 include(cmake/BipedgenWarnings.cmake)
+include(cmake/BipedgenHeaders.cmake)
 include(cmake/BipedgenSanitize.cmake)
 include(cmake/BipedgenDependencies.cmake)
 

@@ -5,7 +5,7 @@ add_library(bipedgen_app_common STATIC
   data_dir.cc
   derive_command.cc
   output_files.cc)
-target_include_directories(bipedgen_app_common PUBLIC ${PROJECT_SOURCE_DIR})
+bipedgen_headers(bipedgen_app_common app)
 target_link_libraries(bipedgen_app_common PUBLIC
   bipedgen::model bipedgen::derive CLI11::CLI11 fmt::fmt ${CMAKE_DL_LIBS})
 bipedgen_target(bipedgen_app_common)

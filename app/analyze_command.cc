@@ -2,11 +2,11 @@
 
 #include <cstdio>
 
-#include "app/commands.h"
-#include "app/input_summary.h"
-#include "app/output_files.h"
-#include "app/pipeline.h"
-#include "runtime/analysis_output.h"
+#include <bipedgen/app/commands.h>
+#include <bipedgen/app/input_summary.h>
+#include <bipedgen/app/output_files.h>
+#include <bipedgen/app/pipeline.h>
+#include <bipedgen/runtime/analysis_output.h>
 
 namespace bipedgen::app {
 

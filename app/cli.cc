@@ -1,4 +1,4 @@
-#include "app/cli.h"
+#include <bipedgen/app/cli.h>
 
 #include <fmt/format.h>
 
@@ -12,9 +12,9 @@
 #include <optional>
 #include <regex>
 
-#include "app/data_dir.h"
-#include "model/input_error.h"
-#include "model/input_text.h"
+#include <bipedgen/app/data_dir.h>
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/input_text.h>
 
 namespace bipedgen::app {
 namespace {

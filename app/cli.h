@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-#include "app/commands.h"
+#include <bipedgen/app/commands.h>
 
 namespace bipedgen::app {
 

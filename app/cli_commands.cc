@@ -1,6 +1,6 @@
-#include "app/cli_commands.h"
+#include <bipedgen/app/cli_commands.h>
 
-#include "app/cli.h"
+#include <bipedgen/app/cli.h>
 
 namespace bipedgen::app {
 

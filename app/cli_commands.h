@@ -5,7 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "app/commands.h"
+#include <bipedgen/app/commands.h>
 
 namespace bipedgen::app {
 

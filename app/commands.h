@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "app/exit_codes.h"
-#include "derive/biped/paper.h"
+#include <bipedgen/app/exit_codes.h>
+#include <bipedgen/derive/biped/paper.h>
 
 namespace bipedgen::app {
 

@@ -1,4 +1,4 @@
-#include "app/data_dir.h"
+#include <bipedgen/app/data_dir.h>
 
 #include <dlfcn.h>
 

@@ -5,14 +5,14 @@
 #include <optional>
 #include <vector>
 
-#include "app/commands.h"
-#include "app/output_files.h"
-#include "derive/biped/paper.h"
-#include "derive/generate.h"
-#include "derive/package.h"
-#include "derive/symbolic/graph.h"
-#include "model/input_error.h"
-#include "model/robot_loader.h"
+#include <bipedgen/app/commands.h>
+#include <bipedgen/app/output_files.h>
+#include <bipedgen/derive/biped/paper.h>
+#include <bipedgen/derive/generate.h>
+#include <bipedgen/derive/package.h>
+#include <bipedgen/derive/symbolic/graph.h>
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/robot_loader.h>
 
 namespace bipedgen::app {
 

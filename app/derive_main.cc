@@ -3,9 +3,9 @@
 // the kernels it has (after a change of the derivation's interface).
 #include <CLI/CLI.hpp>
 
-#include "app/cli.h"
-#include "app/commands.h"
-#include "derive/symbolic/kernel.h"
+#include <bipedgen/app/cli.h>
+#include <bipedgen/app/commands.h>
+#include <bipedgen/derive/symbolic/kernel.h>
 
 int main(int argc, char** argv) {
   using namespace bipedgen::app;

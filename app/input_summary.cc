@@ -1,11 +1,11 @@
-#include "app/input_summary.h"
+#include <bipedgen/app/input_summary.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <numbers>
 
-#include "app/pipeline.h"
+#include <bipedgen/app/pipeline.h>
 
 namespace bipedgen::app {
 namespace {

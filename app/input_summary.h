@@ -6,9 +6,9 @@
 
 #include <string>
 
-#include "model/robot_model.h"
-#include "runtime/analysis.h"
-#include "runtime/gait_io.h"
+#include <bipedgen/model/robot_model.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/gait_io.h>
 
 namespace bipedgen::app {
 

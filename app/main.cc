@@ -8,12 +8,12 @@
 #include <exception>
 #include <string>
 
-#include "app/commands.h"
-#include "app/exit_codes.h"
-#include "app/cli.h"
-#include "app/cli_commands.h"
-#include "app/pipeline.h"
-#include "derive/symbolic/kernel.h"
+#include <bipedgen/app/commands.h>
+#include <bipedgen/app/exit_codes.h>
+#include <bipedgen/app/cli.h>
+#include <bipedgen/app/cli_commands.h>
+#include <bipedgen/app/pipeline.h>
+#include <bipedgen/derive/symbolic/kernel.h>
 
 #ifndef BIPEDGEN_VERSION
 #error "BIPEDGEN_VERSION must be defined by the build"

@@ -10,15 +10,15 @@
 #include <numbers>
 #include <string>
 
-#include "app/commands.h"
-#include "app/input_summary.h"
-#include "app/optimize_job.h"
-#include "app/output_files.h"
-#include "app/pipeline.h"
-#include "model/input_error.h"
-#include "optimize/sway_optimizer.h"
-#include "optimize/sway_output.h"
-#include "runtime/analysis_output.h"
+#include <bipedgen/app/commands.h>
+#include <bipedgen/app/input_summary.h>
+#include <bipedgen/app/optimize_job.h>
+#include <bipedgen/app/output_files.h>
+#include <bipedgen/app/pipeline.h>
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/optimize/sway_optimizer.h>
+#include <bipedgen/optimize/sway_output.h>
+#include <bipedgen/runtime/analysis_output.h>
 
 namespace bipedgen::app {
 namespace {

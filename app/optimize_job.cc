@@ -1,4 +1,4 @@
-#include "app/optimize_job.h"
+#include <bipedgen/app/optimize_job.h>
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <numbers>
 #include <utility>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::app {
 namespace {

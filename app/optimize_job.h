@@ -6,10 +6,10 @@
 #include <optional>
 #include <string>
 
-#include "app/commands.h"
-#include "app/pipeline.h"
-#include "optimize/sway_optimizer.h"
-#include "runtime/analysis.h"
+#include <bipedgen/app/commands.h>
+#include <bipedgen/app/pipeline.h>
+#include <bipedgen/optimize/sway_optimizer.h>
+#include <bipedgen/runtime/analysis.h>
 
 namespace bipedgen::app {
 

@@ -1,4 +1,4 @@
-#include "app/output_files.h"
+#include <bipedgen/app/output_files.h>
 
 #include <fcntl.h>
 #include <signal.h>
@@ -14,7 +14,7 @@
 #include <set>
 #include <system_error>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::app {
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-#include "app/pipeline.h"
+#include <bipedgen/app/pipeline.h>
 
 #include <fmt/format.h>
 
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "model/input_error.h"
-#include "model/robot_loader.h"
-#include "runtime/bvh_map.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/bvh_map.h>
 
 namespace bipedgen::app {
 

@@ -3,11 +3,11 @@
 
 #include <string>
 
-#include "app/commands.h"
-#include "derive/biped/paper.h"
-#include "model/robot_model.h"
-#include "runtime/analysis.h"
-#include "runtime/gait_io.h"
+#include <bipedgen/app/commands.h>
+#include <bipedgen/derive/biped/paper.h>
+#include <bipedgen/model/robot_model.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/gait_io.h>
 
 namespace bipedgen::app {
 

@@ -9,18 +9,18 @@
 #include <filesystem>
 #include <optional>
 
-#include "app/commands.h"
-#include "app/input_summary.h"
-#include "app/output_files.h"
-#include "app/pipeline.h"
-#include "app/report/column_table.h"
-#include "app/report/report_data.h"
-#include "app/report/report_page.h"
-#include "app/run_folder.h"
-#include "model/input_error.h"
-#include "model/robot_loader.h"
-#include "runtime/analysis_output.h"
-#include "runtime/motion.h"
+#include <bipedgen/app/commands.h>
+#include <bipedgen/app/input_summary.h>
+#include <bipedgen/app/output_files.h>
+#include <bipedgen/app/pipeline.h>
+#include <bipedgen/app/report/column_table.h>
+#include <bipedgen/app/report/report_data.h>
+#include <bipedgen/app/report/report_page.h>
+#include <bipedgen/app/run_folder.h>
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/analysis_output.h>
+#include <bipedgen/runtime/motion.h>
 
 #ifndef BIPEDGEN_VERSION
 #error "BIPEDGEN_VERSION must be defined by the build"

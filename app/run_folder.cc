@@ -1,4 +1,4 @@
-#include "app/run_folder.h"
+#include <bipedgen/app/run_folder.h>
 
 #include <fmt/format.h>
 
@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "model/input_error.h"
-#include "model/input_file.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/input_file.h>
 
 namespace bipedgen::app {
 

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "app/commands.h"
-#include "runtime/analysis.h"
-#include "runtime/sway.h"
+#include <bipedgen/app/commands.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/sway.h>
 
 namespace bipedgen::app {
 

@@ -6,13 +6,13 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "app/commands.h"
-#include "app/output_files.h"
-#include "app/pipeline.h"
-#include "app/simulate_job.h"
-#include "runtime/analysis.h"
-#include "simulate/sim_output.h"
-#include "simulate/simulation.h"
+#include <bipedgen/app/commands.h>
+#include <bipedgen/app/output_files.h>
+#include <bipedgen/app/pipeline.h>
+#include <bipedgen/app/simulate_job.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/simulate/sim_output.h>
+#include <bipedgen/simulate/simulation.h>
 
 namespace bipedgen::app {
 namespace {

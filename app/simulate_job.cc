@@ -1,9 +1,9 @@
-#include "app/simulate_job.h"
+#include <bipedgen/app/simulate_job.h>
 
 #include <fmt/format.h>
 
-#include "app/run_folder.h"
-#include "model/input_error.h"
+#include <bipedgen/app/run_folder.h>
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::app {
 

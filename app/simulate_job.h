@@ -6,10 +6,10 @@
 #include <optional>
 #include <vector>
 
-#include "app/commands.h"
-#include "app/pipeline.h"
-#include "runtime/analysis.h"
-#include "simulate/simulation.h"
+#include <bipedgen/app/commands.h>
+#include <bipedgen/app/pipeline.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/simulate/simulation.h>
 
 namespace bipedgen::app {
 

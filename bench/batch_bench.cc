@@ -14,7 +14,7 @@
 #include <time.h>
 #include <vector>
 
-#include "generated/biped_kernels.h"
+#include <bipedgen/generated/biped_kernels.h>
 
 namespace {
 

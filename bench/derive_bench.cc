@@ -14,15 +14,15 @@
 #include <ctime>
 #include <string>
 
-#include "derive/biped/chain.h"
-#include "derive/biped/derivation.h"
-#include "derive/biped/dynamics.h"
-#include "derive/biped/kernels.h"
-#include "derive/generate.h"
-#include "derive/symbolic/differentiate.h"
-#include "derive/symbolic/evaluate.h"
-#include "derive/symbolic/kernel.h"
-#include "model/robot_loader.h"
+#include <bipedgen/derive/biped/chain.h>
+#include <bipedgen/derive/biped/derivation.h>
+#include <bipedgen/derive/biped/dynamics.h>
+#include <bipedgen/derive/biped/kernels.h>
+#include <bipedgen/derive/generate.h>
+#include <bipedgen/derive/symbolic/differentiate.h>
+#include <bipedgen/derive/symbolic/evaluate.h>
+#include <bipedgen/derive/symbolic/kernel.h>
+#include <bipedgen/model/robot_loader.h>
 
 namespace bipedgen {
 namespace {

@@ -26,8 +26,8 @@
 #include <vector>
 
 #include "bench/eigen_reference.h"
-#include "generated/biped_kernels.h"
-#include "runtime/controller.h"
+#include <bipedgen/generated/biped_kernels.h>
+#include <bipedgen/runtime/controller.h>
 
 using KernelFn = void (*)(const double*, const double*, const double*, const double*, double*);
 

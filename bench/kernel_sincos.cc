@@ -1,6 +1,6 @@
 // The kernels' own sines and cosines (generated/kernel_math.h, which every
 // generated source includes) for kernel_bench's row beside the C library's.
-#include "generated/kernel_math.h"
+#include <bipedgen/generated/kernel_math.h>
 
 namespace bipedgen::bench {
 

@@ -14,13 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "model/robot_loader.h"
-#include "optimize/nlp.h"
-#include "optimize/sway_optimizer.h"
-#include "optimize/sway_problem.h"
-#include "runtime/analysis.h"
-#include "runtime/gait_io.h"
-#include "runtime/sensitivity.h"
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/optimize/nlp.h>
+#include <bipedgen/optimize/sway_optimizer.h>
+#include <bipedgen/optimize/sway_problem.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/gait_io.h>
+#include <bipedgen/runtime/sensitivity.h>
 
 namespace bipedgen::optimize {
 namespace {

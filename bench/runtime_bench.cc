@@ -6,11 +6,11 @@
 
 #include <string>
 
-#include "model/robot_loader.h"
-#include "runtime/analysis.h"
-#include "runtime/analysis_output.h"
-#include "runtime/gait_io.h"
-#include "runtime/sensitivity.h"
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/analysis_output.h>
+#include <bipedgen/runtime/gait_io.h>
+#include <bipedgen/runtime/sensitivity.h>
 
 namespace bipedgen::runtime {
 namespace {

@@ -6,11 +6,11 @@
 // Figures: docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 
-#include "model/robot_loader.h"
-#include "optimize/sway_optimizer.h"
-#include "runtime/analysis.h"
-#include "runtime/gait_io.h"
-#include "simulate/simulation.h"
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/optimize/sway_optimizer.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/gait_io.h>
+#include <bipedgen/simulate/simulation.h>
 #include "tests/simulate/synthetic_plan.h"
 
 namespace bipedgen::simulate {

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "derive/symbolic/differentiate.h"
-#include "derive/symbolic/evaluate.h"
-#include "derive/symbolic/kernel.h"
-#include "derive/symbolic/traversal.h"
-#include "derive/symbolic/zero_test.h"
+#include <bipedgen/derive/symbolic/differentiate.h>
+#include <bipedgen/derive/symbolic/evaluate.h>
+#include <bipedgen/derive/symbolic/kernel.h>
+#include <bipedgen/derive/symbolic/traversal.h>
+#include <bipedgen/derive/symbolic/zero_test.h>
 
 namespace bipedgen::symbolic {
 namespace {

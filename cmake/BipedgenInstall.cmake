@@ -2,7 +2,7 @@
 # controller to use (autodiff's packaging: exported namespaced targets, a
 # generated package config and version file):
 #
-#   <prefix>/include/bipedgen/{generated,runtime,model}/*.h   repo-root paths kept
+#   <prefix>/include/bipedgen/{generated,runtime,model}/*.h   as included in the build
 #   <prefix>/lib/libbipedgen_{kernels,model,runtime}.a
 #   <prefix>/lib/cmake/bipedgen/bipedgenConfig.cmake (+ Version, two target files)
 #   <prefix>/share/bipedgen/generated/*.manifest.json           op counts, divisions
@@ -11,8 +11,8 @@
 #
 # Downstream: find_package(bipedgen CONFIG REQUIRED [COMPONENTS kernels runtime])
 # and link bipedgen::kernels (the standard library only) or bipedgen::runtime
-# (model, kernels, Eigen). A user includes <generated/biped_kernels.h>,
-# <runtime/controller.h>: the targets carry -I<prefix>/include/bipedgen.
+# (model, kernels, Eigen). A user includes <bipedgen/generated/biped_kernels.h>,
+# <bipedgen/runtime/controller.h>: the targets carry -I<prefix>/include.
 #
 # Two export sets, so a kernels-only user needs none of the runtime's
 # dependencies: bipedgenKernelsTargets.cmake and bipedgenRuntimeTargets.cmake.
@@ -22,7 +22,6 @@ include(CMakePackageConfigHelpers)
 
 set(BIPEDGEN_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/bipedgen" CACHE STRING
     "Where bipedgenConfig.cmake goes, relative to the install prefix")
-set(_bipedgen_incdir "${CMAKE_INSTALL_INCLUDEDIR}/bipedgen")
 
 set_target_properties(bipedgen_kernels PROPERTIES EXPORT_NAME kernels)
 set_target_properties(bipedgen_model PROPERTIES EXPORT_NAME model)
@@ -34,14 +33,14 @@ target_compile_features(bipedgen_model INTERFACE cxx_std_20)
 install(TARGETS bipedgen_kernels EXPORT bipedgenKernelsTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  INCLUDES DESTINATION ${_bipedgen_incdir})
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS bipedgen_model bipedgen_runtime EXPORT bipedgenRuntimeTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  INCLUDES DESTINATION ${_bipedgen_incdir})
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 foreach(_dir IN ITEMS generated runtime model)
-  install(DIRECTORY "${PROJECT_SOURCE_DIR}/${_dir}/" DESTINATION "${_bipedgen_incdir}/${_dir}"
+  install(DIRECTORY "${PROJECT_SOURCE_DIR}/${_dir}/" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/bipedgen/${_dir}"
           FILES_MATCHING PATTERN "*.h")
 endforeach()
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/generated/" DESTINATION "${CMAKE_INSTALL_DATADIR}/bipedgen/generated"

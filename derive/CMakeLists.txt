@@ -11,6 +11,6 @@ add_library(bipedgen_derive
   generate.cc
   package.cc)
 add_library(bipedgen::derive ALIAS bipedgen_derive)
-target_include_directories(bipedgen_derive PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+bipedgen_headers(bipedgen_derive derive)
 target_link_libraries(bipedgen_derive PUBLIC bipedgen::symbolic bipedgen::model PRIVATE fmt::fmt)
 bipedgen_target(bipedgen_derive)

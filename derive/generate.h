@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "derive/biped/derivation.h"
-#include "derive/symbolic/kernel.h"
-#include "model/robot_model.h"
+#include <bipedgen/derive/biped/derivation.h>
+#include <bipedgen/derive/symbolic/kernel.h>
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::derive {
 

@@ -1,4 +1,4 @@
-#include "derive/package.h"
+#include <bipedgen/derive/package.h>
 
 #include <fmt/format.h>
 
@@ -28,8 +28,8 @@ std::string PackageCMakeLists(const model::RobotModel& robot, const std::string&
   s += "cmake_minimum_required(VERSION 3.16)\n";
   s += fmt::format("project({} LANGUAGES CXX)\n", pkg);
   s += "include(GNUInstallDirs)\n\n";
-  s += "# The kernels include \"generated/<kernel>.h\" and \"generated/kernel_math.h\": the headers are copied\n"
-       "# under that prefix, and installed.\n";
+  s += "# The kernels include their headers from beside them; a user includes <generated/<kernel>.h>:\n"
+       "# the headers are copied under that prefix, and installed there.\n";
   s += "file(GLOB _headers CONFIGURE_DEPENDS \"${CMAKE_CURRENT_SOURCE_DIR}/*.h\")\n";
   s += "file(COPY ${_headers} DESTINATION \"${CMAKE_CURRENT_BINARY_DIR}/include/generated\")\n\n";
   s += fmt::format("add_library({}\n", pkg);

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "derive/generate.h"
-#include "model/robot_model.h"
+#include <bipedgen/derive/generate.h>
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::derive {
 

@@ -14,7 +14,8 @@ add_library(bipedgen_fuzz_gait_io STATIC
   ${PROJECT_SOURCE_DIR}/runtime/bvh_reader.cc
   ${PROJECT_SOURCE_DIR}/runtime/bvh_map.cc
   ${PROJECT_SOURCE_DIR}/runtime/knee_convention.cc)
-target_include_directories(bipedgen_fuzz_gait_io PUBLIC ${PROJECT_SOURCE_DIR})
+bipedgen_headers(bipedgen_fuzz_gait_io runtime)
+target_include_directories(bipedgen_fuzz_gait_io PUBLIC ${PROJECT_SOURCE_DIR})  # fuzz/gait_check.h
 target_link_libraries(bipedgen_fuzz_gait_io PUBLIC bipedgen::model PRIVATE fmt::fmt)
 bipedgen_target(bipedgen_fuzz_gait_io)
 

@@ -12,7 +12,7 @@
 #include <string_view>
 #include <typeinfo>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::fuzz {
 

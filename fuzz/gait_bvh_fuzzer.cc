@@ -10,8 +10,8 @@
 #include <string_view>
 
 #include "fuzz/gait_check.h"
-#include "runtime/bvh_map.h"
-#include "runtime/gait_io.h"
+#include <bipedgen/runtime/bvh_map.h>
+#include <bipedgen/runtime/gait_io.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace bipedgen;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "fuzz/fuzz_check.h"
-#include "runtime/gait_io.h"
+#include <bipedgen/runtime/gait_io.h>
 
 namespace bipedgen::fuzz {
 

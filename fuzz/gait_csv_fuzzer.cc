@@ -6,7 +6,7 @@
 #include <string_view>
 
 #include "fuzz/gait_check.h"
-#include "runtime/gait_io.h"
+#include <bipedgen/runtime/gait_io.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace bipedgen;

@@ -10,8 +10,8 @@
 #include <Eigen/Core>
 
 #include "fuzz/fuzz_check.h"
-#include "model/robot_loader.h"
-#include "model/robot_model.h"
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/model/robot_model.h>
 
 namespace {
 

@@ -19,6 +19,6 @@ add_library(bipedgen_kernels
   kernel_math.h
 )
 add_library(bipedgen::kernels ALIAS bipedgen_kernels)
-target_include_directories(bipedgen_kernels PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+bipedgen_headers(bipedgen_kernels generated)
 target_compile_features(bipedgen_kernels PUBLIC cxx_std_17)
 bipedgen_target(bipedgen_kernels)

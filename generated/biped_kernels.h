@@ -2,20 +2,20 @@
 // Kernels for robot 'trojnacki2011' (trojnacki2011.urdf).
 #pragma once
 
-#include "generated/core_left.h"
-#include "generated/full_left.h"
-#include "generated/balance_left.h"
-#include "generated/newton_euler_left.h"
-#include "generated/joint_torques_left.h"
-#include "generated/zmp_sensitivity_left.h"
-#include "generated/core_right.h"
-#include "generated/full_right.h"
-#include "generated/balance_right.h"
-#include "generated/newton_euler_right.h"
-#include "generated/joint_torques_right.h"
-#include "generated/zmp_sensitivity_right.h"
-#include "generated/skeleton.h"
-#include "generated/leg_kinematics.h"
+#include "core_left.h"
+#include "full_left.h"
+#include "balance_left.h"
+#include "newton_euler_left.h"
+#include "joint_torques_left.h"
+#include "zmp_sensitivity_left.h"
+#include "core_right.h"
+#include "full_right.h"
+#include "balance_right.h"
+#include "newton_euler_right.h"
+#include "joint_torques_right.h"
+#include "zmp_sensitivity_right.h"
+#include "skeleton.h"
+#include "leg_kinematics.h"
 
 namespace bipedgen::kernels {
 

@@ -13,8 +13,7 @@ add_library(bipedgen_model
   link_masses.cc
   paper_parameters.cc)
 add_library(bipedgen::model ALIAS bipedgen_model)
-target_include_directories(bipedgen_model PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+bipedgen_headers(bipedgen_model model)
 target_link_libraries(bipedgen_model
   PUBLIC Eigen3::Eigen
   PRIVATE urdfdom::urdfdom_model nlohmann_json::nlohmann_json fmt::fmt)

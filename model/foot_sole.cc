@@ -1,4 +1,4 @@
-#include "model/foot_sole.h"
+#include <bipedgen/model/foot_sole.h>
 
 #include <fmt/format.h>
 
@@ -7,8 +7,8 @@
 #include <optional>
 #include <vector>
 
-#include "model/link_masses.h"
-#include "model/loader_support.h"
+#include <bipedgen/model/link_masses.h>
+#include <bipedgen/model/loader_support.h>
 
 namespace bipedgen::model::loader {
 namespace {

@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "model/role_map.h"
-#include "model/robot_model.h"
+#include <bipedgen/model/role_map.h>
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::model::loader {
 

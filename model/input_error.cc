@@ -1,8 +1,8 @@
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 #include <utility>
 
-#include "model/input_text.h"
+#include <bipedgen/model/input_text.h>
 
 namespace bipedgen {
 

@@ -1,4 +1,4 @@
-#include "model/input_file.h"
+#include <bipedgen/model/input_file.h>
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -1,4 +1,4 @@
-#include "model/input_text.h"
+#include <bipedgen/model/input_text.h>
 
 #include <fmt/format.h>
 

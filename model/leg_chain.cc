@@ -1,4 +1,4 @@
-#include "model/leg_chain.h"
+#include <bipedgen/model/leg_chain.h>
 
 #include <fmt/format.h>
 
@@ -6,9 +6,9 @@
 #include <numbers>
 #include <vector>
 
-#include "model/foot_sole.h"
-#include "model/link_masses.h"
-#include "model/loader_support.h"
+#include <bipedgen/model/foot_sole.h>
+#include <bipedgen/model/link_masses.h>
+#include <bipedgen/model/loader_support.h>
 
 namespace bipedgen::model::loader {
 namespace {

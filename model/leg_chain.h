@@ -8,8 +8,8 @@
 #include <map>
 #include <string>
 
-#include "model/role_map.h"
-#include "model/robot_model.h"
+#include <bipedgen/model/role_map.h>
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::model::loader {
 

@@ -1,4 +1,4 @@
-#include "model/link_masses.h"
+#include <bipedgen/model/link_masses.h>
 
 #include <fmt/format.h>
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "model/loader_support.h"
-#include "model/robot_model.h"
+#include <bipedgen/model/loader_support.h>
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::model::loader {
 

@@ -1,11 +1,11 @@
-#include "model/loader_support.h"
+#include <bipedgen/model/loader_support.h>
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "model/input_error.h"
-#include "model/input_text.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/input_text.h>
 
 namespace bipedgen::model::loader {
 namespace {

@@ -1,11 +1,11 @@
-#include "model/paper_parameters.h"
+#include <bipedgen/model/paper_parameters.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::model {
 namespace {

@@ -1,4 +1,4 @@
-#include "model/robot_kinematics.h"
+#include <bipedgen/model/robot_kinematics.h>
 
 #include <Eigen/Geometry>
 

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "model/robot_model.h"
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::model {
 

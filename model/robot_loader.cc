@@ -1,4 +1,4 @@
-#include "model/robot_loader.h"
+#include <bipedgen/model/robot_loader.h>
 
 #include <fmt/format.h>
 
@@ -8,12 +8,12 @@
 #include <string_view>
 #include <vector>
 
-#include "model/input_file.h"
-#include "model/leg_chain.h"
-#include "model/link_masses.h"
-#include "model/loader_support.h"
-#include "model/role_map.h"
-#include "model/urdf_checks.h"
+#include <bipedgen/model/input_file.h>
+#include <bipedgen/model/leg_chain.h>
+#include <bipedgen/model/link_masses.h>
+#include <bipedgen/model/loader_support.h>
+#include <bipedgen/model/role_map.h>
+#include <bipedgen/model/urdf_checks.h>
 
 namespace bipedgen::model {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "model/robot_model.h"
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::model {
 

@@ -1,4 +1,4 @@
-#include "model/robot_model.h"
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::model {
 

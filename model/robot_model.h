@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "model/axis.h"
+#include <bipedgen/model/axis.h>
 
 namespace bipedgen::model {
 

@@ -1,4 +1,4 @@
-#include "model/role_map.h"
+#include <bipedgen/model/role_map.h>
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include <numbers>
 #include <string_view>
 
-#include "model/loader_support.h"
+#include <bipedgen/model/loader_support.h>
 
 namespace bipedgen::model::loader {
 namespace {

@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "model/robot_model.h"
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::model::loader {
 

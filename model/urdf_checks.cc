@@ -1,4 +1,4 @@
-#include "model/urdf_checks.h"
+#include <bipedgen/model/urdf_checks.h>
 
 #include <console_bridge/console.h>
 #include <fmt/format.h>
@@ -11,8 +11,8 @@
 #include <string_view>
 #include <vector>
 
-#include "model/input_text.h"
-#include "model/loader_support.h"
+#include <bipedgen/model/input_text.h>
+#include <bipedgen/model/loader_support.h>
 
 namespace bipedgen::model::loader {
 namespace {

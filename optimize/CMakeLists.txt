@@ -10,8 +10,7 @@ add_library(bipedgen_optimize
   sway_optimizer.cc
   sway_output.cc)
 add_library(bipedgen::optimize ALIAS bipedgen_optimize)
-target_include_directories(bipedgen_optimize PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+bipedgen_headers(bipedgen_optimize optimize)
 target_link_libraries(bipedgen_optimize
   PUBLIC bipedgen::runtime
   PRIVATE PkgConfig::IPOPT NLopt::nlopt fmt::fmt nlohmann_json::nlohmann_json)

@@ -1,4 +1,4 @@
-#include "optimize/ipopt_backend.h"
+#include <bipedgen/optimize/ipopt_backend.h>
 
 #include <algorithm>
 #include <chrono>

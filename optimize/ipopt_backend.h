@@ -5,8 +5,8 @@
 // only). Ipopt prints nothing. Ipopt's headers stay in the .cc file.
 #pragma once
 
-#include "optimize/nlp.h"
-#include "optimize/solve_status.h"
+#include <bipedgen/optimize/nlp.h>
+#include <bipedgen/optimize/solve_status.h>
 
 namespace bipedgen::optimize {
 

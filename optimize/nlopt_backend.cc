@@ -1,4 +1,4 @@
-#include "optimize/nlopt_backend.h"
+#include <bipedgen/optimize/nlopt_backend.h>
 
 #include <fmt/format.h>
 #include <nlopt.h>

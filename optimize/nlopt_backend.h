@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "optimize/nlp.h"
-#include "optimize/solve_status.h"
+#include <bipedgen/optimize/nlp.h>
+#include <bipedgen/optimize/solve_status.h>
 
 namespace bipedgen::optimize {
 

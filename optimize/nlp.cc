@@ -1,4 +1,4 @@
-#include "optimize/nlp.h"
+#include <bipedgen/optimize/nlp.h>
 
 #include <algorithm>
 #include <cmath>

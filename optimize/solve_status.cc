@@ -1,9 +1,9 @@
-#include "optimize/solve_status.h"
+#include <bipedgen/optimize/solve_status.h>
 
 #include <exception>
 
-#include "optimize/ipopt_backend.h"
-#include "optimize/nlopt_backend.h"
+#include <bipedgen/optimize/ipopt_backend.h>
+#include <bipedgen/optimize/nlopt_backend.h>
 
 namespace bipedgen::optimize {
 

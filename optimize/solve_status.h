@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "optimize/nlp.h"
+#include <bipedgen/optimize/nlp.h>
 
 namespace bipedgen::optimize {
 

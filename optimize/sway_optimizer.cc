@@ -1,4 +1,4 @@
-#include "optimize/sway_optimizer.h"
+#include <bipedgen/optimize/sway_optimizer.h>
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include <memory>
 #include <numbers>
 
-#include "optimize/working_set.h"
+#include <bipedgen/optimize/working_set.h>
 
 namespace bipedgen::optimize {
 namespace {

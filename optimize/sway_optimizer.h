@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "optimize/solve_status.h"
-#include "optimize/sway_problem.h"
-#include "runtime/analysis.h"
+#include <bipedgen/optimize/solve_status.h>
+#include <bipedgen/optimize/sway_problem.h>
+#include <bipedgen/runtime/analysis.h>
 
 namespace bipedgen::optimize {
 

@@ -1,4 +1,4 @@
-#include "optimize/sway_output.h"
+#include <bipedgen/optimize/sway_output.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>

@@ -6,9 +6,9 @@
 #include <array>
 #include <string>
 
-#include "optimize/sway_optimizer.h"
-#include "runtime/analysis.h"
-#include "runtime/joint_torques.h"
+#include <bipedgen/optimize/sway_optimizer.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/joint_torques.h>
 
 namespace bipedgen::optimize {
 

@@ -1,4 +1,4 @@
-#include "optimize/sway_problem.h"
+#include <bipedgen/optimize/sway_problem.h>
 
 #include <fmt/format.h>
 
@@ -10,9 +10,9 @@
 #include <cmath>
 #include <map>
 
-#include "model/input_error.h"
-#include "model/paper_parameters.h"
-#include "runtime/smoothing_spline.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/runtime/smoothing_spline.h>
 
 namespace bipedgen::optimize {
 namespace {

@@ -38,9 +38,9 @@
 #include <string>
 #include <vector>
 
-#include "optimize/nlp.h"
-#include "runtime/analysis.h"
-#include "runtime/sensitivity.h"
+#include <bipedgen/optimize/nlp.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/sensitivity.h>
 
 namespace bipedgen::optimize {
 

@@ -1,4 +1,4 @@
-#include "optimize/working_set.h"
+#include <bipedgen/optimize/working_set.h>
 
 #include <fmt/format.h>
 

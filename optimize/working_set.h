@@ -10,8 +10,8 @@
 #include <span>
 #include <vector>
 
-#include "optimize/nlp.h"
-#include "optimize/solve_status.h"
+#include <bipedgen/optimize/nlp.h>
+#include <bipedgen/optimize/solve_status.h>
 
 namespace bipedgen::optimize {
 

@@ -18,8 +18,7 @@ add_library(bipedgen_runtime
   sensitivity.cc
   controller.cc)
 add_library(bipedgen::runtime ALIAS bipedgen_runtime)
-target_include_directories(bipedgen_runtime PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+bipedgen_headers(bipedgen_runtime runtime)
 target_link_libraries(bipedgen_runtime
   PUBLIC bipedgen::model bipedgen::kernels Eigen3::Eigen
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json)

@@ -1,4 +1,4 @@
-#include "runtime/analysis.h"
+#include <bipedgen/runtime/analysis.h>
 
 #include <fmt/format.h>
 
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "generated/biped_kernels.h"
-#include "model/input_error.h"
-#include "model/paper_parameters.h"
+#include <bipedgen/generated/biped_kernels.h>
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/paper_parameters.h>
 
 namespace bipedgen::runtime {
 namespace {

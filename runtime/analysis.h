@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "model/paper_parameters.h"
-#include "model/robot_model.h"
-#include "runtime/body_offset.h"
-#include "runtime/flat_floor.h"
-#include "runtime/gait_io.h"
-#include "runtime/motion.h"
-#include "runtime/phases.h"
-#include "runtime/sway.h"
+#include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/model/robot_model.h>
+#include <bipedgen/runtime/body_offset.h>
+#include <bipedgen/runtime/flat_floor.h>
+#include <bipedgen/runtime/gait_io.h>
+#include <bipedgen/runtime/motion.h>
+#include <bipedgen/runtime/phases.h>
+#include <bipedgen/runtime/sway.h>
 
 namespace bipedgen::runtime {
 

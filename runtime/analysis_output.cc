@@ -1,4 +1,4 @@
-#include "runtime/analysis_output.h"
+#include <bipedgen/runtime/analysis_output.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>

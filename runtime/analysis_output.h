@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/analysis.h"
+#include <bipedgen/runtime/analysis.h>
 
 namespace bipedgen::runtime {
 

@@ -1,11 +1,11 @@
-#include "runtime/body_offset.h"
+#include <bipedgen/runtime/body_offset.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::runtime {
 

@@ -1,4 +1,4 @@
-#include "runtime/bvh_reader.h"
+#include <bipedgen/runtime/bvh_reader.h>
 
 #include <fmt/format.h>
 
@@ -13,9 +13,9 @@
 #include <utility>
 #include <vector>
 
-#include "model/input_error.h"
-#include "runtime/bvh_skeleton.h"
-#include "runtime/gait_text.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/runtime/bvh_skeleton.h>
+#include <bipedgen/runtime/gait_text.h>
 
 namespace bipedgen::runtime {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "runtime/gait_io.h"
+#include <bipedgen/runtime/gait_io.h>
 
 namespace bipedgen::runtime {
 

@@ -1,4 +1,4 @@
-#include "runtime/bvh_skeleton.h"
+#include <bipedgen/runtime/bvh_skeleton.h>
 
 #include <fmt/format.h>
 
@@ -11,8 +11,8 @@
 #include <system_error>
 #include <utility>
 
-#include "model/input_error.h"
-#include "runtime/gait_text.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/runtime/gait_text.h>
 
 namespace bipedgen::runtime {
 namespace {

@@ -1,9 +1,9 @@
-#include "runtime/controller.h"
+#include <bipedgen/runtime/controller.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "generated/biped_kernels.h"
+#include <bipedgen/generated/biped_kernels.h>
 
 namespace bipedgen::runtime {
 namespace {

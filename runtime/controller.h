@@ -10,10 +10,10 @@
 
 #include <array>
 
-#include "generated/biped_kernels.h"
-#include "model/paper_parameters.h"
-#include "model/robot_model.h"
-#include "runtime/analysis.h"
+#include <bipedgen/generated/biped_kernels.h>
+#include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/model/robot_model.h>
+#include <bipedgen/runtime/analysis.h>
 
 namespace bipedgen::runtime {
 

@@ -1,4 +1,4 @@
-#include "runtime/flat_floor.h"
+#include <bipedgen/runtime/flat_floor.h>
 
 #include <Eigen/LU>
 #include <fmt/format.h>
@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "model/input_error.h"
-#include "runtime/leg_ik.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/runtime/leg_ik.h>
 
 namespace bipedgen::runtime {
 namespace {

@@ -26,11 +26,11 @@
 #include <span>
 #include <vector>
 
-#include "model/input_error.h"
-#include "model/paper_parameters.h"
-#include "model/robot_model.h"
-#include "runtime/motion.h"
-#include "runtime/phases.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/model/robot_model.h>
+#include <bipedgen/runtime/motion.h>
+#include <bipedgen/runtime/phases.h>
 
 namespace bipedgen::runtime {
 

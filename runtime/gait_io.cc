@@ -1,4 +1,4 @@
-#include "runtime/gait_io.h"
+#include <bipedgen/runtime/gait_io.h>
 
 #include <fmt/format.h>
 
@@ -14,11 +14,11 @@
 #include <utility>
 #include <vector>
 
-#include "model/input_error.h"
-#include "runtime/bvh_reader.h"
-#include "runtime/gait_text.h"
-#include "model/input_file.h"
-#include "model/input_text.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/runtime/bvh_reader.h>
+#include <bipedgen/runtime/gait_text.h>
+#include <bipedgen/model/input_file.h>
+#include <bipedgen/model/input_text.h>
 
 namespace bipedgen::runtime {
 namespace {

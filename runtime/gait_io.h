@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "runtime/knee_convention.h"
+#include <bipedgen/runtime/knee_convention.h>
 
 namespace bipedgen::runtime {
 

@@ -1,6 +1,6 @@
-#include "runtime/gait_text.h"
+#include <bipedgen/runtime/gait_text.h>
 
-#include "model/input_text.h"
+#include <bipedgen/model/input_text.h>
 
 #include <algorithm>
 #include <cctype>

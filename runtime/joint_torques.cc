@@ -1,9 +1,9 @@
-#include "runtime/joint_torques.h"
+#include <bipedgen/runtime/joint_torques.h>
 
 #include <cmath>
 #include <limits>
 
-#include "generated/biped_kernels.h"
+#include <bipedgen/generated/biped_kernels.h>
 
 namespace bipedgen::runtime {
 

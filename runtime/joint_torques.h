@@ -6,7 +6,7 @@
 
 #include <array>
 
-#include "runtime/analysis.h"
+#include <bipedgen/runtime/analysis.h>
 
 namespace bipedgen::runtime {
 

@@ -1,4 +1,4 @@
-#include "runtime/knee_convention.h"
+#include <bipedgen/runtime/knee_convention.h>
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <numbers>
 #include <optional>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::runtime {
 namespace {

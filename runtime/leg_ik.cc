@@ -1,4 +1,4 @@
-#include "runtime/leg_ik.h"
+#include <bipedgen/runtime/leg_ik.h>
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "generated/biped_kernels.h"
+#include <bipedgen/generated/biped_kernels.h>
 
 namespace bipedgen::runtime {
 namespace {

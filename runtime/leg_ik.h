@@ -10,8 +10,8 @@
 
 #include <array>
 
-#include "model/paper_parameters.h"
-#include "model/robot_model.h"
+#include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::runtime {
 

@@ -1,4 +1,4 @@
-#include "runtime/motion.h"
+#include <bipedgen/runtime/motion.h>
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include <span>
 #include <string>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::runtime {
 

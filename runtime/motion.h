@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "model/robot_model.h"
-#include "runtime/gait_io.h"
-#include "runtime/smoothing_spline.h"
+#include <bipedgen/model/robot_model.h>
+#include <bipedgen/runtime/gait_io.h>
+#include <bipedgen/runtime/smoothing_spline.h>
 
 namespace bipedgen::runtime {
 

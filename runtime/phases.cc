@@ -1,4 +1,4 @@
-#include "runtime/phases.h"
+#include <bipedgen/runtime/phases.h>
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::runtime {
 namespace {

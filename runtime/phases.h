@@ -5,8 +5,8 @@
 #include <span>
 #include <vector>
 
-#include "model/robot_model.h"
-#include "runtime/sway.h"
+#include <bipedgen/model/robot_model.h>
+#include <bipedgen/runtime/sway.h>
 
 namespace bipedgen::runtime {
 

@@ -1,8 +1,8 @@
-#include "runtime/sensitivity.h"
+#include <bipedgen/runtime/sensitivity.h>
 
 #include <algorithm>
 
-#include "generated/biped_kernels.h"
+#include <bipedgen/generated/biped_kernels.h>
 
 namespace bipedgen::runtime {
 

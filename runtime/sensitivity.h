@@ -8,7 +8,7 @@
 #include <array>
 #include <vector>
 
-#include "runtime/analysis.h"
+#include <bipedgen/runtime/analysis.h>
 
 namespace bipedgen::runtime {
 

@@ -1,4 +1,4 @@
-#include "runtime/smoothing_spline.h"
+#include <bipedgen/runtime/smoothing_spline.h>
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::runtime {
 namespace {

@@ -1,4 +1,4 @@
-#include "runtime/sway.h"
+#include <bipedgen/runtime/sway.h>
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::runtime {
 

@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "model/robot_model.h"
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::runtime {
 

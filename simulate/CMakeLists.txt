@@ -7,8 +7,7 @@ add_library(bipedgen_simulate
   verdict.cc
   sim_output.cc)
 add_library(bipedgen::simulate ALIAS bipedgen_simulate)
-target_include_directories(bipedgen_simulate PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+bipedgen_headers(bipedgen_simulate simulate)
 target_link_libraries(bipedgen_simulate
   PUBLIC bipedgen::runtime bipedgen::model mujoco::mujoco
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json)

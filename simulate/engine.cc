@@ -1,4 +1,4 @@
-#include "simulate/engine.h"
+#include <bipedgen/simulate/engine.h>
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <mutex>
 #include <vector>
 
-#include "simulate/mjcf.h"
+#include <bipedgen/simulate/mjcf.h>
 
 namespace bipedgen::simulate {
 namespace {

@@ -11,8 +11,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "model/robot_model.h"
-#include "runtime/motion.h"
+#include <bipedgen/model/robot_model.h>
+#include <bipedgen/runtime/motion.h>
 
 namespace bipedgen::simulate {
 

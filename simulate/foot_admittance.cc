@@ -1,4 +1,4 @@
-#include "simulate/foot_admittance.h"
+#include <bipedgen/simulate/foot_admittance.h>
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -14,7 +14,7 @@
 
 #include <array>
 
-#include "simulate/engine.h"
+#include <bipedgen/simulate/engine.h>
 
 namespace bipedgen::simulate {
 

@@ -1,11 +1,11 @@
-#include "simulate/mjcf.h"
+#include <bipedgen/simulate/mjcf.h>
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <string_view>
 
-#include "model/paper_parameters.h"
+#include <bipedgen/model/paper_parameters.h>
 
 namespace bipedgen::simulate {
 namespace {

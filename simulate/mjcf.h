@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "model/robot_model.h"
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::simulate {
 

@@ -1,4 +1,4 @@
-#include "simulate/sim_output.h"
+#include <bipedgen/simulate/sim_output.h>
 
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>

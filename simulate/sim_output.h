@@ -5,8 +5,8 @@
 #include <array>
 #include <string>
 
-#include "runtime/motion.h"
-#include "simulate/simulation.h"
+#include <bipedgen/runtime/motion.h>
+#include <bipedgen/simulate/simulation.h>
 
 namespace bipedgen::simulate {
 

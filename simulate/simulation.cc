@@ -1,4 +1,4 @@
-#include "simulate/simulation.h"
+#include <bipedgen/simulate/simulation.h>
 
 #include <fmt/format.h>
 
@@ -6,9 +6,9 @@
 #include <chrono>
 #include <cmath>
 
-#include "model/input_error.h"
-#include "simulate/engine.h"
-#include "simulate/verdict.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/simulate/engine.h>
+#include <bipedgen/simulate/verdict.h>
 
 namespace bipedgen::simulate {
 namespace {

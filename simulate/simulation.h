@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "model/robot_model.h"
-#include "runtime/analysis.h"
-#include "simulate/foot_admittance.h"
-#include "simulate/mjcf.h"
+#include <bipedgen/model/robot_model.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/simulate/foot_admittance.h>
+#include <bipedgen/simulate/mjcf.h>
 
 namespace bipedgen::simulate {
 

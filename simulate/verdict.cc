@@ -1,11 +1,11 @@
-#include "simulate/verdict.h"
+#include <bipedgen/simulate/verdict.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "simulate/engine.h"
+#include <bipedgen/simulate/engine.h>
 
 namespace bipedgen::simulate {
 namespace {

@@ -9,9 +9,9 @@
 #include <array>
 #include <vector>
 
-#include "model/robot_model.h"
-#include "runtime/analysis.h"
-#include "simulate/simulation.h"
+#include <bipedgen/model/robot_model.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/simulate/simulation.h>
 
 namespace bipedgen::simulate {
 

@@ -26,7 +26,7 @@ add_library(bipedgen_report STATIC
   report_page.cc
   simulation_data.cc
   ${_assets_cc})
-target_include_directories(bipedgen_report PUBLIC ${PROJECT_SOURCE_DIR})
+bipedgen_headers(bipedgen_report app/report)
 target_link_libraries(bipedgen_report
   PUBLIC bipedgen::model nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt)

@@ -1,4 +1,4 @@
-#include "app/report/column_table.h"
+#include <bipedgen/app/report/column_table.h>
 
 #include <fmt/format.h>
 
@@ -10,8 +10,8 @@
 #include <set>
 #include <sstream>
 
-#include "model/input_error.h"
-#include "model/input_file.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/input_file.h>
 
 namespace bipedgen::app::report {
 namespace {

@@ -1,4 +1,4 @@
-#include "app/report/report_data.h"
+#include <bipedgen/app/report/report_data.h>
 
 #include <fmt/format.h>
 

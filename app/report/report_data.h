@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "app/report/column_table.h"
+#include <bipedgen/app/report/column_table.h>
 
 namespace bipedgen::app::report {
 

@@ -1,4 +1,4 @@
-#include "app/report/report_page.h"
+#include <bipedgen/app/report/report_page.h>
 
 #include <fmt/format.h>
 
@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/report/report_assets.h"
-#include "model/input_error.h"
+#include <bipedgen/app/report/report_assets.h>
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::app::report {
 namespace {

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "app/report/report_data.h"
+#include <bipedgen/app/report/report_data.h>
 
 namespace bipedgen::app::report {
 

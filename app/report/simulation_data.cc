@@ -8,8 +8,8 @@
 #include <cmath>
 #include <map>
 
-#include "app/report/report_data.h"
-#include "model/input_error.h"
+#include <bipedgen/app/report/report_data.h>
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::app::report {
 namespace {

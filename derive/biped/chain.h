@@ -6,9 +6,9 @@
 #include <optional>
 #include <utility>
 
-#include "derive/symbolic/expr.h"
+#include <bipedgen/derive/symbolic/expr.h>
 
-#include "derive/biped/spatial.h"
+#include <bipedgen/derive/biped/spatial.h>
 
 namespace bipedgen::biped {
 

@@ -1,9 +1,9 @@
-#include "derive/biped/derivation.h"
+#include <bipedgen/derive/biped/derivation.h>
 
 #include <string>
 
-#include "derive/biped/dynamics.h"
-#include "derive/symbolic/substitute.h"
+#include <bipedgen/derive/biped/dynamics.h>
+#include <bipedgen/derive/symbolic/substitute.h>
 
 namespace bipedgen::biped {
 namespace {

@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "derive/biped/chain.h"
-#include "derive/biped/double_support.h"
-#include "derive/biped/parameters.h"
-#include "derive/symbolic/differentiate.h"
-#include "derive/symbolic/expr.h"
-#include "model/robot_model.h"
+#include <bipedgen/derive/biped/chain.h>
+#include <bipedgen/derive/biped/double_support.h>
+#include <bipedgen/derive/biped/parameters.h>
+#include <bipedgen/derive/symbolic/differentiate.h>
+#include <bipedgen/derive/symbolic/expr.h>
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::biped {
 

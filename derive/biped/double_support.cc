@@ -1,11 +1,11 @@
-#include "derive/biped/double_support.h"
+#include <bipedgen/derive/biped/double_support.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "derive/symbolic/differentiate.h"
-#include "derive/symbolic/evaluate.h"
-#include "derive/symbolic/zero_test.h"
+#include <bipedgen/derive/symbolic/differentiate.h>
+#include <bipedgen/derive/symbolic/evaluate.h>
+#include <bipedgen/derive/symbolic/zero_test.h>
 
 namespace bipedgen::biped {
 namespace {

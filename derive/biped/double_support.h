@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "derive/symbolic/expr.h"
-#include "derive/symbolic/solve.h"
-#include "derive/symbolic/substitute.h"
+#include <bipedgen/derive/symbolic/expr.h>
+#include <bipedgen/derive/symbolic/solve.h>
+#include <bipedgen/derive/symbolic/substitute.h>
 
 namespace bipedgen::biped {
 

@@ -7,7 +7,7 @@
 #include <array>
 #include <vector>
 
-#include "derive/biped/spatial.h"
+#include <bipedgen/derive/biped/spatial.h>
 
 namespace bipedgen::biped {
 

@@ -1,14 +1,14 @@
-#include "derive/biped/kernels.h"
+#include <bipedgen/derive/biped/kernels.h>
 
 #include <fmt/format.h>
 
 #include <stdexcept>
 #include <vector>
 
-#include "derive/biped/dynamics.h"
-#include "derive/symbolic/differentiate.h"
-#include "derive/symbolic/traversal.h"
-#include "derive/symbolic/zero_test.h"
+#include <bipedgen/derive/biped/dynamics.h>
+#include <bipedgen/derive/symbolic/differentiate.h>
+#include <bipedgen/derive/symbolic/traversal.h>
+#include <bipedgen/derive/symbolic/zero_test.h>
 
 namespace bipedgen::biped {
 namespace {

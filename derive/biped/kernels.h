@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "derive/biped/derivation.h"
-#include "derive/symbolic/kernel.h"
+#include <bipedgen/derive/biped/derivation.h>
+#include <bipedgen/derive/symbolic/kernel.h>
 
 namespace bipedgen::biped {
 

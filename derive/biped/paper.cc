@@ -1,4 +1,4 @@
-#include "derive/biped/paper.h"
+#include <bipedgen/derive/biped/paper.h>
 
 #include <fmt/format.h>
 
@@ -9,10 +9,10 @@
 #include <optional>
 #include <random>
 
-#include "derive/symbolic/differentiate.h"
-#include "derive/symbolic/evaluate.h"
-#include "derive/symbolic/substitute.h"
-#include "derive/symbolic/zero_test.h"
+#include <bipedgen/derive/symbolic/differentiate.h>
+#include <bipedgen/derive/symbolic/evaluate.h>
+#include <bipedgen/derive/symbolic/substitute.h>
+#include <bipedgen/derive/symbolic/zero_test.h>
 
 namespace bipedgen::biped {
 namespace {

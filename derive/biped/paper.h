@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "derive/biped/derivation.h"
+#include <bipedgen/derive/biped/derivation.h>
 
 namespace bipedgen::biped {
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "derive/biped/paper.h"
+#include <bipedgen/derive/biped/paper.h>
 
 namespace bipedgen::biped {
 namespace {

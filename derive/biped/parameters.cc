@@ -1,10 +1,10 @@
-#include "derive/biped/parameters.h"
+#include <bipedgen/derive/biped/parameters.h>
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::biped {
 namespace {

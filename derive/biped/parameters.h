@@ -11,9 +11,9 @@
 #include <span>
 #include <vector>
 
-#include "derive/biped/chain.h"
-#include "model/paper_parameters.h"
-#include "model/robot_model.h"
+#include <bipedgen/derive/biped/chain.h>
+#include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::biped {
 

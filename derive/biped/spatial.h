@@ -6,7 +6,7 @@
 #include <cmath>
 #include <optional>
 
-#include "model/axis.h"
+#include <bipedgen/model/axis.h>
 
 namespace bipedgen::biped {
 

@@ -17,7 +17,6 @@ add_library(bipedgen_symbolic
   solve.cc
   traversal.cc)
 add_library(bipedgen::symbolic ALIAS bipedgen_symbolic)
-target_include_directories(bipedgen_symbolic PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+bipedgen_headers(bipedgen_symbolic derive/symbolic)
 target_link_libraries(bipedgen_symbolic PRIVATE fmt::fmt)
 bipedgen_target(bipedgen_symbolic)

@@ -1,4 +1,4 @@
-#include "derive/symbolic/differentiate.h"
+#include <bipedgen/derive/symbolic/differentiate.h>
 
 #include <stdexcept>
 #include <unordered_set>
@@ -6,8 +6,8 @@
 
 #include <fmt/format.h>
 
-#include "derive/symbolic/small_vec.h"
-#include "derive/symbolic/traversal.h"
+#include <bipedgen/derive/symbolic/small_vec.h>
+#include <bipedgen/derive/symbolic/traversal.h>
 
 namespace bipedgen::symbolic {
 namespace {

@@ -16,7 +16,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "derive/symbolic/expr.h"
+#include <bipedgen/derive/symbolic/expr.h>
 
 namespace bipedgen::symbolic {
 

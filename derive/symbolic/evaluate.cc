@@ -1,4 +1,4 @@
-#include "derive/symbolic/evaluate.h"
+#include <bipedgen/derive/symbolic/evaluate.h>
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "derive/symbolic/traversal.h"
+#include <bipedgen/derive/symbolic/traversal.h>
 
 namespace bipedgen::symbolic {
 namespace {

@@ -1,4 +1,4 @@
-#include "derive/symbolic/expr.h"
+#include <bipedgen/derive/symbolic/expr.h>
 
 #include <algorithm>
 #include <bit>
@@ -14,12 +14,12 @@
 
 #include <fmt/format.h>
 
-#include "derive/symbolic/expr_internal.h"
-#include "derive/symbolic/node_pool.h"
-#include "derive/symbolic/number.h"
-#include "derive/symbolic/print.h"
-#include "derive/symbolic/small_vec.h"
-#include "derive/symbolic/traversal.h"
+#include <bipedgen/derive/symbolic/expr_internal.h>
+#include <bipedgen/derive/symbolic/node_pool.h>
+#include <bipedgen/derive/symbolic/number.h>
+#include <bipedgen/derive/symbolic/print.h>
+#include <bipedgen/derive/symbolic/small_vec.h>
+#include <bipedgen/derive/symbolic/traversal.h>
 
 namespace bipedgen::symbolic {
 

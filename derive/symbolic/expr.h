@@ -63,7 +63,7 @@
 #include <string_view>
 #include <vector>
 
-#include "derive/symbolic/graph.h"
+#include <bipedgen/derive/symbolic/graph.h>
 
 namespace bipedgen::symbolic {
 

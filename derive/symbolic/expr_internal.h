@@ -4,8 +4,8 @@
 
 #include <cstdint>
 
-#include "derive/symbolic/expr.h"
-#include "derive/symbolic/number.h"
+#include <bipedgen/derive/symbolic/expr.h>
+#include <bipedgen/derive/symbolic/number.h>
 
 namespace bipedgen::symbolic::internal {
 

@@ -1,4 +1,4 @@
-#include "derive/symbolic/graph.h"
+#include <bipedgen/derive/symbolic/graph.h>
 
 #include <algorithm>
 #include <atomic>
@@ -6,8 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "derive/symbolic/node_pool.h"
-#include "derive/symbolic/traversal.h"
+#include <bipedgen/derive/symbolic/node_pool.h>
+#include <bipedgen/derive/symbolic/traversal.h>
 
 namespace bipedgen::symbolic {
 

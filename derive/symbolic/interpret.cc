@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "derive/symbolic/kernel.h"
+#include <bipedgen/derive/symbolic/kernel.h>
 
 namespace bipedgen::symbolic {
 

@@ -1,4 +1,4 @@
-#include "derive/symbolic/kernel.h"
+#include <bipedgen/derive/symbolic/kernel.h>
 
 #include <algorithm>
 #include <charconv>
@@ -13,9 +13,9 @@
 #include <malloc.h>
 #endif
 
-#include "derive/symbolic/kernel_printer.h"
-#include "derive/symbolic/kernel_program.h"
-#include "derive/symbolic/print.h"
+#include <bipedgen/derive/symbolic/kernel_printer.h>
+#include <bipedgen/derive/symbolic/kernel_program.h>
+#include <bipedgen/derive/symbolic/print.h>
 
 namespace bipedgen::symbolic {
 

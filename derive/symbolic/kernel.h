@@ -36,7 +36,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "derive/symbolic/expr.h"
+#include <bipedgen/derive/symbolic/expr.h>
 
 namespace bipedgen::symbolic {
 
@@ -151,7 +151,7 @@ struct EmittedKernel {
 
 struct EmitOptions {
   bool header_only_template = false;  // template <typename Scalar> in the header instead of double in .h/.cc
-  std::string include_prefix = "generated/";  // how the .cc includes its header
+  std::string include_prefix;  // how the .cc includes its header; empty: beside it
   // Also NameBatch(n, args..., out): n samples in structure-of-arrays layout,
   // bit-identical to the per-sample kernel (the header's comment). Sources only.
   bool batch = false;

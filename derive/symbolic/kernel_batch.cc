@@ -9,7 +9,7 @@
 #include <cmath>
 #include <string>
 
-#include "derive/symbolic/kernel_printer.h"
+#include <bipedgen/derive/symbolic/kernel_printer.h>
 
 namespace bipedgen::symbolic::internal {
 

@@ -1,5 +1,5 @@
 // The C++ printer of scheduled kernels (kernel_printer.h).
-#include "derive/symbolic/kernel_printer.h"
+#include <bipedgen/derive/symbolic/kernel_printer.h>
 
 #include <algorithm>
 #include <bit>

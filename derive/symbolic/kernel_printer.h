@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "derive/symbolic/kernel_program.h"
+#include <bipedgen/derive/symbolic/kernel_program.h>
 
 namespace bipedgen::symbolic::internal {
 

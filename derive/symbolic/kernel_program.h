@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "derive/symbolic/kernel.h"
+#include <bipedgen/derive/symbolic/kernel.h>
 
 namespace bipedgen::symbolic::internal {
 

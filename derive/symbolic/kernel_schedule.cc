@@ -11,9 +11,9 @@
 
 #include <fmt/format.h>
 
-#include "derive/symbolic/kernel_program.h"
-#include "derive/symbolic/small_vec.h"
-#include "derive/symbolic/traversal.h"
+#include <bipedgen/derive/symbolic/kernel_program.h>
+#include <bipedgen/derive/symbolic/small_vec.h>
+#include <bipedgen/derive/symbolic/traversal.h>
 
 namespace bipedgen::symbolic::internal {
 namespace {

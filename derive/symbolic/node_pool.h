@@ -13,8 +13,8 @@
 #include <string_view>
 #include <vector>
 
-#include "derive/symbolic/expr.h"
-#include "derive/symbolic/expr_internal.h"
+#include <bipedgen/derive/symbolic/expr.h>
+#include <bipedgen/derive/symbolic/expr_internal.h>
 
 namespace bipedgen::symbolic::detail {
 

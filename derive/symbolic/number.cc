@@ -1,4 +1,4 @@
-#include "derive/symbolic/number.h"
+#include <bipedgen/derive/symbolic/number.h>
 
 #include <bit>
 #include <cmath>

@@ -1,6 +1,6 @@
 // The printer of expressions as text (print.h): shared sub-expressions
 // printed once, texts kept as segments over each other.
-#include "derive/symbolic/print.h"
+#include <bipedgen/derive/symbolic/print.h>
 
 #include <algorithm>
 #include <charconv>
@@ -11,9 +11,9 @@
 
 #include <fmt/format.h>
 
-#include "derive/symbolic/expr_internal.h"
-#include "derive/symbolic/small_vec.h"
-#include "derive/symbolic/traversal.h"
+#include <bipedgen/derive/symbolic/expr_internal.h>
+#include <bipedgen/derive/symbolic/small_vec.h>
+#include <bipedgen/derive/symbolic/traversal.h>
 
 namespace bipedgen::symbolic {
 

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "derive/symbolic/expr.h"
+#include <bipedgen/derive/symbolic/expr.h>
 
 namespace bipedgen::symbolic::detail {
 

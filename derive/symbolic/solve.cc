@@ -1,12 +1,12 @@
-#include "derive/symbolic/solve.h"
+#include <bipedgen/derive/symbolic/solve.h>
 
 #include <stdexcept>
 #include <unordered_set>
 
 #include <fmt/format.h>
 
-#include "derive/symbolic/differentiate.h"
-#include "derive/symbolic/substitute.h"
+#include <bipedgen/derive/symbolic/differentiate.h>
+#include <bipedgen/derive/symbolic/substitute.h>
 
 namespace bipedgen::symbolic {
 namespace {

@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "derive/symbolic/expr.h"
-#include "derive/symbolic/zero_test.h"
+#include <bipedgen/derive/symbolic/expr.h>
+#include <bipedgen/derive/symbolic/zero_test.h>
 
 namespace bipedgen::symbolic {
 

@@ -1,9 +1,9 @@
-#include "derive/symbolic/substitute.h"
+#include <bipedgen/derive/symbolic/substitute.h>
 
 #include <stdexcept>
 
-#include "derive/symbolic/small_vec.h"
-#include "derive/symbolic/traversal.h"
+#include <bipedgen/derive/symbolic/small_vec.h>
+#include <bipedgen/derive/symbolic/traversal.h>
 
 namespace bipedgen::symbolic {
 

@@ -1,4 +1,4 @@
-#include "derive/symbolic/traversal.h"
+#include <bipedgen/derive/symbolic/traversal.h>
 
 #include <cstdlib>
 #include <cstring>

@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "derive/symbolic/expr.h"
+#include <bipedgen/derive/symbolic/expr.h>
 
 namespace bipedgen::symbolic {
 

@@ -1,4 +1,4 @@
-#include "derive/symbolic/zero_test.h"
+#include <bipedgen/derive/symbolic/zero_test.h>
 
 #include <algorithm>
 #include <cfloat>
@@ -8,8 +8,8 @@
 
 #include <fmt/format.h>
 
-#include "derive/symbolic/evaluate.h"
-#include "derive/symbolic/traversal.h"
+#include <bipedgen/derive/symbolic/evaluate.h>
+#include <bipedgen/derive/symbolic/traversal.h>
 
 namespace bipedgen::symbolic {
 namespace {

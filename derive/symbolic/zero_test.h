@@ -37,8 +37,8 @@
 #include <string>
 #include <unordered_map>
 
-#include "derive/symbolic/expr.h"
-#include "derive/symbolic/substitute.h"
+#include <bipedgen/derive/symbolic/expr.h>
+#include <bipedgen/derive/symbolic/substitute.h>
 
 namespace bipedgen::symbolic {
 

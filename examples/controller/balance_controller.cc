@@ -21,9 +21,9 @@
 #include <thread>
 #include <vector>
 
-#include "model/input_error.h"
-#include "model/robot_loader.h"
-#include "runtime/controller.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/controller.h>
 
 namespace {
 

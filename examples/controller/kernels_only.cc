@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "generated/biped_kernels.h"
+#include <bipedgen/generated/biped_kernels.h>
 
 namespace k = bipedgen::kernels;
 

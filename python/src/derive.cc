@@ -3,8 +3,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "derive/generate.h"
-#include "model/robot_loader.h"
+#include <bipedgen/derive/generate.h>
+#include <bipedgen/model/robot_loader.h>
 #include "python/src/bindings.h"
 #include "python/src/options.h"
 

@@ -2,7 +2,7 @@
 // attributes, so a script can tell what was refused and where.
 #include <pybind11/pybind11.h>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 #include "python/src/bindings.h"
 
 namespace py = pybind11;

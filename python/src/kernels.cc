@@ -13,8 +13,8 @@
 
 #include <fmt/format.h>
 
-#include "generated/biped_kernels.h"
-#include "model/input_error.h"
+#include <bipedgen/generated/biped_kernels.h>
+#include <bipedgen/model/input_error.h>
 #include "python/src/bindings.h"
 
 namespace py = pybind11;

@@ -5,9 +5,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "app/cli.h"
-#include "app/cli_commands.h"
-#include "model/input_error.h"
+#include <bipedgen/app/cli.h>
+#include <bipedgen/app/cli_commands.h>
+#include <bipedgen/model/input_error.h>
 #include "python/src/bindings.h"
 
 namespace py = pybind11;

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "app/commands.h"
+#include <bipedgen/app/commands.h>
 
 namespace bipedgen::python {
 

@@ -9,17 +9,17 @@
 #include <optional>
 #include <string>
 
-#include "app/input_summary.h"
-#include "app/optimize_job.h"
-#include "app/pipeline.h"
-#include "app/simulate_job.h"
-#include "model/robot_loader.h"
-#include "optimize/sway_output.h"
+#include <bipedgen/app/input_summary.h>
+#include <bipedgen/app/optimize_job.h>
+#include <bipedgen/app/pipeline.h>
+#include <bipedgen/app/simulate_job.h>
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/optimize/sway_output.h>
 #include "python/src/arrays.h"
 #include "python/src/bindings.h"
 #include "python/src/options.h"
-#include "runtime/analysis_output.h"
-#include "simulate/sim_output.h"
+#include <bipedgen/runtime/analysis_output.h>
+#include <bipedgen/simulate/sim_output.h>
 
 namespace py = pybind11;
 

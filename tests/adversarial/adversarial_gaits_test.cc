@@ -18,12 +18,12 @@
 #include <utility>
 #include <vector>
 
-#include "generated/biped_kernels.h"
-#include "model/input_error.h"
-#include "model/robot_loader.h"
-#include "optimize/sway_optimizer.h"
-#include "runtime/analysis.h"
-#include "runtime/gait_io.h"
+#include <bipedgen/generated/biped_kernels.h>
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/optimize/sway_optimizer.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/gait_io.h>
 #include "tests/support/temp_dir.h"
 #include "tests/support/command.h"
 

@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "app/cli.h"
-#include "model/input_error.h"
+#include <bipedgen/app/cli.h>
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::app {
 namespace {

@@ -12,13 +12,11 @@ file(GLOB _gen_h CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.h)
 
 add_library(kernels_cxx17_double OBJECT ${_gen_cc})
 set_target_properties(kernels_cxx17_double PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-target_include_directories(kernels_cxx17_double PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(kernels_cxx17_double PRIVATE ${_strict} -fstack-usage)
 
 # The same with BIPEDGEN_KERNEL_LIBM (the C library's sin and cos), which must keep compiling.
 add_library(kernels_cxx17_double_libm OBJECT ${_gen_cc})
 set_target_properties(kernels_cxx17_double_libm PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-target_include_directories(kernels_cxx17_double_libm PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(kernels_cxx17_double_libm PRIVATE ${_strict})
 target_compile_definitions(kernels_cxx17_double_libm PRIVATE BIPEDGEN_KERNEL_LIBM)
 

@@ -10,11 +10,11 @@
 #include <random>
 #include <string>
 
-#include "generated/biped_kernels.h"
-#include "model/robot_loader.h"
-#include "runtime/analysis.h"
-#include "runtime/controller.h"
-#include "runtime/gait_io.h"
+#include <bipedgen/generated/biped_kernels.h>
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/controller.h>
+#include <bipedgen/runtime/gait_io.h>
 #include "tests/support/counting_allocator.h"
 
 

@@ -11,7 +11,7 @@
 
 #include "bench/eigen_reference.h"
 #include "float/biped_kernels.h"
-#include "generated/biped_kernels.h"
+#include <bipedgen/generated/biped_kernels.h>
 
 namespace bipedgen {
 namespace {

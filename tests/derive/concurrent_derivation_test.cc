@@ -6,9 +6,9 @@
 #include <string>
 #include <thread>
 
-#include "derive/generate.h"
-#include "derive/symbolic/graph.h"
-#include "model/robot_loader.h"
+#include <bipedgen/derive/generate.h>
+#include <bipedgen/derive/symbolic/graph.h>
+#include <bipedgen/model/robot_loader.h>
 
 namespace bipedgen::derive {
 namespace {

@@ -7,12 +7,12 @@
 #include <random>
 #include <string>
 
-#include "derive/biped/derivation.h"
-#include "derive/biped/dynamics.h"
-#include "derive/biped/kernels.h"
-#include "derive/symbolic/evaluate.h"
-#include "derive/symbolic/zero_test.h"
-#include "model/robot_loader.h"
+#include <bipedgen/derive/biped/derivation.h>
+#include <bipedgen/derive/biped/dynamics.h>
+#include <bipedgen/derive/biped/kernels.h>
+#include <bipedgen/derive/symbolic/evaluate.h>
+#include <bipedgen/derive/symbolic/zero_test.h>
+#include <bipedgen/model/robot_loader.h>
 #include "tests/derive/reference_kinematics.h"
 
 namespace bipedgen::biped {

@@ -9,10 +9,10 @@
 #include <string>
 #include <utility>
 
-#include "derive/biped/derivation.h"
-#include "derive/symbolic/evaluate.h"
-#include "model/input_error.h"
-#include "model/robot_loader.h"
+#include <bipedgen/derive/biped/derivation.h>
+#include <bipedgen/derive/symbolic/evaluate.h>
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/robot_loader.h>
 
 namespace bipedgen::biped {
 namespace {

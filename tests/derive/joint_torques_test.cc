@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "derive/biped/derivation.h"
-#include "derive/biped/kernels.h"
-#include "derive/symbolic/evaluate.h"
-#include "model/robot_loader.h"
+#include <bipedgen/derive/biped/derivation.h>
+#include <bipedgen/derive/biped/kernels.h>
+#include <bipedgen/derive/symbolic/evaluate.h>
+#include <bipedgen/model/robot_loader.h>
 #include "tests/support/mujoco_urdf.h"
 
 namespace bipedgen::derive {
@@ -71,12 +71,7 @@ class MujocoTorques {
     mju_zero(m->dof_damping, m->nv);
     m->opt.disableflags |= mjDSBL_CONSTRAINT | mjDSBL_PASSIVE;
     d_.reset(mj_makeData(m));
-    for (int side = 0; side < 2; ++side)
-      for (int r = 0; r < 6; ++r) {
-        const int id = mj_name2id(m, mjOBJ_JOINT, robot.legs[side].joints[r].name.c_str());
-        EXPECT_GE(id, 0);
-        joint_[side * 6 + r] = id;
-      }
+    joint_ = test_support::LegJointIds(m, robot);
     body_ = mj_name2id(m, mjOBJ_BODY, robot.body.link.c_str());
     for (int side = 0; side < 2; ++side) foot_[side] = mj_name2id(m, mjOBJ_BODY, robot.legs[side].foot.link.c_str());
     EXPECT_GE(body_, 0);
@@ -86,7 +81,7 @@ class MujocoTorques {
   std::array<double, 12> Compute(const Case& c, int s1) {
     mjModel* m = m_.get();
     mjData* d = d_.get();
-    SetState(c);
+    test_support::SetLegState(m, d, joint_, c.x.data());
     // The standing foot's acceleration relative to the fixed root, without gravity.
     mju_zero(m->opt.gravity, 3);
     mj_fwdPosition(m, d);
@@ -117,19 +112,6 @@ class MujocoTorques {
   }
 
  private:
-  void SetState(const Case& c) {
-    mjModel* m = m_.get();
-    mjData* d = d_.get();
-    mju_zero(d->qpos, m->nq);
-    mju_zero(d->qvel, m->nv);
-    mju_zero(d->qacc, m->nv);
-    for (int i = 0; i < 12; ++i) {
-      d->qpos[m->jnt_qposadr[joint_[i]]] = c.x[i];
-      d->qvel[m->jnt_dofadr[joint_[i]]] = c.x[12 + i];
-      d->qacc[m->jnt_dofadr[joint_[i]]] = c.x[24 + i];
-    }
-  }
-
   const RobotModel& robot_;
   test_support::MjModelPtr m_;
   test_support::MjDataPtr d_;

@@ -1,13 +1,13 @@
 // The paper against the derivation (derive/biped/paper.h): what the comparison
 // finds on the paper's robot, computed apart from its text, and the text made
 // from the findings alone.
-#include "derive/biped/paper.h"
+#include <bipedgen/derive/biped/paper.h>
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "model/robot_loader.h"
+#include <bipedgen/model/robot_loader.h>
 
 namespace bipedgen::biped {
 namespace {

@@ -7,7 +7,7 @@
 
 #include <array>
 
-#include "model/robot_model.h"
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::testing {
 

@@ -23,12 +23,12 @@
 #include <tuple>
 #include <vector>
 
-#include "derive/biped/derivation.h"
-#include "derive/biped/kernels.h"
-#include "derive/generate.h"
-#include "derive/package.h"
-#include "derive/symbolic/evaluate.h"
-#include "model/robot_loader.h"
+#include <bipedgen/derive/biped/derivation.h>
+#include <bipedgen/derive/biped/kernels.h>
+#include <bipedgen/derive/generate.h>
+#include <bipedgen/derive/package.h>
+#include <bipedgen/derive/symbolic/evaluate.h>
+#include <bipedgen/model/robot_loader.h>
 #include "tests/support/mujoco_urdf.h"
 
 namespace bipedgen::derive {
@@ -107,12 +107,7 @@ class MujocoReference {
       : robot_(robot), m_(LoadInMujoco(urdf, name)) {
     if (!m_) return;
     d_.reset(mj_makeData(m_.get()));
-    for (int side = 0; side < 2; ++side)
-      for (int r = 0; r < 6; ++r) {
-        const int id = mj_name2id(m_.get(), mjOBJ_JOINT, robot.legs[side].joints[r].name.c_str());
-        EXPECT_GE(id, 0);
-        dof_[side * 6 + r] = id;
-      }
+    dof_ = test_support::LegJointIds(m_.get(), robot);
     // h6 of each leg: F above S at the zero pose.
     const State zero{};
     const Core at_zero = Compute(zero)[0];
@@ -123,14 +118,7 @@ class MujocoReference {
   BothSupports Compute(const State& x) {
     mjModel* m = m_.get();
     mjData* d = d_.get();
-    mju_zero(d->qpos, m->nq);
-    mju_zero(d->qvel, m->nv);
-    mju_zero(d->qacc, m->nv);
-    for (int i = 0; i < 12; ++i) {
-      d->qpos[m->jnt_qposadr[dof_[i]]] = x[i];
-      d->qvel[m->jnt_dofadr[dof_[i]]] = x[12 + i];
-      d->qacc[m->jnt_dofadr[dof_[i]]] = x[24 + i];
-    }
+    test_support::SetLegState(m, d, dof_, x.data());
     mj_fwdPosition(m, d);
     mj_fwdVelocity(m, d);
     mj_rnePostConstraint(m, d);  // cacc from the given qacc

@@ -9,18 +9,18 @@ bipedgen_add_test(kernels_tests
 # The kernels' own sin and cos, reached by compiling a generated source into
 # the test (so without bipedgen::kernels, which defines the same kernel).
 bipedgen_add_test(kernel_sincos_tests SOURCES kernel_sincos_test.cc LIBS)
-target_include_directories(kernel_sincos_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(kernel_sincos_tests PRIVATE $<TARGET_PROPERTY:bipedgen_kernels,INTERFACE_INCLUDE_DIRECTORIES>)
 bipedgen_add_test(kernel_sincos_fast_math_tests SOURCES kernel_sincos_fast_math_test.cc LIBS)
-target_include_directories(kernel_sincos_fast_math_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(kernel_sincos_fast_math_tests PRIVATE $<TARGET_PROPERTY:bipedgen_kernels,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_options(kernel_sincos_fast_math_tests PRIVATE -ffast-math)
 
 # Emitted kernels are plain C++17 without exceptions or RTTI and compile
-# warning-free: an object library, so a regression breaks the build.
+# warning-free, with no include path (they include only what lies beside
+# them): an object library, so a regression breaks the build.
 add_library(kernels_plain_cxx17 OBJECT
   ${PROJECT_SOURCE_DIR}/generated/core_left.cc
   ${PROJECT_SOURCE_DIR}/generated/full_left.cc)
 set_target_properties(kernels_plain_cxx17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-target_include_directories(kernels_plain_cxx17 PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(kernels_plain_cxx17 PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror)
 add_dependencies(kernels_tests kernels_plain_cxx17)
 

@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include "generated/biped_kernels.h"
+#include <bipedgen/generated/biped_kernels.h>
 
 namespace {
 

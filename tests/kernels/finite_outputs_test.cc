@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "runtime/gait_io.h"
-#include "runtime/motion.h"
+#include <bipedgen/runtime/gait_io.h>
+#include <bipedgen/runtime/motion.h>
 #include "tests/kernels/kernel_harness.h"
 
 namespace bipedgen::kernels_test {

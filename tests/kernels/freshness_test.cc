@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "derive/generate.h"
-#include "model/robot_loader.h"
+#include <bipedgen/derive/generate.h>
+#include <bipedgen/model/robot_loader.h>
 #include "tests/kernels/kernel_harness.h"
 
 namespace bipedgen::kernels_test {

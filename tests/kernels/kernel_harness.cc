@@ -3,8 +3,8 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "derive/biped/kernels.h"
-#include "model/robot_loader.h"
+#include <bipedgen/derive/biped/kernels.h>
+#include <bipedgen/model/robot_loader.h>
 
 namespace bipedgen::kernels_test {
 

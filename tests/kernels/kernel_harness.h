@@ -11,10 +11,10 @@
 #include <string_view>
 #include <vector>
 
-#include "derive/biped/derivation.h"
-#include "derive/symbolic/kernel.h"
-#include "generated/biped_kernels.h"
-#include "model/robot_model.h"
+#include <bipedgen/derive/biped/derivation.h>
+#include <bipedgen/derive/symbolic/kernel.h>
+#include <bipedgen/generated/biped_kernels.h>
+#include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::kernels_test {
 

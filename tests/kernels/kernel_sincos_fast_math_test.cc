@@ -2,7 +2,7 @@
 // sources take the C library's sines and cosines, because reassociation would
 // fold the batch's rounding to an integer and its error terms away; so does
 // the batch blocks' vector form.
-#include "generated/kernel_math.h"
+#include <bipedgen/generated/kernel_math.h>
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 // of pi/2 included, and the C library's results exactly where it hands over
 // (huge, infinite, NaN). The batch blocks' vector form equals the scalar one
 // bit for bit, in the AVX2 clone and in the baseline.
-#include "generated/kernel_math.h"
+#include <bipedgen/generated/kernel_math.h>
 
 #include <gtest/gtest.h>
 

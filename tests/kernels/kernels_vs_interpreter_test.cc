@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "derive/symbolic/evaluate.h"
-#include "derive/symbolic/kernel.h"
+#include <bipedgen/derive/symbolic/evaluate.h>
+#include <bipedgen/derive/symbolic/kernel.h>
 #include "tests/kernels/kernel_harness.h"
 
 namespace bipedgen::kernels_test {

@@ -15,8 +15,8 @@
 #include <sstream>
 #include <string>
 
-#include "model/robot_kinematics.h"
-#include "model/robot_loader.h"
+#include <bipedgen/model/robot_kinematics.h>
+#include <bipedgen/model/robot_loader.h>
 #include "tests/support/mujoco_urdf.h"
 
 namespace bipedgen::model {

@@ -15,10 +15,10 @@
 #include <sstream>
 #include <string>
 
-#include "model/input_error.h"
-#include "model/paper_parameters.h"
-#include "model/robot_kinematics.h"
-#include "model/robot_loader.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/model/robot_kinematics.h>
+#include <bipedgen/model/robot_loader.h>
 
 namespace bipedgen::model {
 namespace {

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "model/input_error.h"
-#include "model/robot_loader.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/robot_loader.h>
 
 namespace bipedgen::model {
 namespace {

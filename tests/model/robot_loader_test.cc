@@ -1,7 +1,7 @@
 // Loading the shipped robot and the second test biped: every value against docs/model.md
 // or the fixture, and the leg kinematics three ways (urdfdom's own tree, the loaded
 // RobotModel, the chain of docs/model.md) at 1e-12.
-#include "model/robot_loader.h"
+#include <bipedgen/model/robot_loader.h>
 
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>

@@ -1,4 +1,4 @@
-#include "runtime/motion.h"
+#include <bipedgen/runtime/motion.h>
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "model/input_error.h"
-#include "model/robot_loader.h"
-#include "runtime/gait_io.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/gait_io.h>
 
 namespace bipedgen::runtime {
 namespace {

@@ -1,4 +1,4 @@
-#include "runtime/smoothing_spline.h"
+#include <bipedgen/runtime/smoothing_spline.h>
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::runtime {
 namespace {

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "optimize/ipopt_backend.h"
-#include "optimize/nlopt_backend.h"
-#include "optimize/nlp.h"
-#include "optimize/solve_status.h"
+#include <bipedgen/optimize/ipopt_backend.h>
+#include <bipedgen/optimize/nlopt_backend.h>
+#include <bipedgen/optimize/nlp.h>
+#include <bipedgen/optimize/solve_status.h>
 
 namespace bipedgen::optimize {
 namespace {

@@ -3,9 +3,9 @@
 
 #include <string>
 
-#include "model/robot_loader.h"
-#include "runtime/analysis.h"
-#include "runtime/gait_io.h"
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/gait_io.h>
 
 namespace bipedgen::optimize::testing {
 

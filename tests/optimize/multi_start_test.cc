@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "optimize/sway_optimizer.h"
+#include <bipedgen/optimize/sway_optimizer.h>
 #include "tests/optimize/default_gait.h"
 
 namespace bipedgen::optimize {

@@ -8,10 +8,10 @@
 #include <functional>
 #include <vector>
 
-#include "model/input_error.h"
-#include "optimize/sway_optimizer.h"
-#include "optimize/sway_problem.h"
-#include "runtime/analysis.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/optimize/sway_optimizer.h>
+#include <bipedgen/optimize/sway_problem.h>
+#include <bipedgen/runtime/analysis.h>
 #include "tests/optimize/default_gait.h"
 
 namespace bipedgen::optimize {

@@ -10,9 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "model/input_error.h"
-#include "optimize/sway_problem.h"
-#include "runtime/analysis.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/optimize/sway_problem.h>
+#include <bipedgen/runtime/analysis.h>
 #include "tests/optimize/default_gait.h"
 
 namespace bipedgen::optimize {

@@ -8,9 +8,9 @@
 #include <regex>
 #include <set>
 
-#include "app/report/column_table.h"
-#include "app/report/report_page.h"
-#include "model/input_error.h"
+#include <bipedgen/app/report/column_table.h>
+#include <bipedgen/app/report/report_page.h>
+#include <bipedgen/model/input_error.h>
 #include "tests/report/report_test_util.h"
 
 namespace bipedgen::report_test {

@@ -14,9 +14,9 @@
 #include <optional>
 #include <set>
 
-#include "app/report/column_table.h"
-#include "app/report/report_data.h"
-#include "model/input_error.h"
+#include <bipedgen/app/report/column_table.h>
+#include <bipedgen/app/report/report_data.h>
+#include <bipedgen/model/input_error.h>
 #include "tests/report/report_test_util.h"
 #include "tests/report/sim_fixture.h"
 

@@ -9,13 +9,13 @@
 #include <cstdlib>
 #include <string>
 
-#include "generated/biped_kernels.h"
-#include "model/input_error.h"
-#include "model/robot_loader.h"
-#include "runtime/analysis.h"
-#include "runtime/gait_io.h"
-#include "runtime/joint_torques.h"
-#include "runtime/sensitivity.h"
+#include <bipedgen/generated/biped_kernels.h>
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/gait_io.h>
+#include <bipedgen/runtime/joint_torques.h>
+#include <bipedgen/runtime/sensitivity.h>
 #include "tests/support/counting_allocator.h"
 
 

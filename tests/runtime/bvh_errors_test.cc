@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "model/input_error.h"
-#include "runtime/bvh_reader.h"
-#include "runtime/gait_io.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/runtime/bvh_reader.h>
+#include <bipedgen/runtime/gait_io.h>
 #include "tests/runtime/bvh_skeleton.h"
 
 namespace bipedgen::runtime {

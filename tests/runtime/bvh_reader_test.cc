@@ -2,7 +2,7 @@
 // from small hand-written skeletons (the sign of each angle, the channels' order,
 // the up axis, the root's rotation), the role map (runtime/bvh_map.h) and the two
 // CMU walks in data/gait/. Malformed files: bvh_errors_test.cc.
-#include "runtime/bvh_reader.h"
+#include <bipedgen/runtime/bvh_reader.h>
 
 #include <fmt/format.h>
 #include <gmock/gmock.h>
@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "model/input_error.h"
-#include "runtime/bvh_map.h"
-#include "runtime/gait_io.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/runtime/bvh_map.h>
+#include <bipedgen/runtime/gait_io.h>
 #include "tests/runtime/bvh_skeleton.h"
 #include "tests/support/temp_dir.h"
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "model/input_error.h"
-#include "runtime/gait_io.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/runtime/gait_io.h>
 
 namespace bipedgen::runtime::bvh_test {
 

@@ -6,12 +6,12 @@
 #include <cmath>
 #include <string>
 
-#include "model/input_error.h"
-#include "model/paper_parameters.h"
-#include "model/robot_loader.h"
-#include "runtime/analysis.h"
-#include "runtime/gait_io.h"
-#include "runtime/leg_ik.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/gait_io.h>
+#include <bipedgen/runtime/leg_ik.h>
 
 namespace bipedgen::runtime {
 namespace {

@@ -1,4 +1,4 @@
-#include "runtime/gait_io.h"
+#include <bipedgen/runtime/gait_io.h>
 
 #include <fmt/format.h>
 #include <gmock/gmock.h>
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "model/input_error.h"
+#include <bipedgen/model/input_error.h>
 #include "tests/support/temp_dir.h"
 #include "tests/support/recording_text.h"
 

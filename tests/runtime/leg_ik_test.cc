@@ -9,10 +9,10 @@
 #include <random>
 #include <string>
 
-#include "generated/biped_kernels.h"
-#include "model/paper_parameters.h"
-#include "model/robot_loader.h"
-#include "runtime/leg_ik.h"
+#include <bipedgen/generated/biped_kernels.h>
+#include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/leg_ik.h>
 
 namespace bipedgen::runtime {
 namespace {

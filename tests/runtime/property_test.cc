@@ -22,14 +22,14 @@
 #include <string>
 #include <vector>
 
-#include "model/input_error.h"
-#include "model/robot_loader.h"
-#include "runtime/analysis.h"
-#include "runtime/controller.h"
-#include "runtime/gait_io.h"
-#include "runtime/phases.h"
-#include "runtime/sensitivity.h"
-#include "runtime/sway.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/controller.h>
+#include <bipedgen/runtime/gait_io.h>
+#include <bipedgen/runtime/phases.h>
+#include <bipedgen/runtime/sensitivity.h>
+#include <bipedgen/runtime/sway.h>
 
 namespace bipedgen::runtime {
 namespace {

@@ -9,11 +9,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "model/robot_loader.h"
-#include "runtime/gait_io.h"
-#include "simulate/engine.h"
-#include "simulate/mjcf.h"
-#include "simulate/simulation.h"
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/gait_io.h>
+#include <bipedgen/simulate/engine.h>
+#include <bipedgen/simulate/mjcf.h>
+#include <bipedgen/simulate/simulation.h>
 #include "tests/simulate/synthetic_plan.h"
 
 namespace bipedgen::simulate {

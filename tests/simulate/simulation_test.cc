@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "model/input_error.h"
-#include "simulate/engine.h"
-#include "simulate/simulation.h"
+#include <bipedgen/model/input_error.h>
+#include <bipedgen/simulate/engine.h>
+#include <bipedgen/simulate/simulation.h>
 #include "tests/simulate/synthetic_plan.h"
 
 namespace bipedgen::simulate {

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "generated/biped_kernels.h"
-#include "model/paper_parameters.h"
-#include "model/robot_loader.h"
-#include "runtime/analysis.h"
-#include "simulate/simulation.h"
+#include <bipedgen/generated/biped_kernels.h>
+#include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/model/robot_loader.h>
+#include <bipedgen/runtime/analysis.h>
+#include <bipedgen/simulate/simulation.h>
 
 namespace bipedgen::simulate::testing {
 

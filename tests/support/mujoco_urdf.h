@@ -2,10 +2,12 @@
 // tests that check model/ and derive/ against it load the robot with this.
 #pragma once
 
+#include <bipedgen/model/robot_model.h>
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 #include <unistd.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -46,6 +48,30 @@ inline MjModelPtr LoadUrdfInMujoco(const std::string& urdf_path, const std::stri
   std::filesystem::remove(copy);
   EXPECT_TRUE(m) << error;
   return m;
+}
+
+// MuJoCo's ids of the twelve leg joints, q order (thL1..thL6, thR1..thR6).
+inline std::array<int, 12> LegJointIds(const mjModel* m, const model::RobotModel& robot) {
+  std::array<int, 12> ids{};
+  for (int side = 0; side < 2; ++side)
+    for (int r = 0; r < 6; ++r) {
+      ids[side * 6 + r] = mj_name2id(m, mjOBJ_JOINT, robot.legs[side].joints[r].name.c_str());
+      EXPECT_GE(ids[side * 6 + r], 0) << robot.legs[side].joints[r].name;
+    }
+  return ids;
+}
+
+// The legs' state x = q, qd, qdd (q order each) on the fixed-root model, every
+// other degree of freedom at rest.
+inline void SetLegState(const mjModel* m, mjData* d, const std::array<int, 12>& joints, const double* x) {
+  mju_zero(d->qpos, m->nq);
+  mju_zero(d->qvel, m->nv);
+  mju_zero(d->qacc, m->nv);
+  for (int i = 0; i < 12; ++i) {
+    d->qpos[m->jnt_qposadr[joints[i]]] = x[i];
+    d->qvel[m->jnt_dofadr[joints[i]]] = x[12 + i];
+    d->qacc[m->jnt_dofadr[joints[i]]] = x[24 + i];
+  }
 }
 
 }  // namespace bipedgen::test_support

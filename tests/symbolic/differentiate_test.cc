@@ -1,14 +1,14 @@
 // Derivatives against central finite differences (with one Richardson step),
 // forward-mode consistency, time derivatives, and substitution.
-#include "derive/symbolic/differentiate.h"
+#include <bipedgen/derive/symbolic/differentiate.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "derive/symbolic/evaluate.h"
-#include "derive/symbolic/substitute.h"
+#include <bipedgen/derive/symbolic/evaluate.h>
+#include <bipedgen/derive/symbolic/substitute.h>
 #include "random_expr.h"
 
 namespace bipedgen::symbolic {

@@ -1,6 +1,6 @@
 // The expression engine's canonical forms and every local rule listed in
 // derive/symbolic/expr.h (R1..R12), interning, and printing.
-#include "derive/symbolic/expr.h"
+#include <bipedgen/derive/symbolic/expr.h>
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
-#include "derive/symbolic/evaluate.h"
+#include <bipedgen/derive/symbolic/evaluate.h>
 #include "random_expr.h"
 
 namespace bipedgen::symbolic {

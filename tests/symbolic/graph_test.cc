@@ -1,15 +1,15 @@
 // Who owns the expressions (derive/symbolic/graph.h): a Graph frees its nodes
 // when destroyed, scopes nest, and two threads with their own graphs build the
 // same expressions independently.
-#include "derive/symbolic/graph.h"
+#include <bipedgen/derive/symbolic/graph.h>
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <thread>
 
-#include "derive/symbolic/differentiate.h"
-#include "derive/symbolic/expr.h"
+#include <bipedgen/derive/symbolic/differentiate.h>
+#include <bipedgen/derive/symbolic/expr.h>
 
 namespace bipedgen::symbolic {
 namespace {

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <string>
 
-#include "derive/symbolic/kernel.h"
+#include <bipedgen/derive/symbolic/kernel.h>
 #include "test_kernels.h"
 
 namespace {

@@ -1,7 +1,7 @@
 // Scheduling, CSE and emission: the instruction list against the DAG, the
 // compiled emitted code against the instruction list, determinism across
 // construction orders and processes, the printed forms, and the division audit.
-#include "derive/symbolic/kernel.h"
+#include <bipedgen/derive/symbolic/kernel.h>
 
 #include <gtest/gtest.h>
 
@@ -16,8 +16,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "derive/symbolic/differentiate.h"
-#include "derive/symbolic/evaluate.h"
+#include <bipedgen/derive/symbolic/differentiate.h>
+#include <bipedgen/derive/symbolic/evaluate.h>
 #include "gen/sym_test_mech.h"
 #include "gen/sym_test_trig.h"
 #include "random_expr.h"

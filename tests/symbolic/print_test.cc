@@ -12,10 +12,10 @@
 #include <unordered_map>
 #include <vector>
 
-#include "derive/symbolic/expr.h"
-#include "derive/symbolic/print.h"
-#include "derive/symbolic/traversal.h"
-#include "derive/symbolic/zero_test.h"
+#include <bipedgen/derive/symbolic/expr.h>
+#include <bipedgen/derive/symbolic/print.h>
+#include <bipedgen/derive/symbolic/traversal.h>
+#include <bipedgen/derive/symbolic/zero_test.h>
 #include "random_expr.h"
 
 namespace bipedgen::symbolic {

@@ -10,7 +10,7 @@
 #include <memory>
 #include <random>
 
-#include "derive/symbolic/expr.h"
+#include <bipedgen/derive/symbolic/expr.h>
 
 namespace bipedgen::symbolic::testing {
 

@@ -1,6 +1,6 @@
 // The zero test (true zeros against 1e-9 near misses, assumptions, ranges) and
 // the linear solver (zero-tested pivoting, reported denominators, errors).
-#include "derive/symbolic/solve.h"
+#include <bipedgen/derive/symbolic/solve.h>
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <unordered_set>
 
-#include "derive/symbolic/evaluate.h"
-#include "derive/symbolic/traversal.h"
-#include "derive/symbolic/zero_test.h"
+#include <bipedgen/derive/symbolic/evaluate.h>
+#include <bipedgen/derive/symbolic/traversal.h>
+#include <bipedgen/derive/symbolic/zero_test.h>
 
 namespace bipedgen::symbolic {
 namespace {

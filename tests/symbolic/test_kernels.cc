@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "derive/symbolic/differentiate.h"
+#include <bipedgen/derive/symbolic/differentiate.h>
 
 namespace bipedgen::symbolic::testing {
 namespace {

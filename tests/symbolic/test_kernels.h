@@ -2,7 +2,7 @@
 // that compile and run its output (kernel_test.cc).
 #pragma once
 
-#include "derive/symbolic/kernel.h"
+#include <bipedgen/derive/symbolic/kernel.h>
 
 namespace bipedgen::symbolic::testing {
 
