@@ -15,7 +15,6 @@ add_library(bipedgen_fuzz_gait_io STATIC
   ${PROJECT_SOURCE_DIR}/runtime/bvh_map.cc
   ${PROJECT_SOURCE_DIR}/runtime/knee_convention.cc)
 bipedgen_headers(bipedgen_fuzz_gait_io runtime)
-target_include_directories(bipedgen_fuzz_gait_io PUBLIC ${PROJECT_SOURCE_DIR})  # fuzz/gait_check.h
 target_link_libraries(bipedgen_fuzz_gait_io PUBLIC bipedgen::model PRIVATE fmt::fmt)
 bipedgen_target(bipedgen_fuzz_gait_io)
 
@@ -24,6 +23,7 @@ bipedgen_target(bipedgen_fuzz_gait_io)
 function(bipedgen_fuzzer name)
   add_executable(${name}_fuzzer ${name}_fuzzer.cc)
   target_link_libraries(${name}_fuzzer PRIVATE ${ARGN})
+  target_include_directories(${name}_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})  # fuzz/*_check.h
   target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
   bipedgen_target(${name}_fuzzer)
 endfunction()
