@@ -16,39 +16,59 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Whether a kernel gets the batch entry point (NameBatch).
-bool HasBatch(const symbolic::KernelSpec& spec) {
-  // The kernels the runtime evaluates over whole recordings; the others stay
-  // per-sample (code size, compile time).
-  return spec.name.starts_with("Balance") || spec.name.starts_with("ZmpSensitivity");
-}
+// Every kernel gets the batch entry point (NameBatch): the runtime evaluates
+// them over whole recordings, and a controller or the Python module over
+// arrays of samples.
+bool HasBatch(const symbolic::KernelSpec&) { return true; }
 
 // The table of the kernels with a batch entry point, for the code that runs
-// them both ways (tests/kernels/batch_test.cc, bench/batch_bench.cc). They
-// share one argument list (the first one's); any other is left out.
+// them both ways (tests/kernels/batch_test.cc, bench/batch_bench.cc). Each
+// kernel keeps its own arguments: the table lists their names and sizes, and
+// calls both forms through an argument array (the wrappers in
+// batch_table, which forward to the kernels).
 std::string BatchTable(const std::vector<symbolic::KernelSpec>& specs) {
-  const symbolic::KernelSpec* first = nullptr;
   std::vector<const symbolic::KernelSpec*> rows;
+  std::size_t max_args = 0;
   for (const symbolic::KernelSpec& spec : specs) {
     if (!HasBatch(spec)) continue;
-    if (!first) first = &spec;
-    if (spec.arguments.size() != first->arguments.size()) continue;
-    bool same = true;
-    for (std::size_t a = 0; a < spec.arguments.size(); ++a)
-      same = same && spec.arguments[a].name == first->arguments[a].name;
-    if (same) rows.push_back(&spec);
+    rows.push_back(&spec);
+    max_args = std::max(max_args, spec.arguments.size());
   }
   if (rows.empty()) return {};
-  std::string args;
-  for (const symbolic::KernelArgument& arg : first->arguments) args += "const double* /*" + arg.name + "*/, ";
-  std::string s = "// The kernels with a batch entry point, beside their per-sample form (same\n"
-                  "// arguments; the batch's in structure of arrays, after the count n).\n";
-  s += "struct BatchKernel {\n  const char* name;\n";
-  s += fmt::format("  void (*single)({}double* /*out*/) noexcept;\n", args);
-  s += fmt::format("  void (*batch)(int /*n*/, {}double* /*out*/) noexcept;\n", args);
-  s += "  int outputs;\n};\ninline constexpr BatchKernel kBatchKernels[] = {\n";
-  for (const symbolic::KernelSpec* spec : rows)
-    s += fmt::format("    {{\"{0}\", {0}, {0}Batch, {0}Dims::kOut}},\n", spec->name);
+  std::string s = "// The kernels with a batch entry point, beside their per-sample form, each with\n"
+                  "// its own arguments (argument a: argument_names[a], argument_sizes[a]\n"
+                  "// elements). single(args, out) is Name(args[0], .., out), the arguments'\n"
+                  "// elements contiguous; batch(n, args, out) is NameBatch(n, args[0], .., out),\n"
+                  "// element e of sample s at [e * n + s].\n";
+  s += fmt::format("inline constexpr int kMaxBatchArguments = {};\n", max_args);
+  s += "namespace batch_table {\n";
+  for (const symbolic::KernelSpec* spec : rows) {
+    std::string call;
+    for (std::size_t a = 0; a < spec->arguments.size(); ++a) call += fmt::format("a[{}], ", a);
+    // Unqualified calls (the wrappers' names differ from the kernels'), so the
+    // table survives a renamed namespace (the float copy in tests/controller).
+    s += fmt::format("inline void {0}Args(const double* const* a, double* out) noexcept {{ {0}({1}out); }}\n",
+                     spec->name, call);
+    s += fmt::format(
+        "inline void {0}BatchArgs(int n, const double* const* a, double* out) noexcept {{ {0}Batch(n, {1}out); }}\n",
+        spec->name, call);
+  }
+  s += "}  // namespace batch_table\n";
+  s += "struct BatchKernel {\n  const char* name;\n  int arguments;\n";
+  s += "  const char* argument_names[kMaxBatchArguments];\n  int argument_sizes[kMaxBatchArguments];\n";
+  s += "  int outputs;\n";
+  s += "  void (*single)(const double* const* /*args*/, double* /*out*/) noexcept;\n";
+  s += "  void (*batch)(int /*n*/, const double* const* /*args*/, double* /*out*/) noexcept;\n";
+  s += "};\ninline constexpr BatchKernel kBatchKernels[] = {\n";
+  for (const symbolic::KernelSpec* spec : rows) {
+    std::string names, sizes;
+    for (std::size_t a = 0; a < spec->arguments.size(); ++a) {
+      names += fmt::format("{}\"{}\"", a ? ", " : "", spec->arguments[a].name);
+      sizes += fmt::format("{}{}", a ? ", " : "", spec->arguments[a].symbols.size());
+    }
+    s += fmt::format("    {{\"{0}\", {1}, {{{2}}}, {{{3}}}, {0}Dims::kOut, batch_table::{0}Args, batch_table::{0}BatchArgs}},\n",
+                     spec->name, spec->arguments.size(), names, sizes);
+  }
   s += "};\n\n";
   return s;
 }

@@ -674,19 +674,66 @@ struct LegKinematicsOut {
 // Every kernel of this folder.
 inline constexpr const char* kKernelNames[] = {"CoreLeft", "FullLeft", "BalanceLeft", "NewtonEulerLeft", "JointTorquesLeft", "ZmpSensitivityLeft", "CoreRight", "FullRight", "BalanceRight", "NewtonEulerRight", "JointTorquesRight", "ZmpSensitivityRight", "Skeleton", "LegKinematics"};
 
-// The kernels with a batch entry point, beside their per-sample form (same
-// arguments; the batch's in structure of arrays, after the count n).
+// The kernels with a batch entry point, beside their per-sample form, each with
+// its own arguments (argument a: argument_names[a], argument_sizes[a]
+// elements). single(args, out) is Name(args[0], .., out), the arguments'
+// elements contiguous; batch(n, args, out) is NameBatch(n, args[0], .., out),
+// element e of sample s at [e * n + s].
+inline constexpr int kMaxBatchArguments = 6;
+namespace batch_table {
+inline void CoreLeftArgs(const double* const* a, double* out) noexcept { CoreLeft(a[0], a[1], a[2], a[3], out); }
+inline void CoreLeftBatchArgs(int n, const double* const* a, double* out) noexcept { CoreLeftBatch(n, a[0], a[1], a[2], a[3], out); }
+inline void FullLeftArgs(const double* const* a, double* out) noexcept { FullLeft(a[0], a[1], a[2], a[3], out); }
+inline void FullLeftBatchArgs(int n, const double* const* a, double* out) noexcept { FullLeftBatch(n, a[0], a[1], a[2], a[3], out); }
+inline void BalanceLeftArgs(const double* const* a, double* out) noexcept { BalanceLeft(a[0], a[1], a[2], a[3], out); }
+inline void BalanceLeftBatchArgs(int n, const double* const* a, double* out) noexcept { BalanceLeftBatch(n, a[0], a[1], a[2], a[3], out); }
+inline void NewtonEulerLeftArgs(const double* const* a, double* out) noexcept { NewtonEulerLeft(a[0], a[1], a[2], a[3], a[4], a[5], out); }
+inline void NewtonEulerLeftBatchArgs(int n, const double* const* a, double* out) noexcept { NewtonEulerLeftBatch(n, a[0], a[1], a[2], a[3], a[4], a[5], out); }
+inline void JointTorquesLeftArgs(const double* const* a, double* out) noexcept { JointTorquesLeft(a[0], a[1], a[2], a[3], a[4], a[5], out); }
+inline void JointTorquesLeftBatchArgs(int n, const double* const* a, double* out) noexcept { JointTorquesLeftBatch(n, a[0], a[1], a[2], a[3], a[4], a[5], out); }
+inline void ZmpSensitivityLeftArgs(const double* const* a, double* out) noexcept { ZmpSensitivityLeft(a[0], a[1], a[2], a[3], out); }
+inline void ZmpSensitivityLeftBatchArgs(int n, const double* const* a, double* out) noexcept { ZmpSensitivityLeftBatch(n, a[0], a[1], a[2], a[3], out); }
+inline void CoreRightArgs(const double* const* a, double* out) noexcept { CoreRight(a[0], a[1], a[2], a[3], out); }
+inline void CoreRightBatchArgs(int n, const double* const* a, double* out) noexcept { CoreRightBatch(n, a[0], a[1], a[2], a[3], out); }
+inline void FullRightArgs(const double* const* a, double* out) noexcept { FullRight(a[0], a[1], a[2], a[3], out); }
+inline void FullRightBatchArgs(int n, const double* const* a, double* out) noexcept { FullRightBatch(n, a[0], a[1], a[2], a[3], out); }
+inline void BalanceRightArgs(const double* const* a, double* out) noexcept { BalanceRight(a[0], a[1], a[2], a[3], out); }
+inline void BalanceRightBatchArgs(int n, const double* const* a, double* out) noexcept { BalanceRightBatch(n, a[0], a[1], a[2], a[3], out); }
+inline void NewtonEulerRightArgs(const double* const* a, double* out) noexcept { NewtonEulerRight(a[0], a[1], a[2], a[3], a[4], a[5], out); }
+inline void NewtonEulerRightBatchArgs(int n, const double* const* a, double* out) noexcept { NewtonEulerRightBatch(n, a[0], a[1], a[2], a[3], a[4], a[5], out); }
+inline void JointTorquesRightArgs(const double* const* a, double* out) noexcept { JointTorquesRight(a[0], a[1], a[2], a[3], a[4], a[5], out); }
+inline void JointTorquesRightBatchArgs(int n, const double* const* a, double* out) noexcept { JointTorquesRightBatch(n, a[0], a[1], a[2], a[3], a[4], a[5], out); }
+inline void ZmpSensitivityRightArgs(const double* const* a, double* out) noexcept { ZmpSensitivityRight(a[0], a[1], a[2], a[3], out); }
+inline void ZmpSensitivityRightBatchArgs(int n, const double* const* a, double* out) noexcept { ZmpSensitivityRightBatch(n, a[0], a[1], a[2], a[3], out); }
+inline void SkeletonArgs(const double* const* a, double* out) noexcept { Skeleton(a[0], a[1], out); }
+inline void SkeletonBatchArgs(int n, const double* const* a, double* out) noexcept { SkeletonBatch(n, a[0], a[1], out); }
+inline void LegKinematicsArgs(const double* const* a, double* out) noexcept { LegKinematics(a[0], a[1], out); }
+inline void LegKinematicsBatchArgs(int n, const double* const* a, double* out) noexcept { LegKinematicsBatch(n, a[0], a[1], out); }
+}  // namespace batch_table
 struct BatchKernel {
   const char* name;
-  void (*single)(const double* /*q*/, const double* /*qd*/, const double* /*qdd*/, const double* /*params*/, double* /*out*/) noexcept;
-  void (*batch)(int /*n*/, const double* /*q*/, const double* /*qd*/, const double* /*qdd*/, const double* /*params*/, double* /*out*/) noexcept;
+  int arguments;
+  const char* argument_names[kMaxBatchArguments];
+  int argument_sizes[kMaxBatchArguments];
   int outputs;
+  void (*single)(const double* const* /*args*/, double* /*out*/) noexcept;
+  void (*batch)(int /*n*/, const double* const* /*args*/, double* /*out*/) noexcept;
 };
 inline constexpr BatchKernel kBatchKernels[] = {
-    {"BalanceLeft", BalanceLeft, BalanceLeftBatch, BalanceLeftDims::kOut},
-    {"ZmpSensitivityLeft", ZmpSensitivityLeft, ZmpSensitivityLeftBatch, ZmpSensitivityLeftDims::kOut},
-    {"BalanceRight", BalanceRight, BalanceRightBatch, BalanceRightDims::kOut},
-    {"ZmpSensitivityRight", ZmpSensitivityRight, ZmpSensitivityRightBatch, ZmpSensitivityRightDims::kOut},
+    {"CoreLeft", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, CoreLeftDims::kOut, batch_table::CoreLeftArgs, batch_table::CoreLeftBatchArgs},
+    {"FullLeft", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, FullLeftDims::kOut, batch_table::FullLeftArgs, batch_table::FullLeftBatchArgs},
+    {"BalanceLeft", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, BalanceLeftDims::kOut, batch_table::BalanceLeftArgs, batch_table::BalanceLeftBatchArgs},
+    {"NewtonEulerLeft", 6, {"q", "qd", "qdd", "params", "reactions", "contacts"}, {12, 12, 12, 15, 6, 6}, NewtonEulerLeftDims::kOut, batch_table::NewtonEulerLeftArgs, batch_table::NewtonEulerLeftBatchArgs},
+    {"JointTorquesLeft", 6, {"q", "qd", "qdd", "params", "reactions", "contacts"}, {12, 12, 12, 15, 6, 6}, JointTorquesLeftDims::kOut, batch_table::JointTorquesLeftArgs, batch_table::JointTorquesLeftBatchArgs},
+    {"ZmpSensitivityLeft", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, ZmpSensitivityLeftDims::kOut, batch_table::ZmpSensitivityLeftArgs, batch_table::ZmpSensitivityLeftBatchArgs},
+    {"CoreRight", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, CoreRightDims::kOut, batch_table::CoreRightArgs, batch_table::CoreRightBatchArgs},
+    {"FullRight", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, FullRightDims::kOut, batch_table::FullRightArgs, batch_table::FullRightBatchArgs},
+    {"BalanceRight", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, BalanceRightDims::kOut, batch_table::BalanceRightArgs, batch_table::BalanceRightBatchArgs},
+    {"NewtonEulerRight", 6, {"q", "qd", "qdd", "params", "reactions", "contacts"}, {12, 12, 12, 15, 6, 6}, NewtonEulerRightDims::kOut, batch_table::NewtonEulerRightArgs, batch_table::NewtonEulerRightBatchArgs},
+    {"JointTorquesRight", 6, {"q", "qd", "qdd", "params", "reactions", "contacts"}, {12, 12, 12, 15, 6, 6}, JointTorquesRightDims::kOut, batch_table::JointTorquesRightArgs, batch_table::JointTorquesRightBatchArgs},
+    {"ZmpSensitivityRight", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, ZmpSensitivityRightDims::kOut, batch_table::ZmpSensitivityRightArgs, batch_table::ZmpSensitivityRightBatchArgs},
+    {"Skeleton", 2, {"q", "params"}, {12, 15}, SkeletonDims::kOut, batch_table::SkeletonArgs, batch_table::SkeletonBatchArgs},
+    {"LegKinematics", 2, {"q", "params"}, {12, 15}, LegKinematicsDims::kOut, batch_table::LegKinematicsArgs, batch_table::LegKinematicsBatchArgs},
 };
 
 }  // namespace bipedgen::kernels

@@ -1,5 +1,5 @@
-// Every kernel with a batch variant (kBatchKernels): NameBatch over n samples
-// in structure-of-arrays layout equals n calls of Name, bit for bit (memcmp),
+// Every kernel (kBatchKernels, each with its own arguments): NameBatch over n
+// samples in structure-of-arrays layout equals n calls of Name, bit for bit (memcmp),
 // for n = 0, 1, odd sizes, sizes around the 4-sample block, and a large n; and
 // at the angles where the blocks' vector sine and cosine could differ from
 // the per-sample kernel's scalar routine.
@@ -8,7 +8,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <iterator>
 #include <random>
+#include <set>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "generated/biped_kernels.h"
@@ -18,12 +22,12 @@ namespace {
 namespace k = bipedgen::kernels;
 using Kernel = k::BatchKernel;  // the table of the batch kernels, generated/biped_kernels.h
 
-// n random samples, each argument sample-major (AoS, what the kernel reads)
-// and its transpose (SoA, what the batch reads).
+// n random samples of every argument of one kernel, each argument
+// sample-major (AoS, what the kernel reads) and its transpose (SoA, what the
+// batch reads).
 struct Samples {
-  int n;
-  std::vector<double> q, qd, qdd, p;  // AoS
-  std::vector<double> sq, sqd, sqdd, sp;  // SoA
+  int n = 0;
+  std::vector<std::vector<double>> aos, soa;  // per argument
 };
 
 std::vector<double> Transpose(const std::vector<double>& aos, int n, int width) {
@@ -33,34 +37,56 @@ std::vector<double> Transpose(const std::vector<double>& aos, int n, int width) 
   return soa;
 }
 
-Samples Random(int n, unsigned seed) {
+// The argument's index by name, or -1.
+int Argument(const Kernel& kernel, std::string_view name) {
+  for (int a = 0; a < kernel.arguments; ++a)
+    if (name == kernel.argument_names[a]) return a;
+  return -1;
+}
+
+void Retranspose(const Kernel& kernel, Samples& s) {
+  for (int a = 0; a < kernel.arguments; ++a) s.soa[a] = Transpose(s.aos[a], s.n, kernel.argument_sizes[a]);
+}
+
+// Values by argument: angles, speeds and accelerations of the gait's order,
+// the parameters +-10 % about the robot's (gZ keeps its sign), reactions of
+// tens of newtons, contact points within a foot's size.
+Samples Random(const Kernel& kernel, int n, unsigned seed) {
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> angle(-0.6, 0.6), speed(-3.0, 3.0), accel(-15.0, 15.0), scale(0.9, 1.1);
-  Samples s{n, {}, {}, {}, {}, {}, {}, {}, {}};
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < k::kNumJoints; ++j) {
-      s.q.push_back(angle(rng));
-      s.qd.push_back(speed(rng));
-      s.qdd.push_back(accel(rng));
-    }
-    for (int j = 0; j < k::kNumParameters; ++j) {
-      // gZ keeps its sign; the lengths and masses vary by +-10%.
-      s.p.push_back(k::kDefaultParameters[j] * scale(rng));
+  std::uniform_real_distribution<double> angle(-0.6, 0.6), speed(-3.0, 3.0), accel(-15.0, 15.0), scale(0.9, 1.1),
+      force(-20.0, 20.0), point(-0.1, 0.1), other(-1.0, 1.0);
+  Samples s;
+  s.n = n;
+  s.aos.resize(static_cast<std::size_t>(kernel.arguments));
+  s.soa.resize(static_cast<std::size_t>(kernel.arguments));
+  for (int a = 0; a < kernel.arguments; ++a) {
+    const std::string_view name = kernel.argument_names[a];
+    const int width = kernel.argument_sizes[a];
+    for (int i = 0; i < n; ++i) {
+      for (int e = 0; e < width; ++e) {
+        double v = 0.0;
+        if (name == "q") v = angle(rng);
+        else if (name == "qd") v = speed(rng);
+        else if (name == "qdd") v = accel(rng);
+        else if (name == "params") v = k::kDefaultParameters[e] * scale(rng);
+        else if (name == "reactions") v = force(rng);
+        else if (name == "contacts") v = point(rng);
+        else v = other(rng);
+        s.aos[a].push_back(v);
+      }
     }
   }
-  s.sq = Transpose(s.q, n, k::kNumJoints);
-  s.sqd = Transpose(s.qd, n, k::kNumJoints);
-  s.sqdd = Transpose(s.qdd, n, k::kNumJoints);
-  s.sp = Transpose(s.p, n, k::kNumParameters);
+  Retranspose(kernel, s);
   return s;
 }
 
 // The per-sample kernel's outputs, in SoA layout.
 std::vector<double> PerSample(const Kernel& kernel, const Samples& s) {
   std::vector<double> row(static_cast<std::size_t>(kernel.outputs)), aos;
+  std::vector<const double*> args(static_cast<std::size_t>(kernel.arguments));
   for (int i = 0; i < s.n; ++i) {
-    kernel.single(&s.q[i * k::kNumJoints], &s.qd[i * k::kNumJoints], &s.qdd[i * k::kNumJoints],
-                  &s.p[i * k::kNumParameters], row.data());
+    for (int a = 0; a < kernel.arguments; ++a) args[a] = s.aos[a].data() + static_cast<std::size_t>(i) * kernel.argument_sizes[a];
+    kernel.single(args.data(), row.data());
     aos.insert(aos.end(), row.begin(), row.end());
   }
   return Transpose(aos, s.n, kernel.outputs);
@@ -68,7 +94,9 @@ std::vector<double> PerSample(const Kernel& kernel, const Samples& s) {
 
 std::vector<double> Batched(const Kernel& kernel, const Samples& s) {
   std::vector<double> out(static_cast<std::size_t>(kernel.outputs) * s.n, -1.0);
-  kernel.batch(s.n, s.sq.data(), s.sqd.data(), s.sqdd.data(), s.sp.data(), out.data());
+  std::vector<const double*> args(static_cast<std::size_t>(kernel.arguments));
+  for (int a = 0; a < kernel.arguments; ++a) args[a] = s.soa[a].data();
+  kernel.batch(s.n, args.data(), out.data());
   return out;
 }
 
@@ -76,10 +104,24 @@ bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
+// Every kernel of the folder has its batch form in the table, with the
+// arguments its Dims name.
+TEST(KernelBatch, TheTableHoldsEveryKernel) {
+  std::set<std::string> table;
+  for (const Kernel& kernel : k::kBatchKernels) {
+    table.insert(kernel.name);
+    EXPECT_GE(Argument(kernel, "q"), 0) << kernel.name;
+    EXPECT_EQ(kernel.argument_sizes[Argument(kernel, "q")], k::kNumJoints) << kernel.name;
+    EXPECT_EQ(kernel.argument_sizes[Argument(kernel, "params")], k::kNumParameters) << kernel.name;
+  }
+  for (const char* name : k::kKernelNames) EXPECT_EQ(table.count(name), 1u) << name;
+  EXPECT_EQ(table.size(), std::size(k::kKernelNames));
+}
+
 TEST(KernelBatch, EqualsThePerSampleKernelBitForBit) {
   for (const Kernel& kernel : k::kBatchKernels) {
     for (int n : {0, 1, 2, 3, 4, 5, 7, 8, 9, 13, 31, 64, 257, 10001}) {
-      const Samples s = Random(n, 1000u + static_cast<unsigned>(n));
+      const Samples s = Random(kernel, n, 1000u + static_cast<unsigned>(n));
       EXPECT_TRUE(SameBits(PerSample(kernel, s), Batched(kernel, s))) << kernel.name << " n=" << n;
     }
   }
@@ -110,19 +152,22 @@ std::vector<double> EdgeAngles() {
 TEST(KernelBatch, EqualsAtTheSineAndCosineEdgeCases) {
   const std::vector<double> edges = EdgeAngles();
   const int m = static_cast<int>(edges.size());
+  const int J = k::kNumJoints;
   for (const Kernel& kernel : k::kBatchKernels) {
+    const int q = Argument(kernel, "q");
+    ASSERT_GE(q, 0) << kernel.name;
     // Every edge in every joint and every lane of a block, and in the tail.
-    Samples s = Random(4 * m + 3, 7u);
+    Samples s = Random(kernel, 4 * m + 3, 7u);
     for (int i = 0; i < s.n; ++i)
-      for (int j = 0; j < k::kNumJoints; ++j) s.q[i * k::kNumJoints + j] = edges[(i / 4 + 5 * j + i % 4) % m];
-    s.sq = Transpose(s.q, s.n, k::kNumJoints);
+      for (int j = 0; j < J; ++j) s.aos[q][static_cast<std::size_t>(i) * J + j] = edges[(i / 4 + 5 * j + i % 4) % m];
+    Retranspose(kernel, s);
     EXPECT_TRUE(SameBits(PerSample(kernel, s), Batched(kernel, s))) << kernel.name;
     // One edge in one joint at a time, the others ordinary: a lane beyond the
     // fast path beside lanes on it.
     for (int e = 0; e < m; ++e) {
-      Samples t = Random(9, 11u + static_cast<unsigned>(e));
-      t.q[static_cast<std::size_t>(e % 9) * k::kNumJoints + static_cast<std::size_t>(e % k::kNumJoints)] = edges[e];
-      t.sq = Transpose(t.q, t.n, k::kNumJoints);
+      Samples t = Random(kernel, 9, 11u + static_cast<unsigned>(e));
+      t.aos[q][static_cast<std::size_t>(e % 9) * J + static_cast<std::size_t>(e % J)] = edges[e];
+      Retranspose(kernel, t);
       EXPECT_TRUE(SameBits(PerSample(kernel, t), Batched(kernel, t))) << kernel.name << " angle " << edges[e];
     }
   }
@@ -132,10 +177,12 @@ TEST(KernelBatch, EqualsAtTheSineAndCosineEdgeCases) {
 // SIMD block and in the scalar tail, changes the batch's outputs.
 TEST(KernelBatch, ComparisonFailsOnAPerturbedInput) {
   for (const Kernel& kernel : k::kBatchKernels) {
+    const int q = Argument(kernel, "q");
+    ASSERT_GE(q, 0) << kernel.name;
     for (int sample : {2, 9}) {  // n = 10: blocks [0, 8), tail 8..9
-      Samples s = Random(10, 99u);
+      Samples s = Random(kernel, 10, 99u);
       const std::vector<double> expected = PerSample(kernel, s);
-      s.sq[static_cast<std::size_t>(3) * s.n + sample] += 1e-9;  // q[3] (a knee) of that sample
+      s.soa[q][static_cast<std::size_t>(3) * s.n + sample] += 1e-9;  // q[3] (the left knee) of that sample
       EXPECT_FALSE(SameBits(expected, Batched(kernel, s))) << kernel.name << " sample " << sample;
     }
   }
