@@ -1,10 +1,11 @@
 // Batch kernels (issue 21):   batch_bench [reps]
-// Per kernel with a batch variant (kBatchKernels, the Left ones) and N = 1000,
-// 10000: ns per sample of NameBatch over N samples (structure of arrays) and
+// Per kernel (kBatchKernels, each with its own arguments; the Right ones
+// mirror the Left ones and are left out) and N = 1000, 10000: ns per sample of NameBatch over N samples (structure of arrays) and
 // of a loop of N calls of Name (each sample's arguments contiguous), interleaved in one run; prints
 // the medians over reps and their ratio, by wall time and by the thread's CPU
 // time. Inputs as kernel_bench's (q within
-// +-0.4 rad, qd +-2 rad/s, qdd +-10 rad/s^2, the default parameters).
+// +-0.4 rad, qd +-2 rad/s, qdd +-10 rad/s^2, the default parameters), the
+// reactions within +-20 N and the contact points within +-0.1 m.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -42,27 +43,35 @@ int main(int argc, char** argv) {
   std::printf("%-20s %6s %12s %12s %7s %12s %12s %7s\n", "kernel", "N", "loop ns/smp", "batch ns/smp", "ratio",
               "loop cpu ns", "batch cpu ns", "ratio");
   for (const Kernel& kernel : k::kBatchKernels) {
-    if (!std::string_view(kernel.name).ends_with("Left")) continue;  // the Right ones mirror them
+    if (std::string_view(kernel.name).ends_with("Right")) continue;  // the Right ones mirror the Left ones
     for (int n : {1000, 10000}) {
       std::mt19937_64 rng(42);
-      std::uniform_real_distribution<double> angle(-0.4, 0.4), speed(-2.0, 2.0), accel(-10.0, 10.0);
-      const int J = k::kNumJoints, P = k::kNumParameters, O = kernel.outputs;
-      std::vector<double> q(J * n), qd(J * n), qdd(J * n), p(P * n), out(static_cast<std::size_t>(O) * n);
-      for (double& x : q) x = angle(rng);
-      for (double& x : qd) x = speed(rng);
-      for (double& x : qdd) x = accel(rng);
-      for (int s = 0; s < n; ++s)
-        for (int e = 0; e < P; ++e) p[e * n + s] = k::kDefaultParameters[e];
-      // The same values, sample-major, for the per-sample loop.
-      std::vector<double> aq(q.size()), aqd(q.size()), aqdd(q.size()), ap(p.size());
-      for (int s = 0; s < n; ++s) {
-        for (int e = 0; e < J; ++e) {
-          aq[s * J + e] = q[e * n + s];
-          aqd[s * J + e] = qd[e * n + s];
-          aqdd[s * J + e] = qdd[e * n + s];
+      std::uniform_real_distribution<double> angle(-0.4, 0.4), speed(-2.0, 2.0), accel(-10.0, 10.0),
+          force(-20.0, 20.0), point(-0.1, 0.1);
+      const int A = kernel.arguments, O = kernel.outputs;
+      // Each argument in SoA (the batch's) and sample-major (the loop's).
+      std::vector<std::vector<double>> soa(A), aos(A);
+      for (int a = 0; a < A; ++a) {
+        const std::string_view name = kernel.argument_names[a];
+        const int w = kernel.argument_sizes[a];
+        soa[a].resize(static_cast<std::size_t>(w) * n);
+        aos[a].resize(soa[a].size());
+        for (int e = 0; e < w; ++e) {
+          for (int s = 0; s < n; ++s) {
+            double v = name == "q" ? angle(rng)
+                       : name == "qd" ? speed(rng)
+                       : name == "qdd" ? accel(rng)
+                       : name == "params" ? k::kDefaultParameters[e]
+                       : name == "reactions" ? force(rng)
+                                             : point(rng);
+            soa[a][static_cast<std::size_t>(e) * n + s] = v;
+            aos[a][static_cast<std::size_t>(s) * w + e] = v;
+          }
         }
-        for (int e = 0; e < P; ++e) ap[s * P + e] = p[e * n + s];
       }
+      std::vector<const double*> batch_args(A), args(A);
+      for (int a = 0; a < A; ++a) batch_args[a] = soa[a].data();
+      std::vector<double> out(static_cast<std::size_t>(O) * n);
       // Wall time, and the thread's CPU time: on a shared host a pass longer
       // than the scheduler's slice (a few ms) is stretched by other
       // processes' turns in wall time, not in CPU time.
@@ -71,11 +80,14 @@ int main(int argc, char** argv) {
       for (int r = 0; r < reps; ++r) {
         const double c0 = ThreadCpuNs();
         auto t0 = Clock::now();
-        for (int s = 0; s < n; ++s) kernel.single(&aq[s * J], &aqd[s * J], &aqdd[s * J], &ap[s * P], &out[static_cast<std::size_t>(s) * O]);
+        for (int s = 0; s < n; ++s) {
+          for (int a = 0; a < A; ++a) args[a] = &aos[a][static_cast<std::size_t>(s) * kernel.argument_sizes[a]];
+          kernel.single(args.data(), &out[static_cast<std::size_t>(s) * O]);
+        }
         auto t1 = Clock::now();
         const double c1 = ThreadCpuNs();
         sink = out[0];
-        kernel.batch(n, q.data(), qd.data(), qdd.data(), p.data(), out.data());
+        kernel.batch(n, batch_args.data(), out.data());
         auto t2 = Clock::now();
         const double c2 = ThreadCpuNs();
         sink = out[0];

@@ -388,7 +388,7 @@ BalanceBlock::BalanceBlock()
       qd(kJointCount * kBalanceBlock),
       qdd(kJointCount * kBalanceBlock),
       params(k::kNumParameters * kBalanceBlock),
-      out(k::BalanceOut::kCount * kBalanceBlock),
+      out(std::max<std::size_t>(k::BalanceOut::kCount, k::SkeletonOut::kCount) * kBalanceBlock),
       sample(kBalanceBlock) {}
 
 namespace {
@@ -428,6 +428,32 @@ void BalanceOfSupport(const GaitPlan& plan, int support, Workspace& ws) noexcept
   }
 }
 
+// The Skeleton kernel on every sample, kBalanceBlock at a time (its batch
+// form, the per-sample kernel's bits), into r.skeleton.
+void SkeletonOfSamples(const GaitPlan& plan, Workspace& ws) noexcept {
+  BalanceBlock& b = ws.block;
+  const double* params = plan.params.data();
+  const std::size_t n = ws.samples.size();
+  for (std::size_t first = 0; first < n; first += static_cast<std::size_t>(kBalanceBlock)) {
+    const std::size_t count = std::min<std::size_t>(n - first, static_cast<std::size_t>(kBalanceBlock));
+    for (std::size_t s = 0; s < count; ++s) {
+      const SampleResult& r = ws.samples[first + s];
+      for (std::size_t j = 0; j < static_cast<std::size_t>(kJointCount); ++j) b.q[j * count + s] = r.q[j];
+      for (std::size_t j = 0; j < static_cast<std::size_t>(k::kNumParameters); ++j)
+        b.params[j * count + s] = params[j];
+    }
+    k::SkeletonBatch(static_cast<int>(count), b.q.data(), b.params.data(), b.out.data());
+    for (std::size_t s = 0; s < count; ++s) {
+      SampleResult& r = ws.samples[first + s];
+      for (int j = 0; j < 2; ++j)
+        for (int p = 0; p < 7; ++p) {
+          const std::size_t e = static_cast<std::size_t>(3 * (7 * j + p));
+          r.skeleton[j][p] = {b.out[e * count + s], b.out[(e + 1) * count + s], b.out[(e + 2) * count + s]};
+        }
+    }
+  }
+}
+
 }  // namespace
 
 void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Workspace& ws) noexcept {
@@ -445,17 +471,13 @@ void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Wor
     r.double_support = ph.double_support();
   }
   for (int support : {0, 1}) BalanceOfSupport(plan, support, ws);
+  SkeletonOfSamples(plan, ws);
 
   Point3 O_Fs1{};
   int prev_support = -1;
   for (std::size_t i = 0; i < n; ++i) {
     SampleResult& r = ws.samples[i];
     const double Oz_R = r.Oz_R;
-
-    double skeleton[k::SkeletonOut::kCount];
-    k::Skeleton(r.q.data(), params, skeleton);
-    for (int j = 0; j < 2; ++j)
-      for (int p = 0; p < 7; ++p) r.skeleton[j][p] = At(skeleton, 3 * (7 * j + p));
 
     // World frame (section 4.5): the standing foot keeps its place in O; at a
     // change of support the new standing foot keeps the place it has then.

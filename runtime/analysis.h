@@ -148,7 +148,8 @@ struct SampleResult : BalanceSample {
 };
 
 // Analyze evaluates the Balance kernels on blocks of this many samples of one
-// support leg at once (the batch kernels, structure of arrays).
+// support leg at once, and the Skeleton kernel on blocks of this many
+// consecutive samples (the batch kernels, structure of arrays).
 inline constexpr int kBalanceBlock = 256;
 
 // A block's inputs and outputs, element e of block sample b at [e * count + b].

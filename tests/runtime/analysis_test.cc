@@ -91,6 +91,16 @@ TEST_F(DefaultGait, BlocksGiveThePerSampleStepsBits) {
               same(r.reaction_moment_y[j], s.reaction_moment_y[j]) && same(r.mu[j], s.mu[j]) &&
               r.contact_point_valid[j] == s.contact_point_valid[j];
     ASSERT_TRUE(equal) << "t = " << r.t << ", support " << r.support;
+    // The skeleton, from SkeletonBatch over consecutive samples, against the
+    // per-sample Skeleton kernel.
+    double skeleton[k::SkeletonOut::kCount];
+    k::Skeleton(r.q.data(), plan_->params.data(), skeleton);
+    for (int j = 0; j < 2; ++j)
+      for (int p = 0; p < 7; ++p) {
+        const int e = 3 * (7 * j + p);
+        ASSERT_TRUE(same3(r.skeleton[j][p], Point3{skeleton[e], skeleton[e + 1], skeleton[e + 2]}))
+            << "t = " << r.t << ", leg " << j << ", point " << p;
+      }
   }
   EXPECT_GT(left, 4);  // blocks of both legs, wider than the kernels' 4 lanes
   EXPECT_GT(right, 4);
