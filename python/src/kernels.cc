@@ -1,6 +1,7 @@
 // The generated kernels over arrays: each argument one sample, shape (k,), or
 // N samples, shape (N, k); parameters one set for all samples or one per
-// sample. The loop runs without the GIL. Refused with InputError: a wrong
+// sample. The loop runs without the GIL, from 4 samples on through the
+// kernel's batch form (structure of arrays, the per-sample kernel's bits). Refused with InputError: a wrong
 // shape, a value that is not finite, or a sample outside the kernels' domain
 // (an output that is not finite), so no NaN reaches the caller.
 #include <pybind11/numpy.h>
@@ -8,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -70,10 +72,13 @@ void CheckOutputs(const std::string& kernel, const double* out, py::ssize_t rows
                         .hint = "check params (kernels.parameter_names) and the sample's accelerations"});
 }
 
-template <typename Fn>
+// fn(row pointers..., out) evaluates one sample; batch(n, column pointers...,
+// out) n samples in structure of arrays (the kernel's NameBatch, each
+// sample's result fn's bit for bit), used from 4 samples on.
+template <typename Fn, typename BatchFn>
 py::array Evaluate(const std::string& kernel, int outputs, const std::vector<std::string>& out_names,
                    const std::vector<const char*>& names,
-                   const std::vector<In>& arrays, const std::vector<int>& widths, Fn fn) {
+                   const std::vector<In>& arrays, const std::vector<int>& widths, Fn fn, BatchFn batch_fn) {
   std::vector<Arg> args;
   py::ssize_t n = -1;
   for (std::size_t i = 0; i < arrays.size(); ++i) {
@@ -94,10 +99,28 @@ py::array Evaluate(const std::string& kernel, int outputs, const std::vector<std
   {
     py::gil_scoped_release free;
     for (std::size_t i = 0; i < args.size(); ++i) CheckFinite(kernel, names[i], args[i], widths[i]);
-    std::vector<const double*> row(args.size());
-    for (py::ssize_t r = 0; r < rows; ++r) {
-      for (std::size_t i = 0; i < args.size(); ++i) row[i] = args[i].data + (args[i].batch ? r * widths[i] : 0);
-      fn(row.data(), o + r * outputs);
+    if (rows >= 4 && rows <= std::numeric_limits<int>::max()) {
+      // Element e of sample r at [e * rows + r], the broadcast arguments repeated.
+      std::vector<std::vector<double>> soa(args.size());
+      std::vector<const double*> cols(args.size());
+      for (std::size_t i = 0; i < args.size(); ++i) {
+        soa[i].resize(static_cast<std::size_t>(widths[i] * rows));
+        for (py::ssize_t r = 0; r < rows; ++r) {
+          const double* src = args[i].data + (args[i].batch ? r * widths[i] : 0);
+          for (int e = 0; e < widths[i]; ++e) soa[i][static_cast<std::size_t>(e * rows + r)] = src[e];
+        }
+        cols[i] = soa[i].data();
+      }
+      std::vector<double> t(static_cast<std::size_t>(outputs * rows));
+      batch_fn(static_cast<int>(rows), cols.data(), t.data());
+      for (py::ssize_t r = 0; r < rows; ++r)
+        for (int e = 0; e < outputs; ++e) o[r * outputs + e] = t[static_cast<std::size_t>(e * rows + r)];
+    } else {
+      std::vector<const double*> row(args.size());
+      for (py::ssize_t r = 0; r < rows; ++r) {
+        for (std::size_t i = 0; i < args.size(); ++i) row[i] = args[i].data + (args[i].batch ? r * widths[i] : 0);
+        fn(row.data(), o + r * outputs);
+      }
     }
     CheckOutputs(kernel, o, rows, outputs, out_names);
   }
@@ -108,7 +131,7 @@ py::array Defaults() {
   return py::array_t<double>(kernels::kNumParameters, kernels::kDefaultParameters);
 }
 
-template <typename Dims, auto Kernel>
+template <typename Dims, auto Kernel, auto Batch>
 void BindMotion(py::module_& k, const char* name, const char* const* out_names, py::dict& outputs) {
   const std::vector<std::string> outs(out_names, out_names + Dims::kOut);
   k.def(
@@ -117,13 +140,14 @@ void BindMotion(py::module_& k, const char* name, const char* const* out_names, 
         const In p = params.is_none() ? In(Defaults()) : params.cast<In>();
         return Evaluate(name, Dims::kOut, outs, {"q", "qd", "qdd", "params"}, {q, qd, qdd, p},
                         {Dims::kQ, Dims::kQd, Dims::kQdd, Dims::kParams},
-                        [](const double* const* a, double* out) { Kernel(a[0], a[1], a[2], a[3], out); });
+                        [](const double* const* a, double* out) { Kernel(a[0], a[1], a[2], a[3], out); },
+                        [](int n, const double* const* a, double* out) { Batch(n, a[0], a[1], a[2], a[3], out); });
       },
       py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("params") = py::none());
   outputs[name] = outs;
 }
 
-template <typename Dims, auto Kernel>
+template <typename Dims, auto Kernel, auto Batch>
 void BindPose(py::module_& k, const char* name, const char* const* out_names, py::dict& outputs) {
   const std::vector<std::string> outs(out_names, out_names + Dims::kOut);
   k.def(
@@ -131,13 +155,14 @@ void BindPose(py::module_& k, const char* name, const char* const* out_names, py
       [name, outs](const In& q, py::object params) {
         const In p = params.is_none() ? In(Defaults()) : params.cast<In>();
         return Evaluate(name, Dims::kOut, outs, {"q", "params"}, {q, p}, {Dims::kQ, Dims::kParams},
-                        [](const double* const* a, double* out) { Kernel(a[0], a[1], out); });
+                        [](const double* const* a, double* out) { Kernel(a[0], a[1], out); },
+                        [](int n, const double* const* a, double* out) { Batch(n, a[0], a[1], out); });
       },
       py::arg("q"), py::arg("params") = py::none());
   outputs[name] = outs;
 }
 
-template <typename Dims, auto Kernel>
+template <typename Dims, auto Kernel, auto Batch>
 void BindWithReactions(py::module_& k, const char* name, const char* const* out_names, py::dict& outputs) {
   const std::vector<std::string> outs(out_names, out_names + Dims::kOut);
   k.def(
@@ -148,7 +173,10 @@ void BindWithReactions(py::module_& k, const char* name, const char* const* out_
         return Evaluate(name, Dims::kOut, outs, {"q", "qd", "qdd", "reactions", "contacts", "params"},
                         {q, qd, qdd, reactions, contacts, p},
                         {Dims::kQ, Dims::kQd, Dims::kQdd, Dims::kReactions, Dims::kContacts, Dims::kParams},
-                        [](const double* const* a, double* out) { Kernel(a[0], a[1], a[2], a[5], a[3], a[4], out); });
+                        [](const double* const* a, double* out) { Kernel(a[0], a[1], a[2], a[5], a[3], a[4], out); },
+                        [](int n, const double* const* a, double* out) {
+                          Batch(n, a[0], a[1], a[2], a[5], a[3], a[4], out);
+                        });
       },
       py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("reactions"), py::arg("contacts"),
       py::arg("params") = py::none());
@@ -161,26 +189,29 @@ void BindKernels(py::module_& m) {
   namespace K = bipedgen::kernels;
   py::module_ k = m.def_submodule("kernels", "The generated kernels (generated/*.h) over arrays of samples.");
   py::dict outputs;
-  BindMotion<K::CoreLeftDims, &K::CoreLeft>(k, "core_left", K::kCoreLeftOutputNames, outputs);
-  BindMotion<K::CoreRightDims, &K::CoreRight>(k, "core_right", K::kCoreRightOutputNames, outputs);
-  BindMotion<K::FullLeftDims, &K::FullLeft>(k, "full_left", K::kFullLeftOutputNames, outputs);
-  BindMotion<K::FullRightDims, &K::FullRight>(k, "full_right", K::kFullRightOutputNames, outputs);
-  BindMotion<K::BalanceLeftDims, &K::BalanceLeft>(k, "balance_left", K::kBalanceLeftOutputNames, outputs);
-  BindMotion<K::BalanceRightDims, &K::BalanceRight>(k, "balance_right", K::kBalanceRightOutputNames, outputs);
-  BindMotion<K::ZmpSensitivityLeftDims, &K::ZmpSensitivityLeft>(k, "zmp_sensitivity_left",
-                                                                 K::kZmpSensitivityLeftOutputNames, outputs);
-  BindMotion<K::ZmpSensitivityRightDims, &K::ZmpSensitivityRight>(k, "zmp_sensitivity_right",
-                                                                   K::kZmpSensitivityRightOutputNames, outputs);
-  BindWithReactions<K::NewtonEulerLeftDims, &K::NewtonEulerLeft>(k, "newton_euler_left", K::kNewtonEulerLeftOutputNames,
-                                                              outputs);
-  BindWithReactions<K::NewtonEulerRightDims, &K::NewtonEulerRight>(k, "newton_euler_right",
-                                                                K::kNewtonEulerRightOutputNames, outputs);
-  BindWithReactions<K::JointTorquesLeftDims, &K::JointTorquesLeft>(k, "joint_torques_left",
-                                                                  K::kJointTorquesLeftOutputNames, outputs);
-  BindWithReactions<K::JointTorquesRightDims, &K::JointTorquesRight>(k, "joint_torques_right",
-                                                                    K::kJointTorquesRightOutputNames, outputs);
-  BindPose<K::SkeletonDims, &K::Skeleton>(k, "skeleton", K::kSkeletonOutputNames, outputs);
-  BindPose<K::LegKinematicsDims, &K::LegKinematics>(k, "leg_kinematics", K::kLegKinematicsOutputNames, outputs);
+  BindMotion<K::CoreLeftDims, &K::CoreLeft, &K::CoreLeftBatch>(k, "core_left", K::kCoreLeftOutputNames, outputs);
+  BindMotion<K::CoreRightDims, &K::CoreRight, &K::CoreRightBatch>(k, "core_right", K::kCoreRightOutputNames, outputs);
+  BindMotion<K::FullLeftDims, &K::FullLeft, &K::FullLeftBatch>(k, "full_left", K::kFullLeftOutputNames, outputs);
+  BindMotion<K::FullRightDims, &K::FullRight, &K::FullRightBatch>(k, "full_right", K::kFullRightOutputNames, outputs);
+  BindMotion<K::BalanceLeftDims, &K::BalanceLeft, &K::BalanceLeftBatch>(k, "balance_left", K::kBalanceLeftOutputNames,
+                                                                        outputs);
+  BindMotion<K::BalanceRightDims, &K::BalanceRight, &K::BalanceRightBatch>(k, "balance_right",
+                                                                           K::kBalanceRightOutputNames, outputs);
+  BindMotion<K::ZmpSensitivityLeftDims, &K::ZmpSensitivityLeft, &K::ZmpSensitivityLeftBatch>(
+      k, "zmp_sensitivity_left", K::kZmpSensitivityLeftOutputNames, outputs);
+  BindMotion<K::ZmpSensitivityRightDims, &K::ZmpSensitivityRight, &K::ZmpSensitivityRightBatch>(
+      k, "zmp_sensitivity_right", K::kZmpSensitivityRightOutputNames, outputs);
+  BindWithReactions<K::NewtonEulerLeftDims, &K::NewtonEulerLeft, &K::NewtonEulerLeftBatch>(
+      k, "newton_euler_left", K::kNewtonEulerLeftOutputNames, outputs);
+  BindWithReactions<K::NewtonEulerRightDims, &K::NewtonEulerRight, &K::NewtonEulerRightBatch>(
+      k, "newton_euler_right", K::kNewtonEulerRightOutputNames, outputs);
+  BindWithReactions<K::JointTorquesLeftDims, &K::JointTorquesLeft, &K::JointTorquesLeftBatch>(
+      k, "joint_torques_left", K::kJointTorquesLeftOutputNames, outputs);
+  BindWithReactions<K::JointTorquesRightDims, &K::JointTorquesRight, &K::JointTorquesRightBatch>(
+      k, "joint_torques_right", K::kJointTorquesRightOutputNames, outputs);
+  BindPose<K::SkeletonDims, &K::Skeleton, &K::SkeletonBatch>(k, "skeleton", K::kSkeletonOutputNames, outputs);
+  BindPose<K::LegKinematicsDims, &K::LegKinematics, &K::LegKinematicsBatch>(k, "leg_kinematics",
+                                                                            K::kLegKinematicsOutputNames, outputs);
   k.attr("output_names") = outputs;
   k.attr("parameter_names") = std::vector<std::string>(K::kParameterNames, K::kParameterNames + K::kNumParameters);
   k.attr("default_parameters") = Defaults();
