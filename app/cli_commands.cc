@@ -110,6 +110,35 @@ void AddSimulateOptions(CLI::App& cmd, SimulateOptions& o) {
                  "servos replay the joint trajectories alone)")
       ->check(RealIn(0.0, 0.01, "m/N"))
       ->capture_default_str();
+  cmd.add_option("--cop-split-rate", o.cop_split_rate,
+                 "in double support, the feet's height difference moves at this rate per metre of the measured "
+                 "CoP's error along the line between the soles, shifting the load between them [m/s per m] (0: off)")
+      ->check(RealIn(0.0, 100.0, "m/s per m"))
+      ->capture_default_str();
+  cmd.add_option("--cop-tilt-rate", o.cop_tilt_rate,
+                 "and each loaded sole turns at this rate per metre of the error across that line, pressing its "
+                 "CoP toward the plan's ZMP [rad/s per m] (0: off)")
+      ->check(RealIn(0.0, 1000.0, "rad/s per m"))
+      ->capture_default_str();
+  cmd.add_option("--foot-force-rate", o.foot_force_rate,
+                 "in double support, the feet's height difference moves at this rate per newton of their load "
+                 "difference's error against the plan's ZMP shared between the soles [m/s per N] (0: off)")
+      ->check(RealIn(0.0, 1.0, "m/s per N"))
+      ->capture_default_str();
+  cmd.add_option("--ankle-torque-rate", o.ankle_torque_rate,
+                 "and each loaded sole turns at this rate per N m of its moment about its share of the ZMP "
+                 "[rad/s per N m] (0: off)")
+      ->check(RealIn(0.0, 1000.0, "rad/s per N m"))
+      ->capture_default_str();
+  cmd.add_option("--attitude-gain", o.attitude_gain,
+                 "both feet turned relative to the trunk by this many times the trunk's measured roll and pitch, "
+                 "which brings it back upright (0: off)")
+      ->check(RealIn(0.0, 100.0))
+      ->capture_default_str();
+  cmd.add_option("--attitude-rate", o.attitude_rate,
+                 "and by this rate times their integral [1/s] (0: off)")
+      ->check(RealIn(0.0, 1000.0, "1/s"))
+      ->capture_default_str();
   cmd.add_option("--fall-tilt", o.fall_tilt_deg,
                        "the trunk tilted this far from upright has fallen [deg]")
       ->check(RealIn(1.0, 89.0, "deg"))

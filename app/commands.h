@@ -94,6 +94,15 @@ struct SimulateOptions {
   // The feet's give under load (simulate/foot_admittance.h); both 0: a pure replay.
   double foot_spring_gain = 1.0;
   double foot_compliance = 3e-4;  // [m/N]
+  // The double support's CoP control (simulate/foot_admittance.h); both 0: off.
+  double cop_split_rate = 0.0;  // [m/s per m]
+  double cop_tilt_rate = 0.0;   // [rad/s per m]
+  // The double support's force distribution (simulate/foot_admittance.h); both 0: off.
+  double foot_force_rate = 0.0;   // [m/s per N]
+  double ankle_torque_rate = 0.0; // [rad/s per N m]
+  // The trunk's attitude (simulate/foot_admittance.h); both 0: off.
+  double attitude_gain = 0.0;  // [1]
+  double attitude_rate = 0.0;  // [1/s]
 };
 
 ExitCode RunAnalyze(const CommonOptions& common, const PipelineOptions& pipeline, const AnalyzeOptions& options);

@@ -33,7 +33,7 @@ std::string SimCsv(const SimulationResult& r, const JointNames& names) {
       "sole_L_z_m,sole_R_x_m,sole_R_y_m,sole_R_z_m";
   for (const std::string& n : names) s += "," + n + "_error_rad";
   for (const std::string& n : names) s += "," + n + "_torque_Nm";
-  s += "\n";
+  s += ",cop_L_x_m,cop_L_y_m,cop_R_x_m,cop_R_y_m\n";
   for (const SimSample& x : r.samples) {
     s += fmt::format("{},{},{},{:d},{},{}", x.t, x.zmp_plan.x, x.zmp_plan.y, x.cop_valid, x.cop.x, x.cop.y);
     for (const runtime::Point3& f : x.force) s += fmt::format(",{},{},{}", f.x, f.y, f.z);
@@ -44,6 +44,7 @@ std::string SimCsv(const SimulationResult& r, const JointNames& names) {
     for (const runtime::Point3& p : x.sole) s += fmt::format(",{},{},{}", p.x, p.y, p.z);
     for (const double e : x.tracking_error) s += fmt::format(",{}", e);
     for (const double t : x.torque) s += fmt::format(",{}", t);
+    for (const runtime::Vec2& c : x.foot_cop) s += fmt::format(",{},{}", c.x, c.y);
     s += "\n";
   }
   return s;

@@ -87,8 +87,12 @@ void SetControls(const Engine& e, const model::RobotModel& robot, const PlannedM
 struct ContactSum {
   std::array<Point3, 2> force{};
   double fz = 0, fz_x = 0, fz_y = 0;  // sum of vertical force, and its moments for the CoP
+  std::array<double, 2> side_fz_x{}, side_fz_y{};  // the same moments per sole (force[j].z is its sum)
   void Add(const ContactSum& o) {
-    for (int j : kSides) force[j].x += o.force[j].x, force[j].y += o.force[j].y, force[j].z += o.force[j].z;
+    for (int j : kSides) {
+      force[j].x += o.force[j].x, force[j].y += o.force[j].y, force[j].z += o.force[j].z;
+      side_fz_x[j] += o.side_fz_x[j], side_fz_y[j] += o.side_fz_y[j];
+    }
     fz += o.fz, fz_x += o.fz_x, fz_y += o.fz_y;
   }
 };
@@ -115,6 +119,7 @@ ContactSum Contacts(const Engine& e) {
     const double wz = sign * (f[2] * local[0] + f[5] * local[1] + f[8] * local[2]);
     s.force[side].x += wx, s.force[side].y += wy, s.force[side].z += wz;
     s.fz += wz, s.fz_x += wz * con.pos[0], s.fz_y += wz * con.pos[1];
+    s.side_fz_x[side] += wz * con.pos[0], s.side_fz_y[side] += wz * con.pos[1];
   }
   return s;
 }
@@ -241,7 +246,7 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
   int count = 0;
   bool fell = false;
   ContactSum last_step = Contacts(e);  // the floor's forces of the step before
-  FootAdmittance feet(options.feet);
+  FootAdmittance feet(options.feet, m->nv, robot.legs[0].foot.length_x, robot.legs[0].foot.width_y);
   for (std::size_t i = 0; i < n && !fell; ++i) {
     d->time = P[i].t;  // no drift from summing the steps
     SimSample s = Snapshot(e, robot, plan, P[i]);
@@ -269,7 +274,19 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
           loads.planned_extension[j] = (1.0 - w) * PlannedExtension(robot, a, j) + w * PlannedExtension(robot, b, j);
           loads.planned_load[j] = (1.0 - w) * a.reaction[j].z + w * b.reaction[j].z;
           loads.measured_load[j] = last_step.force[j].z;
+          if (last_step.force[j].z > 0.0)
+            loads.measured_cop[j] = {last_step.side_fz_x[j] / last_step.force[j].z,
+                                     last_step.side_fz_y[j] / last_step.force[j].z};
         }
+        // The CoP as a force plate under both soles measures it at the last
+        // step, the plan's ZMP between its samples.
+        loads.double_support = a.double_support;
+        loads.min_load = kLoadedShare * weight;
+        loads.cop_valid = last_step.fz > kLoadedShare * weight;
+        if (loads.cop_valid) loads.cop = {last_step.fz_x / last_step.fz, last_step.fz_y / last_step.fz};
+        const Point3& za = plan.form == runtime::ZmpForm::kPointMasses ? a.O_zmp5 : a.O_zmp6;
+        const Point3& zb = plan.form == runtime::ZmpForm::kPointMasses ? b.O_zmp5 : b.O_zmp6;
+        loads.zmp = {(1.0 - w) * za.x + w * zb.x, (1.0 - w) * za.y + w * zb.y};
         feet.Adjust(e, loads, h, q_ref);
       }
       SetServos(e, robot, q_ref, qd_ref);
@@ -301,6 +318,7 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
       s.force[j] = {window.force[j].x / std::max(count, 1), window.force[j].y / std::max(count, 1),
                     window.force[j].z / std::max(count, 1)};
       s.contact[j] = s.force[j].z > kLoadedShare * weight;
+      if (s.contact[j]) s.foot_cop[j] = {window.side_fz_x[j] / window.force[j].z, window.side_fz_y[j] / window.force[j].z};
     }
     s.cop_valid = window.fz > kLoadedShare * weight * std::max(count, 1);
     if (s.cop_valid) s.cop = {window.fz_x / window.fz, window.fz_y / window.fz};

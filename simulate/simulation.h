@@ -51,6 +51,7 @@ struct SimSample {
   bool cop_valid = false;               // some sole carries load
   std::array<runtime::Point3, 2> force{};  // floor on sole L, R, in O [N]
   std::array<bool, 2> contact{};        // the sole carries load (> 1% of the weight)
+  std::array<runtime::Vec2, 2> foot_cop{};  // each sole's own centre of pressure in O; 0 where it carries none
   runtime::Point3 base;                 // trunk origin R in O [m]
   std::array<double, 4> base_quat{};    // trunk orientation (w, x, y, z)
   double trunk_tilt = 0;                // angle of the trunk's z from vertical [rad]
