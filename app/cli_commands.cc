@@ -106,38 +106,23 @@ void AddSimulateOptions(CLI::App& cmd, SimulateOptions& o) {
       ->check(RealIn(0.0, 10.0))
       ->capture_default_str();
   cmd.add_option("--foot-compliance", o.foot_compliance,
-                 "and by this much per newton of its vertical load above the plan's [m/N] (0: off; both 0: the "
-                 "servos replay the joint trajectories alone)")
+                 "and by this much per newton of its vertical load above the plan's [m/N] (0: off)")
       ->check(RealIn(0.0, 0.01, "m/N"))
       ->capture_default_str();
-  cmd.add_option("--cop-split-rate", o.cop_split_rate,
-                 "in double support, the feet's height difference moves at this rate per metre of the measured "
-                 "CoP's error along the line between the soles, shifting the load between them [m/s per m] (0: off)")
-      ->check(RealIn(0.0, 100.0, "m/s per m"))
+  cmd.add_option("--cop-shift-rate", o.cop_shift_rate,
+                 "in double support the trunk moves over the feet at this rate times the measured CoP's error from "
+                 "the plan's ZMP, which moves the CoP back through the trunk's acceleration [1/s] (0: off; with "
+                 "--foot-spring-gain 0 --foot-compliance 0 the servos replay the joint trajectories alone)")
+      ->check(RealIn(0.0, 100.0, "1/s"))
       ->capture_default_str();
-  cmd.add_option("--cop-tilt-rate", o.cop_tilt_rate,
-                 "and each loaded sole turns at this rate per metre of the error across that line, pressing its "
-                 "CoP toward the plan's ZMP [rad/s per m] (0: off)")
-      ->check(RealIn(0.0, 1000.0, "rad/s per m"))
+  cmd.add_option("--cop-shift-leak", o.cop_shift_leak,
+                 "the trunk returns to its planned place over the feet with this time constant [s]")
+      ->check(RealIn(0.01, 10.0, "s"))
       ->capture_default_str();
-  cmd.add_option("--foot-force-rate", o.foot_force_rate,
-                 "in double support, the feet's height difference moves at this rate per newton of their load "
-                 "difference's error against the plan's ZMP shared between the soles [m/s per N] (0: off)")
-      ->check(RealIn(0.0, 1.0, "m/s per N"))
-      ->capture_default_str();
-  cmd.add_option("--ankle-torque-rate", o.ankle_torque_rate,
-                 "and each loaded sole turns at this rate per N m of its moment about its share of the ZMP "
-                 "[rad/s per N m] (0: off)")
-      ->check(RealIn(0.0, 1000.0, "rad/s per N m"))
-      ->capture_default_str();
-  cmd.add_option("--attitude-gain", o.attitude_gain,
-                 "both feet turned relative to the trunk by this many times the trunk's measured roll and pitch, "
-                 "which brings it back upright (0: off)")
-      ->check(RealIn(0.0, 100.0))
-      ->capture_default_str();
-  cmd.add_option("--attitude-rate", o.attitude_rate,
-                 "and by this rate times their integral [1/s] (0: off)")
-      ->check(RealIn(0.0, 1000.0, "1/s"))
+  cmd.add_option("--cop-highpass", o.cop_highpass,
+                 "the CoP's error is fed back less its mean over about this long, so that a lasting error does not "
+                 "move the trunk away [s] (0: all of it)")
+      ->check(RealIn(0.0, 100.0, "s"))
       ->capture_default_str();
   cmd.add_option("--fall-tilt", o.fall_tilt_deg,
                        "the trunk tilted this far from upright has fallen [deg]")

@@ -91,18 +91,13 @@ struct SimulateOptions {
   double timestep = 1e-4;              // [s]
   double friction = 1.0;
   double fall_tilt_deg = 30.0;
-  // The feet's give under load (simulate/foot_admittance.h); both 0: a pure replay.
+  // The feet's give under load (simulate/foot_admittance.h); with the CoP feedback, all 0: a pure replay.
   double foot_spring_gain = 1.0;
   double foot_compliance = 3e-4;  // [m/N]
-  // The double support's CoP control (simulate/foot_admittance.h); both 0: off.
-  double cop_split_rate = 0.0;  // [m/s per m]
-  double cop_tilt_rate = 0.0;   // [rad/s per m]
-  // The double support's force distribution (simulate/foot_admittance.h); both 0: off.
-  double foot_force_rate = 0.0;   // [m/s per N]
-  double ankle_torque_rate = 0.0; // [rad/s per N m]
-  // The trunk's attitude (simulate/foot_admittance.h); both 0: off.
-  double attitude_gain = 0.0;  // [1]
-  double attitude_rate = 0.0;  // [1/s]
+  // The double support's CoP feedback through the trunk (simulate/foot_admittance.h); 0: off.
+  double cop_shift_rate = 4.0;  // [1/s]
+  double cop_shift_leak = 0.3;  // [s]
+  double cop_highpass = 0.3;    // [s]
 };
 
 ExitCode RunAnalyze(const CommonOptions& common, const PipelineOptions& pipeline, const AnalyzeOptions& options);

@@ -47,12 +47,9 @@ sim::SimulationOptions ToSimulationOptions(const SimulateOptions& options) {
   o.fall_tilt = options.fall_tilt_deg * sim::kRadPerDeg;
   o.feet.spring_gain = options.foot_spring_gain;
   o.feet.compliance = options.foot_compliance;
-  o.feet.split_rate = options.cop_split_rate;
-  o.feet.tilt_rate = options.cop_tilt_rate;
-  o.feet.force_rate = options.foot_force_rate;
-  o.feet.torque_rate = options.ankle_torque_rate;
-  o.feet.attitude_gain = options.attitude_gain;
-  o.feet.attitude_rate = options.attitude_rate;
+  o.feet.cop_shift_rate = options.cop_shift_rate;
+  o.feet.cop_shift_leak = options.cop_shift_leak;
+  o.feet.cop_highpass = options.cop_highpass;
   return o;
 }
 

@@ -106,6 +106,13 @@ std::string SimJson(const SimReportInputs& in) {
                  {"strike_height_m", o.strike_height},
                  {"sole_mass_fraction", kSoleMassFraction},
                  {"point_mass_radius_m", kPointMassRadius}};
+  j["controller"] = {{"foot_spring_gain", o.feet.spring_gain},
+                     {"foot_compliance_m_N", o.feet.compliance},
+                     {"foot_lag_s", o.feet.lag},
+                     {"cop_shift_rate_1_s", o.feet.cop_shift_rate},
+                     {"cop_shift_leak_s", o.feet.cop_shift_leak},
+                     {"cop_highpass_s", o.feet.cop_highpass},
+                     {"max_cop_shift_m", o.feet.max_cop_shift}};
   return j.dump(2) + "\n";
 }
 

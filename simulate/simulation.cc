@@ -246,7 +246,7 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
   int count = 0;
   bool fell = false;
   ContactSum last_step = Contacts(e);  // the floor's forces of the step before
-  FootAdmittance feet(options.feet, m->nv, robot.legs[0].foot.length_x, robot.legs[0].foot.width_y);
+  FootAdmittance feet(options.feet, m->nv);
   for (std::size_t i = 0; i < n && !fell; ++i) {
     d->time = P[i].t;  // no drift from summing the steps
     SimSample s = Snapshot(e, robot, plan, P[i]);
@@ -274,14 +274,10 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
           loads.planned_extension[j] = (1.0 - w) * PlannedExtension(robot, a, j) + w * PlannedExtension(robot, b, j);
           loads.planned_load[j] = (1.0 - w) * a.reaction[j].z + w * b.reaction[j].z;
           loads.measured_load[j] = last_step.force[j].z;
-          if (last_step.force[j].z > 0.0)
-            loads.measured_cop[j] = {last_step.side_fz_x[j] / last_step.force[j].z,
-                                     last_step.side_fz_y[j] / last_step.force[j].z};
         }
         // The CoP as a force plate under both soles measures it at the last
         // step, the plan's ZMP between its samples.
         loads.double_support = a.double_support;
-        loads.min_load = kLoadedShare * weight;
         loads.cop_valid = last_step.fz > kLoadedShare * weight;
         if (loads.cop_valid) loads.cop = {last_step.fz_x / last_step.fz, last_step.fz_y / last_step.fz};
         const Point3& za = plan.form == runtime::ZmpForm::kPointMasses ? a.O_zmp5 : a.O_zmp6;

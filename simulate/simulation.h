@@ -28,9 +28,12 @@ struct SimulationOptions {
   double slip_distance = 0.005;      // a loaded sole that slides this far has slipped [m]
   double strike_height = 0.005;      // a sole that touches down while the plan has it this far
                                      // beyond its spring's reach strikes early [m]
-  // The feet's give under load (foot_admittance.h); both zero: a pure replay
-  // of the joint trajectories. The defaults: docs/simulate.md.
-  FootAdmittanceGains feet{.spring_gain = 1.0, .compliance = 3e-4, .lag = 0.05};
+  // The feet's give under load and the double support's CoP feedback through
+  // the trunk (foot_admittance.h); all zero (feet = {}): a pure replay of the
+  // joint trajectories. The defaults: docs/simulate.md.
+  FootAdmittanceGains feet{
+      .spring_gain = 1.0, .compliance = 3e-4, .lag = 0.05, .cop_shift_rate = 4.0, .cop_shift_leak = 0.3,
+      .max_cop_shift = 0.01, .cop_highpass = 0.3};
 };
 
 // What the servos track: the joints' reference angles and speeds at any time

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include "tests/support/temp_dir.h"
@@ -63,22 +64,55 @@ TEST(SimulateCli, TheDefaultOptimizedWalkGivesTheVerdictTheDocsRecord) {
   EXPECT_EQ(j["joints"].size(), 12u);
 }
 
-// The feet's give (simulate/foot_admittance.h) on the default optimized walk:
-// the double support's CoP follows the plan more closely than the servos'
-// replay alone does, in both directions, and the single support no worse.
+double CopRms(const fs::path& out, const char* phase, const char* axis) {
+  return json::parse(ReadText(out / "sim.json"))["cop_minus_zmp_m"][phase][axis]["rms"].get<double>();
+}
+
+// The default optimized walk simulated with these controller options into a
+// folder of its own, once per process.
+const fs::path& SimulatedWith(const std::string& name, const std::string& options) {
+  static std::map<std::string, fs::path> done;
+  auto it = done.find(name);
+  if (it != done.end()) return it->second;
+  const fs::path out = TempDir(name);
+  const auto r = Bipedgen("simulate -q " + options + " --from " + Quote(OptimizedRun().string()) + " --out " +
+                          Quote(out.string()));
+  EXPECT_EQ(r.code, 0) << name << ": " << r.output;
+  return done.emplace(name, out).first->second;
+}
+
+const char* const kReplay = "--foot-spring-gain 0 --foot-compliance 0 --cop-shift-rate 0";
+const char* const kGiveAlone = "--cop-shift-rate 0";
+
+// The feet's give (simulate/foot_admittance.h) on the default optimized walk,
+// without the CoP feedback: the double support's CoP follows the plan more
+// closely than the servos' replay alone does, in both directions, and the
+// single support no worse.
 TEST(SimulateCli, TheFeetsGiveBringsTheDoubleSupportCopCloser) {
-  const auto cop = [](const fs::path& out, const char* phase, const char* axis) {
-    return json::parse(ReadText(out / "sim.json"))["cop_minus_zmp_m"][phase][axis]["rms"].get<double>();
-  };
-  const fs::path given = TempDir("give"), replay = TempDir("replay");
-  ASSERT_EQ(Bipedgen("simulate -q --from " + Quote(OptimizedRun().string()) + " --out " + Quote(given.string())).code, 0);
-  ASSERT_EQ(Bipedgen("simulate -q --foot-spring-gain 0 --foot-compliance 0 --from " + Quote(OptimizedRun().string()) +
-                     " --out " + Quote(replay.string()))
-                .code,
-            0);
+  const fs::path& given = SimulatedWith("give", kGiveAlone);
+  const fs::path& replay = SimulatedWith("replay", kReplay);
   for (const char* axis : {"x", "y"}) {
-    EXPECT_LT(cop(given, "double_support", axis), cop(replay, "double_support", axis) - 1e-3) << axis;
-    EXPECT_LT(cop(given, "single_support", axis), cop(replay, "single_support", axis)) << axis;
+    EXPECT_LT(CopRms(given, "double_support", axis), CopRms(replay, "double_support", axis) - 1e-3) << axis;
+    EXPECT_LT(CopRms(given, "single_support", axis), CopRms(replay, "single_support", axis)) << axis;
+  }
+}
+
+// The double support's CoP feedback through the trunk (the default, on top of
+// the give) on the default optimized walk: it stands for its whole length, and
+// the double support's CoP is at least 1.5 mm RMS closer to the plan's ZMP in
+// each direction than with the give alone; the single support stays within
+// the 5 mm.
+TEST(SimulateCli, TheCopFeedbackBringsTheDoubleSupportCopCloser) {
+  const fs::path& fed = SimulatedWith("default", "");
+  const fs::path& given = SimulatedWith("give", kGiveAlone);
+  const json j = json::parse(ReadText(fed / "sim.json"));
+  EXPECT_EQ(j["verdict"], "stands");
+  EXPECT_EQ(j["plan"]["simulated_samples"], j["plan"]["samples"]);
+  EXPECT_GT(j["controller"]["cop_shift_rate_1_s"].get<double>(), 0.0);
+  for (const char* axis : {"x", "y"}) {
+    RecordProperty(std::string("double_support_") + axis + "_mm", std::to_string(CopRms(fed, "double_support", axis) * 1e3));
+    EXPECT_LT(CopRms(fed, "double_support", axis), CopRms(given, "double_support", axis) - 1.5e-3) << axis;
+    EXPECT_LT(CopRms(fed, "single_support", axis), 5e-3) << axis;
   }
 }
 
