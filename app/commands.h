@@ -91,9 +91,13 @@ struct SimulateOptions {
   double timestep = 1e-4;              // [s]
   double friction = 1.0;
   double fall_tilt_deg = 30.0;
-  // The feet's give under load (simulate/foot_admittance.h); both 0: a pure replay.
+  // The feet's give under load (simulate/foot_admittance.h); with the CoP feedback, all 0: a pure replay.
   double foot_spring_gain = 1.0;
   double foot_compliance = 3e-4;  // [m/N]
+  // The double support's CoP feedback through the trunk (simulate/foot_admittance.h); 0: off.
+  double cop_shift_rate = 4.0;  // [1/s]
+  double cop_shift_leak = 0.3;  // [s]
+  double cop_highpass = 0.3;    // [s]
 };
 
 ExitCode RunAnalyze(const CommonOptions& common, const PipelineOptions& pipeline, const AnalyzeOptions& options);
