@@ -106,9 +106,23 @@ void AddSimulateOptions(CLI::App& cmd, SimulateOptions& o) {
       ->check(RealIn(0.0, 10.0))
       ->capture_default_str();
   cmd.add_option("--foot-compliance", o.foot_compliance,
-                 "and by this much per newton of its vertical load above the plan's [m/N] (0: off; both 0: the "
-                 "servos replay the joint trajectories alone)")
+                 "and by this much per newton of its vertical load above the plan's [m/N] (0: off)")
       ->check(RealIn(0.0, 0.01, "m/N"))
+      ->capture_default_str();
+  cmd.add_option("--cop-shift-rate", o.cop_shift_rate,
+                 "in double support the trunk moves over the feet at this rate times the measured CoP's error from "
+                 "the plan's ZMP, which moves the CoP back through the trunk's acceleration [1/s] (0: off; with "
+                 "--foot-spring-gain 0 --foot-compliance 0 the servos replay the joint trajectories alone)")
+      ->check(RealIn(0.0, 100.0, "1/s"))
+      ->capture_default_str();
+  cmd.add_option("--cop-shift-leak", o.cop_shift_leak,
+                 "the trunk returns to its planned place over the feet with this time constant [s]")
+      ->check(RealIn(0.01, 10.0, "s"))
+      ->capture_default_str();
+  cmd.add_option("--cop-highpass", o.cop_highpass,
+                 "the CoP's error is fed back less its mean over about this long, so that a lasting error does not "
+                 "move the trunk away [s] (0: all of it)")
+      ->check(RealIn(0.0, 100.0, "s"))
       ->capture_default_str();
   cmd.add_option("--fall-tilt", o.fall_tilt_deg,
                        "the trunk tilted this far from upright has fallen [deg]")

@@ -47,6 +47,9 @@ sim::SimulationOptions ToSimulationOptions(const SimulateOptions& options) {
   o.fall_tilt = options.fall_tilt_deg * sim::kRadPerDeg;
   o.feet.spring_gain = options.foot_spring_gain;
   o.feet.compliance = options.foot_compliance;
+  o.feet.cop_shift_rate = options.cop_shift_rate;
+  o.feet.cop_shift_leak = options.cop_shift_leak;
+  o.feet.cop_highpass = options.cop_highpass;
   return o;
 }
 
