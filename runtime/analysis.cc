@@ -85,27 +85,28 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
   for (int i = 0; i < n; ++i) plan.t[i] = std::min(plan.joints.t_end, i * dt);
 
   // Phases of the recorded motion, from the F points' heights in R: the
-  // whole recording in one batch call (structure of arrays, element e of
-  // sample i at [e * n + i]), bit-identical to BalanceLeft per sample.
+  // Balance kernel's batch form on blocks of the recording (bit-identical to
+  // BalanceLeft per sample).
   {
     const std::size_t m = static_cast<std::size_t>(n);
-    std::vector<double> Q(kJointCount * m), Qd(kJointCount * m), Qdd(kJointCount * m),
-        P(k::kNumParameters * m), out(k::BalanceOut::kCount * m);
+    std::vector<double> zL(m), zR(m);
+    SampleBlock b;
     double q[kJointCount], qd[kJointCount], qdd[kJointCount];
-    for (std::size_t i = 0; i < m; ++i) {
-      plan.joints.Evaluate(plan.t[i], q, qd, qdd);
-      CheckFiniteMotion(plan, static_cast<int>(i), q, qd, qdd);
-      for (std::size_t j = 0; j < static_cast<std::size_t>(kJointCount); ++j) {
-        Q[j * m + i] = q[j];
-        Qd[j * m + i] = qd[j];
-        Qdd[j * m + i] = qdd[j];
+    for (std::size_t first = 0; first < m; first += static_cast<std::size_t>(kSampleBlock)) {
+      const std::size_t count = std::min<std::size_t>(m - first, static_cast<std::size_t>(kSampleBlock));
+      for (std::size_t s = 0; s < count; ++s) {
+        const std::size_t i = first + s;
+        plan.joints.Evaluate(plan.t[i], q, qd, qdd);
+        CheckFiniteMotion(plan, static_cast<int>(i), q, qd, qdd);
+        b.Set(s, count, q, qd, qdd, plan.params.data());
       }
-      for (std::size_t j = 0; j < static_cast<std::size_t>(k::kNumParameters); ++j) P[j * m + i] = plan.params[j];
+      k::BalanceLeftBatch(static_cast<int>(count), b.q.data(), b.qd.data(), b.qdd.data(), b.params.data(),
+                          b.out.data());
+      for (std::size_t s = 0; s < count; ++s) {
+        zL[first + s] = b.Out(k::BalanceOut::kF_L_z, s, count);
+        zR[first + s] = b.Out(k::BalanceOut::kF_R_z, s, count);
+      }
     }
-    k::BalanceLeftBatch(n, Q.data(), Qd.data(), Qdd.data(), P.data(), out.data());
-    const auto row = [&](int output) { return out.begin() + static_cast<std::ptrdiff_t>(output * m); };
-    const std::vector<double> zL(row(k::BalanceOut::kF_L_z), row(k::BalanceOut::kF_L_z) + n),
-        zR(row(k::BalanceOut::kF_R_z), row(k::BalanceOut::kF_R_z) + n);
     plan.phases = DetectPhases(plan.t, zL, zR, robot.spring.h_max - robot.spring.h_min);
   }
   plan.floor = options.floor;
@@ -383,72 +384,75 @@ void ReadBalance(const double* out, const double* params, int support, bool doub
                 std::abs(s.F[0].y - s.F[1].y) >= k::kMinFootSeparation;
 }
 
-BalanceBlock::BalanceBlock()
-    : q(kJointCount * kBalanceBlock),
-      qd(kJointCount * kBalanceBlock),
-      qdd(kJointCount * kBalanceBlock),
-      params(k::kNumParameters * kBalanceBlock),
-      out(std::max<std::size_t>(k::BalanceOut::kCount, k::SkeletonOut::kCount) * kBalanceBlock),
-      sample(kBalanceBlock) {}
+SampleBlock::SampleBlock()
+    : q(kJointCount * kSampleBlock),
+      qd(kJointCount * kSampleBlock),
+      qdd(kJointCount * kSampleBlock),
+      params(k::kNumParameters * kSampleBlock),
+      reactions(6 * kSampleBlock),
+      contacts(6 * kSampleBlock),
+      out(static_cast<std::size_t>(std::max({static_cast<int>(k::BalanceOut::kCount), static_cast<int>(k::SkeletonOut::kCount),
+                                           static_cast<int>(k::JointTorquesOut::kCount)}) *
+                                 kSampleBlock)),
+      sample(kSampleBlock) {}
+
+void SampleBlock::Set(std::size_t s, std::size_t count, const double* q_s, const double* qd_s, const double* qdd_s,
+                      const double* params_s) noexcept {
+  for (std::size_t j = 0; j < static_cast<std::size_t>(kJointCount); ++j) {
+    q[j * count + s] = q_s[j];
+    if (qd_s) qd[j * count + s] = qd_s[j];
+    if (qdd_s) qdd[j * count + s] = qdd_s[j];
+  }
+  for (std::size_t j = 0; j < static_cast<std::size_t>(k::kNumParameters); ++j) params[j * count + s] = params_s[j];
+}
 
 namespace {
 
 // The Balance kernel of one support leg on every sample that stands on it,
-// kBalanceBlock at a time, each sample read as EvaluateBalance reads it (the
+// kSampleBlock at a time, each sample read as EvaluateBalance reads it (the
 // batch kernels give the per-sample kernels' bits).
 void BalanceOfSupport(const GaitPlan& plan, int support, Workspace& ws) noexcept {
-  BalanceBlock& b = ws.block;
+  SampleBlock& b = ws.block;
   const double* params = plan.params.data();
   const std::size_t n = ws.samples.size();
   std::size_t i = 0;
   while (i < n) {
     // The block's samples first: their count is the arrays' stride.
     std::size_t count = 0;
-    for (; i < n && count < static_cast<std::size_t>(kBalanceBlock); ++i)
+    for (; i < n && count < static_cast<std::size_t>(kSampleBlock); ++i)
       if (ws.samples[i].support == support) b.sample[count++] = i;
     if (count == 0) continue;
     for (std::size_t s = 0; s < count; ++s) {
       const SampleResult& r = ws.samples[b.sample[s]];
-      for (std::size_t j = 0; j < static_cast<std::size_t>(kJointCount); ++j) {
-        b.q[j * count + s] = r.q[j];
-        b.qd[j * count + s] = r.qd[j];
-        b.qdd[j * count + s] = r.qdd[j];
-      }
-      for (std::size_t j = 0; j < static_cast<std::size_t>(k::kNumParameters); ++j)
-        b.params[j * count + s] = params[j];
+      b.Set(s, count, r.q.data(), r.qd.data(), r.qdd.data(), params);
     }
     (support == 0 ? k::BalanceLeftBatch : k::BalanceRightBatch)(static_cast<int>(count), b.q.data(), b.qd.data(),
                                                                 b.qdd.data(), b.params.data(), b.out.data());
     double out[k::BalanceOut::kCount];
     for (std::size_t s = 0; s < count; ++s) {
-      for (std::size_t e = 0; e < static_cast<std::size_t>(k::BalanceOut::kCount); ++e) out[e] = b.out[e * count + s];
+      for (std::size_t e = 0; e < static_cast<std::size_t>(k::BalanceOut::kCount); ++e) out[e] = b.Out(e, s, count);
       SampleResult& r = ws.samples[b.sample[s]];
       ReadBalance(out, params, support, r.double_support, r);
     }
   }
 }
 
-// The Skeleton kernel on every sample, kBalanceBlock at a time (its batch
+// The Skeleton kernel on every sample, kSampleBlock at a time (its batch
 // form, the per-sample kernel's bits), into r.skeleton.
 void SkeletonOfSamples(const GaitPlan& plan, Workspace& ws) noexcept {
-  BalanceBlock& b = ws.block;
+  SampleBlock& b = ws.block;
   const double* params = plan.params.data();
   const std::size_t n = ws.samples.size();
-  for (std::size_t first = 0; first < n; first += static_cast<std::size_t>(kBalanceBlock)) {
-    const std::size_t count = std::min<std::size_t>(n - first, static_cast<std::size_t>(kBalanceBlock));
-    for (std::size_t s = 0; s < count; ++s) {
-      const SampleResult& r = ws.samples[first + s];
-      for (std::size_t j = 0; j < static_cast<std::size_t>(kJointCount); ++j) b.q[j * count + s] = r.q[j];
-      for (std::size_t j = 0; j < static_cast<std::size_t>(k::kNumParameters); ++j)
-        b.params[j * count + s] = params[j];
-    }
+  for (std::size_t first = 0; first < n; first += static_cast<std::size_t>(kSampleBlock)) {
+    const std::size_t count = std::min<std::size_t>(n - first, static_cast<std::size_t>(kSampleBlock));
+    for (std::size_t s = 0; s < count; ++s) b.Set(s, count, ws.samples[first + s].q.data(), nullptr, nullptr, params);
     k::SkeletonBatch(static_cast<int>(count), b.q.data(), b.params.data(), b.out.data());
     for (std::size_t s = 0; s < count; ++s) {
       SampleResult& r = ws.samples[first + s];
       for (int j = 0; j < 2; ++j)
         for (int p = 0; p < 7; ++p) {
           const std::size_t e = static_cast<std::size_t>(3 * (7 * j + p));
-          r.skeleton[j][p] = {b.out[e * count + s], b.out[(e + 1) * count + s], b.out[(e + 2) * count + s]};
+          r.skeleton[j][p] = {b.Out(e, s, count), b.Out(e + 1, s, count), b.Out(e + 2, s, count)};
         }
     }
   }

@@ -147,21 +147,27 @@ struct SampleResult : BalanceSample {
   double force_residual = 0;       // |(eq. 7)| of the reported reactions [N]
 };
 
-// Analyze evaluates the Balance kernels on blocks of this many samples of one
-// support leg at once, and the Skeleton kernel on blocks of this many
-// consecutive samples (the batch kernels, structure of arrays).
-inline constexpr int kBalanceBlock = 256;
+// The runtime runs the batch kernels (structure of arrays) on blocks of this
+// many samples: Analyze the Balance kernels per support leg and the Skeleton
+// kernel on consecutive samples, the planner the phases' Balance kernel, the
+// torque margin the JointTorques kernels. A block's rows stay in cache.
+inline constexpr int kSampleBlock = 256;
 
-// A block's inputs and outputs, element e of block sample b at [e * count + b].
-struct BalanceBlock {
-  std::vector<double> q, qd, qdd, params, out;
+// A block's inputs and outputs, element e of block sample s at [e * count + s]
+// (count: the samples in the block, at most kSampleBlock).
+struct SampleBlock {
+  std::vector<double> q, qd, qdd, params, reactions, contacts, out;
   std::vector<std::size_t> sample;  // the block's samples
-  BalanceBlock();
+  SampleBlock();
+  // Block sample s: its angles, its rates unless null, and the parameters.
+  void Set(std::size_t s, std::size_t count, const double* q_s, const double* qd_s, const double* qdd_s,
+           const double* params_s) noexcept;
+  double Out(std::size_t e, std::size_t s, std::size_t count) const noexcept { return out[e * count + s]; }
 };
 
 struct Workspace {
   std::vector<SampleResult> samples;
-  BalanceBlock block;
+  SampleBlock block;
   explicit Workspace(const GaitPlan& plan) : samples(plan.t.size()) {}
 };
 

@@ -1,5 +1,6 @@
 #include <bipedgen/runtime/joint_torques.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -9,30 +10,57 @@ namespace bipedgen::runtime {
 
 namespace k = kernels;
 
-void SampleJointTorques(const SampleResult& s, const double* params, double* tau) noexcept {
-  double reactions[6], contacts[6];
-  for (int j = 0; j < 2; ++j) {
-    const Point3 &r = s.reaction[j], &c = s.contact_point[j];
-    reactions[3 * j] = r.x, reactions[3 * j + 1] = r.y, reactions[3 * j + 2] = r.z;
-    contacts[3 * j] = c.x, contacts[3 * j + 1] = c.y, contacts[3 * j + 2] = c.z;
+namespace {
+
+// The JointTorques kernel of one support leg on every sample that stands on
+// it, kSampleBlock at a time (its batch form, the per-sample kernel's bits),
+// folded into m. at: the sample of m's margin, so that ties go to the earliest
+// sample and joint whichever leg's block comes first.
+void TorquesOfSupport(const GaitPlan& plan, const Workspace& ws, int support, SampleBlock& b, TorqueMargin& m,
+                      std::size_t& at) {
+  const std::size_t n = ws.samples.size();
+  std::size_t i = 0;
+  while (i < n) {
+    std::size_t count = 0;
+    for (; i < n && count < static_cast<std::size_t>(kSampleBlock); ++i)
+      if (ws.samples[i].support == support) b.sample[count++] = i;
+    if (count == 0) continue;
+    for (std::size_t s = 0; s < count; ++s) {
+      const SampleResult& r = ws.samples[b.sample[s]];
+      b.Set(s, count, r.q.data(), r.qd.data(), r.qdd.data(), plan.params.data());
+      for (std::size_t j = 0; j < 2; ++j) {
+        const Point3 &f = r.reaction[j], &c = r.contact_point[j];
+        const double fj[3] = {f.x, f.y, f.z}, cj[3] = {c.x, c.y, c.z};
+        for (std::size_t e = 0; e < 3; ++e) {
+          b.reactions[(3 * j + e) * count + s] = fj[e];
+          b.contacts[(3 * j + e) * count + s] = cj[e];
+        }
+      }
+    }
+    (support == 0 ? k::JointTorquesLeftBatch : k::JointTorquesRightBatch)(
+        static_cast<int>(count), b.q.data(), b.qd.data(), b.qdd.data(), b.params.data(), b.reactions.data(),
+        b.contacts.data(), b.out.data());
+    for (std::size_t s = 0; s < count; ++s)
+      for (int j = 0; j < kJointCount; ++j) {
+        const double tau = b.Out(static_cast<std::size_t>(j), s, count);
+        m.peak[j] = std::max(m.peak[j], std::abs(tau));
+        if (plan.joint_effort[j] <= 0.0) continue;
+        const double left = plan.joint_effort[j] - std::abs(tau);
+        const std::size_t i_s = b.sample[s];
+        if (left < m.margin || (left == m.margin && (i_s < at || (i_s == at && j < m.joint))))
+          m.margin = left, m.torque = tau, m.joint = j, m.t = ws.samples[i_s].t, at = i_s;
+      }
   }
-  (s.support == 0 ? k::JointTorquesLeft : k::JointTorquesRight)(s.q.data(), s.qd.data(), s.qdd.data(), params,
-                                                               reactions, contacts, tau);
 }
 
-TorqueMargin ComputeTorqueMargin(const GaitPlan& plan, const Workspace& ws) noexcept {
+}  // namespace
+
+TorqueMargin ComputeTorqueMargin(const GaitPlan& plan, const Workspace& ws) {
   TorqueMargin m;
   m.margin = std::numeric_limits<double>::infinity();
-  double tau[kJointCount];
-  for (const SampleResult& r : ws.samples) {
-    SampleJointTorques(r, plan.params.data(), tau);
-    for (int j = 0; j < kJointCount; ++j) {
-      m.peak[j] = std::max(m.peak[j], std::abs(tau[j]));
-      if (plan.joint_effort[j] <= 0.0) continue;
-      const double left = plan.joint_effort[j] - std::abs(tau[j]);
-      if (left < m.margin) m.margin = left, m.torque = tau[j], m.joint = j, m.t = r.t;
-    }
-  }
+  SampleBlock b;
+  std::size_t at = ws.samples.size();
+  for (int support : {0, 1}) TorquesOfSupport(plan, ws, support, b, m, at);
   return m;
 }
 

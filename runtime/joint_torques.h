@@ -10,13 +10,12 @@
 
 namespace bipedgen::runtime {
 
-// tau[kJointCount] [N m], q order, positive turning the child segment about
-// the joint's axis.
-void SampleJointTorques(const SampleResult& s, const double* params, double* tau) noexcept;
-
 // The smallest effort - |tau| over the walk [N m] (negative: beyond the
-// effort), the joint and the time; joints without an effort limit are left out
-// (margin +inf when none has one).
+// effort), the joint and the time (the earliest where several tie); tau in q
+// order, positive turning the child segment about the joint's axis; joints
+// without an effort limit are left out (margin +inf when none has one). The
+// kernels' batch form on blocks of kSampleBlock samples (one block's buffers
+// allocated per call).
 struct TorqueMargin {
   double margin = 0.0;
   double torque = 0.0;  // tau there [N m]
@@ -24,6 +23,6 @@ struct TorqueMargin {
   double t = 0.0;
   std::array<double, kJointCount> peak{};  // per joint: max |tau| [N m]
 };
-TorqueMargin ComputeTorqueMargin(const GaitPlan& plan, const Workspace& ws) noexcept;
+TorqueMargin ComputeTorqueMargin(const GaitPlan& plan, const Workspace& ws);
 
 }  // namespace bipedgen::runtime

@@ -8,8 +8,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -25,6 +25,10 @@ namespace bipedgen::python {
 namespace {
 
 using In = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// Rows per batch call: a block's structure-of-arrays copies (at most 51
+// inputs and 320 outputs a row, 0.75 MB) stay in cache.
+constexpr py::ssize_t kBlock = 256;
 
 // An argument as rows of width k: its row count (0 for a single sample).
 struct Arg {
@@ -74,7 +78,7 @@ void CheckOutputs(const std::string& kernel, const double* out, py::ssize_t rows
 
 // fn(row pointers..., out) evaluates one sample; batch(n, column pointers...,
 // out) n samples in structure of arrays (the kernel's NameBatch, each
-// sample's result fn's bit for bit), used from 4 samples on.
+// sample's result fn's bit for bit), used from 4 samples on, kBlock at a time.
 template <typename Fn, typename BatchFn>
 py::array Evaluate(const std::string& kernel, int outputs, const std::vector<std::string>& out_names,
                    const std::vector<const char*>& names,
@@ -99,22 +103,27 @@ py::array Evaluate(const std::string& kernel, int outputs, const std::vector<std
   {
     py::gil_scoped_release free;
     for (std::size_t i = 0; i < args.size(); ++i) CheckFinite(kernel, names[i], args[i], widths[i]);
-    if (rows >= 4 && rows <= std::numeric_limits<int>::max()) {
-      // Element e of sample r at [e * rows + r], the broadcast arguments repeated.
+    if (rows >= 4) {
+      // Blocks of kBlock rows, element e of block row r at [e * count + r]
+      // (the broadcast arguments repeated): the transposes and the batch's
+      // rows stay in cache at any N.
       std::vector<std::vector<double>> soa(args.size());
       std::vector<const double*> cols(args.size());
-      for (std::size_t i = 0; i < args.size(); ++i) {
-        soa[i].resize(static_cast<std::size_t>(widths[i] * rows));
-        for (py::ssize_t r = 0; r < rows; ++r) {
-          const double* src = args[i].data + (args[i].batch ? r * widths[i] : 0);
-          for (int e = 0; e < widths[i]; ++e) soa[i][static_cast<std::size_t>(e * rows + r)] = src[e];
+      for (std::size_t i = 0; i < args.size(); ++i) soa[i].resize(static_cast<std::size_t>(widths[i] * kBlock));
+      std::vector<double> t(static_cast<std::size_t>(outputs * kBlock));
+      for (py::ssize_t first = 0; first < rows; first += kBlock) {
+        const py::ssize_t count = std::min<py::ssize_t>(kBlock, rows - first);
+        for (std::size_t i = 0; i < args.size(); ++i) {
+          for (py::ssize_t r = 0; r < count; ++r) {
+            const double* src = args[i].data + (args[i].batch ? (first + r) * widths[i] : 0);
+            for (int e = 0; e < widths[i]; ++e) soa[i][static_cast<std::size_t>(e * count + r)] = src[e];
+          }
+          cols[i] = soa[i].data();
         }
-        cols[i] = soa[i].data();
+        batch_fn(static_cast<int>(count), cols.data(), t.data());
+        for (py::ssize_t r = 0; r < count; ++r)
+          for (int e = 0; e < outputs; ++e) o[(first + r) * outputs + e] = t[static_cast<std::size_t>(e * count + r)];
       }
-      std::vector<double> t(static_cast<std::size_t>(outputs * rows));
-      batch_fn(static_cast<int>(rows), cols.data(), t.data());
-      for (py::ssize_t r = 0; r < rows; ++r)
-        for (int e = 0; e < outputs; ++e) o[r * outputs + e] = t[static_cast<std::size_t>(e * rows + r)];
     } else {
       std::vector<const double*> row(args.size());
       for (py::ssize_t r = 0; r < rows; ++r) {

@@ -40,11 +40,13 @@ def test_every_kernel_is_bound_with_its_output_names():
 
 @pytest.mark.parametrize("name", MOTION + POSE + WITH_REACTIONS)
 def test_a_batch_is_the_per_sample_kernel_row_by_row(name, main_job):
-    q, qd, qdd = (a[:40] for a in joints(main_job))
+    q, qd, qdd = joints(main_job)
+    n = len(q)
+    assert n > 256  # more than one of the binding's blocks of 256 rows
     out = call(name, q, qd, qdd)
-    assert out.dtype == np.float64 and out.shape == (40, len(K.output_names[name]))
+    assert out.dtype == np.float64 and out.shape == (n, len(K.output_names[name]))
     assert out.flags.c_contiguous
-    for i in (0, 17, 39):
+    for i in (0, 17, 255, 256, 257, n - 1):
         one = call(name, q[i], qd[i], qdd[i])
         assert one.shape == (len(K.output_names[name]),)
         assert np.array_equal(one, out[i])  # bit for bit
@@ -63,12 +65,16 @@ def test_balance_left_gives_the_analysis_numbers(main_job):
 
 
 def test_parameters_per_sample_and_other_dtypes(main_job):
-    q, qd, qdd = (a[:10] for a in joints(main_job))
-    p = np.tile(K.default_parameters, (10, 1))
-    p[5, 7] *= 2  # a heavier trunk at one sample
-    out = K.core_left(q, qd, qdd, p)
-    same = K.core_left(q, qd, qdd)
-    assert np.array_equal(out[:5], same[:5]) and not np.array_equal(out[5], same[5])
+    q, qd, qdd = (a[:300] for a in joints(main_job))
+    p = np.tile(K.default_parameters, (300, 1))
+    p[5, 7] *= 2  # a heavier trunk at one sample of the first block of 256 rows and one of the second
+    p[280, 7] *= 2
+    out = K.balance_left(q, qd, qdd, p)
+    same = K.balance_left(q, qd, qdd)
+    for i in (5, 280):
+        assert not np.array_equal(out[i], same[i])
+        assert np.array_equal(out[i], K.balance_left(q[i], qd[i], qdd[i], p[i]))
+    assert np.array_equal(np.delete(out, [5, 280], axis=0), np.delete(same, [5, 280], axis=0))
     # float32 and Fortran-ordered input are converted, not refused.
     assert np.array_equal(K.skeleton(np.asfortranarray(q)), K.skeleton(q))
     assert K.skeleton(q.astype(np.float32)).dtype == np.float64

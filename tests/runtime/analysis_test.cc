@@ -4,9 +4,11 @@
 // derivatives, and a per-sample loop that allocates nothing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include <bipedgen/generated/biped_kernels.h>
@@ -104,6 +106,47 @@ TEST_F(DefaultGait, BlocksGiveThePerSampleStepsBits) {
   }
   EXPECT_GT(left, 4);  // blocks of both legs, wider than the kernels' 4 lanes
   EXPECT_GT(right, 4);
+}
+
+// ComputeTorqueMargin runs the JointTorques kernels' batch form on blocks of
+// each leg's samples; on a plan whose legs each stand for more than a block,
+// its margin, joint, time, torque and peaks are the per-sample kernels' over
+// the samples in time order, bit for bit, with uneven efforts so that the
+// joint is not simply the one of the largest torque.
+TEST_F(DefaultGait, TorqueMarginIsThePerSampleKernels) {
+  PlanOptions o;
+  o.oversample = 3;
+  GaitPlan plan = PlanGait(*robot_, *gait_, o);
+  for (int j = 0; j < kJointCount; ++j) plan.joint_effort[j] = 0.2 + 0.1 * j;
+  Workspace ws(plan);
+  Analyze(plan, sway_, ZmpForm::kPointMasses, ws);
+  TorqueMargin want;
+  want.margin = std::numeric_limits<double>::infinity();
+  int left = 0, right = 0;
+  for (const SampleResult& r : ws.samples) {
+    double reactions[6], contacts[6], tau[kJointCount];
+    for (int j = 0; j < 2; ++j) {
+      reactions[3 * j] = r.reaction[j].x, reactions[3 * j + 1] = r.reaction[j].y, reactions[3 * j + 2] = r.reaction[j].z;
+      contacts[3 * j] = r.contact_point[j].x, contacts[3 * j + 1] = r.contact_point[j].y;
+      contacts[3 * j + 2] = r.contact_point[j].z;
+    }
+    (r.support == 0 ? k::JointTorquesLeft : k::JointTorquesRight)(r.q.data(), r.qd.data(), r.qdd.data(),
+                                                                  plan.params.data(), reactions, contacts, tau);
+    (r.support == 0 ? left : right) += 1;
+    for (int j = 0; j < kJointCount; ++j) {
+      want.peak[j] = std::max(want.peak[j], std::abs(tau[j]));
+      const double room = plan.joint_effort[j] - std::abs(tau[j]);
+      if (room < want.margin) want.margin = room, want.torque = tau[j], want.joint = j, want.t = r.t;
+    }
+  }
+  ASSERT_GT(left, kSampleBlock);
+  ASSERT_GT(right, kSampleBlock);
+  const TorqueMargin got = ComputeTorqueMargin(plan, ws);
+  EXPECT_EQ(got.margin, want.margin);
+  EXPECT_EQ(got.torque, want.torque);
+  EXPECT_EQ(got.joint, want.joint);
+  EXPECT_EQ(got.t, want.t);
+  for (int j = 0; j < kJointCount; ++j) EXPECT_EQ(got.peak[j], want.peak[j]) << "joint " << j;
 }
 
 // The planned torques' margin to the drives' efforts: the URDF's 1.5 N m
