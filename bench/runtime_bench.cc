@@ -30,9 +30,13 @@ void BM_PlanAndAnalyze(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanAndAnalyze)->Unit(benchmark::kMillisecond);
 
+// Arg: the plan's oversampling (1: the default plan's 211 samples; 8: 1,681,
+// each leg's samples in several of Analyze's blocks).
 void BM_Analyze(benchmark::State& state) {
+  PlanOptions o;
+  o.oversample = static_cast<int>(state.range(0));
   const GaitPlan plan = PlanGait(model::LoadRobot(Source("robots/trojnacki2011.urdf")),
-                                 ReadGait(Source("data/gait/subject01_walk1_ik.mot")), PlanOptions{});
+                                 ReadGait(Source("data/gait/subject01_walk1_ik.mot")), o);
   Workspace ws(plan);
   for (auto _ : state) {
     Analyze(plan, kSway, ZmpForm::kPointMasses, ws);
@@ -43,7 +47,7 @@ void BM_Analyze(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(plan.t.size()), benchmark::Counter::kIsIterationInvariantRate |
                                                               benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_Analyze)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Analyze)->Arg(1)->Arg(8)->Unit(benchmark::kMicrosecond);
 
 void BM_Sensitivity(benchmark::State& state) {
   const GaitPlan plan = PlanGait(model::LoadRobot(Source("robots/trojnacki2011.urdf")),

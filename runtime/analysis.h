@@ -150,8 +150,10 @@ struct SampleResult : BalanceSample {
 // The runtime runs the batch kernels (structure of arrays) on blocks of this
 // many samples: Analyze the Balance kernels per support leg and the Skeleton
 // kernel on consecutive samples, the planner the phases' Balance kernel, the
-// torque margin the JointTorques kernels. A block's rows stay in cache.
-inline constexpr int kSampleBlock = 256;
+// torque margin the JointTorques kernels. A block's rows stay in cache, and
+// their stride (count x 8 bytes) is not a power of two, whose rows would share
+// cache sets (256: Analyze 1.43 times slower on long plans, docs/benchmarks.md).
+inline constexpr int kSampleBlock = 250;
 
 // A block's inputs and outputs, element e of block sample s at [e * count + s]
 // (count: the samples in the block, at most kSampleBlock).

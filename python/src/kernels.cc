@@ -27,8 +27,10 @@ namespace {
 using In = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 // Rows per batch call: a block's structure-of-arrays copies (at most 51
-// inputs and 320 outputs a row, 0.75 MB) stay in cache.
-constexpr py::ssize_t kBlock = 256;
+// inputs and 320 outputs a row, 0.74 MB) stay in cache; not 256, whose
+// power-of-two stride puts a block's rows in the same cache sets
+// (docs/benchmarks.md).
+constexpr py::ssize_t kBlock = 250;
 
 // An argument as rows of width k: its row count (0 for a single sample).
 struct Arg {

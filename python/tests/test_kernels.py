@@ -42,11 +42,11 @@ def test_every_kernel_is_bound_with_its_output_names():
 def test_a_batch_is_the_per_sample_kernel_row_by_row(name, main_job):
     q, qd, qdd = joints(main_job)
     n = len(q)
-    assert n > 256  # more than one of the binding's blocks of 256 rows
+    assert n > 250  # more than one of the binding's blocks of 250 rows
     out = call(name, q, qd, qdd)
     assert out.dtype == np.float64 and out.shape == (n, len(K.output_names[name]))
     assert out.flags.c_contiguous
-    for i in (0, 17, 255, 256, 257, n - 1):
+    for i in (0, 17, 249, 250, 251, n - 1):
         one = call(name, q[i], qd[i], qdd[i])
         assert one.shape == (len(K.output_names[name]),)
         assert np.array_equal(one, out[i])  # bit for bit
@@ -67,7 +67,7 @@ def test_balance_left_gives_the_analysis_numbers(main_job):
 def test_parameters_per_sample_and_other_dtypes(main_job):
     q, qd, qdd = (a[:300] for a in joints(main_job))
     p = np.tile(K.default_parameters, (300, 1))
-    p[5, 7] *= 2  # a heavier trunk at one sample of the first block of 256 rows and one of the second
+    p[5, 7] *= 2  # a heavier trunk at one sample of the first block of 250 rows and one of the second
     p[280, 7] *= 2
     out = K.balance_left(q, qd, qdd, p)
     same = K.balance_left(q, qd, qdd)
