@@ -176,6 +176,9 @@ void AddPipelineOptions(CLI::App& cmd, PipelineOptions& o) {
 
 void AddDeriveOptions(CLI::App& cmd, DeriveOptions& o) {
   cmd.add_flag("--check", o.check, "compare the folder with the derivation; exit 4 and list the files when it is stale");
+  cmd.add_flag("--bench-kernels", o.bench_kernels,
+               "emit the benchmark's kernels (Core and Full, docs/benchmarks.md) instead of the product's, into --out "
+               "DIR (not generated/; the bench build makes them in its build tree); the paper's robot only");
   cmd.add_option("--compare-paper", o.compare_paper,
                  "also write the paper's printed equations beside the derived ones to this Markdown file "
                  "(docs/derivation.md)")

@@ -29,6 +29,7 @@ std::string DefaultGaitPath();
 
 struct DeriveOptions {
   bool check = false;         // compare with the folder instead of writing it
+  bool bench_kernels = false;  // emit the benchmark's Core and Full kernels instead of the product's
   std::string compare_paper;  // if set: write the paper comparison (docs/derivation.md) here
   // Samples of a walk for the comparison's (5)-(6) distance; bipedgen sets it
   // from the runtime, bipedgen-derive (built without the runtime) does not.

@@ -22,10 +22,27 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
   symbolic::Graph graph;
   symbolic::GraphScope scope(graph);
   const biped::BipedDerivation derivation = biped::DeriveBiped(robot);
-  derive::Generated gen = derive::EmitKernels(robot, derivation);
   // The paper's robot fills the repository's generated/; any other robot gets
   // its kernels as a CMake package of their own (derive/package.h).
   const bool package = !derivation.parameters.paper_layout;
+  if (options.bench_kernels) {
+    if (package)
+      throw InputError({.what = "--bench-kernels is for the paper's robot",
+                        .where = "--bench-kernels",
+                        .expected = "the paper's joint layout and mirror-image legs (docs/benchmarks.md)",
+                        .got = "robot '" + robot.name + "' (" + common.robot + ")",
+                        .hint = "leave --bench-kernels out to emit this robot's kernel package"});
+    // The product's folder (its kernel_math.h, its --check) is not theirs.
+    if (!options.check &&
+        (common.out == "generated" || std::filesystem::exists(std::filesystem::path(common.out) / "biped_kernels.h")))
+      throw InputError({.what = "--bench-kernels does not write into the product's kernel folder",
+                        .where = "--out " + common.out,
+                        .expected = "a folder of its own for the benchmark's kernels",
+                        .got = common.out == "generated" ? "the default, generated/" : "a folder with biped_kernels.h",
+                        .hint = "bipedgen derive --bench-kernels --out <folder>"});
+  }
+  derive::Generated gen = derive::EmitKernels(
+      robot, derivation, options.bench_kernels ? derive::KernelSet::kBench : derive::KernelSet::kProduct);
   if (package) {
     if (common.out == "generated")
       throw InputError({.what = "no output folder for this robot's kernel package",
@@ -46,8 +63,9 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
     const derive::Staleness s = derive::CompareWithFolder(gen, common.out);
     if (!s.stale()) {
       if (!common.quiet)
-        std::printf("%s is up to date: %zu files in %s\n", package ? "the package" : "generated/", gen.files.size(),
-                    common.out.c_str());
+        std::printf("%s is up to date: %zu files in %s\n",
+                    package ? "the package" : options.bench_kernels ? "the benchmark's kernels" : "generated/",
+                    gen.files.size(), common.out.c_str());
       return ExitCode::kOk;
     }
     std::fprintf(stderr, "bipedgen: %s is stale against the derivation for %s\n", common.out.c_str(),
@@ -55,7 +73,8 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
     for (const auto& f : s.missing) std::fprintf(stderr, "  missing:   %s\n", f.c_str());
     for (const auto& f : s.differing) std::fprintf(stderr, "  differs:   %s\n", f.c_str());
     for (const auto& f : s.extra) std::fprintf(stderr, "  not made by the derivation: %s\n", f.c_str());
-    std::fprintf(stderr, "  hint: run 'bipedgen derive --out %s' and commit the result\n", common.out.c_str());
+    std::fprintf(stderr, "  hint: run 'bipedgen derive%s --out %s' and commit the result\n",
+                 options.bench_kernels ? " --bench-kernels" : "", common.out.c_str());
     return ExitCode::kStale;
   }
 

@@ -32,17 +32,25 @@ struct Generated {
   double emit_seconds = 0.0;    // scheduling, CSE and printing of every kernel
 };
 
-// Derives every kernel for the robot and renders generated/'s files:
-// per kernel a header, a source and a manifest; an umbrella header with the
-// parameter layout, the robot's defaults and the table of the batch kernels;
-// kernel_math.h, which every source includes; the folder's CMakeLists.txt.
+// Which kernels to emit: the product's (generated/, bipedgen::kernels), or
+// the benchmark's Core and Full (bench/ emits them into its build tree).
+enum class KernelSet { kProduct, kBench };
+
+// Derives the set's kernels for the robot and renders their folder's files.
+// kProduct (generated/): per kernel a header, a source and a manifest; an
+// umbrella header biped_kernels.h with the parameter layout, the robot's
+// defaults and the table of the batch kernels; kernel_math.h, which every
+// source includes; the folder's CMakeLists.txt. kBench: per kernel the same
+// three files; bench_kernels.h with their output layouts and names (to be
+// included beside biped_kernels.h, which has the parameters); kernel_math.h.
 // Deterministic: the same robot gives the same bytes. The derivation builds
 // in a symbolic::Graph of its own, freed on return, so calls on two threads
 // run independently.
-Generated GenerateKernels(const model::RobotModel& robot);
+Generated GenerateKernels(const model::RobotModel& robot, KernelSet set = KernelSet::kProduct);
 // The same from a derivation already made (derive_seconds is then 0), in the
 // current graph of the thread (the derivation's).
-Generated EmitKernels(const model::RobotModel& robot, const biped::BipedDerivation& derivation);
+Generated EmitKernels(const model::RobotModel& robot, const biped::BipedDerivation& derivation,
+                      KernelSet set = KernelSet::kProduct);
 
 struct Staleness {
   std::vector<std::string> missing;    // in the derivation, not on disk

@@ -2,14 +2,10 @@
 # The kernels depend on nothing but the C++ standard library. Every source
 # includes kernel_math.h (installed with the other headers).
 add_library(bipedgen_kernels
-  core_left.cc
-  full_left.cc
   balance_left.cc
   newton_euler_left.cc
   joint_torques_left.cc
   zmp_sensitivity_left.cc
-  core_right.cc
-  full_right.cc
   balance_right.cc
   newton_euler_right.cc
   joint_torques_right.cc

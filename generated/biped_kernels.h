@@ -2,14 +2,10 @@
 // Kernels for robot 'trojnacki2011' (trojnacki2011.urdf).
 #pragma once
 
-#include "core_left.h"
-#include "full_left.h"
 #include "balance_left.h"
 #include "newton_euler_left.h"
 #include "joint_torques_left.h"
 #include "zmp_sensitivity_left.h"
-#include "core_right.h"
-#include "full_right.h"
 #include "balance_right.h"
 #include "newton_euler_right.h"
 #include "joint_torques_right.h"
@@ -29,82 +25,6 @@ inline constexpr double kDefaultParameters[kNumParameters] = {0.062, 0.025, 0.02
 inline constexpr double kMinFootSeparation = 0.02;  // |y_FL - y_FR| [m]
 inline constexpr double kMinVerticalLoadFraction = 0.2;  // (zdd_CG - g_Z) / |g_Z|
 inline constexpr double kContactLoadThreshold = 0.001;  // [N] below it dx, dy are 0
-
-// Output indices of CoreLeft and CoreRight.
-struct CoreOut {
-  enum : int {
-    kF_L_x = 0,
-    kF_L_y = 1,
-    kF_L_z = 2,
-    kF_R_x = 3,
-    kF_R_y = 4,
-    kF_R_z = 5,
-    kS_L_x = 6,
-    kS_L_y = 7,
-    kS_L_z = 8,
-    kS_R_x = 9,
-    kS_R_y = 10,
-    kS_R_z = 11,
-    kCG_x = 12,
-    kCG_y = 13,
-    kCG_z = 14,
-    kvCG_x = 15,
-    kvCG_y = 16,
-    kvCG_z = 17,
-    kaCG_x = 18,
-    kaCG_y = 19,
-    kaCG_z = 20,
-    kZMP6_x = 21,
-    kZMP6_y = 22,
-    kZMP5_x = 23,
-    kZMP5_y = 24,
-    kCount = 25
-  };
-};
-
-// Output indices of FullLeft and FullRight.
-struct FullOut {
-  enum : int {
-    kF_L_x = 0,
-    kF_L_y = 1,
-    kF_L_z = 2,
-    kF_R_x = 3,
-    kF_R_y = 4,
-    kF_R_z = 5,
-    kS_L_x = 6,
-    kS_L_y = 7,
-    kS_L_z = 8,
-    kS_R_x = 9,
-    kS_R_y = 10,
-    kS_R_z = 11,
-    kCG_x = 12,
-    kCG_y = 13,
-    kCG_z = 14,
-    kvCG_x = 15,
-    kvCG_y = 16,
-    kvCG_z = 17,
-    kaCG_x = 18,
-    kaCG_y = 19,
-    kaCG_z = 20,
-    kZMP6_x = 21,
-    kZMP6_y = 22,
-    kZMP5_x = 23,
-    kZMP5_y = 24,
-    kRZ_L = 25,
-    kRZ_R = 26,
-    kRX_L = 27,
-    kRX_R = 28,
-    kRY_L = 29,
-    kRY_R = 30,
-    kdx_L = 31,
-    kdx_R = 32,
-    kdy_L = 33,
-    kdy_R = 34,
-    kmu_L = 35,
-    kmu_R = 36,
-    kCount = 37
-  };
-};
 
 // Output indices of BalanceLeft and BalanceRight.
 struct BalanceOut {
@@ -672,7 +592,7 @@ struct LegKinematicsOut {
 };
 
 // Every kernel of this folder.
-inline constexpr const char* kKernelNames[] = {"CoreLeft", "FullLeft", "BalanceLeft", "NewtonEulerLeft", "JointTorquesLeft", "ZmpSensitivityLeft", "CoreRight", "FullRight", "BalanceRight", "NewtonEulerRight", "JointTorquesRight", "ZmpSensitivityRight", "Skeleton", "LegKinematics"};
+inline constexpr const char* kKernelNames[] = {"BalanceLeft", "NewtonEulerLeft", "JointTorquesLeft", "ZmpSensitivityLeft", "BalanceRight", "NewtonEulerRight", "JointTorquesRight", "ZmpSensitivityRight", "Skeleton", "LegKinematics"};
 
 // The kernels with a batch entry point, beside their per-sample form, each with
 // its own arguments (argument a: argument_names[a], argument_sizes[a]
@@ -681,10 +601,6 @@ inline constexpr const char* kKernelNames[] = {"CoreLeft", "FullLeft", "BalanceL
 // element e of sample s at [e * n + s].
 inline constexpr int kMaxBatchArguments = 6;
 namespace batch_table {
-inline void CoreLeftArgs(const double* const* a, double* out) noexcept { CoreLeft(a[0], a[1], a[2], a[3], out); }
-inline void CoreLeftBatchArgs(int n, const double* const* a, double* out) noexcept { CoreLeftBatch(n, a[0], a[1], a[2], a[3], out); }
-inline void FullLeftArgs(const double* const* a, double* out) noexcept { FullLeft(a[0], a[1], a[2], a[3], out); }
-inline void FullLeftBatchArgs(int n, const double* const* a, double* out) noexcept { FullLeftBatch(n, a[0], a[1], a[2], a[3], out); }
 inline void BalanceLeftArgs(const double* const* a, double* out) noexcept { BalanceLeft(a[0], a[1], a[2], a[3], out); }
 inline void BalanceLeftBatchArgs(int n, const double* const* a, double* out) noexcept { BalanceLeftBatch(n, a[0], a[1], a[2], a[3], out); }
 inline void NewtonEulerLeftArgs(const double* const* a, double* out) noexcept { NewtonEulerLeft(a[0], a[1], a[2], a[3], a[4], a[5], out); }
@@ -693,10 +609,6 @@ inline void JointTorquesLeftArgs(const double* const* a, double* out) noexcept {
 inline void JointTorquesLeftBatchArgs(int n, const double* const* a, double* out) noexcept { JointTorquesLeftBatch(n, a[0], a[1], a[2], a[3], a[4], a[5], out); }
 inline void ZmpSensitivityLeftArgs(const double* const* a, double* out) noexcept { ZmpSensitivityLeft(a[0], a[1], a[2], a[3], out); }
 inline void ZmpSensitivityLeftBatchArgs(int n, const double* const* a, double* out) noexcept { ZmpSensitivityLeftBatch(n, a[0], a[1], a[2], a[3], out); }
-inline void CoreRightArgs(const double* const* a, double* out) noexcept { CoreRight(a[0], a[1], a[2], a[3], out); }
-inline void CoreRightBatchArgs(int n, const double* const* a, double* out) noexcept { CoreRightBatch(n, a[0], a[1], a[2], a[3], out); }
-inline void FullRightArgs(const double* const* a, double* out) noexcept { FullRight(a[0], a[1], a[2], a[3], out); }
-inline void FullRightBatchArgs(int n, const double* const* a, double* out) noexcept { FullRightBatch(n, a[0], a[1], a[2], a[3], out); }
 inline void BalanceRightArgs(const double* const* a, double* out) noexcept { BalanceRight(a[0], a[1], a[2], a[3], out); }
 inline void BalanceRightBatchArgs(int n, const double* const* a, double* out) noexcept { BalanceRightBatch(n, a[0], a[1], a[2], a[3], out); }
 inline void NewtonEulerRightArgs(const double* const* a, double* out) noexcept { NewtonEulerRight(a[0], a[1], a[2], a[3], a[4], a[5], out); }
@@ -720,14 +632,10 @@ struct BatchKernel {
   void (*batch)(int /*n*/, const double* const* /*args*/, double* /*out*/) noexcept;
 };
 inline constexpr BatchKernel kBatchKernels[] = {
-    {"CoreLeft", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, CoreLeftDims::kOut, batch_table::CoreLeftArgs, batch_table::CoreLeftBatchArgs},
-    {"FullLeft", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, FullLeftDims::kOut, batch_table::FullLeftArgs, batch_table::FullLeftBatchArgs},
     {"BalanceLeft", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, BalanceLeftDims::kOut, batch_table::BalanceLeftArgs, batch_table::BalanceLeftBatchArgs},
     {"NewtonEulerLeft", 6, {"q", "qd", "qdd", "params", "reactions", "contacts"}, {12, 12, 12, 15, 6, 6}, NewtonEulerLeftDims::kOut, batch_table::NewtonEulerLeftArgs, batch_table::NewtonEulerLeftBatchArgs},
     {"JointTorquesLeft", 6, {"q", "qd", "qdd", "params", "reactions", "contacts"}, {12, 12, 12, 15, 6, 6}, JointTorquesLeftDims::kOut, batch_table::JointTorquesLeftArgs, batch_table::JointTorquesLeftBatchArgs},
     {"ZmpSensitivityLeft", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, ZmpSensitivityLeftDims::kOut, batch_table::ZmpSensitivityLeftArgs, batch_table::ZmpSensitivityLeftBatchArgs},
-    {"CoreRight", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, CoreRightDims::kOut, batch_table::CoreRightArgs, batch_table::CoreRightBatchArgs},
-    {"FullRight", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, FullRightDims::kOut, batch_table::FullRightArgs, batch_table::FullRightBatchArgs},
     {"BalanceRight", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, BalanceRightDims::kOut, batch_table::BalanceRightArgs, batch_table::BalanceRightBatchArgs},
     {"NewtonEulerRight", 6, {"q", "qd", "qdd", "params", "reactions", "contacts"}, {12, 12, 12, 15, 6, 6}, NewtonEulerRightDims::kOut, batch_table::NewtonEulerRightArgs, batch_table::NewtonEulerRightBatchArgs},
     {"JointTorquesRight", 6, {"q", "qd", "qdd", "params", "reactions", "contacts"}, {12, 12, 12, 15, 6, 6}, JointTorquesRightDims::kOut, batch_table::JointTorquesRightArgs, batch_table::JointTorquesRightBatchArgs},

@@ -398,8 +398,6 @@ KernelSpec JointTorqueKernelSpec(const BipedDerivation& d, Side s1) {
 std::vector<KernelSpec> BuildKernelSpecs(const BipedDerivation& d) {
   std::vector<KernelSpec> specs;
   for (Side s1 : {Side::kLeft, Side::kRight}) {
-    specs.push_back(CoreKernelSpec(d, s1));
-    specs.push_back(FullKernelSpec(d, s1));
     specs.push_back(BalanceKernelSpec(d, s1));
     specs.push_back(NewtonEulerKernelSpec(d, s1));
     specs.push_back(JointTorqueKernelSpec(d, s1));
@@ -407,6 +405,15 @@ std::vector<KernelSpec> BuildKernelSpecs(const BipedDerivation& d) {
   }
   specs.push_back(SkeletonKernelSpec(d));
   specs.push_back(LegKinematicsKernelSpec(d));
+  return specs;
+}
+
+std::vector<KernelSpec> BuildBenchKernelSpecs(const BipedDerivation& d) {
+  std::vector<KernelSpec> specs;
+  for (Side s1 : {Side::kLeft, Side::kRight}) {
+    specs.push_back(CoreKernelSpec(d, s1));
+    specs.push_back(FullKernelSpec(d, s1));
+  }
   return specs;
 }
 

@@ -15,15 +15,18 @@ namespace bipedgen::biped {
 inline constexpr double kMinFootSeparation = 0.02;    // |y_Fs1 - y_Fs2| [m]
 inline constexpr double kMinVerticalLoadFraction = 0.2;  // (zdd_CG - g_Z) / |g_Z|
 
-// Every kernel, in emission order: core and full (the benchmark kernels of
-// docs/benchmarks.md), balance (what the runtime evaluates per sample),
-// Newton-Euler residuals, joint torques, ZMP sensitivities for the optimizer, each for both
-// support legs (suffix Left / Right: s1); the skeleton, for drawing; and the
-// legs' kinematics with their Jacobians, for the leg IK.
+// The product's kernels, in emission order (generated/): balance (what the
+// runtime evaluates per sample), Newton-Euler residuals, joint torques, ZMP
+// sensitivities for the optimizer, each for both support legs (suffix Left /
+// Right: s1); the skeleton, for drawing; and the legs' kinematics with their
+// Jacobians, for the leg IK.
 std::vector<symbolic::KernelSpec> BuildKernelSpecs(const BipedDerivation& d);
+// The benchmark's kernels (docs/benchmarks.md), emitted only on request
+// (bipedgen derive --bench-kernels, into bench's build tree): core and full,
+// for both support legs. Balance repeats Full's outputs first, in its order.
+std::vector<symbolic::KernelSpec> BuildBenchKernelSpecs(const BipedDerivation& d);
 
-// Only the core and full kernels of one support leg (docs/benchmarks.md, kernels in
-// controllers).
+// Only the core and full kernels of one support leg.
 symbolic::KernelSpec CoreKernelSpec(const BipedDerivation& d, model::Side s1);
 symbolic::KernelSpec FullKernelSpec(const BipedDerivation& d, model::Side s1);
 // The joint torques of given reactions and contact points (one support leg).

@@ -289,8 +289,11 @@ TEST_P(Derivation, ForcesSatisfyTheBalancesTheyWereDerivedFrom) {
 }
 
 TEST_P(Derivation, EveryDivisionIsAudited) {
-  // Building the specs proves each divisor is an audited quantity (or throws).
-  const std::vector<symbolic::KernelSpec> specs = BuildKernelSpecs(d_);
+  // Building the specs proves each divisor is an audited quantity (or throws):
+  // the product's and the benchmark's.
+  std::vector<symbolic::KernelSpec> specs = BuildKernelSpecs(d_);
+  EXPECT_EQ(specs.size(), 10u);
+  for (symbolic::KernelSpec& s : BuildBenchKernelSpecs(d_)) specs.push_back(std::move(s));
   EXPECT_EQ(specs.size(), 14u);
   for (const symbolic::KernelSpec& s : specs) EXPECT_NO_THROW(symbolic::Emit(s)) << s.name;
 }

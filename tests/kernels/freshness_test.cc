@@ -24,6 +24,10 @@ TEST(Freshness, DerivingTwiceGivesTheSameBytes) {
   const derive::Generated second = derive::GenerateKernels(robot);
   EXPECT_FALSE(first.files.empty());
   ExpectIdentical(first, second, "trojnacki2011");
+  // The benchmark's kernels (bench/ emits them into its build tree) too.
+  const derive::Generated bench = derive::GenerateKernels(robot, derive::KernelSet::kBench);
+  EXPECT_EQ(bench.kernels.size(), 4u);
+  ExpectIdentical(bench, derive::GenerateKernels(robot, derive::KernelSet::kBench), "trojnacki2011, bench");
 }
 
 TEST(Freshness, SecondRobotDerivesDeterministically) {
@@ -31,7 +35,7 @@ TEST(Freshness, SecondRobotDerivesDeterministically) {
   const derive::Generated first = derive::GenerateKernels(robot);
   const derive::Generated second = derive::GenerateKernels(robot);
   ExpectIdentical(first, second, "biped_b");
-  EXPECT_EQ(first.kernels.size(), 14u);
+  EXPECT_EQ(first.kernels.size(), 10u);
   // Its defaults differ, so its umbrella header does; the folder is not the default's.
   const derive::Generated def = derive::GenerateKernels(model::LoadRobot(SourcePath("robots/trojnacki2011.urdf")));
   EXPECT_TRUE(derive::CompareWithFolder(first, SourcePath("generated")).stale());
