@@ -1,5 +1,29 @@
 # Google Benchmark programs; their figures are in docs/benchmarks.md with the
 # commands that made them.
+
+# The benchmark's kernels (Core and Full, docs/benchmarks.md) are not the
+# product's: the built bipedgen-derive emits them here, in the build tree,
+# as <bipedgen/bench_kernels/...>, beside generated/'s bipedgen::kernels.
+set(BIPEDGEN_BENCH_KERNELS_DIR ${CMAKE_CURRENT_BINARY_DIR}/include/bipedgen/bench_kernels)
+set(_bench_kernel_files bench_kernels.h kernel_math.h)
+set(_bench_kernel_cc)
+foreach(_k IN ITEMS core_left full_left core_right full_right)
+  list(APPEND _bench_kernel_files ${_k}.h ${_k}.cc ${_k}.manifest.json)
+  list(APPEND _bench_kernel_cc ${BIPEDGEN_BENCH_KERNELS_DIR}/${_k}.cc)
+endforeach()
+list(TRANSFORM _bench_kernel_files PREPEND ${BIPEDGEN_BENCH_KERNELS_DIR}/ OUTPUT_VARIABLE _bench_kernel_outputs)
+add_custom_command(OUTPUT ${_bench_kernel_outputs}
+  COMMAND $<TARGET_FILE:bipedgen-derive> --robot ${PROJECT_SOURCE_DIR}/robots/trojnacki2011.urdf --bench-kernels
+          --out ${BIPEDGEN_BENCH_KERNELS_DIR} -q
+  DEPENDS bipedgen-derive ${PROJECT_SOURCE_DIR}/robots/trojnacki2011.urdf
+          ${PROJECT_SOURCE_DIR}/robots/trojnacki2011.roles.json
+  COMMENT "bipedgen-derive --bench-kernels: the benchmark's Core and Full kernels" VERBATIM)
+add_library(bipedgen_bench_kernels STATIC ${_bench_kernel_cc} ${BIPEDGEN_BENCH_KERNELS_DIR}/bench_kernels.h)
+target_include_directories(bipedgen_bench_kernels PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/include)
+# bench_kernels.h has the outputs; the parameters are biped_kernels.h's.
+target_link_libraries(bipedgen_bench_kernels PUBLIC bipedgen::kernels)
+target_compile_features(bipedgen_bench_kernels PUBLIC cxx_std_17)
+bipedgen_target(bipedgen_bench_kernels)
 add_executable(derive_bench derive_bench.cc)
 target_link_libraries(derive_bench PRIVATE bipedgen::derive bipedgen::model benchmark::benchmark)
 target_compile_definitions(derive_bench PRIVATE BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -22,7 +46,7 @@ bipedgen_target(runtime_bench)
 # kernels it emitted, and our core and full kernels compiled with the same
 # compiler flags as those. Off by default: the normal build never needs them.
 add_executable(kernel_bench kernel_bench.cc eigen_reference.cc kernel_sincos.cc)
-target_link_libraries(kernel_bench PRIVATE bipedgen::runtime Eigen3::Eigen benchmark::benchmark)
+target_link_libraries(kernel_bench PRIVATE bipedgen::runtime bipedgen_bench_kernels Eigen3::Eigen benchmark::benchmark)
 target_include_directories(kernel_bench PRIVATE ${PROJECT_SOURCE_DIR})  # kernel_sincos.cc includes a generated source
 bipedgen_target(kernel_bench)
 set(BIPEDGEN_ANCHOR_DIR "" CACHE PATH "Folder the anchors ran in (bench/run_anchors.sh); empty: not benchmarked")
@@ -53,9 +77,9 @@ if(BIPEDGEN_ANCHOR_DIR)
   foreach(_k IN ITEMS core_left full_left)
     set(_o ${CMAKE_CURRENT_BINARY_DIR}/${_k}_anchorflags.o)
     add_custom_command(OUTPUT ${_o}
-      COMMAND ${BIPEDGEN_GXX} ${_anchor_flags} -std=c++17 -Dkernels=kernels_o2 -I${PROJECT_SOURCE_DIR} -c
-              ${PROJECT_SOURCE_DIR}/generated/${_k}.cc -o ${_o}
-      DEPENDS ${PROJECT_SOURCE_DIR}/generated/${_k}.cc COMMENT "g++ ${BIPEDGEN_ANCHOR_CFLAGS} generated/${_k}.cc"
+      COMMAND ${BIPEDGEN_GXX} ${_anchor_flags} -std=c++17 -Dkernels=kernels_o2 -c
+              ${BIPEDGEN_BENCH_KERNELS_DIR}/${_k}.cc -o ${_o}
+      DEPENDS ${_bench_kernel_outputs} COMMENT "g++ ${BIPEDGEN_ANCHOR_CFLAGS} bench_kernels/${_k}.cc"
       VERBATIM)
     list(APPEND _anchor_objs ${_o})
   endforeach()

@@ -9,7 +9,7 @@
 
 namespace bipedgen::bench {
 
-// Same arguments, outputs and layout as kernels::CoreLeft (generated/core_left.h):
+// Same arguments, outputs and layout as kernels::CoreLeft (bench_kernels/core_left.h, emitted by the bench build):
 // q, qd, qdd [12] (thL1..thL6, thR1..thR6), params [15], out [25]. No allocation.
 void EigenCoreLeft(const double* q, const double* qd, const double* qdd, const double* params,
                    double* out) noexcept;

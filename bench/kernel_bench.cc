@@ -26,13 +26,14 @@
 #include <vector>
 
 #include "bench/eigen_reference.h"
+#include <bipedgen/bench_kernels/bench_kernels.h>  // CoreLeft, FullLeft: emitted by the bench build
 #include <bipedgen/generated/biped_kernels.h>
 #include <bipedgen/runtime/controller.h>
 
 using KernelFn = void (*)(const double*, const double*, const double*, const double*, double*);
 
 #ifdef BIPEDGEN_HAVE_O2_COPIES
-// generated/core_left.cc and full_left.cc compiled with BIPEDGEN_ANCHOR_CFLAGS
+// bench_kernels/core_left.cc and full_left.cc compiled with BIPEDGEN_ANCHOR_CFLAGS
 // into namespace kernels_o2 (bench/CMakeLists.txt).
 namespace bipedgen::kernels_o2 {
 void CoreLeft(const double* q, const double* qd, const double* qdd, const double* params, double* out) noexcept;

@@ -14,7 +14,8 @@
 #             (Google Benchmark random interleaving), medians and ratios
 #   callgrind instructions per evaluation (valgrind --tool=callgrind, 10^4 evaluations)
 #   summary   (part of bench) medians and ratios of DIR/kernel_bench.json again
-#   compile   gcc -O2 compile time of generated/core_left.cc and full_left.cc
+#   compile   gcc -O2 compile time of core_left.cc and full_left.cc (emitted by
+#             the build stage into --build's bench/include/bipedgen/bench_kernels)
 #             against SymPy's emitted kernels, interleaved rounds, medians; and
 #             the compiler's instruction counts under callgrind (repeatable)
 # Needs (for this benchmark only, not in scripts/bootstrap): python3-sympy
@@ -32,7 +33,7 @@ while [[ $# -gt 0 ]]; do
     --work) work=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --reps) reps=$2; shift 2 ;;
-    -h|--help) sed -n 2,21p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,22p "$0"; exit 0 ;;
     *) stages+=("$1"); shift ;;
   esac
 done
@@ -43,6 +44,7 @@ work=$(cd "$work" && pwd)
 build=${build:-$work/build}
 anchors=$work/anchors
 bench=$build/bench/kernel_bench
+kernels=$build/bench/include/bipedgen/bench_kernels  # the benchmark's Core and Full (bench/CMakeLists.txt)
 
 machine() {
   echo "# $(date -u +%FT%TZ) $(lscpu | sed -n 's/^Model name: *//p') x$(nproc), $(gcc --version | head -1)"
@@ -118,10 +120,11 @@ stage_compile() {
   # mostly measures the other builds.
   secs() { /usr/bin/time -f '%U %S' -o "$work/time.txt" "$@" >/dev/null; awk '{printf "%.2f", $1 + $2}' "$work/time.txt"; }
   declare -A times
+  [[ -f $kernels/core_left.cc ]] || { echo "run_anchors: no $kernels/core_left.cc: run the build stage first" >&2; exit 2; }
   local jobs=(
-    "core_left.cc|g++ -O2 -std=c++17 -I$root -c $root/generated/core_left.cc -o /dev/null"
+    "core_left.cc|g++ -O2 -std=c++17 -c $kernels/core_left.cc -o /dev/null"
     "kernel_core.reference.c|gcc -O2 -c $shared/anchors/sympy/kernel_core.reference.c -o /dev/null"
-    "full_left.cc|g++ -O2 -std=c++17 -I$root -c $root/generated/full_left.cc -o /dev/null"
+    "full_left.cc|g++ -O2 -std=c++17 -c $kernels/full_left.cc -o /dev/null"
   )
   [[ -f $anchors/sympy/out/kernel_full.c ]] &&
     jobs+=("sympy kernel_full.c|gcc -O2 -c $anchors/sympy/out/kernel_full.c -o /dev/null")

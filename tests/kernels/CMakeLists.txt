@@ -6,6 +6,15 @@ bipedgen_add_test(kernels_tests
           freshness_test.cc
   LIBS bipedgen::kernels bipedgen::derive bipedgen::runtime bipedgen::model)
 
+# The benchmark's kernels (Core and Full), which the bench build emits into its
+# build tree (bench/CMakeLists.txt): against the derivation, against Balance,
+# and their batch entry points.
+if(BIPEDGEN_BUILD_BENCH)
+  bipedgen_add_test(bench_kernels_tests
+    SOURCES kernel_harness.cc bench_kernels_test.cc
+    LIBS bipedgen_bench_kernels bipedgen::kernels bipedgen::derive bipedgen::runtime bipedgen::model)
+endif()
+
 # The kernels' own sin and cos, reached by compiling a generated source into
 # the test (so without bipedgen::kernels, which defines the same kernel).
 bipedgen_add_test(kernel_sincos_tests SOURCES kernel_sincos_test.cc LIBS)
@@ -18,8 +27,8 @@ target_compile_options(kernel_sincos_fast_math_tests PRIVATE -ffast-math)
 # warning-free, with no include path (they include only what lies beside
 # them): an object library, so a regression breaks the build.
 add_library(kernels_plain_cxx17 OBJECT
-  ${PROJECT_SOURCE_DIR}/generated/core_left.cc
-  ${PROJECT_SOURCE_DIR}/generated/full_left.cc)
+  ${PROJECT_SOURCE_DIR}/generated/balance_left.cc
+  ${PROJECT_SOURCE_DIR}/generated/zmp_sensitivity_left.cc)
 set_target_properties(kernels_plain_cxx17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 target_compile_options(kernels_plain_cxx17 PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror)
 add_dependencies(kernels_tests kernels_plain_cxx17)

@@ -40,18 +40,14 @@ int CheckFinite(const KernelInputs& in, Side s1, const std::string& where) {
 }
 
 // Contact flags of the Balance kernel are 0 or 1, agree with the load, and
-// where a flag is 0 the contact offsets of Full and Balance are exactly 0.
+// where a flag is 0 its contact offsets are exactly 0 (the benchmark's Full
+// kernel's too: bench_kernels_test.cc).
 void CheckContactFlags(const KernelInputs& in, Side s1, const std::string& where) {
   const std::vector<double> bal = Kernel(Family::kBalance, s1)(in);
-  const std::vector<double> full = Kernel(Family::kFull, s1)(in);
   const int flag[2] = {k::BalanceOut::kcontact_ok_L, k::BalanceOut::kcontact_ok_R};
   const int rz[2] = {k::BalanceOut::kRZ_L, k::BalanceOut::kRZ_R};
   const int dx[2] = {k::BalanceOut::kdx_L, k::BalanceOut::kdx_R};
   const int dy[2] = {k::BalanceOut::kdy_L, k::BalanceOut::kdy_R};
-  // Full's outputs are the first ones of Balance, in the same order.
-  static_assert(int{k::FullOut::kdx_L} == int{k::BalanceOut::kdx_L} &&
-                int{k::FullOut::kdy_R} == int{k::BalanceOut::kdy_R} &&
-                int{k::FullOut::kRZ_L} == int{k::BalanceOut::kRZ_L});
   for (int j = 0; j < 2; ++j) {
     const double f = bal[flag[j]];
     EXPECT_TRUE(f == 0.0 || f == 1.0) << "contact_ok_" << "LR"[j] << " = " << f << " at " << where;
@@ -60,8 +56,6 @@ void CheckContactFlags(const KernelInputs& in, Side s1, const std::string& where
     if (f == 0.0) {
       EXPECT_EQ(bal[dx[j]], 0.0) << "Balance dx_" << "LR"[j] << " at " << where;
       EXPECT_EQ(bal[dy[j]], 0.0) << "Balance dy_" << "LR"[j] << " at " << where;
-      EXPECT_EQ(full[dx[j]], 0.0) << "Full dx_" << "LR"[j] << " at " << where;
-      EXPECT_EQ(full[dy[j]], 0.0) << "Full dy_" << "LR"[j] << " at " << where;
     }
   }
 }
@@ -100,7 +94,7 @@ TEST(FiniteOutputs, WholeGaitWithSway) {
     }
   }
   EXPECT_EQ(bad, 0);
-  std::printf("[ kernels ] gait: %zu samples x 3 sway amplitudes x 2 supports = %d states through 5 kernels each, "
+  std::printf("[ kernels ] gait: %zu samples x 3 sway amplitudes x 2 supports = %d states through every kernel of their support, "
               "%d non-finite outputs; %d states in the valid domain\n",
               joints.time.size(), states, bad, in_domain);
 }
@@ -195,45 +189,10 @@ TEST(FiniteOutputs, RandomStatesAndBoundaries) {
   }
 }
 
-// The state `base` with the sway th2 (rates kept) and the vertical load of leg
-// j from the Full kernel of support s1.
-double LoadAtSway(const KernelInputs& base, Side s1, int j, double th2) {
-  KernelInputs in = base;
-  SetSway(in, th2, base.qd[1], base.qdd[1]);
-  return Kernel(Family::kFull, s1)(in)[j == 0 ? k::FullOut::kRZ_L : k::FullOut::kRZ_R];
-}
-
-struct Bracket {
-  bool found = false;
-  double lo = 0.0, hi = 0.0;  // load(lo) - level and load(hi) - level differ in sign
-};
-
-// Scans th2 over [-0.6, 0.6] for the first crossing of `level` by the load of
-// leg j, then bisects down to adjacent doubles.
-Bracket FindCrossing(const KernelInputs& base, Side s1, int j, double level) {
-  Bracket b;
-  constexpr int kSteps = 120;
-  double prev_th = -0.6, prev_f = LoadAtSway(base, s1, j, prev_th) - level;
-  for (int i = 1; i <= kSteps && !b.found; ++i) {
-    const double th = -0.6 + 1.2 * i / kSteps;
-    const double f = LoadAtSway(base, s1, j, th) - level;
-    if ((prev_f <= 0.0) != (f <= 0.0)) b = {true, prev_th, th};
-    prev_th = th;
-    prev_f = f;
-  }
-  if (!b.found) return b;
-  const bool lo_below = LoadAtSway(base, s1, j, b.lo) - level <= 0.0;
-  for (int it = 0; it < 200; ++it) {
-    const double mid = 0.5 * (b.lo + b.hi);
-    if (mid == b.lo || mid == b.hi) break;
-    ((LoadAtSway(base, s1, j, mid) - level <= 0.0) == lo_below ? b.lo : b.hi) = mid;
-  }
-  return b;
-}
-
 // A foot's load crossing zero (where (20a, 20b) would divide by zero) and the
-// contact threshold: found by bisection in the sway angle; every output of Full
-// and Balance is finite on both sides, the flags switch where they should.
+// contact threshold: found by bisection in the sway angle; every output of
+// Balance is finite on both sides, the flags switch where they should (the
+// benchmark's Full at the same crossings: bench_kernels_test.cc).
 TEST(FiniteOutputs, FootLoadCrossingZeroAndThreshold) {
   const Derived& d = DefaultDerived();
   const double weight = d.robot.TotalMass() * std::abs(k::kDefaultParameters[kParamGZ]);
@@ -246,7 +205,7 @@ TEST(FiniteOutputs, FootLoadCrossingZeroAndThreshold) {
       for (int j = 0; j < 2; ++j)
         for (double level : {0.0, k::kContactLoadThreshold}) {
           ++tried;
-          const Bracket b = FindCrossing(base, s1, j, level);
+          const LoadCrossing b = FindLoadCrossing(base, s1, j, level);
           if (!b.found) continue;
           KernelInputs at[2] = {base, base};
           SetSway(at[0], b.lo, base.qd[1], base.qdd[1]);
@@ -263,8 +222,8 @@ TEST(FiniteOutputs, FootLoadCrossingZeroAndThreshold) {
             const std::string where = "state " + std::to_string(s) + ", s1 = " + SideName(s1) + ", RZ_" + "LR"[j] +
                                       " crossing " + std::to_string(level) + " N at th2 = " +
                                       std::to_string(e ? b.hi : b.lo);
-            for (Family f : {Family::kFull, Family::kBalance}) {
-              const CompiledKernel& kernel = Kernel(f, s1);
+            {
+              const CompiledKernel& kernel = Kernel(Family::kBalance, s1);
               const std::vector<double> out = kernel(at[e]);
               for (int o = 0; o < kernel.outputs; ++o)
                 EXPECT_TRUE(std::isfinite(out[o])) << kernel.name << " " << kernel.output_names[o] << " = " << out[o]

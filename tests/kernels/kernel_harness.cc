@@ -1,9 +1,13 @@
 #include "tests/kernels/kernel_harness.h"
 
+#include <gtest/gtest.h>
+
+#include <cstdio>
 #include <stdexcept>
 #include <type_traits>
 
 #include <bipedgen/derive/biped/kernels.h>
+#include <bipedgen/derive/symbolic/evaluate.h>
 #include <bipedgen/model/robot_loader.h>
 
 namespace bipedgen::kernels_test {
@@ -55,15 +59,11 @@ void CallSensitivity(const KernelInputs& in, double* out) {
   }
 
 const CompiledKernel kKernels[] = {
-    BIPEDGEN_STATE_KERNEL(CoreLeft, kCore, kLeft),
-    BIPEDGEN_STATE_KERNEL(FullLeft, kFull, kLeft),
     BIPEDGEN_STATE_KERNEL(BalanceLeft, kBalance, kLeft),
     BIPEDGEN_REACTION_KERNEL(NewtonEulerLeft, kNewtonEuler, kLeft),
     BIPEDGEN_REACTION_KERNEL(JointTorquesLeft, kJointTorques, kLeft),
     {"ZmpSensitivityLeft", Family::kZmpSensitivity, Side::kLeft, k::ZmpSensitivityLeftDims::kOut,
      k::kZmpSensitivityLeftOutputNames, &CallSensitivity<&k::ZmpSensitivityLeft>},
-    BIPEDGEN_STATE_KERNEL(CoreRight, kCore, kRight),
-    BIPEDGEN_STATE_KERNEL(FullRight, kFull, kRight),
     BIPEDGEN_STATE_KERNEL(BalanceRight, kBalance, kRight),
     BIPEDGEN_REACTION_KERNEL(NewtonEulerRight, kNewtonEuler, kRight),
     BIPEDGEN_REACTION_KERNEL(JointTorquesRight, kJointTorques, kRight),
@@ -140,14 +140,137 @@ KernelInputs RandomInputsEqualRolls(std::mt19937_64& rng) {
 }
 
 DomainCheck CheckDomain(const KernelInputs& in, Side s1) {
-  const std::vector<double> core = Kernel(Family::kCore, s1)(in);
+  const std::vector<double> bal = Kernel(Family::kBalance, s1)(in);
   const double gZ = in.params[kParamGZ];
   DomainCheck c;
-  c.load_ok = core[k::CoreOut::kaCG_z] - gZ >= k::kMinVerticalLoadFraction * std::abs(gZ);
-  c.separation_ok = std::abs(core[k::CoreOut::kF_L_y] - core[k::CoreOut::kF_R_y]) >= k::kMinFootSeparation;
+  c.load_ok = bal[k::BalanceOut::kaCG_z] - gZ >= k::kMinVerticalLoadFraction * std::abs(gZ);
+  c.separation_ok = std::abs(bal[k::BalanceOut::kF_L_y] - bal[k::BalanceOut::kF_R_y]) >= k::kMinFootSeparation;
   return c;
 }
 
 bool InValidDomain(const KernelInputs& in, Side s1) { return CheckDomain(in, s1).ok(); }
+
+namespace {
+
+// The state `base` with the sway th2 (rates kept) and the vertical load of leg j.
+double LoadAtSway(const KernelInputs& base, Side s1, int j, double th2) {
+  KernelInputs in = base;
+  SetSway(in, th2, base.qd[1], base.qdd[1]);
+  return Kernel(Family::kBalance, s1)(in)[j == 0 ? k::BalanceOut::kRZ_L : k::BalanceOut::kRZ_R];
+}
+
+}  // namespace
+
+LoadCrossing FindLoadCrossing(const KernelInputs& base, Side s1, int j, double level) {
+  LoadCrossing b;
+  constexpr int kSteps = 120;
+  double prev_th = -0.6, prev_f = LoadAtSway(base, s1, j, prev_th) - level;
+  for (int i = 1; i <= kSteps && !b.found; ++i) {
+    const double th = -0.6 + 1.2 * i / kSteps;
+    const double f = LoadAtSway(base, s1, j, th) - level;
+    if ((prev_f <= 0.0) != (f <= 0.0)) b = {true, prev_th, th};
+    prev_th = th;
+    prev_f = f;
+  }
+  if (!b.found) return b;
+  const bool lo_below = LoadAtSway(base, s1, j, b.lo) - level <= 0.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (b.lo + b.hi);
+    if (mid == b.lo || mid == b.hi) break;
+    ((LoadAtSway(base, s1, j, mid) - level <= 0.0) == lo_below ? b.lo : b.hi) = mid;
+  }
+  return b;
+}
+
+namespace {
+
+symbolic::Environment<double> Bind(const symbolic::KernelSpec& spec, const KernelInputs& in) {
+  symbolic::Environment<double> env;
+  for (const symbolic::KernelArgument& arg : spec.arguments) {
+    const std::span<const double> values = in.Argument(arg.name);
+    EXPECT_EQ(values.size(), arg.symbols.size()) << spec.name << " argument " << arg.name;
+    for (std::size_t i = 0; i < arg.symbols.size() && i < values.size(); ++i) env[arg.symbols[i]] = values[i];
+  }
+  return env;
+}
+
+std::vector<std::vector<double>> ArgumentValues(const symbolic::KernelSpec& spec, const KernelInputs& in) {
+  std::vector<std::vector<double>> args;
+  for (const symbolic::KernelArgument& arg : spec.arguments) {
+    const std::span<const double> values = in.Argument(arg.name);
+    args.emplace_back(values.begin(), values.end());
+  }
+  return args;
+}
+
+}  // namespace
+
+void ExpectAgreesWithDerivation(const symbolic::KernelSpec& spec, const CompiledKernel& kernel, std::uint64_t seed,
+                                int states, double rel_tol) {
+  ASSERT_EQ(static_cast<int>(spec.outputs.size()), kernel.outputs) << spec.name;
+  std::vector<symbolic::Expr> exprs;
+  for (const symbolic::KernelOutput& o : spec.outputs) exprs.push_back(o.value);
+  const symbolic::Program program = symbolic::Schedule(spec);
+
+  std::mt19937_64 rng(seed);
+  double max_eval = 0.0, max_interp = 0.0;
+  std::string worst_eval = "-", worst_interp = "-";
+  int failures = 0;
+  for (int s = 0; s < states; ++s) {
+    const KernelInputs in = RandomInputs(rng);
+    const std::vector<double> got = kernel(in);
+    const std::vector<double> eval = symbolic::Evaluate(exprs, Bind(spec, in));
+    const std::vector<std::vector<double>> args = ArgumentValues(spec, in);
+    const std::vector<double> interp = symbolic::Interpret(program, args);
+    ASSERT_EQ(eval.size(), got.size());
+    ASSERT_EQ(interp.size(), got.size());
+    for (std::size_t o = 0; o < got.size(); ++o) {
+      const double de = Deviation(got[o], eval[o]), di = Deviation(got[o], interp[o]);
+      if (de > max_eval) max_eval = de, worst_eval = spec.outputs[o].name;
+      if (di > max_interp) max_interp = di, worst_interp = spec.outputs[o].name;
+      // !(x <= tol) also catches a NaN on either side.
+      if (!(de <= rel_tol) || !(di <= rel_tol)) {
+        if (++failures <= 10)
+          ADD_FAILURE() << spec.name << " output " << spec.outputs[o].name << " state " << s << ": kernel " << got[o]
+                        << ", Evaluate " << eval[o] << ", Interpret " << interp[o];
+      }
+    }
+  }
+  EXPECT_EQ(failures, 0) << spec.name;
+  std::printf("[ kernels ] %-20s %2d outputs x %d states: max deviation vs Evaluate %.2e (%s), vs Interpret %.2e (%s)\n",
+              spec.name.c_str(), kernel.outputs, states, max_eval, worst_eval.c_str(), max_interp,
+              worst_interp.c_str());
+}
+
+int ExpectSharedOutputsAgree(std::span<const CompiledKernel> compiled, int states, double rel_tol) {
+  const auto in_r = [](const std::string& name) {
+    return name.starts_with("F_") || name.starts_with("S_") || name.starts_with("CG_");
+  };
+  std::mt19937_64 rng(5);
+  double max_dev = 0.0;
+  int compared = 0;
+  for (int s = 0; s < states; ++s) {
+    const KernelInputs in = RandomInputs(rng);
+    std::vector<std::vector<double>> out;
+    for (const CompiledKernel& kernel : compiled) out.push_back(kernel(in));
+    for (std::size_t a = 0; a < compiled.size(); ++a)
+      for (std::size_t b = a + 1; b < compiled.size(); ++b)
+        for (int i = 0; i < compiled[a].outputs; ++i)
+          for (int j = 0; j < compiled[b].outputs; ++j) {
+            const std::string name = compiled[a].output_names[i];
+            if (name != compiled[b].output_names[j]) continue;
+            if (compiled[a].s1 != compiled[b].s1 && !in_r(name)) continue;
+            if (compiled[a].family == Family::kNewtonEuler || compiled[b].family == Family::kNewtonEuler) continue;
+            const double dev = Deviation(out[a][i], out[b][j]);
+            max_dev = std::max(max_dev, dev);
+            ++compared;
+            EXPECT_LE(dev, rel_tol) << name << ": " << compiled[a].name << " " << out[a][i] << ", " << compiled[b].name
+                                    << " " << out[b][j] << " at state " << s;
+          }
+  }
+  std::printf("[ kernels ] %d shared outputs compared across %zu kernels: max deviation %.2e\n", compared,
+              compiled.size(), max_dev);
+  return compared;
+}
 
 }  // namespace bipedgen::kernels_test

@@ -1,10 +1,14 @@
-// Shared by the kernel tests: the ten compiled kernels behind one calling
-// convention, the symbolic derivation they were emitted from, random states
-// and the kernels' valid domain (kernels.h, the manifests' "bounded" reasons).
+// Shared by the kernel tests: the compiled kernels of generated/ behind one
+// calling convention, the symbolic derivation they were emitted from, random
+// states, the kernels' valid domain (kernels.h, the manifests' "bounded"
+// reasons) and the checks against the derivation that bench_kernels_test.cc
+// makes of the benchmark's kernels too.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <span>
 #include <string>
@@ -35,6 +39,7 @@ struct KernelInputs {
   std::span<const double> Argument(const std::string& name) const;
 };
 
+// kCore and kFull: the benchmark's (bench_kernels_test.cc), not in CompiledKernels().
 enum class Family { kCore, kFull, kBalance, kNewtonEuler, kJointTorques, kZmpSensitivity, kSkeleton, kLegKinematics };
 
 struct CompiledKernel {
@@ -52,9 +57,9 @@ struct CompiledKernel {
   }
 };
 
-// The eleven kernels in kernels::kKernelNames order (= BuildKernelSpecs order).
+// The ten kernels of generated/ in kernels::kKernelNames order (= BuildKernelSpecs order).
 std::span<const CompiledKernel> CompiledKernels();
-const CompiledKernel& Kernel(Family family, model::Side s1);
+const CompiledKernel& Kernel(Family family, model::Side s1);  // of CompiledKernels()
 
 // The default robot, its derivation and the specs the kernels were emitted
 // from; derived once per process.
@@ -81,7 +86,7 @@ void SetSway(KernelInputs& in, double th2, double th2d, double th2dd);
 
 // The valid domain of the kernels with support s1 (kernels.h): zdd_CG - g_Z >=
 // kMinVerticalLoadFraction |g_Z| and |y_FL - y_FR| >= kMinFootSeparation, read
-// from the Core kernel's outputs at these inputs.
+// from the Balance kernel's outputs at these inputs.
 bool InValidDomain(const KernelInputs& in, model::Side s1);
 // Which of the two conditions fail.
 struct DomainCheck {
@@ -89,6 +94,31 @@ struct DomainCheck {
   bool ok() const { return load_ok && separation_ok; }
 };
 DomainCheck CheckDomain(const KernelInputs& in, model::Side s1);
+
+// The sway th2 in [-0.6, 0.6] (rates kept) at which the vertical load of leg j
+// (Balance of support s1) first crosses `level` from `base`, scanned then
+// bisected down to adjacent doubles: load(lo) - level and load(hi) - level
+// differ in sign.
+struct LoadCrossing {
+  bool found = false;
+  double lo = 0.0, hi = 0.0;
+};
+LoadCrossing FindLoadCrossing(const KernelInputs& base, model::Side s1, int j, double level);
+
+// |a - b| / max(1, |b|): relative for large values, absolute below 1.
+inline double Deviation(double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); }
+
+// The compiled kernel's every output against symbolic::Evaluate of the spec's
+// outputs and symbolic::Interpret of its schedule, on `states` random inputs
+// from `seed`: gtest failures beyond rel_tol; prints the worst deviations.
+void ExpectAgreesWithDerivation(const symbolic::KernelSpec& spec, const CompiledKernel& kernel, std::uint64_t seed,
+                                int states, double rel_tol);
+
+// Outputs that two of the kernels share by name are one expression: they
+// agree to rel_tol on `states` random inputs (across supports only for the
+// points in R: F, S, CG; NewtonEuler's residuals excepted). Returns how many
+// pairs were compared.
+int ExpectSharedOutputsAgree(std::span<const CompiledKernel> kernels, int states, double rel_tol);
 
 inline bool AllFinite(const std::vector<double>& v) {
   for (double x : v)

@@ -1,5 +1,5 @@
 // The NewtonEuler kernels as an independent check of the force distribution:
-// the Full kernel's double-support reactions at their contact points, and the
+// the Balance kernel's double-support reactions at their contact points, and the
 // single-support reaction at the ZMP, satisfy (eq. 7) and, where both contacts
 // are valid, the moment balance about x (eq. 9).
 #include <gtest/gtest.h>
@@ -36,24 +36,23 @@ TEST(NewtonEuler, DoubleAndSingleSupportReactionsBalance) {
       }
       ++kept;
       const std::string where = "state " + std::to_string(s) + ", s1 = " + (s1 == Side::kLeft ? "L" : "R");
-      const std::vector<double> full = Kernel(Family::kFull, s1)(state);
       const std::vector<double> bal = Kernel(Family::kBalance, s1)(state);
       const CompiledKernel& ne = Kernel(Family::kNewtonEuler, s1);
       const double h6 = state.params[kParamH6];
 
       // Double support: R_j = (RX_j, RY_j, RZ_j) at (x_Fj + dx_j, y_Fj + dy_j, z_Fj - h6).
       KernelInputs in = state;
-      const int F[2] = {k::FullOut::kF_L_x, k::FullOut::kF_R_x};
-      const int RX[2] = {k::FullOut::kRX_L, k::FullOut::kRX_R}, RY[2] = {k::FullOut::kRY_L, k::FullOut::kRY_R},
-                RZ[2] = {k::FullOut::kRZ_L, k::FullOut::kRZ_R};
-      const int DX[2] = {k::FullOut::kdx_L, k::FullOut::kdx_R}, DY[2] = {k::FullOut::kdy_L, k::FullOut::kdy_R};
+      const int F[2] = {k::BalanceOut::kF_L_x, k::BalanceOut::kF_R_x};
+      const int RX[2] = {k::BalanceOut::kRX_L, k::BalanceOut::kRX_R}, RY[2] = {k::BalanceOut::kRY_L, k::BalanceOut::kRY_R},
+                RZ[2] = {k::BalanceOut::kRZ_L, k::BalanceOut::kRZ_R};
+      const int DX[2] = {k::BalanceOut::kdx_L, k::BalanceOut::kdx_R}, DY[2] = {k::BalanceOut::kdy_L, k::BalanceOut::kdy_R};
       for (int j = 0; j < 2; ++j) {
-        in.reactions[3 * j + 0] = full[RX[j]];
-        in.reactions[3 * j + 1] = full[RY[j]];
-        in.reactions[3 * j + 2] = full[RZ[j]];
-        in.contacts[3 * j + 0] = full[F[j]] + full[DX[j]];
-        in.contacts[3 * j + 1] = full[F[j] + 1] + full[DY[j]];
-        in.contacts[3 * j + 2] = full[F[j] + 2] - h6;
+        in.reactions[3 * j + 0] = bal[RX[j]];
+        in.reactions[3 * j + 1] = bal[RY[j]];
+        in.reactions[3 * j + 2] = bal[RZ[j]];
+        in.contacts[3 * j + 0] = bal[F[j]] + bal[DX[j]];
+        in.contacts[3 * j + 1] = bal[F[j] + 1] + bal[DY[j]];
+        in.contacts[3 * j + 2] = bal[F[j] + 2] - h6;
       }
       const std::vector<double> ds = ne(in);
       for (int c = 0; c < 3; ++c) {
@@ -65,8 +64,8 @@ TEST(NewtonEuler, DoubleAndSingleSupportReactionsBalance) {
         ++moment_checked;
         const double r = std::abs(ds[k::NewtonEulerOut::kmoment_x]);
         max_moment_x = std::max(max_moment_x, r);
-        EXPECT_LE(r, kMomentTol) << "double support moment_x at " << where << " (RZ_L " << full[RZ[0]] << ", RZ_R "
-                                 << full[RZ[1]] << ")";
+        EXPECT_LE(r, kMomentTol) << "double support moment_x at " << where << " (RZ_L " << bal[RZ[0]] << ", RZ_R "
+                                 << bal[RZ[1]] << ")";
       }
 
       // Single support (eq. 10-11): m a_CG - m g on s1 at the ZMP on the ground, nothing on the other leg.
