@@ -189,10 +189,6 @@ void BindKernels(py::module_& m) {
   namespace K = bipedgen::kernels;
   py::module_ k = m.def_submodule("kernels", "The generated kernels (generated/*.h) over arrays of samples.");
   py::dict outputs;
-  BindMotion<K::CoreLeftDims, &K::CoreLeft, &K::CoreLeftBatch>(k, "core_left", K::kCoreLeftOutputNames, outputs);
-  BindMotion<K::CoreRightDims, &K::CoreRight, &K::CoreRightBatch>(k, "core_right", K::kCoreRightOutputNames, outputs);
-  BindMotion<K::FullLeftDims, &K::FullLeft, &K::FullLeftBatch>(k, "full_left", K::kFullLeftOutputNames, outputs);
-  BindMotion<K::FullRightDims, &K::FullRight, &K::FullRightBatch>(k, "full_right", K::kFullRightOutputNames, outputs);
   BindMotion<K::BalanceLeftDims, &K::BalanceLeft, &K::BalanceLeftBatch>(k, "balance_left", K::kBalanceLeftOutputNames,
                                                                         outputs);
   BindMotion<K::BalanceRightDims, &K::BalanceRight, &K::BalanceRightBatch>(k, "balance_right",

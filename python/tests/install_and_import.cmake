@@ -20,8 +20,8 @@ import bipedgen
 site = os.path.realpath(sys.argv[1])
 assert os.path.realpath(bipedgen.__file__).startswith(site), bipedgen.__file__
 assert os.path.realpath(bipedgen._core.__file__).startswith(site), bipedgen._core.__file__
-out = bipedgen.kernels.core_left(np.zeros((3, 12)), np.zeros((3, 12)), np.zeros((3, 12)))
-assert out.shape == (3, 25)
+out = bipedgen.kernels.balance_left(np.zeros((3, 12)), np.zeros((3, 12)), np.zeros((3, 12)))
+assert out.shape == (3, 47)
 r = bipedgen.analyze(quiet=True, amplitude=0.1)
 assert r.analysis_json["samples"]["count"] == len(r.plan.t)
 print("imported from", os.path.dirname(bipedgen.__file__))

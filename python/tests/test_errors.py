@@ -83,8 +83,8 @@ def test_a_kernel_argument_of_the_wrong_shape():
 
 def test_kernel_arguments_with_different_sample_counts():
     with pytest.raises(bipedgen.InputError) as e:
-        bipedgen.kernels.core_left(np.zeros((5, 12)), np.zeros((4, 12)), np.zeros((5, 12)))
-    assert e.value.where == "bipedgen.kernels.core_left(qd)"
+        bipedgen.kernels.balance_left(np.zeros((5, 12)), np.zeros((4, 12)), np.zeros((5, 12)))
+    assert e.value.where == "bipedgen.kernels.balance_left(qd)"
 
 
 def test_a_kernel_argument_that_is_not_finite():

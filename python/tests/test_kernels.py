@@ -9,8 +9,7 @@ import pytest
 import bipedgen
 
 K = bipedgen.kernels
-MOTION = ["core_left", "core_right", "full_left", "full_right", "balance_left", "balance_right",
-          "zmp_sensitivity_left", "zmp_sensitivity_right"]
+MOTION = ["balance_left", "balance_right", "zmp_sensitivity_left", "zmp_sensitivity_right"]
 POSE = ["skeleton", "leg_kinematics"]
 WITH_REACTIONS = ["newton_euler_left", "newton_euler_right", "joint_torques_left", "joint_torques_right"]
 
@@ -66,8 +65,8 @@ def test_parameters_per_sample_and_other_dtypes(main_job):
     q, qd, qdd = (a[:10] for a in joints(main_job))
     p = np.tile(K.default_parameters, (10, 1))
     p[5, 7] *= 2  # a heavier trunk at one sample
-    out = K.core_left(q, qd, qdd, p)
-    same = K.core_left(q, qd, qdd)
+    out = K.balance_left(q, qd, qdd, p)
+    same = K.balance_left(q, qd, qdd)
     assert np.array_equal(out[:5], same[:5]) and not np.array_equal(out[5], same[5])
     # float32 and Fortran-ordered input are converted, not refused.
     assert np.array_equal(K.skeleton(np.asfortranarray(q)), K.skeleton(q))

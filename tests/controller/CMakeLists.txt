@@ -1,5 +1,5 @@
 # The controller-facing side: the tick API against Analyze, the
-# counting-allocator proof, the Eigen yardstick against CoreLeft, the kernels
+# counting-allocator proof, the Eigen yardstick against BalanceLeft, the kernels
 # built as firmware would (C++17, no exceptions, no RTTI; double and float)
 # with their stack use, and the installed package used by examples/controller.
 

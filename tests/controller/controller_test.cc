@@ -149,8 +149,6 @@ TEST(Controller, KernelsAllocateNothing) {
   double out[64];
   const long before = bipedgen::test_support::AllocationCount();
   for (int rep = 0; rep < 100; ++rep) {
-    k::CoreLeft(js.q.data(), js.qd.data(), js.qdd.data(), k::kDefaultParameters, out);
-    k::FullLeft(js.q.data(), js.qd.data(), js.qdd.data(), k::kDefaultParameters, out);
     k::BalanceLeft(js.q.data(), js.qd.data(), js.qdd.data(), k::kDefaultParameters, out);
     k::BalanceRight(js.q.data(), js.qd.data(), js.qdd.data(), k::kDefaultParameters, out);
     k::Skeleton(js.q.data(), k::kDefaultParameters, out);

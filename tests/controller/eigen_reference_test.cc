@@ -1,8 +1,10 @@
 // The benchmark's yardstick (bench/eigen_reference.h: 4x4 transforms and
-// chain-rule Jacobians, no symbolic step) agrees with the generated CoreLeft
-// to 1e-12 on the benchmark's input distribution, and the float build of the
-// kernels (the emitted bodies with float for double, compiled with
-// -std=c++17 -fno-exceptions -fno-rtti) stays close to the double one.
+// chain-rule Jacobians, no symbolic step) agrees to 1e-12 on the benchmark's
+// input distribution with the core outputs of the generated BalanceLeft (its
+// first 25, the layout of the benchmark's CoreLeft, which bench_kernels_tests
+// hold to Balance's), and the float build of the kernels (the emitted bodies
+// with float for double, compiled with -std=c++17 -fno-exceptions -fno-rtti)
+// stays close to the double one.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +20,11 @@ namespace {
 
 namespace k = bipedgen::kernels;
 
+// The core outputs (F, S, CG and its rates, the ZMPs) lead Balance's, as in
+// the benchmark's CoreLeft and EigenCoreLeft.
+constexpr int kCore = k::BalanceOut::kZMP5_y + 1;
+static_assert(kCore == 25 && k::BalanceOut::kF_L_x == 0 && k::BalanceOut::kaCG_z == 20);
+
 struct Inputs {
   double q[12], qd[12], qdd[12];
 };
@@ -28,24 +35,24 @@ Inputs Random(std::mt19937_64& rng) {
   return in;
 }
 
-TEST(EigenReference, AgreesWithCoreLeftTo1e12) {
+TEST(EigenReference, AgreesWithBalanceLeftsCoreTo1e12) {
   std::mt19937_64 rng(11);
   double worst = 0;
   int worst_output = -1;
   for (int n = 0; n < 20000; ++n) {
     const Inputs in = Random(rng);
-    double gen[k::CoreOut::kCount], ref[k::CoreOut::kCount];
-    k::CoreLeft(in.q, in.qd, in.qdd, k::kDefaultParameters, gen);
+    double gen[k::BalanceOut::kCount], ref[kCore];
+    k::BalanceLeft(in.q, in.qd, in.qdd, k::kDefaultParameters, gen);
     bench::EigenCoreLeft(in.q, in.qd, in.qdd, k::kDefaultParameters, ref);
-    for (int i = 0; i < k::CoreOut::kCount; ++i) {
+    for (int i = 0; i < kCore; ++i) {
       const double err = std::abs(gen[i] - ref[i]) / std::max(1.0, std::abs(ref[i]));
-      ASSERT_LE(err, 1e-12) << k::kCoreLeftOutputNames[i] << ": generated " << gen[i] << ", Eigen " << ref[i];
+      ASSERT_LE(err, 1e-12) << k::kBalanceLeftOutputNames[i] << ": generated " << gen[i] << ", Eigen " << ref[i];
       if (err > worst) worst = err, worst_output = i;
     }
   }
   RecordProperty("worst_relative_error", std::to_string(worst));
   std::printf("worst |generated - Eigen| / max(1, |Eigen|) = %.3g (%s)\n", worst,
-              worst_output < 0 ? "-" : k::kCoreLeftOutputNames[worst_output]);
+              worst_output < 0 ? "-" : k::kBalanceLeftOutputNames[worst_output]);
 }
 
 TEST(EigenReference, OtherParametersToo) {
@@ -55,11 +62,11 @@ TEST(EigenReference, OtherParametersToo) {
     const Inputs in = Random(rng);
     double p[k::kNumParameters];
     for (int i = 0; i < k::kNumParameters; ++i) p[i] = k::kDefaultParameters[i] * scale(rng);
-    double gen[k::CoreOut::kCount], ref[k::CoreOut::kCount];
-    k::CoreLeft(in.q, in.qd, in.qdd, p, gen);
+    double gen[k::BalanceOut::kCount], ref[kCore];
+    k::BalanceLeft(in.q, in.qd, in.qdd, p, gen);
     bench::EigenCoreLeft(in.q, in.qd, in.qdd, p, ref);
-    for (int i = 0; i < k::CoreOut::kCount; ++i)
-      ASSERT_LE(std::abs(gen[i] - ref[i]), 1e-12 * std::max(1.0, std::abs(ref[i]))) << k::kCoreLeftOutputNames[i];
+    for (int i = 0; i < kCore; ++i)
+      ASSERT_LE(std::abs(gen[i] - ref[i]), 1e-12 * std::max(1.0, std::abs(ref[i]))) << k::kBalanceLeftOutputNames[i];
   }
 }
 
@@ -81,13 +88,14 @@ TEST(FloatKernels, CoreAndBalanceCloseToDouble) {
       qddf[i] = static_cast<float>(in.qdd[i] / 4);
       q[i] = qf[i], qd[i] = qdf[i], qdd[i] = qddf[i];
     }
-    double cd[k::CoreOut::kCount], bd[k::BalanceOut::kCount];
-    float cf[k::CoreOut::kCount], bf[k::BalanceOut::kCount];
-    k::CoreLeft(q, qd, qdd, k::kDefaultParameters, cd);
-    kernels_float::CoreLeft(qf, qdf, qddf, pf, cf);
+    // The core outputs of BalanceLeft (the benchmark's CoreLeft) and all of BalanceRight.
+    double cd[k::BalanceOut::kCount], bd[k::BalanceOut::kCount];
+    float cf[k::BalanceOut::kCount], bf[k::BalanceOut::kCount];
+    k::BalanceLeft(q, qd, qdd, k::kDefaultParameters, cd);
+    kernels_float::BalanceLeft(qf, qdf, qddf, pf, cf);
     k::BalanceRight(q, qd, qdd, k::kDefaultParameters, bd);
     kernels_float::BalanceRight(qf, qdf, qddf, pf, bf);
-    for (int i = 0; i < k::CoreOut::kCount; ++i)
+    for (int i = 0; i < kCore; ++i)
       worst_core = std::max(worst_core, std::abs(cf[i] - cd[i]) / std::max(1.0, std::abs(cd[i])));
     for (int i = 0; i < k::BalanceOut::kCount; ++i)
       worst_balance = std::max(worst_balance, std::abs(bf[i] - bd[i]) / std::max(1.0, std::abs(bd[i])));

@@ -32,7 +32,7 @@ foreach(_f IN LISTS _cfg)
     endif()
   endforeach()
 endforeach()
-foreach(_h IN ITEMS generated/biped_kernels.h generated/core_left.h generated/kernel_math.h runtime/controller.h runtime/analysis.h
+foreach(_h IN ITEMS generated/biped_kernels.h generated/balance_left.h generated/kernel_math.h runtime/controller.h runtime/analysis.h
                     model/robot_model.h)
   if(NOT EXISTS ${_prefix}/include/bipedgen/${_h})
     message(FATAL_ERROR "not installed: include/bipedgen/${_h}")

@@ -1,9 +1,10 @@
 // A robot that is not the paper's, end to end: its kernel package derived into
 // a temporary folder, a controller built on it with the system compiler (as a
 // user would: find_package of the installed package for the G1, add_subdirectory
-// for the igus), and the compiled CoreLeft / CoreRight against MuJoCo's own URDF
-// import at random states: F, S, the CG, its absolute velocity and
-// acceleration, and the ZMP of eq. (5) and (6) computed from MuJoCo's bodies
+// for the igus), and the compiled BalanceLeft / BalanceRight's core outputs (the
+// first 25) against MuJoCo's own URDF import at random states: F, S, the CG,
+// its absolute velocity and acceleration, and the ZMP of eq. (5) and (6)
+// computed from MuJoCo's bodies
 // (positions, velocities and accelerations from its kinematics, qacc given).
 // Then the same comparison on a derivation with one axis sign flipped must fail.
 #include <fmt/format.h>
@@ -49,7 +50,7 @@ std::string ReadText(const fs::path& path) {
   return s.str();
 }
 
-// Core's outputs for one support leg (layout of kernels::CoreOut).
+// The core outputs for one support leg (Balance's first 25; the derivation's CoreKernelSpec).
 struct Core {
   std::array<Eigen::Vector3d, 2> F, S;
   Eigen::Vector3d CG, vCG, aCG;
@@ -100,7 +101,7 @@ MjModelPtr LoadInMujoco(const std::string& urdf_path, const std::string& name) {
 
 Eigen::Vector3d V(const mjtNum* p) { return {p[0], p[1], p[2]}; }
 
-// What CoreLeft / CoreRight must give, from MuJoCo's kinematics alone.
+// What BalanceLeft / BalanceRight's core outputs must be, from MuJoCo's kinematics alone.
 class MujocoReference {
  public:
   MujocoReference(const RobotModel& robot, const std::string& urdf, const std::string& name)
@@ -326,7 +327,7 @@ void CheckRobot(const std::string& stem, bool installed) {
   std::string worst;
   const double most = WorstOver(got, ref, states, worst);
   EXPECT_LT(most, kTol) << "worst: " << worst;
-  std::printf("%s: compiled Core kernels against MuJoCo, 50 states x 2 supports: largest difference %.3g (%s)\n",
+  std::printf("%s: compiled Balance kernels' core outputs against MuJoCo, 50 states x 2 supports: largest difference %.3g (%s)\n",
               stem.c_str(), most, worst.c_str());
   fs::remove_all(work);
 }
