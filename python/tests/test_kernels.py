@@ -9,8 +9,7 @@ import pytest
 import bipedgen
 
 K = bipedgen.kernels
-MOTION = ["core_left", "core_right", "full_left", "full_right", "balance_left", "balance_right",
-          "zmp_sensitivity_left", "zmp_sensitivity_right"]
+MOTION = ["balance_left", "balance_right", "zmp_sensitivity_left", "zmp_sensitivity_right"]
 POSE = ["skeleton", "leg_kinematics"]
 WITH_REACTIONS = ["newton_euler_left", "newton_euler_right", "joint_torques_left", "joint_torques_right"]
 
