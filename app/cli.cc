@@ -180,6 +180,11 @@ void AddDeriveOptions(CLI::App& cmd, DeriveOptions& o) {
                  "also write the paper's printed equations beside the derived ones to this Markdown file "
                  "(docs/derivation.md)")
       ->check(PathValue());
+  // Checked by RunDerive, so that a bad value gets the InputError's what,
+  // expected, got and hint (docs/errors.md).
+  cmd.add_option("--scalar", o.scalar,
+                 "the kernels' scalar type: double (default, generated/) or float (namespace "
+                 "bipedgen::kernels_float, into the --out folder; docs/controller.md)");
 }
 
 int RunReportingErrors(const std::string& program, const std::function<ExitCode()>& command) {

@@ -30,6 +30,7 @@ std::string DefaultGaitPath();
 struct DeriveOptions {
   bool check = false;         // compare with the folder instead of writing it
   std::string compare_paper;  // if set: write the paper comparison (docs/derivation.md) here
+  std::string scalar = "double";  // the kernels' scalar type: "double" or "float" (checked by RunDerive)
   // Samples of a walk for the comparison's (5)-(6) distance; bipedgen sets it
   // from the runtime, bipedgen-derive (built without the runtime) does not.
   std::function<biped::WalkSamples(const CommonOptions&)> walk;

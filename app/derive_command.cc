@@ -12,17 +12,40 @@
 #include <bipedgen/derive/package.h>
 #include <bipedgen/derive/symbolic/graph.h>
 #include <bipedgen/model/input_error.h>
+#include <bipedgen/model/input_text.h>
 #include <bipedgen/model/robot_loader.h>
 
 namespace bipedgen::app {
 
+namespace {
+
+// --scalar, checked before the robot is read or anything derived.
+symbolic::ScalarType ScalarOption(const CommonOptions& common, const DeriveOptions& options) {
+  if (options.scalar != "double" && options.scalar != "float")
+    throw InputError({.what = "unknown scalar type for the kernels",
+                      .where = "--scalar",
+                      .expected = "double or float",
+                      .got = QuoteForMessage(options.scalar),
+                      .hint = "bipedgen derive --scalar float --out <folder> for float kernels"});
+  if (options.scalar == "float" && common.out == "generated")
+    throw InputError({.what = "no output folder for the float kernels",
+                      .where = "--out",
+                      .expected = "--out DIR with --scalar float",
+                      .got = "the default, generated/ (the shipped double kernels)",
+                      .hint = "bipedgen derive --scalar float --out <folder>"});
+  return options.scalar == "float" ? symbolic::ScalarType::kFloat : symbolic::ScalarType::kDouble;
+}
+
+}  // namespace
+
 ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
+  const symbolic::ScalarType scalar = ScalarOption(common, options);
   const model::RobotModel robot = model::LoadRobot(common.robot, common.roles);
   // Every expression of this derivation (kernels and comparison) lives in it.
   symbolic::Graph graph;
   symbolic::GraphScope scope(graph);
   const biped::BipedDerivation derivation = biped::DeriveBiped(robot);
-  derive::Generated gen = derive::EmitKernels(robot, derivation);
+  derive::Generated gen = derive::EmitKernels(robot, derivation, scalar);
   // The paper's robot fills the repository's generated/; any other robot gets
   // its kernels as a CMake package of their own (derive/package.h).
   const bool package = !derivation.parameters.paper_layout;
@@ -33,6 +56,12 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
                         .expected = "--out DIR for a robot other than the paper's",
                         .got = "the default, generated/ (the paper's robot's kernels)",
                         .hint = "bipedgen derive --robot " + common.robot + " --out <folder>"});
+    if (scalar != symbolic::ScalarType::kDouble)
+      throw InputError({.what = "--scalar float is for the paper's robot",
+                        .where = "--scalar " + options.scalar,
+                        .expected = "the paper's joint layout (a robot package is emitted in double)",
+                        .got = "robot '" + robot.name + "' (" + common.robot + ")",
+                        .hint = "leave --scalar out"});
     if (!options.compare_paper.empty())
       throw InputError({.what = "--compare-paper is for the paper's robot",
                         .where = "--compare-paper " + options.compare_paper,

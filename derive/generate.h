@@ -39,10 +39,20 @@ struct Generated {
 // Deterministic: the same robot gives the same bytes. The derivation builds
 // in a symbolic::Graph of its own, freed on return, so calls on two threads
 // run independently.
-Generated GenerateKernels(const model::RobotModel& robot);
+//
+// With scalar float every kernel, the umbrella header (its parameters, domain
+// constants and batch table) and kernel_math.h are emitted in float, in
+// namespace bipedgen::kernels_float (KernelNamespace), and no CMakeLists.txt
+// is written: the folder's sources are compiled by the caller's build
+// (tests/controller builds them so). The manifests then give float's figures.
+Generated GenerateKernels(const model::RobotModel& robot, symbolic::ScalarType scalar = symbolic::ScalarType::kDouble);
 // The same from a derivation already made (derive_seconds is then 0), in the
 // current graph of the thread (the derivation's).
-Generated EmitKernels(const model::RobotModel& robot, const biped::BipedDerivation& derivation);
+Generated EmitKernels(const model::RobotModel& robot, const biped::BipedDerivation& derivation,
+                      symbolic::ScalarType scalar = symbolic::ScalarType::kDouble);
+// "bipedgen::kernels" for double, "bipedgen::kernels_float" for float: the two
+// can be linked into one program.
+std::string KernelNamespace(symbolic::ScalarType scalar);
 
 struct Staleness {
   std::vector<std::string> missing;    // in the derivation, not on disk

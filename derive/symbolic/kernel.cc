@@ -1,6 +1,7 @@
 #include <bipedgen/derive/symbolic/kernel.h>
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -15,6 +16,7 @@
 
 #include <bipedgen/derive/symbolic/kernel_printer.h>
 #include <bipedgen/derive/symbolic/kernel_program.h>
+#include <bipedgen/derive/symbolic/number.h>
 #include <bipedgen/derive/symbolic/print.h>
 
 namespace bipedgen::symbolic {
@@ -29,6 +31,10 @@ std::string_view DivisionReasonName(DivisionReason::Kind kind) {
     case DivisionReason::Kind::kConstant: return "constant";
   }
   return "unknown";
+}
+
+std::string_view ScalarName(ScalarType scalar) {
+  return scalar == ScalarType::kFloat ? "float" : "double";
 }
 
 std::string_view OpCodeName(OpCode op) {
@@ -163,7 +169,7 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
     AppendBody(header, spec, program, true, "  ");
     header += "}\n";
   } else {
-    AppendSignature(header, spec, "double");
+    AppendSignature(header, spec, ScalarName(spec.scalar));
     header += ";\n";
     if (options.batch) {
       header += '\n';
@@ -190,7 +196,7 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
     source += "\"\n\n";
     source += open;
     source += '\n';
-    AppendSignature(source, spec, "double");
+    AppendSignature(source, spec, ScalarName(spec.scalar));
     source += " {\n";
     AppendBody(source, spec, program, false, "  ");
     source += "}\n\n";
@@ -204,6 +210,9 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
 
   // Manifest: fixed key order, two-space indentation.
   std::string& m = k.manifest_json;
+  // The template's Scalar is the caller's: "template", with both figures.
+  const std::string_view header_scalar =
+      options.header_only_template ? std::string_view("template") : ScalarName(spec.scalar);
   // Reserved from an upper estimate (JSON escapes aside): regrowth would copy
   // and touch twice the memory.
   std::size_t manifest_estimate = 4096 + spec.doc.size();
@@ -222,6 +231,10 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
   AppendJson(m, spec.name);
   m += ",\n  \"namespace\": ";
   AppendJson(m, spec.ns);
+  // The manifest describes the files beside it: their scalar type, and the
+  // stack figure in that type's bytes.
+  m += ",\n  \"scalar\": ";
+  AppendJson(m, header_scalar);
   m += ",\n  \"generator\": ";
   AppendJson(m, spec.generator);
   m += ",\n  \"header\": ";
@@ -277,10 +290,13 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
   // once; the frame it gives depends on it (measured: docs/controller.md).
   m += ",\n  \"stack\": {\"max_live_temporaries\": ";
   AppendInt(m, k.max_live);
-  m += ", \"max_live_bytes_double\": ";
-  AppendInt(m, 8LL * k.max_live);
-  m += ", \"max_live_bytes_float\": ";
-  AppendInt(m, 4LL * k.max_live);
+  for (const ScalarType t : {ScalarType::kDouble, ScalarType::kFloat}) {
+    if (!options.header_only_template && t != spec.scalar) continue;
+    m += ", \"max_live_bytes_";
+    m += ScalarName(t);
+    m += "\": ";
+    AppendInt(m, (t == ScalarType::kFloat ? 4LL : 8LL) * k.max_live);
+  }
   m += "}";
   m += ",\n  \"divisions\": [";
   for (std::size_t i = 0; i < program.divisions.size(); ++i) {
@@ -316,24 +332,38 @@ void KeepLargeBuffersMapped() noexcept {
 #endif
 }
 
-std::string KernelMathHeader(std::string_view generator, std::string_view regenerate) {
+std::string KernelMathHeader(std::string_view generator, std::string_view regenerate, ScalarType scalar) {
   KernelSpec banner;
   banner.generator = std::string(generator);
   banner.regenerate = std::string(regenerate);
   std::string h;
-  h.reserve(1024 + kMathPrologue.size() + kBatchPrologue.size() + generator.size() + regenerate.size());
+  const std::string_view math = MathPrologue(scalar);
+  const std::string batch = BatchPrologue(scalar);
+  h.reserve(1024 + math.size() + batch.size() + generator.size() + regenerate.size());
   const std::size_t digest_at = AppendBanner(h, banner);
   const std::size_t begin = h.size();
-  h += "// The kernels' math, included by every kernel source of this folder (not by\n"
-       "// the kernels' headers): BIPEDGEN_MATH(fn) (gcc's and clang's built-ins, std::\n"
-       "// elsewhere), bipedgen_kernel_sincos<N> (the input angles' sines and cosines,\n"
-       "// fdlibm's method) and, for the batch entry points, the 4-lane vector type,\n"
-       "// its helpers and bipedgen_kernel_vsincos<K>, the same sines and cosines bit\n"
-       "// for bit in vector lanes. Internal linkage throughout: each source has its\n"
-       "// own copy. noexcept, no allocation, no state.\n"
-       "#pragma once\n\n";
-  h += kMathPrologue;
-  h += kBatchPrologue;
+  if (scalar == ScalarType::kFloat) {
+    h += "// The float kernels' math, included by every kernel source of this folder\n"
+         "// (not by the kernels' headers): BIPEDGEN_MATH(fn) (gcc's and clang's float\n"
+         "// built-ins, std:: elsewhere), bipedgen_kernel_sincos<N> (the input angles'\n"
+         "// sines and cosines: the C library's sinf, cosf) and, for the batch entry\n"
+         "// points, the 4-lane float vector type, its helpers and\n"
+         "// bipedgen_kernel_vsincos<K>, the same sinf and cosf lane by lane. Internal\n"
+         "// linkage throughout: each source has its own copy. noexcept, no allocation,\n"
+         "// no state.\n"
+         "#pragma once\n\n";
+  } else {
+    h += "// The kernels' math, included by every kernel source of this folder (not by\n"
+         "// the kernels' headers): BIPEDGEN_MATH(fn) (gcc's and clang's built-ins, std::\n"
+         "// elsewhere), bipedgen_kernel_sincos<N> (the input angles' sines and cosines,\n"
+         "// fdlibm's method) and, for the batch entry points, the 4-lane vector type,\n"
+         "// its helpers and bipedgen_kernel_vsincos<K>, the same sines and cosines bit\n"
+         "// for bit in vector lanes. Internal linkage throughout: each source has its\n"
+         "// own copy. noexcept, no allocation, no state.\n"
+         "#pragma once\n\n";
+  }
+  h += math;
+  h += batch;
   PatchDigest(h, digest_at, begin);
   return h;
 }
@@ -362,6 +392,55 @@ std::string FormatDouble(double v) {
   std::string s(buf, res.ptr);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
+}
+
+float RoundedFloat(std::int64_t num, std::int64_t den) {
+  if (den <= 0) throw std::invalid_argument("RoundedFloat: the denominator must be positive");
+  if (num == 0) return 0.0f;
+  __extension__ typedef unsigned __int128 U128;
+  const std::uint64_t p = num < 0 ? 0 - static_cast<std::uint64_t>(num) : static_cast<std::uint64_t>(num);
+  const auto q = static_cast<std::uint64_t>(den);
+  // Q = floor(p 2^s / q) with 2^23 <= Q < 2^24 (float's 24-bit significand),
+  // r the remainder; p 2^s < 2^24 q < 2^88 fits in 128 bits.
+  int s = 23 - (std::bit_width(p) - std::bit_width(q));
+  U128 quotient = 0, remainder = 0, divisor = 0;
+  for (;; ++s) {
+    const U128 dividend = s >= 0 ? U128{p} << s : U128{p};
+    divisor = s >= 0 ? U128{q} : U128{q} << -s;
+    quotient = dividend / divisor;
+    remainder = dividend % divisor;
+    if (quotient >= (U128{1} << 23)) break;
+  }
+  // To nearest, ties to even (Q + 1 = 2^24 is still exact in a float).
+  if (2 * remainder > divisor || (2 * remainder == divisor && (quotient & 1) != 0)) ++quotient;
+  const float magnitude = std::ldexp(static_cast<float>(static_cast<std::uint64_t>(quotient)), -s);
+  return num < 0 ? -magnitude : magnitude;
+}
+
+float FloatOf(double v) {
+  const Number n = FromDouble(v);
+  return n.rational ? RoundedFloat(n.num, n.den) : static_cast<float>(v);  // the conversion rounds to nearest
+}
+
+std::string FormatFloat(float v) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  std::string s(buf, res.ptr);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  s += 'f';
+  return s;
+}
+
+std::string FormatLiteral(double v, ScalarType scalar) {
+  if (scalar == ScalarType::kDouble) return FormatDouble(v);
+  const float f = FloatOf(v);
+  // A literal that is not the constant's magnitude at all would change the
+  // kernel's meaning, not its precision.
+  if (!std::isfinite(f) || (f == 0.0f && v != 0.0))
+    throw std::invalid_argument(fmt::format("Emit: the constant {} has no float near it (it rounds to {}) "
+                                            "(hint: emit this kernel in double)",
+                                            FormatDouble(v), f));
+  return FormatFloat(f);
 }
 
 std::uint64_t Fnv1a64(std::string_view text) {

@@ -68,9 +68,16 @@ struct DivisionReason {
 
 std::string_view DivisionReasonName(DivisionReason::Kind kind);  // "bounded", ...
 
+// The scalar type of an emitted kernel's arguments, temporaries and literals.
+// float literals are the correctly rounded floats of the constants (FloatOf);
+// a non-zero constant that rounds to 0 or beyond float's range throws.
+enum class ScalarType : std::uint8_t { kDouble, kFloat };
+std::string_view ScalarName(ScalarType scalar);  // "double", "float"
+
 struct KernelSpec {
   std::string name;  // C++ identifier, e.g. "ZmpLeftSupport"
   std::string ns = "bipedgen::kernels";
+  ScalarType scalar = ScalarType::kDouble;  // ignored by header_only_template (Scalar)
   std::string doc;  // one paragraph, goes into the header comment
   std::vector<KernelArgument> arguments;
   std::vector<KernelOutput> outputs;
@@ -150,7 +157,7 @@ struct EmittedKernel {
 };
 
 struct EmitOptions {
-  bool header_only_template = false;  // template <typename Scalar> in the header instead of double in .h/.cc
+  bool header_only_template = false;  // template <typename Scalar> in the header instead of spec.scalar in .h/.cc
   std::string include_prefix;  // how the .cc includes its header; empty: beside it
   // Also NameBatch(n, args..., out): n samples in structure-of-arrays layout,
   // bit-identical to the per-sample kernel (the header's comment). Sources only.
@@ -170,9 +177,13 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options = {});
 // batch kernels' vector helpers. Its definitions have internal linkage (an
 // anonymous namespace), so each source has its own copy, as when they were
 // pasted into each source. generator and regenerate go into the banner, as a
-// KernelSpec's.
+// KernelSpec's. For float kernels (ScalarType::kFloat) BIPEDGEN_MATH(fn) is
+// the float function (sinf, sqrtf, ...), the vectors hold 4 floats and the
+// angles' sines and cosines are the C library's sinf and cosf: fdlibm's
+// reduction is written for double.
 inline constexpr std::string_view kKernelMathHeaderName = "kernel_math.h";
-std::string KernelMathHeader(std::string_view generator, std::string_view regenerate = {});
+std::string KernelMathHeader(std::string_view generator, std::string_view regenerate = {},
+                             ScalarType scalar = ScalarType::kDouble);
 
 // Emit's texts and schedules are large buffers (100 KiB to a few MiB) freed
 // after each kernel. glibc maps blocks above its mmap threshold (128 KiB at
@@ -189,6 +200,19 @@ void KeepLargeBuffersMapped() noexcept;
 std::string SnakeCase(std::string_view name);
 // Shortest round-trip text of v, always with '.' or an exponent ("2.0").
 std::string FormatDouble(double v);
+// The correctly rounded float of the constant v stands for: of the exact
+// rational num/den (den <= 10^6) whose nearest double v is, as the engine
+// reads a double (number.h), else of v itself. The schedule holds constants
+// as doubles, so a rational with a larger denominator is its double here.
+float FloatOf(double v);
+// The float of num/den (den > 0) rounded to nearest, ties to even, in exact
+// integer arithmetic (no double rounding through a double). Always a normal
+// float or 0: |num/den| lies in [2^-63, 2^63].
+float RoundedFloat(std::int64_t num, std::int64_t den);
+// Shortest round-trip text of a float with its suffix ("2.0f", "0.1f", "1e-05f").
+std::string FormatFloat(float v);
+// A literal of the scalar type: FormatDouble(v), or FormatFloat(FloatOf(v)).
+std::string FormatLiteral(double v, ScalarType scalar);
 // FNV-1a 64-bit hash of text.
 std::uint64_t Fnv1a64(std::string_view text);
 

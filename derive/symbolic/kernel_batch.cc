@@ -13,6 +13,8 @@
 
 namespace bipedgen::symbolic::internal {
 
+namespace {
+
 // The second part of the kernels' header (kernel_math.h, KernelMathHeader
 // in kernel.cc): the batch kernels' vector helpers and the vector sine and
 // cosine. Macros, not functions, where a vector is passed: a function taking
@@ -20,14 +22,17 @@ namespace bipedgen::symbolic::internal {
 // (-Wpsabi); __extension__ keeps -Wpedantic quiet about GNU statement
 // expressions. The vector sine and cosine takes pointers and is always
 // inlined, so each clone has its own copy in its instruction set.
-constexpr std::string_view kBatchPrologue = R"(
+constexpr std::string_view kBatchHead = R"(
 #if defined(__GNUC__) && !defined(BIPEDGEN_KERNEL_SCALAR_BATCH)
 #define BIPEDGEN_BATCH_SIMD 1
 namespace {
-// Sizes from the element type, and the mask type from a comparison, so that
-// a textual float copy of the source (tests/controller) stays 4 lanes.
-typedef double bipedgen_v __attribute__((vector_size(4 * sizeof(double))));
-typedef decltype(bipedgen_v{} < bipedgen_v{}) bipedgen_m;
+// The mask type from a comparison (64-bit lanes for double, 32-bit for float).
+)";
+constexpr std::string_view kBatchVectorDouble = R"(typedef double bipedgen_v __attribute__((vector_size(4 * sizeof(double))));
+)";
+constexpr std::string_view kBatchVectorFloat = R"(typedef float bipedgen_v __attribute__((vector_size(4 * sizeof(float))));
+)";
+constexpr std::string_view kBatchMacros = R"(typedef decltype(bipedgen_v{} < bipedgen_v{}) bipedgen_m;
 }  // namespace
 #define BIPEDGEN_LOAD(v, p) BIPEDGEN_MEMCPY(&(v), (p), sizeof(bipedgen_v))
 #define BIPEDGEN_SPLAT(x) (bipedgen_v{(x), (x), (x), (x)})
@@ -54,7 +59,8 @@ typedef decltype(bipedgen_v{} < bipedgen_v{}) bipedgen_m;
 namespace {
 
 #if defined(BIPEDGEN_SINCOS_LIBM)
-// s[i] = sin(x[i]), c[i] = cos(x[i]) lane by lane with the C library's, as
+)";
+constexpr std::string_view kBatchLibmSincos = R"(// s[i] = sin(x[i]), c[i] = cos(x[i]) lane by lane with the C library's, as
 // bipedgen_kernel_sincos does here.
 template <int K>
 __attribute__((always_inline)) inline void bipedgen_kernel_vsincos(const bipedgen_v* x, bipedgen_v* s,
@@ -66,7 +72,8 @@ __attribute__((always_inline)) inline void bipedgen_kernel_vsincos(const bipedge
     }
   }
 }
-#else
+)";
+constexpr std::string_view kBatchFdlibmSincos = R"(#else
 typedef unsigned long long bipedgen_vu __attribute__((vector_size(4 * sizeof(unsigned long long))));
 
 // The same for the batch kernels' blocks: x[i] holds angle i of 4 samples.
@@ -132,15 +139,35 @@ __attribute__((always_inline)) inline void bipedgen_kernel_vsincos(const bipedge
   }
 }
 #endif
-
+)";
+constexpr std::string_view kBatchTail = R"(
 }  // namespace
 #endif
 )";
 
+}  // namespace
+
+// float: 4 floats a vector and only the C library's vector sine and cosine
+// (the float header always defines BIPEDGEN_SINCOS_LIBM).
+std::string BatchPrologue(ScalarType scalar) {
+  const bool f = scalar == ScalarType::kFloat;
+  std::string s;
+  s.reserve(kBatchHead.size() + kBatchVectorDouble.size() + kBatchMacros.size() + kBatchLibmSincos.size() +
+            kBatchFdlibmSincos.size() + kBatchTail.size());
+  s += kBatchHead;
+  s += f ? kBatchVectorFloat : kBatchVectorDouble;
+  s += kBatchMacros;
+  s += kBatchLibmSincos;
+  s += f ? std::string_view("#endif\n") : kBatchFdlibmSincos;
+  s += kBatchTail;
+  return s;
+}
+
+
 namespace {
 
-std::string Lit(double v) {
-  std::string s = FormatDouble(v);
+std::string Lit(double v, ScalarType scalar) {
+  std::string s = FormatLiteral(v, scalar);
   return std::signbit(v) ? std::string("(").append(s).append(")") : s;
 }
 
@@ -185,7 +212,7 @@ class BatchPrinter {
       case 1: return InputName(CodeIndex(o));
       default: {
         const double v = p_.constants[CodeIndex(o)];
-        return scalar_ok ? Lit(v) : std::string("BIPEDGEN_SPLAT(").append(Lit(v)).append(")");
+        return scalar_ok ? Lit(v, spec_.scalar) : std::string("BIPEDGEN_SPLAT(").append(Lit(v, spec_.scalar)).append(")");
       }
     }
   }
@@ -263,10 +290,11 @@ class BatchPrinter {
 };
 
 void AppendBatchParameters(std::string& out, const KernelSpec& spec, const char* count = "int") {
+  const std::string scalar(ScalarName(spec.scalar));
   out += count;
   out += " n, ";
-  for (const KernelArgument& arg : spec.arguments) out += "const double* " + arg.name + ", ";
-  out += "double* out";
+  for (const KernelArgument& arg : spec.arguments) out += "const " + scalar + "* " + arg.name + ", ";
+  out += scalar + "* out";
 }
 
 }  // namespace
@@ -304,13 +332,14 @@ void AppendBatchSource(std::string& out, const KernelSpec& spec, const CompactPr
   for (const KernelArgument& arg : spec.arguments) out += ", " + arg.name;
   out += ", out);\n  s = m - m % 4;\n#endif\n";
   out += "  // The scalar fallback: gather a sample, call the kernel, scatter.\n  for (; s < n; ++s) {\n";
+  const std::string scalar(ScalarName(spec.scalar));
   for (const KernelArgument& arg : spec.arguments) {
     const std::string size = std::to_string(arg.symbols.size());
-    out += "    double bipedgen_" + arg.name + "[" + size + "];\n";
+    out += "    " + scalar + " bipedgen_" + arg.name + "[" + size + "];\n";
     out += "    for (int k = 0; k < " + size + "; ++k) bipedgen_" + arg.name + "[k] = " + arg.name + "[k * m + s];\n";
   }
   const std::string outs = std::to_string(spec.outputs.size());
-  out += "    double bipedgen_out[" + outs + "];\n    " + spec.name + "(";
+  out += "    " + scalar + " bipedgen_out[" + outs + "];\n    " + spec.name + "(";
   for (const KernelArgument& arg : spec.arguments) out += "bipedgen_" + arg.name + ", ";
   out += "bipedgen_out);\n    for (int k = 0; k < " + outs + "; ++k) out[k * m + s] = bipedgen_out[k];\n  }\n}\n";
 }

@@ -150,16 +150,22 @@ class Writer {
 class Printer {
  public:
   Printer(const KernelSpec& spec, const CompactProgram& program, bool tmpl)
-      : spec_(spec), program_(program), tmpl_(tmpl) {
+      : spec_(spec),
+        program_(program),
+        tmpl_(tmpl),
+        scalar_(tmpl ? "Scalar" : ScalarName(spec.scalar)),
+        one_(tmpl ? "Scalar(1)" : spec.scalar == ScalarType::kFloat ? "1.0f" : "1.0"),
+        zero_(tmpl ? "Scalar(0)" : spec.scalar == ScalarType::kFloat ? "0.0f" : "0.0") {
     constant_text_.reserve(program.constants.size());
     for (double v : program.constants) {
-      constant_text_.push_back(FormatDouble(v));
+      // The template's Scalar(text) converts the double text.
+      constant_text_.push_back(FormatLiteral(v, tmpl ? ScalarType::kDouble : spec.scalar));
       max_operand_ = std::max(max_operand_, constant_text_.back().size() + 10);
     }
     for (const KernelArgument& arg : spec.arguments) max_operand_ = std::max(max_operand_, arg.name.size() + 12);
     if (tmpl_) return;
     // The inputs whose sine or cosine is taken, in order of first use: the
-    // source computes them together (kMathPrologue).
+    // source computes them together (MathPrologue).
     angle_slot_.assign(program.inputs.size(), -1);
     for (const Instr& in : program.instructions) {
       if (!TrigOfInput(in)) continue;
@@ -193,7 +199,9 @@ class Printer {
     out.Reserve(3 * indent.size() + 192 + 3 * Digits(angles_.size()) + angles_.size() * (max_operand_ + 2));
     if (in_place_.empty()) {
       out.Put(indent);
-      out.Put("const double bipedgen_angle[");
+      out.Put("const ");
+      out.Put(scalar_);
+      out.Put(" bipedgen_angle[");
       out.Int(angles_.size());
       out.Put("] = {");
       for (std::size_t i = 0; i < angles_.size(); ++i) {
@@ -203,7 +211,8 @@ class Printer {
       out.Put("};\n");
     }
     out.Put(indent);
-    out.Put("double bipedgen_sin[");
+    out.Put(scalar_);
+    out.Put(" bipedgen_sin[");
     out.Int(angles_.size());
     out.Put("], bipedgen_cos[");
     out.Int(angles_.size());
@@ -235,7 +244,7 @@ class Printer {
   }
   std::size_t InstructionLength(const Instr& in) const {
     const std::size_t call = (tmpl_ ? 0 : 15) + 2;  // ["BIPEDGEN_MATH(" name ")"] or name, "(" a ")"
-    const std::size_t one = tmpl_ ? 9 : 3, zero = tmpl_ ? 9 : 3;
+    const std::size_t one = one_.size(), zero = zero_.size();
     switch (in.op) {
       case OpCode::kAdd:
       case OpCode::kSub:
@@ -319,8 +328,7 @@ class Printer {
       Operand(out, in.a, true);
       out.Put(')');
     };
-    std::string_view one = tmpl_ ? "Scalar(1)" : "1.0";
-    std::string_view zero = tmpl_ ? "Scalar(0)" : "0.0";
+    const std::string_view one = one_, zero = zero_;
     switch (in.op) {
       case OpCode::kAdd: binary(" + "); return;
       case OpCode::kSub: binary(" - "); return;
@@ -367,12 +375,16 @@ class Printer {
   const KernelSpec& spec_;
   const CompactProgram& program_;
   bool tmpl_;
+  std::string_view scalar_;      // "double", "float" or "Scalar"
+  std::string_view one_, zero_;  // what a comparison gives
   std::vector<std::string> constant_text_;
   std::size_t max_operand_ = 24;  // "t" and 20 digits, with room
   std::vector<int> angle_slot_;   // per input: its slot in the batch, or -1
   std::vector<Code> angles_;      // the batch's inputs
   std::string_view in_place_;     // the argument the batch reads in place, or empty
 };
+
+namespace {
 
 // The first part of the kernels' header (kernel_math.h, KernelMathHeader in
 // kernel.cc): how a source calls sin, cos, sqrt and fabs. The sines and
@@ -504,6 +516,45 @@ BIPEDGEN_NOINLINE void bipedgen_kernel_sincos(const double* BIPEDGEN_RESTRICT x,
 }  // namespace
 )";
 
+// The same for float kernels: BIPEDGEN_MATH(fn) is the float function
+// (__builtin_sinf, ...; std::fn's float overload elsewhere), and the angles'
+// sines and cosines are the C library's sinf and cosf: fdlibm's reduction
+// above is written for IEEE double.
+constexpr std::string_view kFloatMathPrologue = R"(#if defined(__GNUC__)
+#define BIPEDGEN_MATH(fn) __builtin_##fn##f
+#define BIPEDGEN_MEMCPY __builtin_memcpy
+#define BIPEDGEN_NOINLINE __attribute__((noinline))
+#define BIPEDGEN_RESTRICT __restrict__
+#else
+#include <cmath>
+#include <cstring>
+#define BIPEDGEN_MATH(fn) std::fn
+#define BIPEDGEN_MEMCPY std::memcpy
+#define BIPEDGEN_NOINLINE
+#define BIPEDGEN_RESTRICT
+#endif
+namespace {
+
+// float kernels: the C library's sinf and cosf (fdlibm's reduction, the
+// double kernels' own, is written for double).
+#define BIPEDGEN_SINCOS_LIBM 1
+template <int N>
+inline void bipedgen_kernel_sincos(const float* x, float* s, float* c) noexcept {
+  for (int i = 0; i < N; ++i) {
+    s[i] = BIPEDGEN_MATH(sin)(x[i]);
+    c[i] = BIPEDGEN_MATH(cos)(x[i]);
+  }
+}
+
+}  // namespace
+)";
+
+}  // namespace
+
+std::string_view MathPrologue(ScalarType scalar) {
+  return scalar == ScalarType::kFloat ? kFloatMathPrologue : kMathPrologue;
+}
+
 // Appends the banner with a placeholder digest; returns where the digest's
 // 16 hex digits are, to be filled by PatchDigest once the body follows.
 std::size_t AppendBanner(std::string& out, const KernelSpec& spec) {
@@ -559,7 +610,7 @@ std::size_t BodyLength(const KernelSpec& spec, const CompactProgram& program, bo
 void AppendBody(std::string& text, const KernelSpec& spec, const CompactProgram& program, bool tmpl,
                 std::string_view indent) {
   Printer printer(spec, program, tmpl);
-  std::string_view scalar = tmpl ? "Scalar" : "double";
+  const std::string_view scalar = tmpl ? std::string_view("Scalar") : ScalarName(spec.scalar);
   Writer out(text);
   if (tmpl) {
     bool uses[4] = {false, false, false, false};

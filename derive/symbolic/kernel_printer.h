@@ -22,9 +22,9 @@ void AppendJson(std::string& out, std::string_view s);
 // The two parts of the kernels' header (KernelMathHeader, kernel.cc): the
 // math macros with the scalar sine and cosine batch (kernel_printer.cc), then
 // the batch kernels' vector helpers with the vector sine and cosine
-// (kernel_batch.cc).
-extern const std::string_view kMathPrologue;
-extern const std::string_view kBatchPrologue;
+// (kernel_batch.cc), each for the kernels' scalar type.
+std::string_view MathPrologue(ScalarType scalar);
+std::string BatchPrologue(ScalarType scalar);
 
 // Appends the banner with a placeholder digest; returns where the digest's
 // 16 hex digits are, to be filled by PatchDigest once the body follows.

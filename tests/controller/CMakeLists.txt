@@ -3,9 +3,8 @@
 # built as firmware would (C++17, no exceptions, no RTTI; double and float)
 # with their stack use, and the installed package used by examples/controller.
 
-# ---- the kernels as C++17 without exceptions or RTTI, in double (as emitted)
-# and in float (the emitted bodies with float for double and f-suffixed
-# literals: the emitter has no scalar parameter yet, docs/controller.md).
+# ---- the kernels as C++17 without exceptions or RTTI, in double (generated/)
+# and in float (emitted by bipedgen-derive --scalar float at build time).
 set(_strict -Wall -Wextra -Wpedantic -Werror -fno-exceptions -fno-rtti)
 file(GLOB _gen_cc CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.cc)
 file(GLOB _gen_h CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.h)
@@ -20,36 +19,34 @@ set_target_properties(kernels_cxx17_double_libm PROPERTIES CXX_STANDARD 17 CXX_S
 target_compile_options(kernels_cxx17_double_libm PRIVATE ${_strict})
 target_compile_definitions(kernels_cxx17_double_libm PRIVATE BIPEDGEN_KERNEL_LIBM)
 
+# The float kernels: bipedgen-derive --scalar float into the build tree (the
+# same kernels as generated/, emitted in float: docs/controller.md). The files
+# are named as generated/'s, so the globs above give the outputs.
 set(_float_root ${CMAKE_CURRENT_BINARY_DIR}/float_kernels)
+set(_float_dir ${_float_root}/float)
+set(_float_outputs)
 set(_float_cc)
 foreach(_f IN LISTS _gen_cc _gen_h)
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_f})
-  file(READ ${_f} _text)
-  string(REPLACE "\"generated/" "\"float/" _text "${_text}")
-  string(REPLACE "namespace kernels {" "namespace kernels_float {" _text "${_text}")
-  string(REPLACE "namespace bipedgen::kernels {" "namespace bipedgen::kernels_float {" _text "${_text}")
-  string(REGEX REPLACE "([0-9]+\\.[0-9]+)" "\\1f" _text "${_text}")
-  string(REPLACE "double" "float" _text "${_text}")
-  string(REPLACE "__builtin_##fn" "__builtin_##fn##f" _text "${_text}")  # sinf, cosf, ... under gcc
   get_filename_component(_name ${_f} NAME)
-  set(_out ${_float_root}/float/${_name})
-  set(_old "")
-  if(EXISTS ${_out})
-    file(READ ${_out} _old)
-  endif()
-  if(NOT _old STREQUAL _text)
-    file(WRITE ${_out} "${_text}")
-  endif()
+  list(APPEND _float_outputs ${_float_dir}/${_name})
   if(_name MATCHES "\\.cc$")
-    list(APPEND _float_cc ${_out})
+    list(APPEND _float_cc ${_float_dir}/${_name})
+    string(REGEX REPLACE "\\.cc$" ".manifest.json" _manifest ${_name})
+    list(APPEND _float_outputs ${_float_dir}/${_manifest})
   endif()
 endforeach()
+set(_robot ${PROJECT_SOURCE_DIR}/robots/trojnacki2011.urdf)
+add_custom_command(OUTPUT ${_float_outputs}
+  COMMAND $<TARGET_FILE:bipedgen-derive> -q --robot ${_robot} --scalar float --out ${_float_dir}
+  DEPENDS bipedgen-derive ${_robot} ${PROJECT_SOURCE_DIR}/robots/trojnacki2011.roles.json
+  COMMENT "Emitting the float kernels (bipedgen-derive --scalar float)"
+  VERBATIM)
+add_custom_target(kernels_float_sources DEPENDS ${_float_outputs})
 add_library(kernels_cxx17_float STATIC ${_float_cc})
+add_dependencies(kernels_cxx17_float kernels_float_sources)
 set_target_properties(kernels_cxx17_float PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 target_include_directories(kernels_cxx17_float PUBLIC ${_float_root})
 target_compile_options(kernels_cxx17_float PRIVATE ${_strict} -fstack-usage)
-# The kernels' own sin and cos are double; float uses the C library's sinf, cosf.
-target_compile_definitions(kernels_cxx17_float PRIVATE BIPEDGEN_KERNEL_LIBM)
 
 bipedgen_add_test(controller_tests
   SOURCES controller_test.cc ${PROJECT_SOURCE_DIR}/tests/support/counting_allocator.cc
@@ -68,7 +65,7 @@ add_test(NAME kernels_call_no_allocator
 # ---- stack use of each kernel (gcc -fstack-usage of the C++17 builds above).
 add_test(NAME kernels_stack_usage
   COMMAND ${CMAKE_COMMAND} -DDIRS=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles -DLIMIT=65536
-          -DMANIFESTS=${PROJECT_SOURCE_DIR}/generated
+          -DMANIFESTS=${PROJECT_SOURCE_DIR}/generated -DFLOAT_MANIFESTS=${_float_dir}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/report_stack_usage.cmake)
 
 # ---- install this build tree into a fresh prefix, then configure, build and

@@ -1,7 +1,10 @@
-# cmake -DDIRS=<dir> -DLIMIT=<bytes> -DMANIFESTS=<generated/> -P report_stack_usage.cmake
+# cmake -DDIRS=<dir> -DLIMIT=<bytes> -DMANIFESTS=<generated/> -DFLOAT_MANIFESTS=<float folder>
+#       -P report_stack_usage.cmake
 # Prints gcc's -fstack-usage figure of every kernel (double and float builds)
-# beside its manifest's stack figure (the values live at once, in bytes), and
-# fails when one exceeds LIMIT or is unbounded (a VLA or alloca).
+# beside its manifest's stack figure (the values live at once, in bytes: the
+# double build's from generated/, the float build's from the float kernels'
+# own manifests), and fails when one exceeds LIMIT or is unbounded (a VLA or
+# alloca), or when a manifest is not of its build's scalar type.
 file(GLOB_RECURSE _su ${DIRS}/*.su)
 if(NOT _su)
   message(FATAL_ERROR "no .su files under ${DIRS}: build kernels_cxx17_double and kernels_cxx17_float first")
@@ -24,8 +27,16 @@ foreach(_f IN LISTS _su)
     string(REGEX REPLACE "\\.cc\\.su$" "" _stem "${_source}")
     string(REGEX MATCH "[a-z]+$" _scalar "${_dir}")
     set(_live "?")
-    if(EXISTS ${MANIFESTS}/${_stem}.manifest.json)
-      file(READ ${MANIFESTS}/${_stem}.manifest.json _manifest)
+    set(_folder ${MANIFESTS})
+    if(_scalar STREQUAL "float")
+      set(_folder ${FLOAT_MANIFESTS})
+    endif()
+    if(EXISTS ${_folder}/${_stem}.manifest.json)
+      file(READ ${_folder}/${_stem}.manifest.json _manifest)
+      string(JSON _type GET "${_manifest}" scalar)
+      if(NOT _type STREQUAL _scalar)
+        message(FATAL_ERROR "${_folder}/${_stem}.manifest.json is for ${_type}, the build ${_dir} is ${_scalar}")
+      endif()
       string(JSON _live GET "${_manifest}" stack "max_live_bytes_${_scalar}")
     endif()
     message(STATUS "${_dir}: ${_fn}: ${_bytes} bytes (${_kind}); manifest: ${_live} bytes live at once")
