@@ -58,7 +58,7 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
                         .hint = "bipedgen derive --robot " + common.robot + " --out <folder>"});
     if (scalar != symbolic::ScalarType::kDouble)
       throw InputError({.what = "--scalar float is for the paper's robot",
-                        .where = "--scalar " + options.scalar,
+                        .where = "--scalar",
                         .expected = "the paper's joint layout (a robot package is emitted in double)",
                         .got = "robot '" + robot.name + "' (" + common.robot + ")",
                         .hint = "leave --scalar out"});

@@ -275,6 +275,44 @@ TEST(Cli, DeriveARobotPackage) {
   fs::remove_all(dir);
 }
 
+// --scalar: float kernels into a folder of their own; a bad value, float into
+// the shipped generated/, or float for a robot package exit 2 with nothing written.
+TEST(Cli, DeriveScalarOption) {
+  const fs::path dir = TempDir("scalar");
+  const std::string urdf = std::string(BIPEDGEN_SOURCE_DIR) + "/robots/trojnacki2011.urdf";
+  CliRun r = Bipedgen("derive -q --robot " + urdf + " --scalar long --out " + (dir / "bad").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("bipedgen: error: --scalar: unknown scalar type for the kernels: expected double or float, "
+                          "got \"long\" (hint: bipedgen derive --scalar float --out <folder> for float kernels)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+
+  r = bipedgen::test_support::Shell("cd " + bipedgen::test_support::Quote(dir.string()) + " && " +
+                                    bipedgen::test_support::Quote(BIPEDGEN_EXE) + " derive -q --scalar float --robot " +
+                                    urdf);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--out: no output folder for the float kernels"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "generated"));
+
+  const fs::path out = dir / "float";
+  r = Bipedgen("derive -q --robot " + urdf + " --scalar float --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(ReadText(out / "biped_kernels.h").find("namespace bipedgen::kernels_float {"), std::string::npos);
+  EXPECT_NE(ReadText(out / "balance_left.h").find("void BalanceLeft(const float* q,"), std::string::npos);
+  EXPECT_NE(ReadText(out / "balance_left.manifest.json").find("\"scalar\": \"float\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "CMakeLists.txt"));  // the bipedgen::kernels target is double's
+  EXPECT_EQ(Bipedgen("derive -q --check --robot " + urdf + " --scalar float --out " + out.string()).code, 0);
+  EXPECT_EQ(Bipedgen("derive -q --check --robot " + urdf + " --out " + out.string()).code, 4);  // not double's
+
+  const std::string g1 = std::string(BIPEDGEN_SOURCE_DIR) + "/robots/unitree_g1_12dof.urdf";
+  r = Bipedgen("derive -q --robot " + g1 + " --scalar float --out " + (dir / "g1").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--scalar: --scalar float is for the paper's robot"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "g1"));
+  fs::remove_all(dir);
+}
+
 TEST(Cli, DeriveARobotPackageNeedsAnOutputFolder) {
   const fs::path dir = TempDir("package_out");
   const std::string g1 = std::string(BIPEDGEN_SOURCE_DIR) + "/robots/unitree_g1_12dof.urdf";

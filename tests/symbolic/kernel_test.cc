@@ -361,6 +361,97 @@ TEST(symbolic_kernel, AnglesOfAWholeArgumentAreReadInPlace) {
   EXPECT_EQ(CountOf(mixed, "bipedgen_kernel_sincos<3>(bipedgen_angle, bipedgen_sin, bipedgen_cos);"), 1);
 }
 
+// The scalar type as an emitter option: the same program printed in float,
+// with float literals, the float math, float batch entry points, and a
+// manifest of its own type. The double emission of the same spec is the
+// reference for what must not change but the type.
+TEST(symbolic_kernel, FloatEmissionIsTheSameProgramInFloat) {
+  EmitOptions options;
+  options.include_prefix = "gen/";
+  options.batch = true;
+  KernelSpec spec = testing::MakeTrigKernel(false);
+  const EmittedKernel d = Emit(spec, options);
+  spec.scalar = ScalarType::kFloat;
+  const EmittedKernel f = Emit(spec, options);
+  EXPECT_NE(f.header.find("void SymTestTrig(const float* q, const float* p, float* out) noexcept;"), std::string::npos);
+  EXPECT_NE(f.header.find("void SymTestTrigBatch(int n, const float* q, const float* p, float* out) noexcept;"),
+            std::string::npos);
+  EXPECT_EQ(CountOf(f.source, "double"), 0);
+  EXPECT_EQ(CountOf(f.header, "double"), 0);
+  EXPECT_EQ(CountOf(f.source, "const float bipedgen_angle[4] = {q[0], q[1], q[2], p[0]};"), 1);
+  EXPECT_NE(f.source.find("0.1f * "), std::string::npos);
+  EXPECT_NE(f.source.find("out[6] = 2.5f;"), std::string::npos);
+  EXPECT_NE(f.source.find("= 1.0f / t"), std::string::npos);
+  EXPECT_NE(f.source.find("float bipedgen_out["), std::string::npos);  // the batch's scalar fallback
+  // Every literal is f-suffixed: no double constant is left to promote a float expression.
+  const std::regex literal(R"((^|[^\w.])([0-9]+\.[0-9]*(e[+-]?[0-9]+)?|[0-9]+e[+-]?[0-9]+)(f?))");
+  int literals = 0;
+  for (auto it = std::sregex_iterator(f.source.begin(), f.source.end(), literal); it != std::sregex_iterator(); ++it) {
+    ++literals;
+    EXPECT_EQ((*it)[4], "f") << (*it)[0];
+  }
+  EXPECT_GT(literals, 10);
+  // Line for line the double source with the type and literals changed: the same instructions.
+  EXPECT_EQ(CountOf(f.source, "const float t"), CountOf(d.source, "const double t"));
+  EXPECT_EQ(f.temporaries, d.temporaries);
+  EXPECT_EQ(f.ops, d.ops);
+  EXPECT_EQ(f.max_live, d.max_live);
+  // Each manifest states its scalar type and that type's bytes only.
+  EXPECT_NE(d.manifest_json.find("\"scalar\": \"double\""), std::string::npos);
+  EXPECT_NE(f.manifest_json.find("\"scalar\": \"float\""), std::string::npos);
+  EXPECT_NE(d.manifest_json.find(Numbered("\"max_live_bytes_double\": ", static_cast<std::size_t>(8 * d.max_live)) + "}"), std::string::npos);
+  EXPECT_NE(f.manifest_json.find(Numbered("\"max_live_bytes_float\": ", static_cast<std::size_t>(4 * f.max_live)) + "}"), std::string::npos);
+  EXPECT_EQ(d.manifest_json.find("max_live_bytes_float"), std::string::npos);
+  EXPECT_EQ(f.manifest_json.find("max_live_bytes_double"), std::string::npos);
+  // The float kernels' header: float built-ins and vectors, the C library's
+  // sinf and cosf in place of the double reduction.
+  const std::string math = KernelMathHeader("symbolic_kernel_gen", {}, ScalarType::kFloat);
+  EXPECT_NE(math.find("#define BIPEDGEN_MATH(fn) __builtin_##fn##f\n"), std::string::npos);
+  EXPECT_NE(math.find("inline void bipedgen_kernel_sincos(const float* x, float* s, float* c) noexcept {"),
+            std::string::npos);
+  EXPECT_NE(math.find("typedef float bipedgen_v __attribute__((vector_size(4 * sizeof(float))));"), std::string::npos);
+  EXPECT_NE(math.find("void bipedgen_kernel_vsincos("), std::string::npos);
+  EXPECT_EQ(math.find("bipedgen_sin_kernel"), std::string::npos);
+  EXPECT_EQ(math.find("double*"), std::string::npos);
+  EXPECT_NE(math, KernelMathHeader("symbolic_kernel_gen"));
+}
+
+// A float literal is the correctly rounded float of the constant: of the
+// rational the engine reads a double as, in exact integer arithmetic.
+TEST(symbolic_kernel, FloatLiteralsAreCorrectlyRounded) {
+  EXPECT_EQ(FormatLiteral(0.1, ScalarType::kFloat), "0.1f");
+  EXPECT_EQ(FormatLiteral(2.0, ScalarType::kFloat), "2.0f");
+  EXPECT_EQ(FormatLiteral(-9.81, ScalarType::kFloat), "-9.81f");
+  EXPECT_EQ(FormatLiteral(1.0 / 3.0, ScalarType::kFloat), "0.33333334f");
+  EXPECT_EQ(FormatLiteral(1e-20, ScalarType::kFloat), "1e-20f");
+  EXPECT_EQ(FormatLiteral(0.0, ScalarType::kFloat), "0.0f");
+  EXPECT_EQ(FormatLiteral(0.1, ScalarType::kDouble), FormatDouble(0.1));
+  EXPECT_EQ(std::stof(FormatFloat(0.33333334f)), 0.33333334f);
+  // Ties to even, and no double rounding: 2^60 + 2^36 + 1 is just above the
+  // midpoint of two floats, but its double is the midpoint itself, which the
+  // conversion rounds down to the even float.
+  const std::int64_t above_midpoint = (std::int64_t{1} << 60) + (std::int64_t{1} << 36) + 1;
+  EXPECT_EQ(RoundedFloat(above_midpoint, 1), std::ldexp(1.0f, 60) + std::ldexp(1.0f, 37));
+  EXPECT_EQ(static_cast<float>(static_cast<double>(above_midpoint)), std::ldexp(1.0f, 60));
+  EXPECT_EQ(RoundedFloat((1 << 24) + 1, 1), 16777216.0f);
+  EXPECT_EQ(RoundedFloat((1 << 24) + 3, 1), 16777220.0f);
+  EXPECT_EQ(RoundedFloat(-1, 3), -1.0f / 3.0f);
+  EXPECT_EQ(RoundedFloat(1, std::int64_t{1} << 62), std::ldexp(1.0f, -62));
+  // IEEE float division is correctly rounded: the reference for operands that are floats.
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<std::int64_t> num(-(1 << 24), 1 << 24), den(1, 1 << 24);
+  for (int i = 0; i < 100000; ++i) {
+    const std::int64_t p = num(rng), q = den(rng);
+    ASSERT_EQ(RoundedFloat(p, q), static_cast<float>(p) / static_cast<float>(q)) << p << "/" << q;
+  }
+  // Decimal constants: the float nearest the decimal, as the compiler reads "0.062f".
+  for (const char* text : {"0.062", "0.363", "0.013", "0.171", "0.103", "0.092", "0.101", "9.81", "0.001"})
+    EXPECT_EQ(FloatOf(std::stod(text)), std::stof(text)) << text;
+  // Constants float cannot hold throw rather than change the kernel.
+  EXPECT_THROW(FormatLiteral(1e300, ScalarType::kFloat), std::invalid_argument);
+  EXPECT_THROW(FormatLiteral(1e-300, ScalarType::kFloat), std::invalid_argument);
+}
+
 TEST(symbolic_kernel, TemplateFormUsesScalarConstants) {
   EmitOptions options;
   options.header_only_template = true;
