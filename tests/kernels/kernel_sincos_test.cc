@@ -1,5 +1,5 @@
 // The emitted kernels' own sine and cosine (generated/kernel_math.h, from
-// kMathPrologue and kBatchPrologue in derive/symbolic/) against long double
+// MathPrologue and BatchPrologue in derive/symbolic/) against long double
 // sinl/cosl: under 1 ulp on every range the fast path takes, next to multiples
 // of pi/2 included, and the C library's results exactly where it hands over
 // (huge, infinite, NaN). The batch blocks' vector form equals the scalar one
