@@ -12,11 +12,34 @@
 #include <bipedgen/derive/package.h>
 #include <bipedgen/derive/symbolic/graph.h>
 #include <bipedgen/model/input_error.h>
+#include <bipedgen/model/input_text.h>
 #include <bipedgen/model/robot_loader.h>
 
 namespace bipedgen::app {
 
+namespace {
+
+// --scalar, checked before the robot is read or anything derived.
+symbolic::ScalarType ScalarOption(const CommonOptions& common, const DeriveOptions& options) {
+  if (options.scalar != "double" && options.scalar != "float")
+    throw InputError({.what = "unknown scalar type for the kernels",
+                      .where = "--scalar",
+                      .expected = "double or float",
+                      .got = QuoteForMessage(options.scalar),
+                      .hint = "bipedgen derive --scalar float --out <folder> for float kernels"});
+  if (options.scalar == "float" && common.out == "generated")
+    throw InputError({.what = "no output folder for the float kernels",
+                      .where = "--out",
+                      .expected = "--out DIR with --scalar float",
+                      .got = "the default, generated/ (the shipped double kernels)",
+                      .hint = "bipedgen derive --scalar float --out <folder>"});
+  return options.scalar == "float" ? symbolic::ScalarType::kFloat : symbolic::ScalarType::kDouble;
+}
+
+}  // namespace
+
 ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
+  const symbolic::ScalarType scalar = ScalarOption(common, options);
   const model::RobotModel robot = model::LoadRobot(common.robot, common.roles);
   // Every expression of this derivation (kernels and comparison) lives in it.
   symbolic::Graph graph;
@@ -40,9 +63,15 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
                         .expected = "a folder of its own for the benchmark's kernels",
                         .got = common.out == "generated" ? "the default, generated/" : "a folder with biped_kernels.h",
                         .hint = "bipedgen derive --bench-kernels --out <folder>"});
+    if (scalar != symbolic::ScalarType::kDouble)
+      throw InputError({.what = "--bench-kernels are emitted in double",
+                        .where = "--scalar " + options.scalar,
+                        .expected = "--bench-kernels without --scalar float (the outside comparison is in double)",
+                        .got = "--bench-kernels --scalar float",
+                        .hint = "bipedgen derive --scalar float --out <folder> for the product's kernels in float"});
   }
   derive::Generated gen = derive::EmitKernels(
-      robot, derivation, options.bench_kernels ? derive::KernelSet::kBench : derive::KernelSet::kProduct);
+      robot, derivation, options.bench_kernels ? derive::KernelSet::kBench : derive::KernelSet::kProduct, scalar);
   if (package) {
     if (common.out == "generated")
       throw InputError({.what = "no output folder for this robot's kernel package",
@@ -50,6 +79,12 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
                         .expected = "--out DIR for a robot other than the paper's",
                         .got = "the default, generated/ (the paper's robot's kernels)",
                         .hint = "bipedgen derive --robot " + common.robot + " --out <folder>"});
+    if (scalar != symbolic::ScalarType::kDouble)
+      throw InputError({.what = "--scalar float is for the paper's robot",
+                        .where = "--scalar",
+                        .expected = "the paper's joint layout (a robot package is emitted in double)",
+                        .got = "robot '" + robot.name + "' (" + common.robot + ")",
+                        .hint = "leave --scalar out"});
     if (!options.compare_paper.empty())
       throw InputError({.what = "--compare-paper is for the paper's robot",
                         .where = "--compare-paper " + options.compare_paper,
@@ -73,8 +108,9 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
     for (const auto& f : s.missing) std::fprintf(stderr, "  missing:   %s\n", f.c_str());
     for (const auto& f : s.differing) std::fprintf(stderr, "  differs:   %s\n", f.c_str());
     for (const auto& f : s.extra) std::fprintf(stderr, "  not made by the derivation: %s\n", f.c_str());
-    std::fprintf(stderr, "  hint: run 'bipedgen derive%s --out %s' and commit the result\n",
-                 options.bench_kernels ? " --bench-kernels" : "", common.out.c_str());
+    std::fprintf(stderr, "  hint: run 'bipedgen derive%s%s --out %s' and commit the result\n",
+                 options.bench_kernels ? " --bench-kernels" : "",
+                 scalar == symbolic::ScalarType::kFloat ? " --scalar float" : "", common.out.c_str());
     return ExitCode::kStale;
   }
 
