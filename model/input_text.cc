@@ -73,4 +73,12 @@ std::string QuoteForMessage(std::string_view text, std::size_t max_bytes) {
   return out;
 }
 
+std::string_view Trim(std::string_view s) noexcept {
+  constexpr std::string_view kBlank = " \t\r\f\v";
+  const auto first = s.find_first_not_of(kBlank);
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(kBlank);
+  return s.substr(first, last - first + 1);
+}
+
 }  // namespace bipedgen

@@ -28,6 +28,9 @@ bool IsUtf8(std::string_view text) noexcept;
 // (never inside a character or an escape).
 std::string EscapeForMessage(std::string_view text, std::size_t max_bytes = std::string_view::npos);
 
+// The text without its leading and trailing blanks (space, \t, \r, \f, \v).
+std::string_view Trim(std::string_view s) noexcept;
+
 // EscapeForMessage in double quotes, shortened to 40 bytes of the text: how
 // offending text is quoted in messages.
 constexpr std::size_t kMaxQuotedBytes = 40;

@@ -406,6 +406,19 @@ void SampleBlock::Set(std::size_t s, std::size_t count, const double* q_s, const
   for (std::size_t j = 0; j < static_cast<std::size_t>(k::kNumParameters); ++j) params[j * count + s] = params_s[j];
 }
 
+std::size_t SampleBlock::NextOfSupport(const std::vector<SampleResult>& samples, int support, std::size_t& i,
+                                       const double* params_s) noexcept {
+  // The block's samples first: their count is the arrays' stride.
+  std::size_t count = 0;
+  for (; i < samples.size() && count < static_cast<std::size_t>(kSampleBlock); ++i)
+    if (samples[i].support == support) sample[count++] = i;
+  for (std::size_t s = 0; s < count; ++s) {
+    const SampleResult& r = samples[sample[s]];
+    Set(s, count, r.q.data(), r.qd.data(), r.qdd.data(), params_s);
+  }
+  return count;
+}
+
 namespace {
 
 // The Balance kernel of one support leg on every sample that stands on it,
@@ -414,18 +427,8 @@ namespace {
 void BalanceOfSupport(const GaitPlan& plan, int support, Workspace& ws) noexcept {
   SampleBlock& b = ws.block;
   const double* params = plan.params.data();
-  const std::size_t n = ws.samples.size();
   std::size_t i = 0;
-  while (i < n) {
-    // The block's samples first: their count is the arrays' stride.
-    std::size_t count = 0;
-    for (; i < n && count < static_cast<std::size_t>(kSampleBlock); ++i)
-      if (ws.samples[i].support == support) b.sample[count++] = i;
-    if (count == 0) continue;
-    for (std::size_t s = 0; s < count; ++s) {
-      const SampleResult& r = ws.samples[b.sample[s]];
-      b.Set(s, count, r.q.data(), r.qd.data(), r.qdd.data(), params);
-    }
+  while (const std::size_t count = b.NextOfSupport(ws.samples, support, i, params)) {
     (support == 0 ? k::BalanceLeftBatch : k::BalanceRightBatch)(static_cast<int>(count), b.q.data(), b.qd.data(),
                                                                 b.qdd.data(), b.params.data(), b.out.data());
     double out[k::BalanceOut::kCount];

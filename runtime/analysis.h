@@ -164,6 +164,11 @@ struct SampleBlock {
   // Block sample s: its angles, its rates unless null, and the parameters.
   void Set(std::size_t s, std::size_t count, const double* q_s, const double* qd_s, const double* qdd_s,
            const double* params_s) noexcept;
+  // The next samples from samples[i] on that stand on `support` (at most
+  // kSampleBlock), into sample[] with their q, qd, qdd and the parameters; i
+  // moves past the last one looked at. Their count (0: none left).
+  std::size_t NextOfSupport(const std::vector<SampleResult>& samples, int support, std::size_t& i,
+                            const double* params_s) noexcept;
   double Out(std::size_t e, std::size_t s, std::size_t count) const noexcept { return out[e * count + s]; }
 };
 

@@ -10,14 +10,6 @@
 
 namespace bipedgen::runtime::gait_text {
 
-std::string_view Trim(std::string_view s) {
-  constexpr std::string_view kBlank = " \t\r\f\v";
-  const auto first = s.find_first_not_of(kBlank);
-  if (first == std::string_view::npos) return {};
-  const auto last = s.find_last_not_of(kBlank);
-  return s.substr(first, last - first + 1);
-}
-
 bool IsBlank(std::string_view s) { return Trim(s).empty(); }
 
 std::string ToLower(std::string_view s) {

@@ -8,12 +8,14 @@
 #include <string_view>
 #include <vector>
 
+#include <bipedgen/model/input_text.h>
+
 namespace bipedgen::runtime::gait_text {
 
 // Offending text is quoted in messages; a whole corrupt line would drown them.
 inline constexpr std::size_t kMaxGotChars = 40;
 
-std::string_view Trim(std::string_view s);
+using bipedgen::Trim;  // model/input_text.h
 bool IsBlank(std::string_view s);
 std::string ToLower(std::string_view s);
 bool EqualsIgnoringCase(std::string_view a, std::string_view b);

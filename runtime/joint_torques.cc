@@ -18,16 +18,10 @@ namespace {
 // sample and joint whichever leg's block comes first.
 void TorquesOfSupport(const GaitPlan& plan, const Workspace& ws, int support, SampleBlock& b, TorqueMargin& m,
                       std::size_t& at) {
-  const std::size_t n = ws.samples.size();
   std::size_t i = 0;
-  while (i < n) {
-    std::size_t count = 0;
-    for (; i < n && count < static_cast<std::size_t>(kSampleBlock); ++i)
-      if (ws.samples[i].support == support) b.sample[count++] = i;
-    if (count == 0) continue;
+  while (const std::size_t count = b.NextOfSupport(ws.samples, support, i, plan.params.data())) {
     for (std::size_t s = 0; s < count; ++s) {
       const SampleResult& r = ws.samples[b.sample[s]];
-      b.Set(s, count, r.q.data(), r.qd.data(), r.qdd.data(), plan.params.data());
       for (std::size_t j = 0; j < 2; ++j) {
         const Point3 &f = r.reaction[j], &c = r.contact_point[j];
         const double fj[3] = {f.x, f.y, f.z}, cj[3] = {c.x, c.y, c.z};

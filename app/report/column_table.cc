@@ -12,6 +12,7 @@
 
 #include <bipedgen/model/input_error.h>
 #include <bipedgen/model/input_file.h>
+#include <bipedgen/model/input_text.h>
 
 namespace bipedgen::app::report {
 namespace {
@@ -26,12 +27,6 @@ std::vector<std::string_view> SplitFields(std::string_view line) {
     start = comma + 1;
   }
   return f;
-}
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
 }
 
 }  // namespace

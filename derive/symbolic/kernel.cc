@@ -337,7 +337,7 @@ std::string KernelMathHeader(std::string_view generator, std::string_view regene
   banner.generator = std::string(generator);
   banner.regenerate = std::string(regenerate);
   std::string h;
-  const std::string_view math = MathPrologue(scalar);
+  const std::string math = MathPrologue(scalar);
   const std::string batch = BatchPrologue(scalar);
   h.reserve(1024 + math.size() + batch.size() + generator.size() + regenerate.size());
   const std::size_t digest_at = AppendBanner(h, banner);

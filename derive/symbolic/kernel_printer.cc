@@ -397,9 +397,11 @@ namespace {
 // under 1 ulp; arguments beyond 2^19 pi/2, infinities and NaN go to the C
 // library, as do sin and cos of intermediate values. BIPEDGEN_KERNEL_LIBM
 // selects the C library's throughout. gcc's and clang's built-ins spare the
-// compiler the parse of <cmath>.
-constexpr std::string_view kMathPrologue = R"(#if defined(__GNUC__)
-#define BIPEDGEN_MATH(fn) __builtin_##fn
+// compiler the parse of <cmath>. The macros are the same in either scalar
+// type but for BIPEDGEN_MATH(fn)'s built-in (its "f" between head and tail;
+// std::fn overloads on float); kDoubleSincos is the batch.
+constexpr std::string_view kMacrosHead = "#if defined(__GNUC__)\n#define BIPEDGEN_MATH(fn) __builtin_##fn";
+constexpr std::string_view kMacrosTail = R"(
 #define BIPEDGEN_MEMCPY __builtin_memcpy
 #define BIPEDGEN_NOINLINE __attribute__((noinline))
 #define BIPEDGEN_RESTRICT __restrict__
@@ -412,7 +414,9 @@ constexpr std::string_view kMathPrologue = R"(#if defined(__GNUC__)
 #define BIPEDGEN_RESTRICT
 #endif
 namespace {
+)";
 
+constexpr std::string_view kDoubleSincos = R"(
 // The batch's own reduction needs IEEE double arithmetic as written: under
 // -ffast-math (or x87's extended precision) it would be folded away.
 #if defined(BIPEDGEN_KERNEL_LIBM) || defined(__FAST_MATH__) || (defined(__FLT_EVAL_METHOD__) && __FLT_EVAL_METHOD__ != 0)
@@ -516,25 +520,10 @@ BIPEDGEN_NOINLINE void bipedgen_kernel_sincos(const double* BIPEDGEN_RESTRICT x,
 }  // namespace
 )";
 
-// The same for float kernels: BIPEDGEN_MATH(fn) is the float function
-// (__builtin_sinf, ...; std::fn's float overload elsewhere), and the angles'
-// sines and cosines are the C library's sinf and cosf: fdlibm's reduction
-// above is written for IEEE double.
-constexpr std::string_view kFloatMathPrologue = R"(#if defined(__GNUC__)
-#define BIPEDGEN_MATH(fn) __builtin_##fn##f
-#define BIPEDGEN_MEMCPY __builtin_memcpy
-#define BIPEDGEN_NOINLINE __attribute__((noinline))
-#define BIPEDGEN_RESTRICT __restrict__
-#else
-#include <cmath>
-#include <cstring>
-#define BIPEDGEN_MATH(fn) std::fn
-#define BIPEDGEN_MEMCPY std::memcpy
-#define BIPEDGEN_NOINLINE
-#define BIPEDGEN_RESTRICT
-#endif
-namespace {
-
+// The float kernels' angles: their sines and cosines are the C library's sinf
+// and cosf (BIPEDGEN_MATH(fn) the float function): fdlibm's reduction above
+// is written for IEEE double.
+constexpr std::string_view kFloatSincos = R"(
 // float kernels: the C library's sinf and cosf (fdlibm's reduction, the
 // double kernels' own, is written for double).
 #define BIPEDGEN_SINCOS_LIBM 1
@@ -551,8 +540,13 @@ inline void bipedgen_kernel_sincos(const float* x, float* s, float* c) noexcept 
 
 }  // namespace
 
-std::string_view MathPrologue(ScalarType scalar) {
-  return scalar == ScalarType::kFloat ? kFloatMathPrologue : kMathPrologue;
+std::string MathPrologue(ScalarType scalar) {
+  const bool f = scalar == ScalarType::kFloat;
+  std::string s(kMacrosHead);
+  s += f ? "##f" : "";
+  s += kMacrosTail;
+  s += f ? kFloatSincos : kDoubleSincos;
+  return s;
 }
 
 // Appends the banner with a placeholder digest; returns where the digest's

@@ -23,7 +23,7 @@ void AppendJson(std::string& out, std::string_view s);
 // math macros with the scalar sine and cosine batch (kernel_printer.cc), then
 // the batch kernels' vector helpers with the vector sine and cosine
 // (kernel_batch.cc), each for the kernels' scalar type.
-std::string_view MathPrologue(ScalarType scalar);
+std::string MathPrologue(ScalarType scalar);
 std::string BatchPrologue(ScalarType scalar);
 
 // Appends the banner with a placeholder digest; returns where the digest's
