@@ -226,6 +226,10 @@ TEST(Cli, DeriveTheBenchmarksKernels) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--bench-kernels is for the paper's robot"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "g1"));
+  r = Bipedgen("derive -q --bench-kernels --scalar float --out " + (dir / "bench_float").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--bench-kernels are emitted in double"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "bench_float"));
   r = Bipedgen("derive --help");
   EXPECT_NE(r.output.find("--bench-kernels"), std::string::npos) << r.output;
   fs::remove_all(dir);
