@@ -193,10 +193,10 @@ TEST(FloatKernels, EveryKernelCloseToDoubleAndItsBatchBitIdentical) {
         if (err > worst) worst = err, worst_output = static_cast<int>(i);
       }
     }
-    // Worst seen (gcc 12, -O3, this seed): 1.2e-5 to 8.6e-5 for the kernels with
-    // the double-support split (Balance; Full, while generated/ has it), whose
-    // contact points divide by a foot's load; 2.5e-6 at most for the others.
-    const bool splits_the_load = name.rfind("Balance", 0) == 0 || name.rfind("Full", 0) == 0;
+    // Worst seen (gcc 12, -O3, this seed): 1.2e-4 to 1.7e-4 for Balance, whose
+    // double-support contact points divide by a foot's load; 2.5e-6 at most for
+    // the others.
+    const bool splits_the_load = name.rfind("Balance", 0) == 0;
     const double bound = splits_the_load ? 5e-4 : 1e-5;
     std::printf("%-20s float vs double, worst relative error %.3g (output %d)\n", kd.name, worst, worst_output);
     EXPECT_LE(worst, bound) << name << " output " << worst_output;
