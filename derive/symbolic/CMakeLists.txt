@@ -11,6 +11,7 @@ add_library(bipedgen_symbolic
   kernel.cc
   kernel_schedule.cc
   kernel_printer.cc
+  kernel_math_prologue.cc
   kernel_batch.cc
   interpret.cc
   zero_test.cc
