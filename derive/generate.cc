@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include <bipedgen/derive/biped/kernels.h>
 #include <bipedgen/derive/symbolic/graph.h>
@@ -18,25 +19,15 @@ namespace fs = std::filesystem;
 
 constexpr const char* kBenchRegenerate = "bipedgen derive --bench-kernels --out DIR";
 
-// Every kernel gets the batch entry point (NameBatch): the runtime evaluates
-// them over whole recordings, and a controller or the Python module over
-// arrays of samples.
-bool HasBatch(const symbolic::KernelSpec&) { return true; }
-
-// The table of the kernels with a batch entry point, for the code that runs
+// The table of the kernels' batch entry points, for the code that runs
 // them both ways (tests/kernels/batch_test.cc, bench/batch_bench.cc). Each
 // kernel keeps its own arguments: the table lists their names and sizes, and
 // calls both forms through an argument array (the wrappers in
 // batch_table, which forward to the kernels).
 std::string BatchTable(const std::vector<symbolic::KernelSpec>& specs, std::string_view scalar) {
-  std::vector<const symbolic::KernelSpec*> rows;
+  if (specs.empty()) return {};
   std::size_t max_args = 0;
-  for (const symbolic::KernelSpec& spec : specs) {
-    if (!HasBatch(spec)) continue;
-    rows.push_back(&spec);
-    max_args = std::max(max_args, spec.arguments.size());
-  }
-  if (rows.empty()) return {};
+  for (const symbolic::KernelSpec& spec : specs) max_args = std::max(max_args, spec.arguments.size());
   std::string s = "// The kernels with a batch entry point, beside their per-sample form, each with\n"
                   "// its own arguments (argument a: argument_names[a], argument_sizes[a]\n"
                   "// elements). single(args, out) is Name(args[0], .., out), the arguments'\n"
@@ -44,15 +35,15 @@ std::string BatchTable(const std::vector<symbolic::KernelSpec>& specs, std::stri
                   "// element e of sample s at [e * n + s].\n";
   s += fmt::format("inline constexpr int kMaxBatchArguments = {};\n", max_args);
   s += "namespace batch_table {\n";
-  for (const symbolic::KernelSpec* spec : rows) {
+  for (const symbolic::KernelSpec& spec : specs) {
     std::string call;
-    for (std::size_t a = 0; a < spec->arguments.size(); ++a) call += fmt::format("a[{}], ", a);
+    for (std::size_t a = 0; a < spec.arguments.size(); ++a) call += fmt::format("a[{}], ", a);
     // Unqualified calls (the wrappers' names differ from the kernels').
     s += fmt::format("inline void {0}Args(const {2}* const* a, {2}* out) noexcept {{ {0}({1}out); }}\n",
-                     spec->name, call, scalar);
+                     spec.name, call, scalar);
     s += fmt::format(
         "inline void {0}BatchArgs(int n, const {2}* const* a, {2}* out) noexcept {{ {0}Batch(n, {1}out); }}\n",
-        spec->name, call, scalar);
+        spec.name, call, scalar);
   }
   s += "}  // namespace batch_table\n";
   s += "struct BatchKernel {\n  const char* name;\n  int arguments;\n";
@@ -61,14 +52,14 @@ std::string BatchTable(const std::vector<symbolic::KernelSpec>& specs, std::stri
   s += fmt::format("  void (*single)(const {0}* const* /*args*/, {0}* /*out*/) noexcept;\n", scalar);
   s += fmt::format("  void (*batch)(int /*n*/, const {0}* const* /*args*/, {0}* /*out*/) noexcept;\n", scalar);
   s += "};\ninline constexpr BatchKernel kBatchKernels[] = {\n";
-  for (const symbolic::KernelSpec* spec : rows) {
+  for (const symbolic::KernelSpec& spec : specs) {
     std::string names, sizes;
-    for (std::size_t a = 0; a < spec->arguments.size(); ++a) {
-      names += fmt::format("{}\"{}\"", a ? ", " : "", spec->arguments[a].name);
-      sizes += fmt::format("{}{}", a ? ", " : "", spec->arguments[a].symbols.size());
+    for (std::size_t a = 0; a < spec.arguments.size(); ++a) {
+      names += fmt::format("{}\"{}\"", a ? ", " : "", spec.arguments[a].name);
+      sizes += fmt::format("{}{}", a ? ", " : "", spec.arguments[a].symbols.size());
     }
     s += fmt::format("    {{\"{0}\", {1}, {{{2}}}, {{{3}}}, {0}Dims::kOut, batch_table::{0}Args, batch_table::{0}BatchArgs}},\n",
-                     spec->name, spec->arguments.size(), names, sizes);
+                     spec.name, spec.arguments.size(), names, sizes);
   }
   s += "};\n\n";
   return s;
@@ -193,6 +184,10 @@ Generated EmitKernels(const model::RobotModel& robot, const biped::BipedDerivati
   Generated out;
   const auto t1 = Clock::now();
   const bool bench = set == KernelSet::kBench;
+  // bench_kernels.h and the outside comparison are double's (the CLI refuses
+  // the combination with a message of its own).
+  if (bench && scalar != symbolic::ScalarType::kDouble)
+    throw std::invalid_argument("EmitKernels: the benchmark's kernels are emitted in double only");
   std::vector<symbolic::KernelSpec> specs = bench ? biped::BuildBenchKernelSpecs(d) : biped::BuildKernelSpecs(d);
   for (symbolic::KernelSpec& spec : specs) {
     spec.scalar = scalar;
@@ -205,7 +200,10 @@ Generated EmitKernels(const model::RobotModel& robot, const biped::BipedDerivati
   for (const symbolic::KernelSpec& spec : specs) {
     symbolic::EmitOptions options;
     options.include_prefix = "";  // beside each other, wherever they are copied
-    options.batch = HasBatch(spec);
+    // Every kernel gets its batch entry point (NameBatch): the runtime
+    // evaluates them over whole recordings, a controller or the Python
+    // module over arrays of samples.
+    options.batch = true;
     const symbolic::EmittedKernel k = symbolic::Emit(spec, options);
     const std::string stem = symbolic::SnakeCase(spec.name);
     out.files.push_back({k.header_name, k.header});

@@ -52,6 +52,7 @@ enum class KernelSet { kProduct, kBench };
 // namespace bipedgen::kernels_float (KernelNamespace), and no CMakeLists.txt
 // is written: the folder's sources are compiled by the caller's build
 // (tests/controller builds them so). The manifests then give float's figures.
+// kBench is double only (std::invalid_argument otherwise).
 Generated GenerateKernels(const model::RobotModel& robot, KernelSet set = KernelSet::kProduct,
                           symbolic::ScalarType scalar = symbolic::ScalarType::kDouble);
 // The same from a derivation already made (derive_seconds is then 0), in the

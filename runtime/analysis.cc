@@ -391,9 +391,10 @@ SampleBlock::SampleBlock()
       params(k::kNumParameters * kSampleBlock),
       reactions(6 * kSampleBlock),
       contacts(6 * kSampleBlock),
-      out(static_cast<std::size_t>(std::max({static_cast<int>(k::BalanceOut::kCount), static_cast<int>(k::SkeletonOut::kCount),
-                                           static_cast<int>(k::JointTorquesOut::kCount)}) *
-                                 kSampleBlock)),
+      out(static_cast<std::size_t>(kSampleBlock) *
+          static_cast<std::size_t>(std::max({static_cast<int>(k::BalanceOut::kCount),
+                                             static_cast<int>(k::SkeletonOut::kCount),
+                                             static_cast<int>(k::JointTorquesOut::kCount)}))),
       sample(kSampleBlock) {}
 
 void SampleBlock::Set(std::size_t s, std::size_t count, const double* q_s, const double* qd_s, const double* qdd_s,

@@ -1,6 +1,7 @@
 // The derive tool is deterministic and generated/ is what it gives today.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <string>
 
 #include <bipedgen/derive/generate.h>
@@ -28,6 +29,9 @@ TEST(Freshness, DerivingTwiceGivesTheSameBytes) {
   const derive::Generated bench = derive::GenerateKernels(robot, derive::KernelSet::kBench);
   EXPECT_EQ(bench.kernels.size(), 4u);
   ExpectIdentical(bench, derive::GenerateKernels(robot, derive::KernelSet::kBench), "trojnacki2011, bench");
+  // They are double only: bench_kernels.h takes its parameters from the double biped_kernels.h.
+  EXPECT_THROW(derive::GenerateKernels(robot, derive::KernelSet::kBench, symbolic::ScalarType::kFloat),
+               std::invalid_argument);
 }
 
 TEST(Freshness, SecondRobotDerivesDeterministically) {
