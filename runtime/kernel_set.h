@@ -1,0 +1,62 @@
+// The kernels the runtime evaluates, by pointer: the shipped ones (generated/,
+// the paper's layout) or another robot's package, emitted by `bipedgen derive`
+// and loaded at run time (app/robot_kernels.h). Every package has generated/'s
+// signatures and output layouts; only the parameters differ (the paper's 15
+// lengths, masses and g_Z, or g_Z alone with the robot's values as constants).
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <bipedgen/model/robot_model.h>
+
+namespace bipedgen::runtime {
+
+struct KernelSet {
+  using Balance = void (*)(const double* q, const double* qd, const double* qdd, const double* params,
+                           double* out) noexcept;
+  using BalanceBatch = void (*)(int n, const double* q, const double* qd, const double* qdd, const double* params,
+                                double* out) noexcept;
+  using JointTorquesBatch = void (*)(int n, const double* q, const double* qd, const double* qdd,
+                                     const double* params, const double* reactions, const double* contacts,
+                                     double* out) noexcept;
+  using Kinematics = void (*)(const double* q, const double* params, double* out) noexcept;
+  using KinematicsBatch = void (*)(int n, const double* q, const double* params, double* out) noexcept;
+
+  // Indexed by the standing leg, 0 left, 1 right.
+  std::array<Balance, 2> balance{};
+  std::array<BalanceBatch, 2> balance_batch{};
+  std::array<BalanceBatch, 2> zmp_sensitivity_batch{};
+  std::array<JointTorquesBatch, 2> joint_torques_batch{};
+  KinematicsBatch skeleton_batch = nullptr;
+  Kinematics leg_kinematics = nullptr;
+
+  // The parameter values the kernels take, in their order.
+  std::vector<double> params;
+  // The valid domain their bounded divisions rely on (each kernel's manifest).
+  double min_foot_separation = 0.0;         // |y_FL - y_FR| [m]
+  double min_vertical_load_fraction = 0.0;  // (zdd_CG - g_Z) / |g_Z|
+  // What the runtime reads beside the kernels' outputs, from the same robot
+  // (SetRobotValues), per leg (left, right).
+  std::array<double, 2> sole_depth{};  // the sole's plane below F, h6 [m]
+  std::array<double, 2> foot_mass{};   // the foot's mass, m6 [kg]
+  double gravity = 0.0;                // g_Z [m/s^2]
+
+  std::string origin;  // "shipped", or the loaded package's folder
+  // Keeps a loaded library mapped while any copy of the set lives.
+  std::shared_ptr<const void> library;
+
+  int num_params() const noexcept { return static_cast<int>(params.size()); }
+};
+
+// The shipped kernels with the robot's values. Throws InputError for a robot
+// without the paper's layout or with legs that are not mirror images
+// (model::PaperParameters).
+KernelSet ShippedKernels(const model::RobotModel& robot);
+
+// sole_depth, foot_mass and gravity from the robot, for any kernel set.
+void SetRobotValues(const model::RobotModel& robot, KernelSet& set);
+
+}  // namespace bipedgen::runtime
