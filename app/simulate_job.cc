@@ -61,7 +61,7 @@ sim::PlannedMotion PlannedMotionOf(const runtime::GaitPlan& plan, const runtime:
   motion.reference = [&plan, &sway](double t, double* q, double* qd) {
     double qdd[runtime::kJointCount];
     plan.joints.Evaluate(t, q, qd, qdd);
-    runtime::AddSway(plan.sway.Evaluate(t, sway), q, qd, qdd);
+    runtime::AddSway(plan, plan.sway.Evaluate(t, sway), q, qd, qdd);
   };
   return motion;
 }

@@ -35,7 +35,7 @@ struct DefaultWalk {
     m.reference = [this](double t, double* q, double* qd) {
       double qdd[runtime::kJointCount];
       plan.joints.Evaluate(t, q, qd, qdd);
-      runtime::AddSway(plan.sway.Evaluate(t, sway), q, qd, qdd);
+      runtime::AddSway(plan, plan.sway.Evaluate(t, sway), q, qd, qdd);
     };
     return m;
   }

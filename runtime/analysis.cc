@@ -75,7 +75,9 @@ void CheckRecordedJointLimits(const model::RobotModel& robot, const GaitRecordin
 // floor, the walk on it.
 void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options,
                 const TimeScaleOptions& ts, GaitPlan& plan) {
-  const RecordedJoints recorded = Retarget(gait, options.stride_scale);
+  RecordedJoints recorded = Retarget(gait, options.stride_scale);
+  for (int j = 0; j < kJointCount; ++j)
+    for (double& q : recorded.q[j]) q *= plan.joint_sign[j];
   CheckRecordedJointLimits(robot, gait, recorded);
   plan.joints = BuildJointTrajectories(recorded, ts);
 
@@ -90,7 +92,7 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
   {
     const std::size_t m = static_cast<std::size_t>(n);
     std::vector<double> zL(m), zR(m);
-    SampleBlock b;
+    SampleBlock b(plan.kernels);
     double q[kJointCount], qd[kJointCount], qdd[kJointCount];
     for (std::size_t first = 0; first < m; first += static_cast<std::size_t>(kSampleBlock)) {
       const std::size_t count = std::min<std::size_t>(m - first, static_cast<std::size_t>(kSampleBlock));
@@ -98,10 +100,10 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
         const std::size_t i = first + s;
         plan.joints.Evaluate(plan.t[i], q, qd, qdd);
         CheckFiniteMotion(plan, static_cast<int>(i), q, qd, qdd);
-        b.Set(s, count, q, qd, qdd, plan.params.data());
+        b.Set(s, count, q, qd, qdd, plan.kernels.params.data());
       }
-      k::BalanceLeftBatch(static_cast<int>(count), b.q.data(), b.qd.data(), b.qdd.data(), b.params.data(),
-                          b.out.data());
+      plan.kernels.balance_batch[0](static_cast<int>(count), b.q.data(), b.qd.data(), b.qdd.data(), b.params.data(),
+                                    b.out.data());
       for (std::size_t s = 0; s < count; ++s) {
         zL[first + s] = b.Out(k::BalanceOut::kF_L_z, s, count);
         zR[first + s] = b.Out(k::BalanceOut::kF_R_z, s, count);
@@ -114,19 +116,19 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
     // The contacts of the recorded motion become the footprints, so the
     // phases stay the recording's: a foot is in contact exactly while it
     // stands on its footprint.
-    plan.flat = FlatFloorTargetsOf(plan.joints, plan.phases, plan.t, plan.params, robot.spring.h_max - robot.spring.h_min);
+    plan.flat = FlatFloorTargetsOf(plan.joints, plan.phases, plan.t, plan.kernels, robot.spring.h_max - robot.spring.h_min);
     // ...except at brief touches, which the flat walk lifts clear.
     for (const BriefTouch& b : plan.phases.touches)
       for (int i = b.first; i <= b.last; ++i)
         (b.side == Side::kLeft ? plan.phases.samples[i].contact_left : plan.phases.samples[i].contact_right) = false;
-    plan.body_lowering = RequiredLowering(plan.flat, plan.params, {});
+    plan.body_lowering = RequiredLowering(plan.flat, plan.kernels, {});
     plan.offset_room = options.offset_room;
     if (options.offset_room > 0.0)
       for (const double side : {-1.0, 1.0}) {
         const std::vector<Eigen::Vector3d> d(plan.t.size(), Eigen::Vector3d(side * options.offset_room, 0, 0));
-        plan.body_lowering = std::max(plan.body_lowering, RequiredLowering(plan.flat, plan.params, d));
+        plan.body_lowering = std::max(plan.body_lowering, RequiredLowering(plan.flat, plan.kernels, d));
       }
-    FlatFloorWalk walk = RealizeFlatFloor(plan.flat, plan.params, {}, plan.body_lowering);
+    FlatFloorWalk walk = RealizeFlatFloor(plan.flat, plan.kernels, {}, plan.body_lowering);
     plan.joints = std::move(walk.joints);
     plan.footprints = std::move(walk.footprints);
   }
@@ -194,28 +196,42 @@ void SlowFlatWalkToDriveLimit(const model::RobotModel& robot, const GaitRecordin
 
 }  // namespace
 
-void AddSway(const SwayValue& s, double* q, double* qd, double* qdd) noexcept {
+void AddSway(const GaitPlan& plan, const SwayValue& s, double* q, double* qd, double* qdd) noexcept {
   for (int leg = 0; leg < 2; ++leg) {
     const int roll = leg * model::kJointsPerLeg + kHipRoll, ankle = leg * model::kJointsPerLeg + kAnkleRoll;
-    q[roll] += s.q;
-    qd[roll] += s.qd;
-    qdd[roll] += s.qdd;
-    q[ankle] -= s.q;
-    qd[ankle] -= s.qd;
-    qdd[ankle] -= s.qdd;
+    const double r = plan.joint_sign[roll], a = plan.joint_sign[ankle];
+    q[roll] += r * s.q;
+    qd[roll] += r * s.qd;
+    qdd[roll] += r * s.qdd;
+    q[ankle] -= a * s.q;
+    qd[ankle] -= a * s.qd;
+    qdd[ankle] -= a * s.qdd;
   }
 }
 
 GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options) {
+  return PlanGait(robot, gait, options, ShippedKernels(robot));
+}
+
+GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options,
+                  KernelSet kernels) {
   if (options.oversample < 1)
     throw InputError({.what = "invalid oversampling",
                       .where = "analysis options",
                       .expected = "at least 1 analysis sample per recorded sample",
                       .got = fmt::format("{}", options.oversample),
                       .hint = "use 1 for the recorded sample times"});
+  if (options.floor == Floor::kFlat && !kernels.paper_layout)
+    throw InputError({.what = "the flat floor needs the paper's joint layout",
+                      .where = robot.urdf_path,
+                      .expected = "a robot whose legs have the paper's layout (docs/robot-files.md)",
+                      .got = fmt::format("robot '{}', kernels from {}", robot.name, kernels.origin),
+                      .hint = "its feet are put on the floor by the paper's closed-form leg IK; plan this robot "
+                              "on the recorded floor (--floor recorded, --balance lateral)"});
   GaitPlan plan;
   const model::LegModel& left = robot.leg(Side::kLeft);
-  plan.params = model::PaperParameters(robot);
+  plan.kernels = std::move(kernels);
+  plan.joint_sign = JointSigns(robot);
   plan.total_mass = robot.TotalMass();
   plan.foot_length = left.foot.length_x;
   plan.foot_width = left.foot.width_y;
@@ -286,7 +302,7 @@ void SetBodyOffset(GaitPlan& plan, const OffsetSpline& offset, std::vector<Joint
     d.reserve(plan.t.size());
     for (const double t : plan.t) d.emplace_back(offset.Evaluate(t).b, 0.0, 0.0);
   }
-  FlatFloorWalk walk = RealizeFlatFloor(plan.flat, plan.params, d, plan.body_lowering, dq_doffset);
+  FlatFloorWalk walk = RealizeFlatFloor(plan.flat, plan.kernels, d, plan.body_lowering, dq_doffset);
   const TimeScale scale = plan.joints.scale;  // the plan's, not the recorded joints' the walk starts from
   plan.joints = std::move(walk.joints);
   plan.joints.scale = scale;
@@ -341,15 +357,16 @@ PolygonMargin SupportMargin(const Vec2& p, const std::array<Point3, 2>& soles, b
   return m;
 }
 
-void EvaluateBalance(const double* q, const double* qd, const double* qdd, const double* params, int support,
+void EvaluateBalance(const KernelSet& kernels, const double* q, const double* qd, const double* qdd, int support,
                      bool double_support, double* out, BalanceSample& s) noexcept {
-  (support == 0 ? k::BalanceLeft : k::BalanceRight)(q, qd, qdd, params, out);
-  ReadBalance(out, params, support, double_support, s);
+  kernels.balance[support](q, qd, qdd, kernels.params.data(), out);
+  ReadBalance(kernels, out, support, double_support, s);
 }
 
-void ReadBalance(const double* out, const double* params, int support, bool double_support, BalanceSample& s) noexcept {
+void ReadBalance(const KernelSet& kernels, const double* out, int support, bool double_support,
+                 BalanceSample& s) noexcept {
   using Out = k::BalanceOut;
-  const double h6 = params[model::kH6], gZ = params[model::kGZ];
+  const double gZ = kernels.gravity;
   s.F = {At(out, Out::kF_L_x), At(out, Out::kF_R_x)};
   s.S = {At(out, Out::kS_L_x), At(out, Out::kS_R_x)};
   s.cg = At(out, Out::kCG_x);
@@ -360,7 +377,7 @@ void ReadBalance(const double* out, const double* params, int support, bool doub
   s.Oz_R = out[Out::kOz_R];
   for (int j = 0; j < 2; ++j) {
     s.reaction[j] = {};
-    s.contact_point[j] = {s.S[j].x, s.S[j].y, s.F[j].z - h6};
+    s.contact_point[j] = {s.S[j].x, s.S[j].y, s.F[j].z - kernels.sole_depth[j]};
     s.reaction_moment_x[j] = s.reaction_moment_y[j] = 0.0;
     s.contact_point_valid[j] = false;
     s.mu[j] = 0.0;
@@ -371,7 +388,8 @@ void ReadBalance(const double* out, const double* params, int support, bool doub
       s.reaction_moment_x[j] = out[Out::kRZdx_L + j];
       s.reaction_moment_y[j] = out[Out::kRZdy_L + j];
       s.contact_point_valid[j] = out[Out::kcontact_ok_L + j] != 0.0;
-      s.contact_point[j] = {s.F[j].x + out[Out::kdx_L + j], s.F[j].y + out[Out::kdy_L + j], s.F[j].z - h6};
+      s.contact_point[j] = {s.F[j].x + out[Out::kdx_L + j], s.F[j].y + out[Out::kdy_L + j],
+                           s.F[j].z - kernels.sole_depth[j]};
       s.mu[j] = out[Out::kmu_L + j];
     }
   } else {
@@ -380,15 +398,16 @@ void ReadBalance(const double* out, const double* params, int support, bool doub
     s.contact_point_valid[support] = true;
     s.mu[support] = out[Out::kmu_L + support];
   }
-  s.in_domain = s.a_cg.z - gZ >= k::kMinVerticalLoadFraction * std::abs(gZ) &&
-                std::abs(s.F[0].y - s.F[1].y) >= k::kMinFootSeparation;
+  s.in_domain = s.a_cg.z - gZ >= kernels.min_vertical_load_fraction * std::abs(gZ) &&
+                std::abs(s.F[0].y - s.F[1].y) >= kernels.min_foot_separation;
 }
 
-SampleBlock::SampleBlock()
-    : q(kJointCount * kSampleBlock),
+SampleBlock::SampleBlock(const KernelSet& kernels)
+    : num_params(kernels.params.size()),
+      q(kJointCount * kSampleBlock),
       qd(kJointCount * kSampleBlock),
       qdd(kJointCount * kSampleBlock),
-      params(k::kNumParameters * kSampleBlock),
+      params(num_params * kSampleBlock),
       reactions(6 * kSampleBlock),
       contacts(6 * kSampleBlock),
       out(static_cast<std::size_t>(kSampleBlock) *
@@ -404,7 +423,7 @@ void SampleBlock::Set(std::size_t s, std::size_t count, const double* q_s, const
     if (qd_s) qd[j * count + s] = qd_s[j];
     if (qdd_s) qdd[j * count + s] = qdd_s[j];
   }
-  for (std::size_t j = 0; j < static_cast<std::size_t>(k::kNumParameters); ++j) params[j * count + s] = params_s[j];
+  for (std::size_t j = 0; j < num_params; ++j) params[j * count + s] = params_s[j];
 }
 
 std::size_t SampleBlock::NextOfSupport(const std::vector<SampleResult>& samples, int support, std::size_t& i,
@@ -427,16 +446,15 @@ namespace {
 // batch kernels give the per-sample kernels' bits).
 void BalanceOfSupport(const GaitPlan& plan, int support, Workspace& ws) noexcept {
   SampleBlock& b = ws.block;
-  const double* params = plan.params.data();
   std::size_t i = 0;
-  while (const std::size_t count = b.NextOfSupport(ws.samples, support, i, params)) {
-    (support == 0 ? k::BalanceLeftBatch : k::BalanceRightBatch)(static_cast<int>(count), b.q.data(), b.qd.data(),
-                                                                b.qdd.data(), b.params.data(), b.out.data());
+  while (const std::size_t count = b.NextOfSupport(ws.samples, support, i, plan.kernels.params.data())) {
+    plan.kernels.balance_batch[support](static_cast<int>(count), b.q.data(), b.qd.data(), b.qdd.data(),
+                                        b.params.data(), b.out.data());
     double out[k::BalanceOut::kCount];
     for (std::size_t s = 0; s < count; ++s) {
       for (std::size_t e = 0; e < static_cast<std::size_t>(k::BalanceOut::kCount); ++e) out[e] = b.Out(e, s, count);
       SampleResult& r = ws.samples[b.sample[s]];
-      ReadBalance(out, params, support, r.double_support, r);
+      ReadBalance(plan.kernels, out, support, r.double_support, r);
     }
   }
 }
@@ -445,12 +463,12 @@ void BalanceOfSupport(const GaitPlan& plan, int support, Workspace& ws) noexcept
 // form, the per-sample kernel's bits), into r.skeleton.
 void SkeletonOfSamples(const GaitPlan& plan, Workspace& ws) noexcept {
   SampleBlock& b = ws.block;
-  const double* params = plan.params.data();
+  const double* params = plan.kernels.params.data();
   const std::size_t n = ws.samples.size();
   for (std::size_t first = 0; first < n; first += static_cast<std::size_t>(kSampleBlock)) {
     const std::size_t count = std::min<std::size_t>(n - first, static_cast<std::size_t>(kSampleBlock));
     for (std::size_t s = 0; s < count; ++s) b.Set(s, count, ws.samples[first + s].q.data(), nullptr, nullptr, params);
-    k::SkeletonBatch(static_cast<int>(count), b.q.data(), b.params.data(), b.out.data());
+    plan.kernels.skeleton_batch(static_cast<int>(count), b.q.data(), b.params.data(), b.out.data());
     for (std::size_t s = 0; s < count; ++s) {
       SampleResult& r = ws.samples[first + s];
       for (int j = 0; j < 2; ++j)
@@ -465,15 +483,15 @@ void SkeletonOfSamples(const GaitPlan& plan, Workspace& ws) noexcept {
 }  // namespace
 
 void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Workspace& ws) noexcept {
-  const double* params = plan.params.data();
-  const double h6 = params[model::kH6], gZ = params[model::kGZ], m = plan.total_mass;
+  const KernelSet& kernels = plan.kernels;
+  const double gZ = kernels.gravity, m = plan.total_mass;
   const std::size_t n = plan.t.size();
   for (std::size_t i = 0; i < n; ++i) {
     SampleResult& r = ws.samples[i];
     const PhaseSample& ph = plan.phases.samples[i];
     r.t = plan.t[i];
     plan.joints.Evaluate(r.t, r.q.data(), r.qd.data(), r.qdd.data());
-    AddSway(plan.sway.Evaluate(r.t, sway), r.q.data(), r.qd.data(), r.qdd.data());
+    AddSway(plan, plan.sway.Evaluate(r.t, sway), r.q.data(), r.qd.data(), r.qdd.data());
     r.support = static_cast<int>(ph.support);
     r.contact = {ph.contact_left, ph.contact_right};
     r.double_support = ph.double_support();
@@ -491,7 +509,7 @@ void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Wor
     // change of support the new standing foot keeps the place it has then.
     const Point3& Fs1 = r.F[r.support];
     if (prev_support < 0) {
-      O_Fs1 = {Fs1.x, Fs1.y, h6};
+      O_Fs1 = {Fs1.x, Fs1.y, kernels.sole_depth[r.support]};
     } else if (r.support != prev_support) {
       const Point3& Fold = r.F[prev_support];
       const Point3 O_R{O_Fs1.x - Fold.x, O_Fs1.y - Fold.y, O_Fs1.z - Fold.z};
@@ -516,7 +534,7 @@ void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Wor
     const model::SpringModel& sp = plan.spring;
     for (int j = 0; j < 2; ++j) {
       const double h = std::min(sp.h_max, sp.h_min + (r.F[j].z - Fs1.z));
-      if (j == r.support) r.spring[j] = r.reaction[j].z - params[model::kM6] * gZ;
+      if (j == r.support) r.spring[j] = r.reaction[j].z - kernels.foot_mass[j] * gZ;
       else if (h >= sp.h_max) r.spring[j] = 0.0;
       else r.spring[j] = sp.k_S * (sp.h_max - h);
     }

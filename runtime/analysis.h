@@ -14,6 +14,7 @@
 #include <bipedgen/runtime/body_offset.h>
 #include <bipedgen/runtime/flat_floor.h>
 #include <bipedgen/runtime/gait_io.h>
+#include <bipedgen/runtime/kernel_set.h>
 #include <bipedgen/runtime/motion.h>
 #include <bipedgen/runtime/phases.h>
 #include <bipedgen/runtime/sway.h>
@@ -54,7 +55,10 @@ inline constexpr double kSampledSpeedShare = 0.95;
 
 // What stays fixed while the sway is tuned.
 struct GaitPlan {
-  model::ParameterVector params{};  // the kernels' parameters: the robot's values
+  KernelSet kernels;  // the robot's kernels and their parameters
+  // Each joint's angle in the URDF per the paper's angle (q order): +1, or -1
+  // where the joint's axis points against its role's (docs/robot-files.md).
+  std::array<double, kJointCount> joint_sign{};
   double total_mass = 0.0;
   double foot_length = 0.0, foot_width = 0.0;  // sole rectangle [m]
   model::SpringModel spring;
@@ -80,8 +84,11 @@ struct GaitPlan {
 };
 
 // Throws InputError for a robot or recording the method cannot balance (no
-// double support, no step, too short).
+// double support, no step, too short). Without kernels: the shipped ones
+// (ShippedKernels, the paper's layout).
 GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options);
+GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options,
+                  KernelSet kernels);
 
 // The plan's walk with the body moved over the feet by b(t) along x of O
 // (flat floor only): the legs' joints by the IK, each foot on its path, the
@@ -94,9 +101,9 @@ void SetBodyOffset(GaitPlan& plan, const OffsetSpline& offset,
 // An offset spline over the plan's span with knots at most spacing apart, zero.
 OffsetSpline ZeroBodyOffset(const GaitPlan& plan, double spacing);
 
-// th2L = th2R = th2 and th6j = -th2j (eq. 3), added to the recorded joints
-// (q, qd, qdd each kJointCount long).
-void AddSway(const SwayValue& s, double* q, double* qd, double* qdd) noexcept;
+// th2L = th2R = th2 and th6j = -th2j (eq. 3) in the paper's angles, added to
+// the plan's joints in the URDF's (q, qd, qdd each kJointCount long).
+void AddSway(const GaitPlan& plan, const SwayValue& s, double* q, double* qd, double* qdd) noexcept;
 
 struct Vec2 {
   double x = 0, y = 0;
@@ -124,10 +131,11 @@ struct BalanceSample {
 // standing leg's Balance kernel into out (kernels::BalanceOut::kCount values)
 // and reads it; reactions by (10-11) at the ZMP of (5) in single support, by
 // the staged split (16-20) in double support.
-void EvaluateBalance(const double* q, const double* qd, const double* qdd, const double* params, int support,
+void EvaluateBalance(const KernelSet& kernels, const double* q, const double* qd, const double* qdd, int support,
                      bool double_support, double* out, BalanceSample& s) noexcept;
 // EvaluateBalance's reading of the kernel's outputs out (kernels::BalanceOut::kCount values).
-void ReadBalance(const double* out, const double* params, int support, bool double_support, BalanceSample& s) noexcept;
+void ReadBalance(const KernelSet& kernels, const double* out, int support, bool double_support,
+                 BalanceSample& s) noexcept;
 
 // One sample of a gait: the balance quantities and what needs the gait's
 // history (the world frame O, the spring), the margin, the residual.
@@ -158,9 +166,10 @@ inline constexpr int kSampleBlock = 250;
 // A block's inputs and outputs, element e of block sample s at [e * count + s]
 // (count: the samples in the block, at most kSampleBlock).
 struct SampleBlock {
+  std::size_t num_params;  // the kernels' parameters per sample
   std::vector<double> q, qd, qdd, params, reactions, contacts, out;
   std::vector<std::size_t> sample;  // the block's samples
-  SampleBlock();
+  explicit SampleBlock(const KernelSet& kernels);
   // Block sample s: its angles, its rates unless null, and the parameters.
   void Set(std::size_t s, std::size_t count, const double* q_s, const double* qd_s, const double* qdd_s,
            const double* params_s) noexcept;
@@ -175,7 +184,7 @@ struct SampleBlock {
 struct Workspace {
   std::vector<SampleResult> samples;
   SampleBlock block;
-  explicit Workspace(const GaitPlan& plan) : samples(plan.t.size()) {}
+  explicit Workspace(const GaitPlan& plan) : samples(plan.t.size()), block(plan.kernels) {}
 };
 
 // Runs every sample for the given sway. No allocation: every buffer is in ws.

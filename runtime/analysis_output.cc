@@ -161,7 +161,7 @@ std::string AnalysisSummaryJson(const SummaryInputs& in) {
 
   double clearance = 0.0, zmin = 1e300, zmax = -1e300;
   for (const SampleResult& r : S) {
-    for (int k = 0; k < 2; ++k) clearance = std::max(clearance, r.O_F[k].z - plan.params[model::kH6]);
+    for (int k = 0; k < 2; ++k) clearance = std::max(clearance, r.O_F[k].z - plan.kernels.sole_depth[k]);
     zmin = std::min(zmin, r.O_R.z);
     zmax = std::max(zmax, r.O_R.z);
   }

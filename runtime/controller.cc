@@ -14,8 +14,12 @@ bool Finite(const Point3& p) noexcept { return std::isfinite(p.x) && std::isfini
 }  // namespace
 
 ControllerModel MakeControllerModel(const model::RobotModel& robot, ZmpForm form) {
+  return MakeControllerModel(robot, ShippedKernels(robot), form);
+}
+
+ControllerModel MakeControllerModel(const model::RobotModel& robot, KernelSet kernels, ZmpForm form) {
   ControllerModel m;
-  m.params = model::PaperParameters(robot);  // throws for legs that are not mirror images
+  m.kernels = std::move(kernels);
   m.total_mass = robot.TotalMass();
   const model::FootModel& foot = robot.leg(model::Side::kLeft).foot;
   m.foot_length = foot.length_x;
@@ -24,11 +28,13 @@ ControllerModel MakeControllerModel(const model::RobotModel& robot, ZmpForm form
   return m;
 }
 
-ControllerModel DefaultControllerModel(ZmpForm form) noexcept {
+ControllerModel DefaultControllerModel(ZmpForm form) {
   ControllerModel m;
-  std::copy(std::begin(k::kDefaultParameters), std::end(k::kDefaultParameters), m.params.begin());
-  m.total_mass = m.params[model::kM0];
-  for (int i = model::kM1; i <= model::kM6; ++i) m.total_mass += 2.0 * m.params[i];
+  model::ParameterVector p;
+  std::copy(std::begin(k::kDefaultParameters), std::end(k::kDefaultParameters), p.begin());
+  m.kernels = ShippedKernels(p);
+  m.total_mass = p[model::kM0];
+  for (int i = model::kM1; i <= model::kM6; ++i) m.total_mass += 2.0 * p[i];
   m.foot_length = 0.100;
   m.foot_width = 0.060;
   m.form = form;
@@ -43,8 +49,8 @@ const TickResult& Tick(const ControllerModel& model, const JointState& joints, c
   TickResult& r = ws.result;
   const int s1 = static_cast<int>(support.standing);
   const bool dbl = support.double_support;
-  EvaluateBalance(joints.q.data(), joints.qd.data(), joints.qdd.data(), model.params.data(), s1, dbl,
-                  ws.kernel_out.data(), r);
+  EvaluateBalance(model.kernels, joints.q.data(), joints.qd.data(), joints.qdd.data(), s1, dbl, ws.kernel_out.data(),
+                  r);
   r.support = support;
   r.ground_z = -r.Oz_R;
   const Vec2& zmp = model.form == ZmpForm::kPointMasses ? r.zmp5 : r.zmp6;

@@ -19,19 +19,22 @@ namespace bipedgen::runtime {
 
 // What stays fixed while the controller runs.
 struct ControllerModel {
-  model::ParameterVector params{};             // the kernels' parameters (kParameterNames order)
+  KernelSet kernels;                           // the robot's kernels and parameters
   double total_mass = 0.0;                     // m0 + 2 (m1 + ... + m6) [kg]
   double foot_length = 0.0, foot_width = 0.0;  // sole rectangle, x by y [m]
   ZmpForm form = ZmpForm::kPointMasses;        // the ZMP the margin is taken of
 };
 
-// From a loaded robot (model::LoadRobot). Throws InputError when the legs are
-// not mirror images in the paper's parameters (model::PaperParameters).
+// From a loaded robot (model::LoadRobot) and its kernels: without them the
+// shipped ones, which throw InputError when the robot has not the paper's
+// layout (ShippedKernels).
 ControllerModel MakeControllerModel(const model::RobotModel& robot, ZmpForm form = ZmpForm::kPointMasses);
+ControllerModel MakeControllerModel(const model::RobotModel& robot, KernelSet kernels,
+                                    ZmpForm form = ZmpForm::kPointMasses);
 
-// Without a robot file: the kernels' defaults (kernels::kDefaultParameters,
+// Without a robot file: the shipped kernels' defaults (kernels::kDefaultParameters,
 // the shipped robot) and its 0.100 m x 0.060 m sole (docs/model.md).
-ControllerModel DefaultControllerModel(ZmpForm form = ZmpForm::kPointMasses) noexcept;
+ControllerModel DefaultControllerModel(ZmpForm form = ZmpForm::kPointMasses);
 
 // The measured joint state: thL1..thL6, thR1..thR6 (motion.h's layout).
 struct JointState {

@@ -47,8 +47,8 @@ struct Hermite {
 class Builder {
  public:
   Builder(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-          const model::ParameterVector& params, double spring_travel)
-      : rec_(recorded), ph_(phases), t_(t), p_(params), travel_(spring_travel) {}
+          const KernelSet& kernels, double spring_travel)
+      : rec_(recorded), ph_(phases), t_(t), p_(kernels), travel_(spring_travel) {}
 
   // Every sample's body and foot targets, from the footprints.
   FlatFloorTargets Build() {
@@ -83,7 +83,9 @@ class Builder {
 
   // F with the spring compressed to its stop, and with the sole plate just
   // touching the floor (the spring at rest).
-  Eigen::Vector3d OnFloor(const Footprint& f) const { return {f.xy.x(), f.xy.y(), p_[model::kH6]}; }
+  Eigen::Vector3d OnFloor(const Footprint& f) const {
+    return {f.xy.x(), f.xy.y(), p_.sole_depth[static_cast<int>(f.side)]};
+  }
   Eigen::Vector3d Touching(const Footprint& f) const { return OnFloor(f) + Eigen::Vector3d(0, 0, travel_); }
 
   // A contact's landing or lift-off at te: the spring compressed from rest to
@@ -183,8 +185,8 @@ class Builder {
   };
   std::vector<Lift> FindLifts() const {
     std::vector<Lift> lifts;
-    const double clear = p_[model::kH6] + travel_ + kTouchClearance;
     for (const BriefTouch& b : ph_.touches) {
+      const double clear = p_.sole_depth[static_cast<int>(b.side)] + travel_ + kTouchClearance;
       Lift l{b.side, 0.0, t_[b.first], t_[b.last], 0.0};
       for (int i = b.first; i <= b.last; ++i) l.height = std::max(l.height, clear - SwingTarget(b.side, i).z());
       // Ramps as long as the touch, within the swing (the nearest contacts of that foot).
@@ -329,7 +331,7 @@ class Builder {
   const JointTrajectories& rec_;
   const Phases& ph_;
   std::span<const double> t_;
-  const model::ParameterVector& p_;
+  const KernelSet& p_;
   double travel_;
   std::vector<Footprint> prints_;
   std::vector<Mismatch> lift_, land_;  // per footprint: at its end and at its start
@@ -338,14 +340,14 @@ class Builder {
 
 // How far the body must come down for the leg to reach F_rel (in R) with
 // the knee bent at least kFlatFloorMinKnee: bisection on the closed-form IK.
-double LegLowering(const model::ParameterVector& p, Side s, const Eigen::Vector3d& F_rel) {
+double LegLowering(const KernelSet& p, Side s, const Eigen::Vector3d& F_rel) {
   const auto knee = [&](double down) {
     bool reachable = false;
     const LegAngles th = ClosedFormLegIk(p, s, {F_rel + Eigen::Vector3d(0, 0, down), 0.0}, &reachable);
     return reachable ? th[3] : -1.0;
   };
   if (knee(0.0) >= kFlatFloorMinKnee) return 0.0;
-  double lo = 0.0, hi = p[model::kL3] + p[model::kL4];
+  double lo = 0.0, hi = p.params[model::kL3] + p.params[model::kL4];
   for (int it = 0; it < 60; ++it) {
     const double mid = 0.5 * (lo + hi);
     (knee(mid) >= kFlatFloorMinKnee ? hi : lo) = mid;
@@ -360,11 +362,11 @@ Eigen::Vector3d OffsetAt(std::span<const Eigen::Vector3d> offset, std::size_t i)
 }  // namespace
 
 FlatFloorTargets FlatFloorTargetsOf(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-                                    const model::ParameterVector& params, double spring_travel) {
-  return Builder(recorded, phases, t, params, spring_travel).Build();
+                                    const KernelSet& kernels, double spring_travel) {
+  return Builder(recorded, phases, t, kernels, spring_travel).Build();
 }
 
-double RequiredLowering(const FlatFloorTargets& f, const model::ParameterVector& p,
+double RequiredLowering(const FlatFloorTargets& f, const KernelSet& p,
                         std::span<const Eigen::Vector3d> offset) {
   double lowering = 0.0;
   std::size_t worst = 0;
@@ -376,7 +378,7 @@ double RequiredLowering(const FlatFloorTargets& f, const model::ParameterVector&
       if (need > lowering) lowering = need, worst = i, worst_side = s;
     }
   }
-  const double most = kMaxLowering * (p[model::kL3] + p[model::kL4]);
+  const double most = kMaxLowering * (p.params[model::kL3] + p.params[model::kL4]);
   if (lowering > most)
     throw OutOfReach({.what = "a foot on the flat floor is beyond its leg's reach",
                       .where = fmt::format("gait plan, {} foot, t = {} s (sample {})",
@@ -390,7 +392,7 @@ double RequiredLowering(const FlatFloorTargets& f, const model::ParameterVector&
   return lowering;
 }
 
-FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& f, const model::ParameterVector& p,
+FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& f, const KernelSet& p,
                                std::span<const Eigen::Vector3d> offset, double lowering,
                                std::vector<JointOffsetJacobian>* dq_doffset) {
   const std::size_t n = f.t.size();
@@ -448,12 +450,12 @@ FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& f, const model::Parameter
 }
 
 FlatFloorWalk PutOnFlatFloor(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-                             const model::ParameterVector& params, const BodyOffset& offset, double spring_travel) {
-  const FlatFloorTargets f = FlatFloorTargetsOf(recorded, phases, t, params, spring_travel);
+                             const KernelSet& kernels, const BodyOffset& offset, double spring_travel) {
+  const FlatFloorTargets f = FlatFloorTargetsOf(recorded, phases, t, kernels, spring_travel);
   std::vector<Eigen::Vector3d> d;
   if (offset)
     for (const double ti : t) d.push_back(offset(ti));
-  return RealizeFlatFloor(f, params, d, RequiredLowering(f, params, d));
+  return RealizeFlatFloor(f, kernels, d, RequiredLowering(f, kernels, d));
 }
 
 }  // namespace bipedgen::runtime

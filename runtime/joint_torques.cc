@@ -4,11 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include <bipedgen/generated/biped_kernels.h>
 
 namespace bipedgen::runtime {
-
-namespace k = kernels;
 
 namespace {
 
@@ -19,7 +16,7 @@ namespace {
 void TorquesOfSupport(const GaitPlan& plan, const Workspace& ws, int support, SampleBlock& b, TorqueMargin& m,
                       std::size_t& at) {
   std::size_t i = 0;
-  while (const std::size_t count = b.NextOfSupport(ws.samples, support, i, plan.params.data())) {
+  while (const std::size_t count = b.NextOfSupport(ws.samples, support, i, plan.kernels.params.data())) {
     for (std::size_t s = 0; s < count; ++s) {
       const SampleResult& r = ws.samples[b.sample[s]];
       for (std::size_t j = 0; j < 2; ++j) {
@@ -31,7 +28,7 @@ void TorquesOfSupport(const GaitPlan& plan, const Workspace& ws, int support, Sa
         }
       }
     }
-    (support == 0 ? k::JointTorquesLeftBatch : k::JointTorquesRightBatch)(
+    plan.kernels.joint_torques_batch[support](
         static_cast<int>(count), b.q.data(), b.qd.data(), b.qdd.data(), b.params.data(), b.reactions.data(),
         b.contacts.data(), b.out.data());
     for (std::size_t s = 0; s < count; ++s)
@@ -52,7 +49,7 @@ void TorquesOfSupport(const GaitPlan& plan, const Workspace& ws, int support, Sa
 TorqueMargin ComputeTorqueMargin(const GaitPlan& plan, const Workspace& ws) {
   TorqueMargin m;
   m.margin = std::numeric_limits<double>::infinity();
-  SampleBlock b;
+  SampleBlock b(plan.kernels);
   std::size_t at = ws.samples.size();
   for (int support : {0, 1}) TorquesOfSupport(plan, ws, support, b, m, at);
   return m;

@@ -1,14 +1,14 @@
 #include <bipedgen/runtime/kernel_set.h>
 
 #include <bipedgen/generated/biped_kernels.h>
-#include <bipedgen/model/paper_parameters.h>
 
 namespace bipedgen::runtime {
 
 namespace k = bipedgen::kernels;
 
-KernelSet ShippedKernels(const model::RobotModel& robot) {
-  const model::ParameterVector p = model::PaperParameters(robot);
+KernelSet ShippedKernels(const model::RobotModel& robot) { return ShippedKernels(model::PaperParameters(robot)); }
+
+KernelSet ShippedKernels(const model::ParameterVector& p) {
   KernelSet set;
   set.balance = {k::BalanceLeft, k::BalanceRight};
   set.balance_batch = {k::BalanceLeftBatch, k::BalanceRightBatch};
@@ -17,10 +17,13 @@ KernelSet ShippedKernels(const model::RobotModel& robot) {
   set.skeleton_batch = k::SkeletonBatch;
   set.leg_kinematics = k::LegKinematics;
   set.params.assign(p.begin(), p.end());
+  set.paper_layout = true;
   set.min_foot_separation = k::kMinFootSeparation;
   set.min_vertical_load_fraction = k::kMinVerticalLoadFraction;
+  set.sole_depth = {p[model::kH6], p[model::kH6]};
+  set.foot_mass = {p[model::kM6], p[model::kM6]};
+  set.gravity = p[model::kGZ];
   set.origin = "shipped";
-  SetRobotValues(robot, set);
   return set;
 }
 

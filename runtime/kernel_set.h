@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <bipedgen/model/paper_parameters.h>
 #include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::runtime {
@@ -35,6 +36,9 @@ struct KernelSet {
 
   // The parameter values the kernels take, in their order.
   std::vector<double> params;
+  // params are the paper's (model::ParameterVector: d0, l1..l5, h6, masses,
+  // g_Z), which the closed-form leg IK reads.
+  bool paper_layout = false;
   // The valid domain their bounded divisions rely on (each kernel's manifest).
   double min_foot_separation = 0.0;         // |y_FL - y_FR| [m]
   double min_vertical_load_fraction = 0.0;  // (zdd_CG - g_Z) / |g_Z|
@@ -55,6 +59,8 @@ struct KernelSet {
 // without the paper's layout or with legs that are not mirror images
 // (model::PaperParameters).
 KernelSet ShippedKernels(const model::RobotModel& robot);
+// The shipped kernels with the paper's parameters p, the robot's values read from them.
+KernelSet ShippedKernels(const model::ParameterVector& p);
 
 // sole_depth, foot_mass and gravity from the robot, for any kernel set.
 void SetRobotValues(const model::RobotModel& robot, KernelSet& set);

@@ -24,13 +24,13 @@ Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::Unit
 
 }  // namespace
 
-LegKinematicsValue EvaluateLegKinematics(const model::ParameterVector& params, model::Side side,
+LegKinematicsValue EvaluateLegKinematics(const KernelSet& kernels, model::Side side,
                                          const LegAngles& th) noexcept {
   double q[k::LegKinematicsDims::kQ] = {};
   const int leg = static_cast<int>(side);
   std::copy(th.begin(), th.end(), q + leg * model::kJointsPerLeg);
   double out[k::LegKinematicsDims::kOut];
-  k::LegKinematics(q, params.data(), out);
+  kernels.leg_kinematics(q, kernels.params.data(), out);
   const double* o = out + leg * kPerLeg;
   LegKinematicsValue v;
   v.F = {o[0], o[1], o[2]};
@@ -41,9 +41,10 @@ LegKinematicsValue EvaluateLegKinematics(const model::ParameterVector& params, m
   return v;
 }
 
-LegAngles ClosedFormLegIk(const model::ParameterVector& p, model::Side side, const LegTarget& target,
+LegAngles ClosedFormLegIk(const KernelSet& kernels, model::Side side, const LegTarget& target,
                           bool* reachable) noexcept {
   using model::kD0, model::kL1, model::kL2, model::kL3, model::kL4, model::kL5;
+  const std::vector<double>& p = kernels.params;
   // F - J1 in the yawed hip frame: Rz(yaw) Rx(th2) [Ry(th3) ... with th3 + th4 +
   // th5 = 0 and th6 = -th2 the foot stays Rz(yaw), level.
   const Eigen::Vector3d hip(0.0, model::SideSign(side) * p[kD0] / 2, -p[kL1]);
@@ -66,13 +67,13 @@ LegAngles ClosedFormLegIk(const model::ParameterVector& p, model::Side side, con
   return th;
 }
 
-LegIkResult SolveLegIk(const model::ParameterVector& params, model::Side side, const LegTarget& target,
+LegIkResult SolveLegIk(const KernelSet& kernels, model::Side side, const LegTarget& target,
                        const LegAngles* start) noexcept {
   LegIkResult r;
-  r.th = start ? *start : ClosedFormLegIk(params, side, target, &r.reachable);
+  r.th = start ? *start : ClosedFormLegIk(kernels, side, target, &r.reachable);
   const Eigen::Matrix3d want = Rz(target.yaw);
   for (;; ++r.iterations) {
-    const LegKinematicsValue v = EvaluateLegKinematics(params, side, r.th);
+    const LegKinematicsValue v = EvaluateLegKinematics(kernels, side, r.th);
     Eigen::Matrix<double, 6, 1> e;
     e.head<3>() = target.F - v.F;
     const Eigen::AngleAxisd turn(want * v.foot.transpose());  // from the foot to the target, in R

@@ -11,6 +11,7 @@
 #include <array>
 
 #include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/runtime/kernel_set.h>
 #include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::runtime {
@@ -31,13 +32,14 @@ struct LegIkResult {
   int iterations = 0;            // Newton steps taken
 };
 
-// The knee bent forward (th4 >= 0), the solution a walking leg takes.
-LegAngles ClosedFormLegIk(const model::ParameterVector& params, model::Side side, const LegTarget& target,
+// The knee bent forward (th4 >= 0), the solution a walking leg takes. For
+// kernels with the paper's parameters only (KernelSet::paper_layout).
+LegAngles ClosedFormLegIk(const KernelSet& kernels, model::Side side, const LegTarget& target,
                           bool* reachable = nullptr) noexcept;
 
 // Newton from start (the closed form when null) to a residual below 1e-12 m
 // and rad, at most 20 steps.
-LegIkResult SolveLegIk(const model::ParameterVector& params, model::Side side, const LegTarget& target,
+LegIkResult SolveLegIk(const KernelSet& kernels, model::Side side, const LegTarget& target,
                        const LegAngles* start = nullptr) noexcept;
 
 // F in R, the foot's orientation in R, and the 6 x 6 geometric Jacobian (rows:
@@ -47,7 +49,7 @@ struct LegKinematicsValue {
   Eigen::Matrix3d foot;
   Eigen::Matrix<double, 6, 6> jacobian;
 };
-LegKinematicsValue EvaluateLegKinematics(const model::ParameterVector& params, model::Side side,
+LegKinematicsValue EvaluateLegKinematics(const KernelSet& kernels, model::Side side,
                                          const LegAngles& th) noexcept;
 
 }  // namespace bipedgen::runtime

@@ -10,7 +10,24 @@ namespace k = bipedgen::kernels;
 
 namespace {
 
-constexpr int kArgs = 3 * kJointCount + k::kNumParameters;  // q, qd, qdd, params per sample
+// The kernels' arguments per sample: q, qd, qdd and the parameters.
+int ArgsPerSample(const GaitPlan& plan) { return 3 * kJointCount + plan.kernels.num_params(); }
+
+// The kernel's gradient block: per level (q, qd, qdd) per value per joint.
+constexpr int kValues = 8;
+int GradientAt(int level, int value, int joint) {
+  return k::ZmpSensitivityOut::kdZMP5_x_dthL1 + level * kValues * kJointCount + value * kJointCount + joint;
+}
+
+// Whether every roll joint turns about its role's axis: the kernel's sway
+// directions (+1 hip roll, -1 ankle roll, in the URDF's angles) are then the
+// paper's sway.
+bool SwayInUrdfSigns(const GaitPlan& plan) {
+  for (int leg = 0; leg < 2; ++leg)
+    for (const model::JointRole role : {model::JointRole::kHipRoll, model::JointRole::kAnkleRoll})
+      if (plan.joint_sign[JointIndex(static_cast<model::Side>(leg), role)] != 1.0) return false;
+  return true;
+}
 
 // The samples standing on the left foot (group 0), and on the right; each
 // sample's place in its group into column.
@@ -27,7 +44,7 @@ SensitivityWorkspace::SensitivityWorkspace(const GaitPlan& plan, bool with_state
     : samples(plan.t.size()),
       state_gradient(with_state_gradient ? plan.t.size() : 0),
       state(with_state_gradient ? plan.t.size() : 0),
-      batch_in(kArgs * plan.t.size()),
+      batch_in(static_cast<std::size_t>(ArgsPerSample(plan)) * plan.t.size()),
       batch_out(k::ZmpSensitivityOut::kCount * plan.t.size()),
       column(plan.t.size()) {}
 
@@ -40,7 +57,8 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
   const int n_amp = static_cast<int>(sway.amplitude.size());
   const std::array<int, 2> group = Group(plan, ws.column);
   // Group g's arguments and outputs start after group 0's, with stride group[g].
-  const auto in_of = [&](int g) { return ws.batch_in.data() + (g ? kArgs * group[0] : 0); };
+  const int args = ArgsPerSample(plan);
+  const auto in_of = [&](int g) { return ws.batch_in.data() + (g ? args * group[0] : 0); };
   const auto out_of = [&](int g) { return ws.batch_out.data() + (g ? Out::kCount * group[0] : 0); };
   double q[kJointCount], qd[kJointCount], qdd[kJointCount], out[Out::kCount];
   for (std::size_t i = 0; i < plan.t.size(); ++i) {
@@ -51,11 +69,7 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
     s.right = ph.double_support() || ph.support == model::Side::kRight;
     plan.joints.Evaluate(t, q, qd, qdd);
     const SwayValue v = plan.sway.Evaluate(t, sway);
-    for (int leg = 0; leg < 2; ++leg) {
-      const int hip = leg * model::kJointsPerLeg + 1, ankle = leg * model::kJointsPerLeg + 5;
-      q[hip] += v.q, qd[hip] += v.qd, qdd[hip] += v.qdd;
-      q[ankle] -= v.q, qd[ankle] -= v.qd, qdd[ankle] -= v.qdd;
-    }
+    AddSway(plan, v, q, qd, qdd);
     s.th2 = v.q;
     s.th2d = v.qd;
     if (!ws.state.empty()) {
@@ -70,18 +84,29 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
       in[(kJointCount + j) * m + c] = qd[j];
       in[(2 * kJointCount + j) * m + c] = qdd[j];
     }
-    for (std::size_t j = 0; j < static_cast<std::size_t>(k::kNumParameters); ++j)
-      in[(3 * kJointCount + j) * m + c] = plan.params[j];
+    for (std::size_t j = 0; j < plan.kernels.params.size(); ++j)
+      in[(3 * kJointCount + j) * m + c] = plan.kernels.params[j];
   }
   for (int g = 0; g < 2; ++g) {
     const std::size_t m = static_cast<std::size_t>(group[g]);
     const double* in = in_of(g);
-    (g == 0 ? k::ZmpSensitivityLeftBatch : k::ZmpSensitivityRightBatch)(
+    plan.kernels.zmp_sensitivity_batch[g](
         group[g], in, in + kJointCount * m, in + 2 * kJointCount * m, in + 3 * kJointCount * m, out_of(g));
   }
   const int zx = form == ZmpForm::kPointMasses ? Out::kZMP5_x : Out::kZMP6_x;
-  // The partials of value v with respect to level l (th2, th2d, th2dd).
-  const auto partial = [&out](int v, int l) { return out[Out::kdZMP5_x_dth2 + 8 * l + v]; };
+  // The partials of value v with respect to level l (th2, th2d, th2dd): the
+  // kernel's own, or along the sway in the URDF's signs from its gradient.
+  const bool urdf_signs = SwayInUrdfSigns(plan);
+  const auto partial = [&](int v, int l) {
+    if (urdf_signs) return out[Out::kdZMP5_x_dth2 + 8 * l + v];
+    double d = 0.0;
+    for (int leg = 0; leg < 2; ++leg) {
+      const int hip = JointIndex(static_cast<model::Side>(leg), model::JointRole::kHipRoll);
+      const int ankle = JointIndex(static_cast<model::Side>(leg), model::JointRole::kAnkleRoll);
+      d += plan.joint_sign[hip] * out[GradientAt(l, v, hip)] - plan.joint_sign[ankle] * out[GradientAt(l, v, ankle)];
+    }
+    return d;
+  };
   for (std::size_t i = 0; i < plan.t.size(); ++i) {
     const double t = plan.t[i];
     SwaySample& s = ws.samples[i];
@@ -106,16 +131,13 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
       s.d_th2d[j] = d.qd;
     }
     if (!ws.state_gradient.empty()) {
-      // The kernel's gradient block: per level (q, qd, qdd) per value per joint.
-      constexpr int kValues = 8;
       constexpr std::array<int, 6> kRow = {0, 1, 4, 5, 6, 7};  // ZMP (chosen form) x, y, S_L, S_R
       StateGradient& G = ws.state_gradient[i];
       for (int r = 0; r < 6; ++r) {
         const int v = r < 2 ? zv + r : kRow[r];
         for (int level = 0; level < 3; ++level)
           for (int j = 0; j < kJointCount; ++j)
-            G(r, level * kJointCount + j) =
-                out[Out::kdZMP5_x_dthL1 + level * kValues * kJointCount + v * kJointCount + j];
+            G(r, level * kJointCount + j) = out[GradientAt(level, v, j)];
       }
     }
     s.zmp = {out[zx], out[zx + 1]};

@@ -83,7 +83,8 @@ TEST(Controller, TickAgreesWithAnalyzeAlongTheDefaultGait) {
 TEST(Controller, DefaultModelIsTheShippedRobot) {
   const ControllerModel a = MakeControllerModel(model::LoadRobot(Source("robots/trojnacki2011.urdf")));
   const ControllerModel b = DefaultControllerModel();
-  for (int i = 0; i < k::kNumParameters; ++i) EXPECT_DOUBLE_EQ(a.params[i], b.params[i]) << k::kParameterNames[i];
+  ASSERT_EQ(a.kernels.params.size(), b.kernels.params.size());
+  for (int i = 0; i < k::kNumParameters; ++i) EXPECT_DOUBLE_EQ(a.kernels.params[i], b.kernels.params[i]) << k::kParameterNames[i];
   EXPECT_NEAR(a.total_mass, b.total_mass, 1e-12);
   EXPECT_NEAR(a.total_mass, 1.515, 1e-12);  // docs/model.md
   EXPECT_DOUBLE_EQ(a.foot_length, b.foot_length);
@@ -104,7 +105,7 @@ TEST(Controller, ReactionsBalanceTheCgAcceleration) {
         ASSERT_TRUE(r.finite);
         if (!r.in_domain) continue;
         ++checked;
-        const double m = model.total_mass, gZ = model.params[model::kGZ];
+        const double m = model.total_mass, gZ = model.kernels.gravity;
         EXPECT_NEAR(r.reaction[0].x + r.reaction[1].x, m * r.a_cg.x, 1e-9);
         EXPECT_NEAR(r.reaction[0].y + r.reaction[1].y, m * r.a_cg.y, 1e-9);
         EXPECT_NEAR(r.reaction[0].z + r.reaction[1].z, m * (r.a_cg.z - gZ), 1e-9);

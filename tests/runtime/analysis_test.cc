@@ -61,7 +61,7 @@ TEST_F(DefaultGait, ReportedForcesSatisfyNewtonEuler) {
       contacts[3 * j + 2] = r.contact_point[j].z;
     }
     (r.support == 0 ? k::NewtonEulerLeft : k::NewtonEulerRight)(r.q.data(), r.qd.data(), r.qdd.data(),
-                                                                plan_->params.data(), reactions, contacts, out);
+                                                                plan_->kernels.params.data(), reactions, contacts, out);
     EXPECT_LT(std::abs(out[0]) + std::abs(out[1]) + std::abs(out[2]), 1e-9) << "t = " << r.t;
     if (r.double_support && r.contact_point_valid[0] && r.contact_point_valid[1]) {
       ++double_support;
@@ -82,7 +82,7 @@ TEST_F(DefaultGait, BlocksGiveThePerSampleStepsBits) {
   int left = 0, right = 0;
   for (const SampleResult& r : ws.samples) {
     BalanceSample s;
-    EvaluateBalance(r.q.data(), r.qd.data(), r.qdd.data(), plan_->params.data(), r.support, r.double_support, out, s);
+    EvaluateBalance(plan_->kernels, r.q.data(), r.qd.data(), r.qdd.data(), r.support, r.double_support, out, s);
     (r.support == 0 ? left : right) += 1;
     bool equal = same3(r.cg, s.cg) && same3(r.v_cg, s.v_cg) && same3(r.a_cg, s.a_cg) && same(r.zmp5.x, s.zmp5.x) &&
                  same(r.zmp5.y, s.zmp5.y) && same(r.zmp6.x, s.zmp6.x) && same(r.zmp6.y, s.zmp6.y) &&
@@ -96,7 +96,7 @@ TEST_F(DefaultGait, BlocksGiveThePerSampleStepsBits) {
     // The skeleton, from SkeletonBatch over consecutive samples, against the
     // per-sample Skeleton kernel.
     double skeleton[k::SkeletonOut::kCount];
-    k::Skeleton(r.q.data(), plan_->params.data(), skeleton);
+    k::Skeleton(r.q.data(), plan_->kernels.params.data(), skeleton);
     for (int j = 0; j < 2; ++j)
       for (int p = 0; p < 7; ++p) {
         const int e = 3 * (7 * j + p);
@@ -131,7 +131,7 @@ TEST_F(DefaultGait, TorqueMarginIsThePerSampleKernels) {
       contacts[3 * j + 2] = r.contact_point[j].z;
     }
     (r.support == 0 ? k::JointTorquesLeft : k::JointTorquesRight)(r.q.data(), r.qd.data(), r.qdd.data(),
-                                                                  plan.params.data(), reactions, contacts, tau);
+                                                                  plan.kernels.params.data(), reactions, contacts, tau);
     (r.support == 0 ? left : right) += 1;
     for (int j = 0; j < kJointCount; ++j) {
       want.peak[j] = std::max(want.peak[j], std::abs(tau[j]));
@@ -343,6 +343,26 @@ TEST(PlanGait, RejectsAGaitTooShortForAStep) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("double"), std::string::npos) << e.what();
   }
+}
+
+// The flat floor's closed-form leg IK reads the paper's parameters: kernels
+// without them (another robot's package) plan on the recorded floor only.
+TEST(PlanGait, TheFlatFloorRefusesKernelsWithoutThePapersParameters) {
+  const model::RobotModel robot = model::LoadRobot(Source("robots/trojnacki2011.urdf"));
+  const GaitRecording g = ReadGait(Source("data/gait/subject01_walk1_ik.mot"));
+  KernelSet kernels = ShippedKernels(robot);
+  kernels.paper_layout = false;
+  PlanOptions flat;
+  flat.floor = Floor::kFlat;
+  EXPECT_NO_THROW(PlanGait(robot, g, PlanOptions{}, kernels));
+  try {
+    PlanGait(robot, g, flat, kernels);
+    FAIL() << "the flat floor took kernels without the paper's parameters";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the flat floor needs the paper's joint layout"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(PlanGait(robot, g, flat, ShippedKernels(robot)));
 }
 
 }  // namespace

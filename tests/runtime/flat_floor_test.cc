@@ -77,7 +77,7 @@ bool InContact(const SampleResult& r, int j) { return r.contact[j]; }
 TEST(FlatFloor, EveryContactIsAStillFootprintOnTheFloor) {
   const GaitPlan plan = Plan(Default(), Floor::kFlat);
   const Workspace ws = Analysed(plan);
-  const double h6 = plan.params[model::kH6], travel = Robot().spring.h_max - Robot().spring.h_min;
+  const double h6 = plan.kernels.sole_depth[0], travel = Robot().spring.h_max - Robot().spring.h_min;
   int settling = 0;
   ASSERT_GE(plan.footprints.size(), 6u);
   int checked = 0;
@@ -120,7 +120,7 @@ TEST(FlatFloor, BetweenSamplesTheFeetStayLevelAndNearlyStill) {
     for (const Side s : {Side::kLeft, Side::kRight}) {
       LegAngles a;
       std::copy(q + 6 * static_cast<int>(s), q + 6 * static_cast<int>(s) + 6, a.begin());
-      v[static_cast<int>(s)] = EvaluateLegKinematics(plan.params, s, a);
+      v[static_cast<int>(s)] = EvaluateLegKinematics(plan.kernels, s, a);
     }
     return v;
   };
@@ -151,7 +151,7 @@ TEST(FlatFloor, ABodyOffsetMovesTheBodyAndNotTheFeet) {
   const GaitPlan rec = Plan(Default(), Floor::kRecorded);
   const auto on_floor = [&](const BodyOffset& offset) {
     GaitPlan p = rec;
-    FlatFloorWalk w = PutOnFlatFloor(rec.joints, rec.phases, rec.t, rec.params, offset);
+    FlatFloorWalk w = PutOnFlatFloor(rec.joints, rec.phases, rec.t, rec.kernels, offset);
     p.joints = std::move(w.joints);
     p.footprints = std::move(w.footprints);
     return std::make_pair(p, Analysed(p));
@@ -181,12 +181,12 @@ TEST(FlatFloor, TheJointsOffsetJacobianMatchesCentralDifferences) {
   const GaitPlan plan = Plan(Default(), Floor::kFlat);
   const std::size_t n = plan.t.size();
   std::vector<JointOffsetJacobian> J;
-  RealizeFlatFloor(plan.flat, plan.params, {}, plan.body_lowering, &J);
+  RealizeFlatFloor(plan.flat, plan.kernels, {}, plan.body_lowering, &J);
   ASSERT_EQ(J.size(), n);
   const auto joints_at = [&](std::size_t i, const Eigen::Vector3d& d) {
     std::vector<Eigen::Vector3d> offset(n, Eigen::Vector3d::Zero());
     offset[i] = d;
-    const FlatFloorWalk w = RealizeFlatFloor(plan.flat, plan.params, offset, plan.body_lowering);
+    const FlatFloorWalk w = RealizeFlatFloor(plan.flat, plan.kernels, offset, plan.body_lowering);
     double q[kJointCount], qd[kJointCount], qdd[kJointCount];
     w.joints.Evaluate(plan.t[i], q, qd, qdd);
     return Eigen::Matrix<double, kJointCount, 1>(q);
@@ -255,9 +255,9 @@ TEST(FlatFloor, AFootBeyondItsLegsReachIsABadInput) {
   const JointTrajectories joints = BuildJointTrajectories(rj, ts);
   Phases phases;
   phases.samples.assign(n, PhaseSample{Side::kRight, true, true});
-  const model::ParameterVector params = model::PaperParameters(Robot());
+  const KernelSet kernels = ShippedKernels(Robot());
   try {
-    PutOnFlatFloor(joints, phases, rj.time, params);
+    PutOnFlatFloor(joints, phases, rj.time, kernels);
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.parts().what, "a foot on the flat floor is beyond its leg's reach");

@@ -19,9 +19,9 @@ namespace {
 
 using model::Side;
 
-const model::ParameterVector& Params() {
-  static const model::ParameterVector p =
-      model::PaperParameters(model::LoadRobot(std::string(BIPEDGEN_SOURCE_DIR) + "/robots/trojnacki2011.urdf"));
+const KernelSet& Kernels() {
+  static const KernelSet p =
+      ShippedKernels(model::LoadRobot(std::string(BIPEDGEN_SOURCE_DIR) + "/robots/trojnacki2011.urdf"));
   return p;
 }
 
@@ -53,11 +53,11 @@ TEST(LegKinematicsKernel, FIsTheBalanceKernelsF) {
   for (int n = 0; n < 50; ++n) {
     double q[12], zero[12] = {}, out[kernels::BalanceOut::kCount];
     for (double& x : q) x = u(rng);
-    kernels::BalanceLeft(q, zero, zero, Params().data(), out);
+    kernels::BalanceLeft(q, zero, zero, Kernels().params.data(), out);
     for (const Side s : {Side::kLeft, Side::kRight}) {
       LegAngles th;
       std::copy(q + 6 * static_cast<int>(s), q + 6 * static_cast<int>(s) + 6, th.begin());
-      const Eigen::Vector3d F = EvaluateLegKinematics(Params(), s, th).F;
+      const Eigen::Vector3d F = EvaluateLegKinematics(Kernels(), s, th).F;
       const int at = s == Side::kLeft ? kernels::BalanceOut::kF_L_x : kernels::BalanceOut::kF_R_x;
       EXPECT_NEAR(F.x(), out[at], 1e-15);
       EXPECT_NEAR(F.y(), out[at + 1], 1e-15);
@@ -75,11 +75,11 @@ TEST(LegKinematicsKernel, JacobianEqualsCentralDifferences) {
     for (const Side s : {Side::kLeft, Side::kRight}) {
       LegAngles th;
       for (double& x : th) x = u(rng);
-      const LegKinematicsValue v = EvaluateLegKinematics(Params(), s, th);
+      const LegKinematicsValue v = EvaluateLegKinematics(Kernels(), s, th);
       for (int j = 0; j < 6; ++j) {
         LegAngles a = th, b = th;
         a[j] += h, b[j] -= h;
-        const LegKinematicsValue va = EvaluateLegKinematics(Params(), s, a), vb = EvaluateLegKinematics(Params(), s, b);
+        const LegKinematicsValue va = EvaluateLegKinematics(Kernels(), s, a), vb = EvaluateLegKinematics(Kernels(), s, b);
         const Eigen::Vector3d dF = (va.F - vb.F) / (2 * h);
         const Eigen::AngleAxisd turn(va.foot * vb.foot.transpose());  // the foot's rotation over 2h, in R
         const Eigen::Vector3d w = turn.angle() * turn.axis() / (2 * h);
@@ -97,17 +97,17 @@ TEST(LegIk, ExactOnFlatFootPosesOfBothLegs) {
   for (int n = 0; n < 500; ++n)
     for (const Side s : {Side::kLeft, Side::kRight}) {
       const LegAngles want = FlatFootPose(rng);
-      const LegTarget target{EvaluateLegKinematics(Params(), s, want).F, want[0]};
+      const LegTarget target{EvaluateLegKinematics(Kernels(), s, want).F, want[0]};
       bool reachable = false;
-      const LegAngles closed = ClosedFormLegIk(Params(), s, target, &reachable);
+      const LegAngles closed = ClosedFormLegIk(Kernels(), s, target, &reachable);
       EXPECT_TRUE(reachable);
-      worst_closed = std::max(worst_closed, (EvaluateLegKinematics(Params(), s, closed).F - target.F).norm());
-      const LegIkResult r = SolveLegIk(Params(), s, target);
+      worst_closed = std::max(worst_closed, (EvaluateLegKinematics(Kernels(), s, closed).F - target.F).norm());
+      const LegIkResult r = SolveLegIk(Kernels(), s, target);
       ASSERT_TRUE(r.converged) << n;
       worst = std::max(worst, r.position_error);
       for (int j = 0; j < 6; ++j) worst_angle = std::max(worst_angle, std::abs(r.th[j] - want[j]));
       // The foot is level and turned by the yaw.
-      const Eigen::Matrix3d foot = EvaluateLegKinematics(Params(), s, r.th).foot;
+      const Eigen::Matrix3d foot = EvaluateLegKinematics(Kernels(), s, r.th).foot;
       EXPECT_LT((foot - Eigen::AngleAxisd(want[0], Eigen::Vector3d::UnitZ()).toRotationMatrix()).norm(), 1e-12);
     }
   EXPECT_LT(worst_closed, 1e-12);
@@ -120,17 +120,17 @@ TEST(LegIk, NewtonConvergesFromAFarStart) {
   std::uniform_real_distribution<double> off(-0.2, 0.2);
   for (int n = 0; n < 100; ++n) {
     const LegAngles want = FlatFootPose(rng);
-    const LegTarget target{EvaluateLegKinematics(Params(), Side::kRight, want).F, want[0]};
+    const LegTarget target{EvaluateLegKinematics(Kernels(), Side::kRight, want).F, want[0]};
     LegAngles start = want;
     for (double& x : start) x += off(rng);
-    const LegIkResult r = SolveLegIk(Params(), Side::kRight, target, &start);
+    const LegIkResult r = SolveLegIk(Kernels(), Side::kRight, target, &start);
     EXPECT_TRUE(r.converged) << n << ": " << r.position_error << " m after " << r.iterations;
     EXPECT_LE(r.iterations, 12);
   }
 }
 
 TEST(LegIk, ATargetBeyondTheLegsReachIsFlagged) {
-  const LegIkResult r = SolveLegIk(Params(), Side::kLeft, {Eigen::Vector3d(0.0, 0.031, -0.6), 0.0});
+  const LegIkResult r = SolveLegIk(Kernels(), Side::kLeft, {Eigen::Vector3d(0.0, 0.031, -0.6), 0.0});
   EXPECT_FALSE(r.reachable);
   EXPECT_FALSE(r.converged);
   for (const double x : r.th) EXPECT_TRUE(std::isfinite(x));

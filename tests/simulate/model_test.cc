@@ -118,7 +118,7 @@ TEST(MujocoModel, TheExportLoadsInMujocoWithAKeyframePerSample) {
   motion.reference = [&](double t, double* q, double* qd) {
     double qdd[runtime::kJointCount];
     plan.joints.Evaluate(t, q, qd, qdd);
-    runtime::AddSway(plan.sway.Evaluate(t, {{0.2}, 1.5707963267948966}), q, qd, qdd);
+    runtime::AddSway(plan, plan.sway.Evaluate(t, {{0.2}, 1.5707963267948966}), q, qd, qdd);
   };
   const std::string xml = ExportMjcf(DefaultRobot(), motion, {});
   EXPECT_EQ(xml, ExportMjcf(DefaultRobot(), motion, {}));  // deterministic

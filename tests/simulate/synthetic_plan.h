@@ -50,7 +50,7 @@ inline SyntheticPlan MakePlan(const model::RobotModel& robot, const Motion& moti
                               double duration, double dt) {
   SyntheticPlan plan;
   plan.motion = motion;
-  const model::ParameterVector params = model::PaperParameters(robot);
+  const runtime::KernelSet kernels = runtime::ShippedKernels(robot);
   double out[kernels::BalanceOut::kCount];
   runtime::Point3 O_Fs1{};
   const int n = static_cast<int>(duration / dt + 0.5) + 1;
@@ -66,9 +66,9 @@ inline SyntheticPlan MakePlan(const model::RobotModel& robot, const Motion& moti
     r.support = support;
     r.double_support = double_support;
     r.contact = {double_support || support == 0, double_support || support == 1};
-    runtime::EvaluateBalance(r.q.data(), r.qd.data(), r.qdd.data(), params.data(), support, double_support, out, r);
+    runtime::EvaluateBalance(kernels, r.q.data(), r.qd.data(), r.qdd.data(), support, double_support, out, r);
     const runtime::Point3& F = r.F[support];
-    if (i == 0) O_Fs1 = {F.x, F.y, params[model::kH6]};
+    if (i == 0) O_Fs1 = {F.x, F.y, kernels.sole_depth[support]};
     r.O_R = {O_Fs1.x - F.x, O_Fs1.y - F.y, O_Fs1.z - F.z};
     for (int j = 0; j < 2; ++j) r.O_F[j] = {r.O_R.x + r.F[j].x, r.O_R.y + r.F[j].y, r.O_R.z + r.F[j].z};
     r.O_cg = {r.O_R.x + r.cg.x, r.O_R.y + r.cg.y, r.O_R.z + r.cg.z};
