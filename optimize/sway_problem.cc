@@ -118,7 +118,7 @@ SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions optio
                         .hint = "start from no offset"});
     offset_var_ = n_vars_;
     n_vars_ += n_off_;
-    offset_scale_ = plan.kernels.params[model::kL3] + plan.kernels.params[model::kL4];
+    offset_scale_ = plan.kernels.leg_length[0];
     moved_ = std::make_unique<runtime::GaitPlan>(plan);
     const int n = static_cast<int>(plan.t.size());
     basis_.resize(n);

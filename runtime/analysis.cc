@@ -77,7 +77,7 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
                 const TimeScaleOptions& ts, GaitPlan& plan) {
   RecordedJoints recorded = Retarget(gait, options.stride_scale);
   for (int j = 0; j < kJointCount; ++j)
-    for (double& q : recorded.q[j]) q *= plan.joint_sign[j];
+    for (double& q : recorded.q[j]) q *= plan.kernels.joint_sign[j];
   CheckRecordedJointLimits(robot, gait, recorded);
   plan.joints = BuildJointTrajectories(recorded, ts);
 
@@ -199,7 +199,7 @@ void SlowFlatWalkToDriveLimit(const model::RobotModel& robot, const GaitRecordin
 void AddSway(const GaitPlan& plan, const SwayValue& s, double* q, double* qd, double* qdd) noexcept {
   for (int leg = 0; leg < 2; ++leg) {
     const int roll = leg * model::kJointsPerLeg + kHipRoll, ankle = leg * model::kJointsPerLeg + kAnkleRoll;
-    const double r = plan.joint_sign[roll], a = plan.joint_sign[ankle];
+    const double r = plan.kernels.joint_sign[roll], a = plan.kernels.joint_sign[ankle];
     q[roll] += r * s.q;
     qd[roll] += r * s.qd;
     qdd[roll] += r * s.qdd;
@@ -221,17 +221,9 @@ GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, con
                       .expected = "at least 1 analysis sample per recorded sample",
                       .got = fmt::format("{}", options.oversample),
                       .hint = "use 1 for the recorded sample times"});
-  if (options.floor == Floor::kFlat && !kernels.paper_layout)
-    throw InputError({.what = "the flat floor needs the paper's joint layout",
-                      .where = robot.urdf_path,
-                      .expected = "a robot whose legs have the paper's layout (docs/robot-files.md)",
-                      .got = fmt::format("robot '{}', kernels from {}", robot.name, kernels.origin),
-                      .hint = "its feet are put on the floor by the paper's closed-form leg IK; plan this robot "
-                              "on the recorded floor (--floor recorded, --balance lateral)"});
   GaitPlan plan;
   const model::LegModel& left = robot.leg(Side::kLeft);
   plan.kernels = std::move(kernels);
-  plan.joint_sign = JointSigns(robot);
   plan.total_mass = robot.TotalMass();
   plan.foot_length = left.foot.length_x;
   plan.foot_width = left.foot.width_y;

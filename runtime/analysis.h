@@ -56,9 +56,6 @@ inline constexpr double kSampledSpeedShare = 0.95;
 // What stays fixed while the sway is tuned.
 struct GaitPlan {
   KernelSet kernels;  // the robot's kernels and their parameters
-  // Each joint's angle in the URDF per the paper's angle (q order): +1, or -1
-  // where the joint's axis points against its role's (docs/robot-files.md).
-  std::array<double, kJointCount> joint_sign{};
   double total_mass = 0.0;
   double foot_length = 0.0, foot_width = 0.0;  // sole rectangle [m]
   model::SpringModel spring;

@@ -339,15 +339,22 @@ class Builder {
 };
 
 // How far the body must come down for the leg to reach F_rel (in R) with
-// the knee bent at least kFlatFloorMinKnee: bisection on the closed-form IK.
+// the knee bent at least kFlatFloorMinKnee: bisection on the closed-form IK
+// (the paper's layout) or on Newton's from a bent leg.
 double LegLowering(const KernelSet& p, Side s, const Eigen::Vector3d& F_rel) {
+  const double knee_sign = p.joint_sign[JointIndex(s, JointRole::kKnee)];
   const auto knee = [&](double down) {
+    const LegTarget target{F_rel + Eigen::Vector3d(0, 0, down), 0.0};
+    if (!p.paper_layout) {
+      const LegIkResult r = SolveLegIk(p, s, target);
+      return r.reachable ? knee_sign * r.th[3] : -1.0;
+    }
     bool reachable = false;
-    const LegAngles th = ClosedFormLegIk(p, s, {F_rel + Eigen::Vector3d(0, 0, down), 0.0}, &reachable);
+    const LegAngles th = ClosedFormLegIk(p, s, target, &reachable);
     return reachable ? th[3] : -1.0;
   };
   if (knee(0.0) >= kFlatFloorMinKnee) return 0.0;
-  double lo = 0.0, hi = p.params[model::kL3] + p.params[model::kL4];
+  double lo = 0.0, hi = p.leg_length[static_cast<int>(s)];
   for (int it = 0; it < 60; ++it) {
     const double mid = 0.5 * (lo + hi);
     (knee(mid) >= kFlatFloorMinKnee ? hi : lo) = mid;
@@ -378,7 +385,7 @@ double RequiredLowering(const FlatFloorTargets& f, const KernelSet& p,
       if (need > lowering) lowering = need, worst = i, worst_side = s;
     }
   }
-  const double most = kMaxLowering * (p.params[model::kL3] + p.params[model::kL4]);
+  const double most = kMaxLowering * std::min(p.leg_length[0], p.leg_length[1]);
   if (lowering > most)
     throw OutOfReach({.what = "a foot on the flat floor is beyond its leg's reach",
                       .where = fmt::format("gait plan, {} foot, t = {} s (sample {})",
@@ -409,7 +416,14 @@ FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& f, const KernelSet& p,
     for (const Side s : kSides) {
       const int leg = static_cast<int>(s);
       const LegTarget goal{f.foot[i][leg] - R, qr[leg * model::kJointsPerLeg]};
-      const LegIkResult r = SolveLegIk(p, s, goal);
+      // Without the closed form, Newton starts from the recorded pose, near the
+      // goal, with the knee bent forward as far as the lowering bends it at
+      // least (a straight or overstretched knee would lead it backward).
+      LegAngles start;
+      std::copy(qr + leg * model::kJointsPerLeg, qr + (leg + 1) * model::kJointsPerLeg, start.begin());
+      const double knee_sign = p.joint_sign[JointIndex(s, JointRole::kKnee)];
+      start[3] = knee_sign * std::max(knee_sign * start[3], kFlatFloorMinKnee);
+      const LegIkResult r = SolveLegIk(p, s, goal, p.paper_layout ? nullptr : &start);
       if (!r.converged)
         throw InputError({.what = "a foot on the flat floor is beyond its leg's reach",
                           .where = fmt::format("gait plan, {} foot, t = {} s (sample {})",
@@ -436,6 +450,12 @@ FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& f, const KernelSet& p,
   walk.joints = f.recorded;
   for (const Side s : kSides) {
     const auto at = [s](JointRole r) { return JointIndex(s, r); };
+    if (!p.paper_layout) {
+      // Another layout keeps its feet level at the samples, where the IK put them.
+      for (int k = 0; k < model::kJointsPerLeg; ++k)
+        walk.joints.joint[at(static_cast<JointRole>(k))] = SmoothingSpline::Fit(f.t, q[at(static_cast<JointRole>(k))], 0.0);
+      continue;
+    }
     for (const JointRole r : {JointRole::kHipYaw, JointRole::kHipRoll, JointRole::kHipPitch, JointRole::kKnee})
       walk.joints.joint[at(r)] = SmoothingSpline::Fit(f.t, q[at(r)], 0.0);
     // The feet level at every time, not only at the samples.

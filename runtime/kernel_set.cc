@@ -1,5 +1,7 @@
 #include <bipedgen/runtime/kernel_set.h>
 
+#include <Eigen/Core>
+
 #include <bipedgen/generated/biped_kernels.h>
 
 namespace bipedgen::runtime {
@@ -22,7 +24,9 @@ KernelSet ShippedKernels(const model::ParameterVector& p) {
   set.min_vertical_load_fraction = k::kMinVerticalLoadFraction;
   set.sole_depth = {p[model::kH6], p[model::kH6]};
   set.foot_mass = {p[model::kM6], p[model::kM6]};
+  set.leg_length = {p[model::kL3] + p[model::kL4], p[model::kL3] + p[model::kL4]};
   set.gravity = p[model::kGZ];
+  set.joint_sign.fill(1.0);  // the paper's layout: every axis its role's
   set.origin = "shipped";
   return set;
 }
@@ -33,6 +37,20 @@ void SetRobotValues(const model::RobotModel& robot, KernelSet& set) {
     const int s = static_cast<int>(side);
     set.sole_depth[s] = -leg.foot.sole_center.z();
     set.foot_mass[s] = leg.segments[static_cast<int>(leg.chain.back())].mass;
+    // Joint positions at the zero pose, along the chain.
+    std::array<Eigen::Vector3d, model::kJointsPerLeg> at;
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (const model::JointRole role : leg.chain) {
+      p += leg.joints[static_cast<int>(role)].origin_xyz;
+      at[static_cast<int>(role)] = p;
+    }
+    const auto where = [&at](model::JointRole r) { return at[static_cast<int>(r)]; };
+    set.leg_length[s] = (where(model::JointRole::kKnee) - where(model::JointRole::kHipPitch)).norm() +
+                        (where(model::JointRole::kAnklePitch) - where(model::JointRole::kKnee)).norm();
+    for (int k = 0; k < model::kJointsPerLeg; ++k) {
+      const model::JointModel& joint = leg.joints[k];
+      set.joint_sign[s * model::kJointsPerLeg + k] = joint.axis_vector[static_cast<int>(joint.axis)] < 0.0 ? -1.0 : 1.0;
+    }
   }
   set.gravity = model::kGravityZ;
 }

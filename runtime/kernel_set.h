@@ -46,7 +46,12 @@ struct KernelSet {
   // (SetRobotValues), per leg (left, right).
   std::array<double, 2> sole_depth{};  // the sole's plane below F, h6 [m]
   std::array<double, 2> foot_mass{};   // the foot's mass, m6 [kg]
+  std::array<double, 2> leg_length{};  // thigh and shin: hip pitch to knee to ankle pitch at the zero pose [m]
   double gravity = 0.0;                // g_Z [m/s^2]
+  // Each joint's angle in the URDF per the paper's angle, in q order
+  // (thL1..thR6): +1, or -1 where the joint's axis points against its role's.
+  // The retargeting and the sway are the paper's; these turn them into the URDF's.
+  std::array<double, 2 * model::kJointsPerLeg> joint_sign{};
 
   std::string origin;  // "shipped", or the loaded package's folder
   // Keeps a loaded library mapped while any copy of the set lives.
@@ -62,7 +67,7 @@ KernelSet ShippedKernels(const model::RobotModel& robot);
 // The shipped kernels with the paper's parameters p, the robot's values read from them.
 KernelSet ShippedKernels(const model::ParameterVector& p);
 
-// sole_depth, foot_mass and gravity from the robot, for any kernel set.
+// The robot's values above (sole_depth .. joint_sign), for any kernel set.
 void SetRobotValues(const model::RobotModel& robot, KernelSet& set);
 
 }  // namespace bipedgen::runtime

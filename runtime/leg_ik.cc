@@ -19,6 +19,21 @@ namespace k = bipedgen::kernels;
 constexpr int kPerLeg = 48, kFoot = 3, kJointBlock = 12, kPerJoint = 6;
 constexpr double kTolerance = 1e-12;
 constexpr int kMaxIterations = 20;
+// Without a closed form, Newton may start far from the target (a bent leg,
+// or a recorded pose with the knee straight): more steps, each at most this
+// long [rad].
+constexpr int kMaxIterationsWithoutClosedForm = 60;
+constexpr double kMaxStepWithoutClosedForm = 0.3;
+
+// The knee bent by 0.6 rad, the hip and the ankle pitched back by half of it
+// each: the foot level and the knee forward, in the URDF's signs.
+LegAngles BentLeg(const KernelSet& kernels, model::Side side) noexcept {
+  constexpr LegAngles kPaper = {0.0, 0.0, -0.3, 0.6, -0.3, 0.0};
+  LegAngles th{};
+  for (int k = 0; k < model::kJointsPerLeg; ++k)
+    th[k] = kernels.joint_sign[static_cast<int>(side) * model::kJointsPerLeg + k] * kPaper[k];
+  return th;
+}
 
 Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
@@ -70,7 +85,9 @@ LegAngles ClosedFormLegIk(const KernelSet& kernels, model::Side side, const LegT
 LegIkResult SolveLegIk(const KernelSet& kernels, model::Side side, const LegTarget& target,
                        const LegAngles* start) noexcept {
   LegIkResult r;
-  r.th = start ? *start : ClosedFormLegIk(kernels, side, target, &r.reachable);
+  const bool guarded = !kernels.paper_layout;
+  r.th = start ? *start : guarded ? BentLeg(kernels, side) : ClosedFormLegIk(kernels, side, target, &r.reachable);
+  const int max_iterations = guarded ? kMaxIterationsWithoutClosedForm : kMaxIterations;
   const Eigen::Matrix3d want = Rz(target.yaw);
   for (;; ++r.iterations) {
     const LegKinematicsValue v = EvaluateLegKinematics(kernels, side, r.th);
@@ -81,10 +98,12 @@ LegIkResult SolveLegIk(const KernelSet& kernels, model::Side side, const LegTarg
     r.position_error = e.head<3>().norm();
     r.orientation_error = std::abs(turn.angle());
     r.converged = r.position_error < kTolerance && r.orientation_error < kTolerance;
-    if (r.converged || r.iterations == kMaxIterations || !r.reachable) break;
-    const Eigen::Matrix<double, 6, 1> step = v.jacobian.fullPivLu().solve(e);
+    if (r.converged || r.iterations == max_iterations || !r.reachable) break;
+    Eigen::Matrix<double, 6, 1> step = v.jacobian.fullPivLu().solve(e);
+    if (guarded && step.norm() > kMaxStepWithoutClosedForm) step *= kMaxStepWithoutClosedForm / step.norm();
     for (int j = 0; j < model::kJointsPerLeg; ++j) r.th[j] += step[j];
   }
+  if (guarded) r.reachable = r.converged;
   return r;
 }
 

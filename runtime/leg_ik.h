@@ -37,8 +37,10 @@ struct LegIkResult {
 LegAngles ClosedFormLegIk(const KernelSet& kernels, model::Side side, const LegTarget& target,
                           bool* reachable = nullptr) noexcept;
 
-// Newton from start (the closed form when null) to a residual below 1e-12 m
-// and rad, at most 20 steps.
+// Newton from start to a residual below 1e-12 m and rad, at most 20 steps;
+// without a start, from the closed form. Kernels without the paper's layout
+// have none: Newton starts from a bent leg (the knee forward) unless given a
+// start, takes at most 60 steps of at most 0.3 rad, and reachable means converged.
 LegIkResult SolveLegIk(const KernelSet& kernels, model::Side side, const LegTarget& target,
                        const LegAngles* start = nullptr) noexcept;
 

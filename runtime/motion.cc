@@ -12,15 +12,6 @@
 
 namespace bipedgen::runtime {
 
-std::array<double, kJointCount> JointSigns(const model::RobotModel& robot) {
-  std::array<double, kJointCount> sign{};
-  for (int j = 0; j < kJointCount; ++j) {
-    const model::JointModel& joint = JointAt(robot, j);
-    sign[j] = joint.axis_vector[static_cast<int>(joint.axis)] < 0.0 ? -1.0 : 1.0;
-  }
-  return sign;
-}
-
 JointNames JointNamesOf(const model::RobotModel& robot) {
   JointNames names;
   for (int j = 0; j < kJointCount; ++j) names[j] = JointAt(robot, j).name;

@@ -27,11 +27,6 @@ constexpr int JointIndex(model::Side side, model::JointRole role) noexcept {
 using JointNames = std::array<std::string, kJointCount>;
 JointNames JointNamesOf(const model::RobotModel& robot);
 
-// Each joint's angle in the URDF per the paper's angle, in q order: +1, or -1
-// where the joint's axis (axis_vector) points against its role's axis. The
-// retargeting and the sway are the paper's; these turn them into the URDF's.
-std::array<double, kJointCount> JointSigns(const model::RobotModel& robot);
-
 // The joint at q index j (JointIndex).
 inline const model::JointModel& JointAt(const model::RobotModel& robot, int j) noexcept {
   return robot.legs[j / model::kJointsPerLeg].joints[j % model::kJointsPerLeg];

@@ -25,7 +25,7 @@ int GradientAt(int level, int value, int joint) {
 bool SwayInUrdfSigns(const GaitPlan& plan) {
   for (int leg = 0; leg < 2; ++leg)
     for (const model::JointRole role : {model::JointRole::kHipRoll, model::JointRole::kAnkleRoll})
-      if (plan.joint_sign[JointIndex(static_cast<model::Side>(leg), role)] != 1.0) return false;
+      if (plan.kernels.joint_sign[JointIndex(static_cast<model::Side>(leg), role)] != 1.0) return false;
   return true;
 }
 
@@ -103,7 +103,7 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
     for (int leg = 0; leg < 2; ++leg) {
       const int hip = JointIndex(static_cast<model::Side>(leg), model::JointRole::kHipRoll);
       const int ankle = JointIndex(static_cast<model::Side>(leg), model::JointRole::kAnkleRoll);
-      d += plan.joint_sign[hip] * out[GradientAt(l, v, hip)] - plan.joint_sign[ankle] * out[GradientAt(l, v, ankle)];
+      d += plan.kernels.joint_sign[hip] * out[GradientAt(l, v, hip)] - plan.kernels.joint_sign[ankle] * out[GradientAt(l, v, ankle)];
     }
     return d;
   };

@@ -345,25 +345,5 @@ TEST(PlanGait, RejectsAGaitTooShortForAStep) {
   }
 }
 
-// The flat floor's closed-form leg IK reads the paper's parameters: kernels
-// without them (another robot's package) plan on the recorded floor only.
-TEST(PlanGait, TheFlatFloorRefusesKernelsWithoutThePapersParameters) {
-  const model::RobotModel robot = model::LoadRobot(Source("robots/trojnacki2011.urdf"));
-  const GaitRecording g = ReadGait(Source("data/gait/subject01_walk1_ik.mot"));
-  KernelSet kernels = ShippedKernels(robot);
-  kernels.paper_layout = false;
-  PlanOptions flat;
-  flat.floor = Floor::kFlat;
-  EXPECT_NO_THROW(PlanGait(robot, g, PlanOptions{}, kernels));
-  try {
-    PlanGait(robot, g, flat, kernels);
-    FAIL() << "the flat floor took kernels without the paper's parameters";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the flat floor needs the paper's joint layout"), std::string::npos)
-        << e.what();
-  }
-  EXPECT_NO_THROW(PlanGait(robot, g, flat, ShippedKernels(robot)));
-}
-
 }  // namespace
 }  // namespace bipedgen::runtime

@@ -265,5 +265,38 @@ TEST(FlatFloor, AFootBeyondItsLegsReachIsABadInput) {
   }
 }
 
+// The flat floor for a layout without the closed-form IK (another robot's
+// kernels): Newton from a bent leg for the lowering, from the recorded pose
+// for the walk. On the paper's robot, told its kernels have no closed form,
+// it finds the closed form's walk: the same lowering, the same joints at the
+// samples, every foot on its target. (On a fixed time scale: the drive limit's
+// would differ in its last bits, the ankles' splines being fitted, not the
+// closed form's combinations.)
+TEST(FlatFloor, NewtonWithoutTheClosedFormFindsTheClosedFormsWalk) {
+  PlanOptions o;
+  o.floor = Floor::kFlat;
+  o.time_scale.mode = TimeScaleMode::kFixedPerSample;
+  const GaitPlan closed = PlanGait(Robot(), Default(), o);
+  KernelSet general = ShippedKernels(Robot());
+  general.paper_layout = false;
+  const GaitPlan newton = PlanGait(Robot(), Default(), o, general);
+  EXPECT_NEAR(newton.body_lowering, closed.body_lowering, 1e-12);
+  ASSERT_EQ(newton.t.size(), closed.t.size());
+  double worst = 0.0;
+  for (const double t : closed.t) {
+    double qa[kJointCount], qb[kJointCount], qd[kJointCount], qdd[kJointCount];
+    closed.joints.Evaluate(t, qa, qd, qdd);
+    newton.joints.Evaluate(t, qb, qd, qdd);
+    for (int j = 0; j < kJointCount; ++j) worst = std::max(worst, std::abs(qa[j] - qb[j]));
+  }
+  EXPECT_LT(worst, 1e-9) << "largest joint difference at the samples [rad]";
+  const Workspace a = Analysed(closed), b = Analysed(newton);
+  for (std::size_t i = 0; i < a.samples.size(); ++i)
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_NEAR(a.samples[i].O_F[j].z, b.samples[i].O_F[j].z, 1e-10) << "sample " << i;
+      EXPECT_NEAR(a.samples[i].O_F[j].x, b.samples[i].O_F[j].x, 1e-10) << "sample " << i;
+    }
+}
+
 }  // namespace
 }  // namespace bipedgen::runtime
