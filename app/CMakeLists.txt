@@ -39,9 +39,17 @@ add_library(bipedgen_app_jobs STATIC
   input_summary.cc
   run_folder.cc
   optimize_job.cc
-  simulate_job.cc)
+  simulate_job.cc
+  robot_kernels.cc
+  kernel_cache.cc
+  kernel_compiler.cc
+  kernel_library.cc)
 target_link_libraries(bipedgen_app_jobs PUBLIC
-  bipedgen_app_common bipedgen::runtime bipedgen::optimize bipedgen::simulate nlohmann_json::nlohmann_json)
+  bipedgen_app_common bipedgen::runtime bipedgen::optimize bipedgen::simulate nlohmann_json::nlohmann_json
+  ${CMAKE_DL_LIBS})
+# Another robot's kernels are compiled at run time (robot_kernels.h) with the
+# compiler bipedgen was built with, unless CXX names another.
+target_compile_definitions(bipedgen_app_jobs PRIVATE BIPEDGEN_CXX_COMPILER="${CMAKE_CXX_COMPILER}")
 bipedgen_target(bipedgen_app_jobs)
 
 add_executable(bipedgen

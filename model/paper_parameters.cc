@@ -12,14 +12,16 @@ namespace {
 
 constexpr double kTol = 1e-12;
 
-void RequireSame(const RobotModel& robot, const std::string& what, double left, double right) {
-  if (std::abs(left - right) <= kTol * std::max(1.0, std::abs(left))) return;
-  throw InputError({.what = "the legs are not mirror images",
-                    .where = robot.urdf_path + ": " + what,
-                    .expected = "the right leg's value to mirror the left's",
-                    .got = fmt::format("left {}, right {}", left, right),
-                    .hint = "the kernels share one set of lengths and masses between the legs (docs/model.md); "
-                            "make the URDF symmetric"});
+using Refusal = std::optional<InputError::Parts>;
+
+Refusal Differs(const RobotModel& robot, const std::string& what, double left, double right) {
+  if (std::abs(left - right) <= kTol * std::max(1.0, std::abs(left))) return std::nullopt;
+  return InputError::Parts{.what = "the legs are not mirror images",
+                           .where = robot.urdf_path + ": " + what,
+                           .expected = "the right leg's value to mirror the left's",
+                           .got = fmt::format("left {}, right {}", left, right),
+                           .hint = "the kernels share one set of lengths and masses between the legs (docs/model.md); "
+                                   "make the URDF symmetric"};
 }
 
 constexpr std::array<const char*, kJointsPerLeg> kRoleNames = {"hip yaw",    "hip roll",    "hip pitch",
@@ -67,31 +69,50 @@ const std::array<ParameterInfo, kNumParams>& ParameterTable() {
   return table;
 }
 
-ParameterVector PaperParameters(const RobotModel& robot) {
+namespace {
+
+// Why PaperParameters refuses the robot, the first reason found; nothing when it accepts it.
+Refusal PaperRefusal(const RobotModel& robot) {
   if (const std::optional<LayoutDifference> d = PaperLayoutDifference(robot))
-    throw InputError({.what = "the robot has not the paper's joint layout",
-                      .where = robot.urdf_path + ": joint '" + d->joint + "'",
-                      .expected = "legs chained hip yaw, roll, pitch, knee, ankle pitch, roll from the body, about "
-                                  "+z, +x, +y, +y, +y, +x of the body's axes at the zero pose",
-                      .got = d->what,
-                      .hint = "the kernels are derived for the paper's layout (docs/model.md); this robot loads "
-                              "(bipedgen::model::LoadRobot) but its own kernels are not derived yet"});
+    return InputError::Parts{
+        .what = "the robot has not the paper's joint layout",
+        .where = robot.urdf_path + ": joint '" + d->joint + "'",
+        .expected = "legs chained hip yaw, roll, pitch, knee, ankle pitch, roll from the body, about "
+                    "+z, +x, +y, +y, +y, +x of the body's axes at the zero pose",
+        .got = d->what,
+        .hint = "the kernels are derived for the paper's layout (docs/model.md); this robot loads "
+                "(bipedgen::model::LoadRobot) but its own kernels are not derived yet"};
   const LegModel& left = robot.leg(Side::kLeft);
   const LegModel& right = robot.leg(Side::kRight);
-  RequireSame(robot, "hip yaw origin y (d0/2)", left.joints[0].origin_xyz.y(), -right.joints[0].origin_xyz.y());
+  if (Refusal r =
+          Differs(robot, "hip yaw origin y (d0/2)", left.joints[0].origin_xyz.y(), -right.joints[0].origin_xyz.y()))
+    return r;
   for (int k = 0; k < kJointsPerLeg; ++k) {
     if (kLengthOfJoint[k] >= 0)
-      RequireSame(robot, "joint '" + left.joints[k].name + "' origin z", left.joints[k].origin_xyz.z(),
-                  right.joints[k].origin_xyz.z());
-    RequireSame(robot, "link '" + left.segments[k].link + "' mass", left.segments[k].mass, right.segments[k].mass);
+      if (Refusal r = Differs(robot, "joint '" + left.joints[k].name + "' origin z", left.joints[k].origin_xyz.z(),
+                              right.joints[k].origin_xyz.z()))
+        return r;
+    if (Refusal r = Differs(robot, "link '" + left.segments[k].link + "' mass", left.segments[k].mass,
+                            right.segments[k].mass))
+      return r;
   }
-  RequireSame(robot, "sole z (h6)", left.foot.sole_center.z(), right.foot.sole_center.z());
+  if (Refusal r = Differs(robot, "sole z (h6)", left.foot.sole_center.z(), right.foot.sole_center.z())) return r;
   if (left.joints[0].origin_xyz.y() <= 0.0)
-    throw InputError({.what = "the left hip is not on the left",
-                      .where = robot.urdf_path + ": joint '" + left.joints[0].name + "'",
-                      .expected = "origin y > 0 (y points to the left, docs/model.md)",
-                      .got = fmt::format("{}", left.joints[0].origin_xyz.y()),
-                      .hint = "swap the legs in the role map"});
+    return InputError::Parts{.what = "the left hip is not on the left",
+                             .where = robot.urdf_path + ": joint '" + left.joints[0].name + "'",
+                             .expected = "origin y > 0 (y points to the left, docs/model.md)",
+                             .got = fmt::format("{}", left.joints[0].origin_xyz.y()),
+                             .hint = "swap the legs in the role map"};
+  return std::nullopt;
+}
+
+}  // namespace
+
+bool HasPaperParameters(const RobotModel& robot) { return !PaperRefusal(robot); }
+
+ParameterVector PaperParameters(const RobotModel& robot) {
+  if (Refusal r = PaperRefusal(robot)) throw InputError(std::move(*r));
+  const LegModel& left = robot.leg(Side::kLeft);
   ParameterVector p{};
   p[kD0] = 2.0 * left.joints[0].origin_xyz.y();
   for (int k = 0; k < kJointsPerLeg; ++k)

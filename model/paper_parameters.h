@@ -43,5 +43,9 @@ std::optional<LayoutDifference> PaperLayoutDifference(const RobotModel& robot);
 // (PaperLayoutDifference), when the legs are not mirror images in these values (the
 // kernels share one set of lengths and masses) or the left hip is not at y > 0.
 ParameterVector PaperParameters(const RobotModel& robot);
+// Whether PaperParameters accepts the robot (it throws exactly when not): the
+// test for the shipped kernels (runtime::ShippedKernels) and the paper's
+// parameter map (derive/biped/parameters.h).
+bool HasPaperParameters(const RobotModel& robot);
 
 }  // namespace bipedgen::model

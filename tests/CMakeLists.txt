@@ -1,5 +1,9 @@
 include(GoogleTest)
 
+# The kernel cache (app/robot_kernels.h) every test of the build tree shares:
+# each robot's kernels are compiled once per build, and never into $HOME.
+set(BIPEDGEN_TEST_KERNEL_CACHE "${PROJECT_BINARY_DIR}/kernel_cache")
+
 # bipedgen_add_test(<name> SOURCES <files...> LIBS <targets...>): one GoogleTest
 # binary, its tests registered with ctest one by one. Tests find the shipped
 # robot and gait through BIPEDGEN_SOURCE_DIR, and include tests/support/ from
@@ -14,7 +18,7 @@ function(bipedgen_add_test name)
     BIPEDGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   bipedgen_target(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${name}."
-    PROPERTIES ENVIRONMENT "BIPEDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "BIPEDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};BIPEDGEN_KERNEL_CACHE=${BIPEDGEN_TEST_KERNEL_CACHE}")
 endfunction()
 
 add_subdirectory(model)

@@ -93,21 +93,10 @@ RobotParameters GeneralMap(const model::RobotModel& robot) {
   return out;
 }
 
-bool HasPaperParameters(const model::RobotModel& robot, model::ParameterVector& p) {
-  if (model::PaperLayoutDifference(robot)) return false;
-  try {
-    p = model::PaperParameters(robot);
-  } catch (const InputError&) {  // legs not mirror images, or the left hip at y <= 0
-    return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 RobotParameters ReadParameters(const model::RobotModel& robot) {
-  model::ParameterVector p{};
-  if (HasPaperParameters(robot, p)) return PaperMap(robot, p);
+  if (model::HasPaperParameters(robot)) return PaperMap(robot, model::PaperParameters(robot));
   return GeneralMap(robot);
 }
 

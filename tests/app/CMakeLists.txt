@@ -5,6 +5,12 @@ add_dependencies(app_cli_tests bipedgen)
 # The mapping of errors to exit codes and messages, without the binary.
 bipedgen_add_test(app_reporting_tests SOURCES reporting_test.cc LIBS bipedgen_app_common)
 
+# The kernel loader: the G1's and the igus's packages compiled once into the
+# build tree's kernel cache (every test's BIPEDGEN_KERNEL_CACHE, tests/CMakeLists.txt),
+# one more compile of the igus for the rebuild of a corrupted entry.
+bipedgen_add_test(app_robot_kernels_tests SOURCES robot_kernels_test.cc LIBS bipedgen_app_jobs bipedgen::derive)
+target_compile_definitions(app_robot_kernels_tests PRIVATE BIPEDGEN_TEST_KERNEL_CACHE="${BIPEDGEN_TEST_KERNEL_CACHE}")
+
 # bipedgen simulate end to end (MuJoCo).
 bipedgen_add_test(app_simulate_tests SOURCES simulate_cli_test.cc LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(app_simulate_tests PRIVATE BIPEDGEN_EXE="$<TARGET_FILE:bipedgen>")

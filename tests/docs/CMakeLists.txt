@@ -2,7 +2,7 @@
 set(_catalogue_binaries
   model_tests runtime_gait_io_tests runtime_bvh_reader_tests runtime_analysis_tests runtime_property_tests motion_tests optimize_tests
   app_cli_tests app_reporting_tests report_tests adversarial_gaits_tests controller_tests
-  simulate_tests app_simulate_tests runtime_flat_floor_tests derive_tests)
+  simulate_tests app_simulate_tests runtime_flat_floor_tests derive_tests app_robot_kernels_tests)
 set(_catalogue_map "")
 foreach(_b IN LISTS _catalogue_binaries)
   list(APPEND _catalogue_map "${_b}=$<TARGET_FILE:${_b}>")

@@ -147,6 +147,7 @@ constexpr Helper kHelpers[] = {
     {"model/foot_sole.cc", "Fail", 1},
     {"runtime/smoothing_spline.cc", "Fail", 0},
     {"app/output_files.cc", "FailWrite", 1},
+    {"app/kernel_cache.cc", "FailCache", 1},
 };
 
 using Site = std::pair<std::string, std::string>;  // file, pattern
