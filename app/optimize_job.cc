@@ -179,6 +179,7 @@ OptimizeJob SolveOptimize(const CommonOptions& common, const PipelineOptions& gi
       shorter.stride_scale = fmt::format("{}", s);
       Inputs next;
       next.robot = in.robot;
+      next.kernels = in.kernels;
       next.gait = in.gait;
       try {
         PlanInputs(next, shorter);

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include <bipedgen/model/input_error.h>
 #include <bipedgen/model/robot_loader.h>
+#include <bipedgen/app/robot_kernels.h>
 #include <bipedgen/runtime/bvh_map.h>
 
 namespace bipedgen::app {
@@ -39,16 +41,34 @@ runtime::PlanOptions PlanOptionsOf(const PipelineOptions& pipeline, const model:
 Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) {
   Inputs in;
   in.robot = model::LoadRobot(common.robot, common.roles);
+  LoadedKernels kernels = LoadRobotKernels(in.robot);
+  if (!common.quiet && kernels.compiled)
+    std::fprintf(stderr, "bipedgen: compiled the kernels of robot '%s' once, in %.1f s: %s\n", in.robot.name.c_str(),
+                 kernels.derive_seconds + kernels.compile_seconds, kernels.folder.string().c_str());
+  in.kernels = std::move(kernels.set);
   in.gait = runtime::ReadGait(common.gait, GaitReadOptionsOf(common));
   PlanInputs(in, pipeline);
   if (!common.quiet && !in.plan.phases.touches.empty())
     std::fprintf(stderr, "bipedgen: warning: %s\n", DescribeBriefTouches(in.plan.phases).c_str());
+  if (!common.quiet && in.plan.ankle_stop.samples > 0)
+    std::fprintf(stderr, "bipedgen: warning: %s\n", DescribeAnkleStop(in).c_str());
   return in;
 }
 
 void PlanInputs(Inputs& in, const PipelineOptions& pipeline) {
-  in.plan = runtime::PlanGait(in.robot, in.gait, PlanOptionsOf(pipeline, in.robot));
+  in.plan = runtime::PlanGait(in.robot, in.gait, PlanOptionsOf(pipeline, in.robot), in.kernels);
   in.form = pipeline.zmp == "eq6" ? runtime::ZmpForm::kCgOnly : runtime::ZmpForm::kPointMasses;
+}
+
+std::string DescribeAnkleStop(const Inputs& in) {
+  constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+  const runtime::AnkleStop& a = in.plan.ankle_stop;
+  const model::JointModel& joint = runtime::JointAt(in.robot, a.joint);
+  return fmt::format("{} recorded samples put an ankle pitch past its limit ({:.1f} to {:.1f} deg): it stops there "
+                     "and the foot tilts, by at most {:.1f} deg ({}, t = {:.3f} s of the recording); the level foot "
+                     "of eq. 1 needs more ankle than this robot has",
+                     a.samples, joint.lower * kDegPerRad, joint.upper * kDegPerRad, a.tilt * kDegPerRad, joint.name,
+                     a.recorded_t);
 }
 
 std::string DescribeBriefTouches(const runtime::Phases& phases) {

@@ -13,6 +13,7 @@ namespace bipedgen::app {
 
 struct Inputs {
   model::RobotModel robot;
+  runtime::KernelSet kernels;  // the robot's (LoadRobotKernels)
   runtime::GaitRecording gait;
   runtime::GaitPlan plan;
   runtime::ZmpForm form = runtime::ZmpForm::kPointMasses;
@@ -23,11 +24,17 @@ runtime::GaitReadOptions GaitReadOptionsOf(const CommonOptions& common);
 // The planner's options from the pipeline's; the drive limit from the robot.
 runtime::PlanOptions PlanOptionsOf(const PipelineOptions& pipeline, const model::RobotModel& robot);
 
-// Loads and plans; warns on stderr (unless quiet) of brief touches.
+// Loads the robot, its kernels (compiled and cached for a robot without the
+// paper's layout, app/robot_kernels.h) and the gait, and plans; says on
+// stderr (unless quiet) when it compiled kernels, and warns of brief touches.
 Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline);
-// The plan (and ZMP form) of in's robot and gait for other pipeline options,
-// without reading the files again. Throws InputError as PlanGait does.
+// The plan (and ZMP form) of in's robot, kernels and gait for other pipeline
+// options, without reading the files again. Throws InputError as PlanGait does.
 void PlanInputs(Inputs& in, const PipelineOptions& pipeline);
+
+// The warning for the retargeting's ankles stopped at their limits: how many
+// samples, the largest tilt, where.
+std::string DescribeAnkleStop(const Inputs& in);
 
 // The warning for a plan's brief touches: which foot, when, and what they count as.
 std::string DescribeBriefTouches(const runtime::Phases& phases);

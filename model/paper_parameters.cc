@@ -20,8 +20,9 @@ Refusal Differs(const RobotModel& robot, const std::string& what, double left, d
                            .where = robot.urdf_path + ": " + what,
                            .expected = "the right leg's value to mirror the left's",
                            .got = fmt::format("left {}, right {}", left, right),
-                           .hint = "the kernels share one set of lengths and masses between the legs (docs/model.md); "
-                                   "make the URDF symmetric"};
+                           .hint = "the shipped kernels share one set of lengths and masses between the legs "
+                                   "(docs/model.md); this robot needs its own, which the commands derive and compile "
+                                   "(app::LoadRobotKernels, docs/robot-files.md)"};
 }
 
 constexpr std::array<const char*, kJointsPerLeg> kRoleNames = {"hip yaw",    "hip roll",    "hip pitch",
@@ -80,8 +81,8 @@ Refusal PaperRefusal(const RobotModel& robot) {
         .expected = "legs chained hip yaw, roll, pitch, knee, ankle pitch, roll from the body, about "
                     "+z, +x, +y, +y, +y, +x of the body's axes at the zero pose",
         .got = d->what,
-        .hint = "the kernels are derived for the paper's layout (docs/model.md); this robot loads "
-                "(bipedgen::model::LoadRobot) but its own kernels are not derived yet"};
+        .hint = "the shipped kernels are derived for the paper's layout (docs/model.md); this robot needs "
+                "its own, which the commands derive and compile (app::LoadRobotKernels, docs/robot-files.md)"};
   const LegModel& left = robot.leg(Side::kLeft);
   const LegModel& right = robot.leg(Side::kRight);
   if (Refusal r =
@@ -97,12 +98,6 @@ Refusal PaperRefusal(const RobotModel& robot) {
       return r;
   }
   if (Refusal r = Differs(robot, "sole z (h6)", left.foot.sole_center.z(), right.foot.sole_center.z())) return r;
-  if (left.joints[0].origin_xyz.y() <= 0.0)
-    return InputError::Parts{.what = "the left hip is not on the left",
-                             .where = robot.urdf_path + ": joint '" + left.joints[0].name + "'",
-                             .expected = "origin y > 0 (y points to the left, docs/model.md)",
-                             .got = fmt::format("{}", left.joints[0].origin_xyz.y()),
-                             .hint = "swap the legs in the role map"};
   return std::nullopt;
 }
 

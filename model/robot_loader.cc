@@ -68,6 +68,15 @@ RobotModel Assemble(const urdf::ModelInterface& urdf, const loader::Roles& roles
          Quote(roles.body_link), fmt::format("the URDF's root link is {}", Quote(urdf.getRoot()->name)));
   std::map<std::string, std::string> used_joints;
   for (int side = 0; side < 2; ++side) m.legs[side] = loader::ReadLeg(urdf, roles, side, urdf_name, &used_joints);
+  // y points to the left (docs/model.md): the kernels' left and right legs, and
+  // the sway's sign, rest on it.
+  const auto hip = [&m](int side) -> const JointModel& { return m.legs[side].joints[static_cast<int>(m.legs[side].chain[0])]; };
+  if (!(hip(0).origin_xyz.y() > hip(1).origin_xyz.y()))
+    Fail(urdf_name + ": joint '" + hip(0).name + "'", "the left hip is not on the left",
+         "the left leg's first joint at a larger y than the right's (y points to the left, docs/model.md)",
+         fmt::format("y = {} (left, '{}') and {} (right, '{}')", hip(0).origin_xyz.y(), hip(0).name,
+                     hip(1).origin_xyz.y(), hip(1).name),
+         "swap the legs in the role map");
   std::set<std::string> leg_roots, leg_joints;
   for (const LegModel& leg : m.legs) leg_roots.insert(leg.joints[static_cast<int>(leg.chain[0])].name);
   // A leg's joints: its first one and every joint below it.

@@ -43,6 +43,26 @@ double Cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
+// The ankle pitch is not recorded but the level foot's (eq. 1): where the
+// robot's ankle cannot follow it (in the swing, the knee bent most, on a
+// robot with a short ankle range) it stops at its limit and the foot tilts.
+AnkleStop StopAnklesAtTheirLimits(const model::RobotModel& robot, RecordedJoints& rec) {
+  AnkleStop stop;
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    const int j = JointIndex(side, JointRole::kAnklePitch);
+    const model::JointModel& ankle = JointAt(robot, j);
+    for (std::size_t i = 0; i < rec.time.size(); ++i) {
+      double& q = rec.q[j][i];
+      const double held = std::clamp(q, ankle.lower, ankle.upper);  // NaN stays NaN, named later
+      if (held == q || std::isnan(q)) continue;
+      ++stop.samples;
+      if (std::abs(q - held) > stop.tilt) stop.tilt = std::abs(q - held), stop.joint = j, stop.recorded_t = rec.time[i];
+      q = held;
+    }
+  }
+  return stop;
+}
+
 // The retargeted recording within the robot's joint limits: a knee past its
 // limit is most often a recording of the other knee convention, read as
 // bending backwards.
@@ -78,6 +98,7 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
   RecordedJoints recorded = Retarget(gait, options.stride_scale);
   for (int j = 0; j < kJointCount; ++j)
     for (double& q : recorded.q[j]) q *= plan.kernels.joint_sign[j];
+  plan.ankle_stop = StopAnklesAtTheirLimits(robot, recorded);
   CheckRecordedJointLimits(robot, gait, recorded);
   plan.joints = BuildJointTrajectories(recorded, ts);
 

@@ -53,6 +53,15 @@ inline constexpr std::array<double, 6> kStrideLadder = {1.0, 0.9, 0.8, 0.7, 0.6,
 // (5% over the limit on the default walk with bounds at the full limit).
 inline constexpr double kSampledSpeedShare = 0.95;
 
+// Where the retargeted ankle pitch (the level foot of eq. 1) stopped at its
+// joint's limit, the foot tilting instead.
+struct AnkleStop {
+  int samples = 0;          // recorded samples of either ankle held at a limit
+  double tilt = 0.0;        // the largest tilt it left [rad]
+  int joint = -1;           // q index of that ankle
+  double recorded_t = 0.0;  // and its time in the recording [s]
+};
+
 // What stays fixed while the sway is tuned.
 struct GaitPlan {
   KernelSet kernels;  // the robot's kernels and their parameters
@@ -66,6 +75,7 @@ struct GaitPlan {
   std::array<double, kJointCount> joint_effort{};  // the URDF's effort limits, q order [N m]; 0: none given
   JointTrajectories joints;  // recorded joints in robot time (th2 = th6 = 0)
   std::vector<double> t;     // analysis sample times [s]
+  AnkleStop ankle_stop;      // the retargeting's ankles at their limits
   Phases phases;             // from the recorded motion; the sway keeps z_FL - z_FR's sign (th2L = th2R)
   Sway sway;
   Floor floor = Floor::kRecorded;

@@ -199,42 +199,7 @@ fs::path EditedRobot(const fs::path& dir, const std::string& file = "", const st
   return dir / "trojnacki2011.urdf";
 }
 
-// The kernels share one set of lengths and masses between the legs.
-TEST(Cli, LegsThatAreNotMirrorImagesExitTwo) {
-  const fs::path dir = TempDir("asymmetric");
-  const fs::path urdf = EditedRobot(dir, "trojnacki2011.urdf", "<link name=\"R_shin\">", "<mass value=\"0.103\"/>",
-                                    "<mass value=\"0.2\"/>");
-  const CliRun r = Bipedgen("analyze -q --robot " + urdf.string() + " --out " + (dir / "out").string());
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("link 'L_shin' mass: the legs are not mirror images"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("left 0.103, right 0.2"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(dir / "out"));
-  fs::remove_all(dir);
-}
-
-// The real robots load and derive, but analyze and optimize run the paper's
-// kernels: the G1 (hip pitch, roll, yaw; tilted axes) and the igus (legs not
-// mirror images) are refused there, named.
-TEST(Cli, RobotWithoutThePapersLayoutExitsTwo) {
-  const fs::path dir = TempDir("layout");
-  const std::string robots = std::string(BIPEDGEN_SOURCE_DIR) + "/robots/";
-  for (const char* command : {"analyze", "optimize"}) {
-    const CliRun r = Bipedgen(std::string(command) + " -q --robot " + robots + "unitree_g1_12dof.urdf --out " +
-                              (dir / "out").string());
-    EXPECT_EQ(r.code, 2) << command << ": " << r.output;
-    EXPECT_NE(r.output.find("joint 'left_hip_pitch_joint': the robot has not the paper's joint layout"),
-              std::string::npos)
-        << r.output;
-    EXPECT_FALSE(fs::exists(dir / "out"));
-  }
-  const CliRun igus = Bipedgen("analyze -q --robot " + robots + "igus_op.urdf --out " + (dir / "out").string());
-  EXPECT_EQ(igus.code, 2) << igus.output;
-  EXPECT_NE(igus.output.find("the legs are not mirror images"), std::string::npos) << igus.output;
-  fs::remove_all(dir);
-}
-
-// The legs swapped in the role map: each is a valid chain, but the "left" hip
-// is at -y.
+// y points to the left: the loader refuses legs swapped in the role map, for any robot.
 TEST(Cli, LegsSwappedInTheRoleMapExitTwo) {
   const fs::path dir = TempDir("swapped");
   std::string roles = ReadText(std::string(BIPEDGEN_SOURCE_DIR) + "/robots/trojnacki2011.roles.json");

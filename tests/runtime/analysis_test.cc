@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <cstdlib>
 #include <limits>
 #include <string>
@@ -343,6 +345,35 @@ TEST(PlanGait, RejectsAGaitTooShortForAStep) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("double"), std::string::npos) << e.what();
   }
+}
+
+// The shipped kernels share one set of lengths and masses between the legs:
+// a robot whose legs differ needs its own (the commands load them), and the
+// shipped set refuses it, naming the first value that differs.
+TEST(ShippedKernels, RefuseLegsThatAreNotMirrorImages) {
+  const std::string urdf = Source("robots/trojnacki2011.urdf");
+  std::string text;
+  {
+    std::ifstream in(urdf, std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::size_t shin = text.find("<link name=\"R_shin\">");
+  ASSERT_NE(shin, std::string::npos);
+  const std::size_t mass = text.find("<mass value=\"0.103\"/>", shin);
+  ASSERT_NE(mass, std::string::npos);
+  text.replace(mass, std::string("<mass value=\"0.103\"/>").size(), "<mass value=\"0.2\"/>");
+  std::ifstream roles_in(Source("robots/trojnacki2011.roles.json"), std::ios::binary);
+  const std::string roles((std::istreambuf_iterator<char>(roles_in)), {});
+  const model::RobotModel robot = model::ParseRobot(text, roles, "asymmetric.urdf", "asymmetric.roles.json");
+  try {
+    (void)ShippedKernels(robot);
+    FAIL() << "the shipped kernels took legs that are not mirror images";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("link 'L_shin' mass: the legs are not mirror images"), std::string::npos) << what;
+    EXPECT_NE(what.find("left 0.103, right 0.2"), std::string::npos) << what;
+  }
+  EXPECT_NO_THROW((void)ShippedKernels(model::LoadRobot(urdf)));
 }
 
 }  // namespace
