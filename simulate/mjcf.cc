@@ -40,15 +40,6 @@ std::string Numbers(const std::vector<double>& v) {
   return s;
 }
 
-const char* AxisText(model::Axis a) {
-  switch (a) {
-    case model::Axis::kX: return "1 0 0";
-    case model::Axis::kY: return "0 1 0";
-    case model::Axis::kZ: return "0 0 1";
-  }
-  return "0 0 1";
-}
-
 // <inertial>: the URDF's tensor where it has one, else a small sphere's.
 std::string Inertial(double mass, const Eigen::Vector3d& com, const Eigen::Matrix3d& inertia) {
   if (inertia.cwiseAbs().maxCoeff() > 0.0)
@@ -74,15 +65,18 @@ std::string Leg(const model::RobotModel& robot, Side side, const MjcfOptions& o)
   const model::LegModel& leg = robot.leg(side);
   std::string s;
   std::string indent = "      ";
-  for (int i = 0; i < model::kJointsPerLeg; ++i) {
-    const model::JointModel& j = leg.joints[i];
-    const model::PointMass& seg = leg.segments[i];
-    const bool foot = i == model::kJointsPerLeg - 1;
-    const Eigen::Vector3d next = foot ? leg.foot.sole_center : leg.joints[i + 1].origin_xyz;
+  // Along the URDF's chain, whatever the roles' order (the G1: hip pitch first).
+  for (int k = 0; k < model::kJointsPerLeg; ++k) {
+    const int role = static_cast<int>(leg.chain[k]);
+    const model::JointModel& j = leg.joints[role];
+    const model::PointMass& seg = leg.segments[role];
+    const bool foot = k == model::kJointsPerLeg - 1;
+    const Eigen::Vector3d next =
+        foot ? leg.foot.sole_center : leg.joints[static_cast<int>(leg.chain[k + 1])].origin_xyz;
     s += fmt::format("{}<body name=\"{}\" pos=\"{}\">\n", indent, Xml(seg.link), Vec(j.origin_xyz));
     indent += "  ";
     s += fmt::format("{}<joint name=\"{}\" type=\"hinge\" axis=\"{}\" limited=\"true\" range=\"{} {}\"/>\n", indent,
-                     Xml(j.name), AxisText(j.axis), j.lower, j.upper);
+                     Xml(j.name), Vec(j.axis_vector), j.lower, j.upper);
     if (!foot) {
       s += indent + Inertial(seg.mass, seg.com, seg.inertia) + "\n";
       s += Visuals(next, seg.com, indent);
@@ -149,8 +143,8 @@ std::string BuildMjcf(const model::RobotModel& robot, const MjcfOptions& o, cons
   s += fmt::format("    <body name=\"{}\">\n", Xml(body.link));
   s += fmt::format("      <freejoint name=\"{}\"/>\n", kBaseJointName);
   s += "      " + Inertial(body.mass, body.com, body.inertia) + "\n";
-  const Eigen::Vector3d hip_l = robot.joint(Side::kLeft, model::JointRole::kHipYaw).origin_xyz;
-  const Eigen::Vector3d hip_r = robot.joint(Side::kRight, model::JointRole::kHipYaw).origin_xyz;
+  const auto hip = [&robot](Side s) { return robot.leg(s).joints[static_cast<int>(robot.leg(s).chain[0])].origin_xyz; };
+  const Eigen::Vector3d hip_l = hip(Side::kLeft), hip_r = hip(Side::kRight);
   s += fmt::format("      <geom type=\"capsule\" fromto=\"{} {}\" size=\"0.006\" class=\"visual\"/>\n", Vec(hip_l),
                    Vec(hip_r));
   s += Visuals(Eigen::Vector3d::Zero(), body.com, "      ");

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include <bipedgen/model/robot_loader.h>
 #include <bipedgen/runtime/gait_io.h>
@@ -15,6 +16,7 @@
 #include <bipedgen/simulate/mjcf.h>
 #include <bipedgen/simulate/simulation.h>
 #include "tests/simulate/synthetic_plan.h"
+#include "tests/support/mujoco_urdf.h"
 
 namespace bipedgen::simulate {
 namespace {
@@ -56,6 +58,54 @@ TEST(MujocoModel, KinematicsEqualTheKernelsAtEverySampleOfTheDefaultWalk) {
   }
   EXPECT_LT(worst, 1e-9);
   EXPECT_GT(ws.samples.size(), 100u);
+}
+
+// Robots of other layouts: the G1 (hip pitch, roll, yaw along the leg, tilted
+// axes) and the igus (legs not mirror images, arms and head lumped into the
+// trunk). Their MJCF's F points, sole points and CG equal MuJoCo's own import
+// of the URDF at random joint angles (the trunk at the origin, upright).
+TEST(MujocoModel, RealRobotsKinematicsAreMujocosOwnUrdfImport) {
+  for (const std::string name : {"unitree_g1_12dof", "igus_op"}) {
+    const std::string urdf = Source("robots/" + name + ".urdf");
+    const model::RobotModel robot = model::LoadRobot(urdf);
+    const Engine e(robot, BuildMjcf(robot, {}));
+    const test_support::MjModelPtr theirs = test_support::LoadUrdfInMujoco(urdf, name);
+    ASSERT_TRUE(theirs);
+    const test_support::MjDataPtr d(mj_makeData(theirs.get()));
+    const std::array<int, 12> ids = test_support::LegJointIds(theirs.get(), robot);
+    const int body = mj_name2id(theirs.get(), mjOBJ_BODY, robot.body.link.c_str());
+    ASSERT_GE(body, 0);
+    std::mt19937 rng(11);
+    double worst = 0.0;
+    for (int n = 0; n < 20; ++n) {
+      runtime::SampleResult s;
+      for (int j = 0; j < runtime::kJointCount; ++j) {
+        const model::JointModel& joint = runtime::JointAt(robot, j);
+        std::uniform_real_distribution<double> u(std::max(joint.lower, -0.5), std::min(joint.upper, 0.5));
+        s.q[j] = u(rng);
+        d->qpos[theirs->jnt_qposadr[ids[j]]] = s.q[j];
+      }
+      mj_forward(theirs.get(), d.get());
+      SetPlannedState(e, robot, s, SpringState::kCompressed);
+      const mjData* ours = e.data();
+      const Eigen::Map<const Eigen::Vector3d> their_body(d->xpos + 3 * body), our_body(ours->xpos + 3 * e.trunk_body());
+      for (int side = 0; side < 2; ++side) {
+        const model::LegModel& leg = robot.legs[side];
+        const int foot = mj_name2id(theirs.get(), mjOBJ_BODY, leg.foot.link.c_str());
+        ASSERT_GE(foot, 0) << leg.foot.link;
+        const Eigen::Map<const Eigen::Vector3d> their_F(d->xpos + 3 * foot);
+        const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * foot);
+        const Eigen::Vector3d their_S = their_F + R * leg.foot.sole_center;
+        const Engine::Foot& f = e.foot(static_cast<model::Side>(side));
+        const Eigen::Map<const Eigen::Vector3d> our_F(ours->site_xpos + 3 * f.f_site), our_S(ours->site_xpos + 3 * f.s_site);
+        worst = std::max(worst, ((our_F - our_body) - (their_F - their_body)).norm());
+        worst = std::max(worst, ((our_S - our_body) - (their_S - their_body)).norm());
+      }
+      const Eigen::Map<const Eigen::Vector3d> their_cg(d->subtree_com), our_cg(ours->subtree_com + 3 * e.trunk_body());
+      worst = std::max(worst, ((our_cg - our_body) - (their_cg - their_body)).norm());
+    }
+    EXPECT_LT(worst, 1e-12) << name;
+  }
 }
 
 TEST(MujocoModel, TheStandingFootIsStillInThePlannedState) {
