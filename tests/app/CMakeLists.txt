@@ -27,3 +27,9 @@ add_test(NAME app_installed_cli_finds_its_data
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/installed_cli -DBUILD_TYPE=$<CONFIG>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_cli.cmake)
 set_tests_properties(app_installed_cli_finds_its_data PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# The real robots in robots/ through analyze, optimize (both solvers) and
+# simulate; their kernels compiled once into the build tree's kernel cache.
+bipedgen_add_test(app_robot_cli_tests SOURCES robot_cli_test.cc LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(app_robot_cli_tests PRIVATE BIPEDGEN_EXE="$<TARGET_FILE:bipedgen>")
+add_dependencies(app_robot_cli_tests bipedgen)
