@@ -1,8 +1,11 @@
 include(GoogleTest)
 
 # The kernel cache (app/robot_kernels.h) every test of the build tree shares:
-# each robot's kernels are compiled once per build, and never into $HOME.
-set(BIPEDGEN_TEST_KERNEL_CACHE "${PROJECT_BINARY_DIR}/kernel_cache")
+# each robot's kernels are compiled once per build, and never into $HOME. An
+# entry is named by the digest of what is compiled (the compiler too), so two
+# build trees may share one (scripts/test-sanitize uses the ordinary build's).
+set(BIPEDGEN_TEST_KERNEL_CACHE "${PROJECT_BINARY_DIR}/kernel_cache" CACHE PATH
+  "The kernel cache the tests share (BIPEDGEN_KERNEL_CACHE of every test)")
 
 # bipedgen_add_test(<name> SOURCES <files...> LIBS <targets...>): one GoogleTest
 # binary, its tests registered with ctest one by one. Tests find the shipped
