@@ -176,11 +176,12 @@ class RatioReporter : public benchmark::ConsoleReporter {
   RatioReporter() : ConsoleReporter(OO_Tabular) {}  // no colour: the figures are pasted into docs
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
-    for (const Run& r : runs)
-      if (r.run_type == Run::RT_Iteration && !r.error_occurred) {
-        const bool batch = r.benchmark_name().ends_with("/1");
-        ns_[r.benchmark_name()] = r.GetAdjustedRealTime() / (batch ? kStates : 1);
-      }
+    for (const Run& r : runs) {
+      const std::string name = r.benchmark_name();
+      const bool balance = name.find("BalanceLeft/") != std::string::npos;
+      if (r.run_type != Run::RT_Iteration || r.error_occurred || !balance) continue;
+      ns_[name] = r.GetAdjustedRealTime() / (name.ends_with("/1") ? kStates : 1);  // the batch: per sample
+    }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
