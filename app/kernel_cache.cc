@@ -65,7 +65,8 @@ fs::path KernelCacheFolder(const fs::path& requested) {
   if (const std::string v = NonEmpty("BIPEDGEN_KERNEL_CACHE"); !v.empty()) return v;
   // The XDG base directory specification ignores a relative XDG_CACHE_HOME.
   if (const fs::path xdg = NonEmpty("XDG_CACHE_HOME"); xdg.is_absolute()) return xdg / "bipedgen" / "kernels";
-  if (const std::string home = NonEmpty("HOME"); !home.empty()) return fs::path(home) / ".cache" / "bipedgen" / "kernels";
+  if (const std::string home = NonEmpty("HOME"); !home.empty())
+    return fs::path(home) / ".cache" / "bipedgen" / "kernels";
   throw InputError({.what = "no folder for the kernel cache",
                     .where = "$BIPEDGEN_KERNEL_CACHE, $XDG_CACHE_HOME, $HOME",
                     .expected = "one of them set (or KernelCacheOptions::folder)",

@@ -176,7 +176,8 @@ TEST_F(RobotKernelsCache, AMissingCompilerIsNamedAndLeavesNoCacheFolder) {
   EXPECT_FALSE(fs::exists(cache));
   // The same through $CXX.
   ::setenv("CXX", "/nonexistent/c++", 1);
-  const std::string via_env = ThrownWhat([&] { LoadRobotKernels(Robot("igus_op"), {.folder = cache, .compiler = {}}); });
+  const std::string via_env =
+      ThrownWhat([&] { LoadRobotKernels(Robot("igus_op"), {.folder = cache, .compiler = {}}); });
   ::unsetenv("CXX");
   EXPECT_NE(via_env.find("/nonexistent/c++"), std::string::npos) << via_env;
   EXPECT_FALSE(fs::exists(cache));
@@ -251,7 +252,10 @@ TEST_F(RobotKernelsCache, ALostRaceKeepsTheWinnersEntry) {
 }
 
 TEST(KernelCacheFolder, FromTheOptionsThenTheEnvironment) {
-  const auto saved = [](const char* name) { const char* v = std::getenv(name); return v ? std::optional<std::string>(v) : std::nullopt; };
+  const auto saved = [](const char* name) -> std::optional<std::string> {
+    const char* v = std::getenv(name);
+    return v != nullptr ? std::optional<std::string>(v) : std::nullopt;
+  };
   const auto cache = saved("BIPEDGEN_KERNEL_CACHE"), xdg = saved("XDG_CACHE_HOME"), home = saved("HOME");
   ::setenv("BIPEDGEN_KERNEL_CACHE", "/tmp/k", 1);
   ::setenv("XDG_CACHE_HOME", "/tmp/xdg", 1);
