@@ -93,6 +93,7 @@ LoadedKernels LoadRobotKernels(const model::RobotModel& robot, const KernelCache
   const fs::path library = entry / kEntryLibrary;
   std::string why;
   const auto open = [&]() -> std::optional<runtime::KernelSet> {
+    why.clear();
     std::error_code ec;
     if (!fs::exists(library, ec)) return std::nullopt;
     return OpenKernelLibrary(library, num_parameters, why);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <array>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <bipedgen/app/kernel_cache.h>
@@ -139,6 +141,28 @@ TEST(RobotKernels, ASecondLoadIsACacheHitWithBitIdenticalOutputs) {
   const KernelOutputs a = test_support::RunKernelSet(first.set, samples, layout);
   const KernelOutputs b = test_support::RunKernelSet(second.set, samples, layout);
   for (const auto& [name, outputs] : a) EXPECT_TRUE(BitIdentical(outputs, b.at(name))) << name;
+}
+
+// Two threads at once (each deriving in its own graph): one entry, compiled
+// at most once (the other waits for the cache's lock), one library mapped.
+TEST(RobotKernels, TwoThreadsLoadingAtOnceShareOneEntry) {
+  const model::RobotModel robot = Robot("unitree_g1_12dof");
+  std::array<LoadedKernels, 2> loaded;
+  std::array<std::string, 2> errors;
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t)
+    threads.emplace_back([&, t] {
+      try {
+        loaded[t] = LoadRobotKernels(robot, Shared());
+      } catch (const std::exception& e) {
+        errors[t] = e.what();
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(errors[0] + errors[1], "");
+  EXPECT_FALSE(loaded[0].compiled && loaded[1].compiled);
+  EXPECT_EQ(loaded[0].folder, loaded[1].folder);
+  EXPECT_EQ(loaded[0].set.balance[0], loaded[1].set.balance[0]);  // dlopen's one mapping
 }
 
 class RobotKernelsCache : public test_support::TempDirTest {
