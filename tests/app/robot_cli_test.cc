@@ -27,8 +27,8 @@ std::string Robot(const std::string& name) { return std::string(BIPEDGEN_SOURCE_
 Json ReadJson(const fs::path& p) { return Json::parse(ReadText(p.string())); }
 
 // The main job's settings on another robot: both solvers find the same sway
-// and body offset on the flat floor, with the 2-D margin positive; analyze
-// and simulate run on it. The simulated walk falls (docs/robot-files.md says
+// and body offset on the flat floor, with the 2-D margin positive; analyze,
+// simulate and report run on it. The simulated walk falls (docs/robot-files.md says
 // why this is open); the test asks that the verdict is one, and named.
 TEST(OtherRobots, TheIgusRunsTheMainJobWithBothSolvers) {
   const fs::path dir = bipedgen::test_support::FreshTempDir("bipedgen_robots", "igus");
@@ -58,6 +58,11 @@ TEST(OtherRobots, TheIgusRunsTheMainJobWithBothSolvers) {
   EXPECT_TRUE(sim.code == 0 || sim.code == 6) << sim.output;  // 6: the walk fell
   const Json v = ReadJson(dir / "ipopt" / "sim.json");
   EXPECT_TRUE(v["verdict"] == "stands" || v["verdict"] == "falls") << v["verdict"];
+
+  const CommandResult rep =
+      Bipedgen("report -q --from " + (dir / "ipopt").string() + " --out " + (dir / "report").string());
+  EXPECT_EQ(rep.code, 0) << rep.output;
+  EXPECT_TRUE(fs::exists(dir / "report" / "report.html"));
   fs::remove_all(dir);
 }
 
