@@ -230,6 +230,20 @@ void AddSway(const GaitPlan& plan, const SwayValue& s, double* q, double* qd, do
   }
 }
 
+SoleSize CommonSole(const model::RobotModel& robot) {
+  const model::FootModel &left = robot.leg(Side::kLeft).foot, &right = robot.leg(Side::kRight).foot;
+  constexpr double kTolerance = 1e-9;  // [m]
+  if (std::abs(left.length_x - right.length_x) > kTolerance || std::abs(left.width_y - right.width_y) > kTolerance)
+    throw InputError({.what = "the feet's soles differ in size",
+                      .where = robot.urdf_path + ": links '" + left.link + "', '" + right.link + "'",
+                      .expected = "one sole rectangle for both feet (the support polygon takes one size)",
+                      .got = fmt::format("left {} x {} m, right {} x {} m", left.length_x, left.width_y,
+                                         right.length_x, right.width_y),
+                      .hint = "give both feet the same sole in the URDF's collision boxes or the role map's "
+                              "\"sole\" (docs/robot-files.md)"});
+  return {left.length_x, left.width_y};
+}
+
 GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options) {
   return PlanGait(robot, gait, options, ShippedKernels(robot));
 }
@@ -243,11 +257,11 @@ GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, con
                       .got = fmt::format("{}", options.oversample),
                       .hint = "use 1 for the recorded sample times"});
   GaitPlan plan;
-  const model::LegModel& left = robot.leg(Side::kLeft);
   plan.kernels = std::move(kernels);
   plan.total_mass = robot.TotalMass();
-  plan.foot_length = left.foot.length_x;
-  plan.foot_width = left.foot.width_y;
+  const SoleSize sole = CommonSole(robot);
+  plan.foot_length = sole.length;
+  plan.foot_width = sole.width;
   plan.spring = robot.spring;
   plan.drive_speed_limit = robot.drive_speed_limit;
   plan.hip_roll_lower = std::max(robot.joint(Side::kLeft, JointRole::kHipRoll).lower,

@@ -90,6 +90,14 @@ struct GaitPlan {
   OffsetSpline body_offset;
 };
 
+// The sole rectangle both feet share, x by y [m]: the support polygon, the
+// optimizer's rows and the controller take one. Throws InputError for feet
+// whose soles differ in size.
+struct SoleSize {
+  double length = 0.0, width = 0.0;
+};
+SoleSize CommonSole(const model::RobotModel& robot);
+
 // Throws InputError for a robot or recording the method cannot balance (no
 // double support, no step, too short). Without kernels: the shipped ones
 // (ShippedKernels, the paper's layout).

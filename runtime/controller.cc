@@ -21,9 +21,9 @@ ControllerModel MakeControllerModel(const model::RobotModel& robot, KernelSet ke
   ControllerModel m;
   m.kernels = std::move(kernels);
   m.total_mass = robot.TotalMass();
-  const model::FootModel& foot = robot.leg(model::Side::kLeft).foot;
-  m.foot_length = foot.length_x;
-  m.foot_width = foot.width_y;
+  const SoleSize sole = CommonSole(robot);
+  m.foot_length = sole.length;
+  m.foot_width = sole.width;
   m.form = form;
   return m;
 }

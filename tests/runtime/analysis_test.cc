@@ -376,5 +376,31 @@ TEST(ShippedKernels, RefuseLegsThatAreNotMirrorImages) {
   EXPECT_NO_THROW((void)ShippedKernels(model::LoadRobot(urdf)));
 }
 
+// One sole rectangle serves both feet in the support polygon: feet of
+// different sizes are refused, not planned with the left one's.
+TEST(PlanGait, RefusesFeetWhoseSolesDiffer) {
+  std::string text;
+  {
+    std::ifstream in(Source("robots/trojnacki2011.urdf"), std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string box = "<box size=\"0.1 0.06 0.004\"/>";
+  const std::size_t last = text.rfind(box);
+  ASSERT_NE(last, std::string::npos);
+  text.replace(last, box.size(), "<box size=\"0.12 0.06 0.004\"/>");
+  std::ifstream roles_in(Source("robots/trojnacki2011.roles.json"), std::ios::binary);
+  const std::string roles((std::istreambuf_iterator<char>(roles_in)), {});
+  const model::RobotModel robot = model::ParseRobot(text, roles, "soles.urdf", "soles.roles.json");
+  const GaitRecording g = ReadGait(Source("data/gait/subject01_walk1_ik.mot"));
+  try {
+    (void)PlanGait(robot, g, PlanOptions{});
+    FAIL() << "feet of two sizes were planned";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("the feet's soles differ in size"), std::string::npos) << what;
+    EXPECT_NE(what.find("left 0.1 x 0.06 m, right 0.12 x 0.06 m"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace bipedgen::runtime
