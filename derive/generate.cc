@@ -109,7 +109,7 @@ std::string UmbrellaHeader(const model::RobotModel& robot, const biped::RobotPar
   s += "};\n\n";
   s += "// The valid domain the bounded divisions rely on (see each manifest).\n";
   s += fmt::format("inline constexpr {} kMinFootSeparation = {};  // |y_FL - y_FR| [m]\n", scalar,
-                   lit(biped::kMinFootSeparation));
+                   lit(params.min_foot_separation));
   s += fmt::format("inline constexpr {} kMinVerticalLoadFraction = {};  // (zdd_CG - g_Z) / |g_Z|\n", scalar,
                    lit(biped::kMinVerticalLoadFraction));
   s += fmt::format("inline constexpr {} kContactLoadThreshold = {};  // [N] below it dx, dy are 0\n\n", scalar,

@@ -117,7 +117,7 @@ void AuditDivisions(const BipedDerivation& d, const SupportQuantities& sq, Kerne
   const Expr separation = d.points[0].F().y - d.points[1].F().y;
   const std::string domain = fmt::format(
       "valid domain: zdd_CG - g_Z >= {} |g_Z|, |y_FL - y_FR| >= {} m; masses > 0 (checked when the robot is loaded)",
-      kMinVerticalLoadFraction, kMinFootSeparation);
+      kMinVerticalLoadFraction, d.parameters.min_foot_separation);
   for (const Expr& x : divisors) {
     DivisionReason r;
     if (x == d.geometry.total_mass) {
@@ -138,7 +138,7 @@ void AuditDivisions(const BipedDerivation& d, const SupportQuantities& sq, Kerne
                symbolic::TestZero(x + separation).identically_zero) {
       r = {DivisionReason::Kind::kBounded,
            fmt::format("lateral separation of the feet |y_Fs1 - y_Fs2| >= {} m on the valid domain (eq. 16)",
-                       kMinFootSeparation)};
+                       d.parameters.min_foot_separation)};
     } else {
       throw std::logic_error("kernel " + spec.name + ": division by an unaudited quantity " + x.ToString());
     }

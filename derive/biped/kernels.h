@@ -11,8 +11,8 @@
 namespace bipedgen::biped {
 
 // The valid domain the bounded denominators rely on (stated in each manifest;
-// the runtime checks every sample against it and flags those outside).
-inline constexpr double kMinFootSeparation = 0.02;    // |y_Fs1 - y_Fs2| [m]
+// the runtime checks every sample against it and flags those outside), with
+// the feet's lateral bound the robot's (RobotParameters::min_foot_separation).
 inline constexpr double kMinVerticalLoadFraction = 0.2;  // (zdd_CG - g_Z) / |g_Z|
 
 // The product's kernels, in emission order (generated/): balance (what the

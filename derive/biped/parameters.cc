@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <bipedgen/model/input_error.h>
@@ -96,8 +97,17 @@ RobotParameters GeneralMap(const model::RobotModel& robot) {
 }  // namespace
 
 RobotParameters ReadParameters(const model::RobotModel& robot) {
-  if (model::HasPaperParameters(robot)) return PaperMap(robot, model::PaperParameters(robot));
-  return GeneralMap(robot);
+  RobotParameters p =
+      model::HasPaperParameters(robot) ? PaperMap(robot, model::PaperParameters(robot)) : GeneralMap(robot);
+  p.min_foot_separation = MinFootSeparation(robot);
+  return p;
+}
+
+double MinFootSeparation(const model::RobotModel& robot) {
+  std::array<double, 2> y{};
+  for (int side = 0; side < 2; ++side)
+    for (const model::JointModel& joint : robot.legs[side].joints) y[side] += joint.origin_xyz.y();
+  return std::min(kMinFootSeparation, std::abs(y[0] - y[1]) / 3.0);
 }
 
 }  // namespace bipedgen::biped

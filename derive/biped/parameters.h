@@ -62,7 +62,19 @@ struct RobotParameters {
   std::vector<int> kernel_params;
   bool paper_layout = true;  // the paper's parameters (not a general robot)
   ParameterMap map;
+  // The valid domain's lateral bound on the feet, |y_FL - y_FR| >= it [m]:
+  // MinFootSeparation of the robot.
+  double min_foot_separation = 0.0;
 };
+
+// The paper robot's bound on the feet's lateral separation, and every robot's largest.
+inline constexpr double kMinFootSeparation = 0.02;  // |y_Fs1 - y_Fs2| [m]
+
+// The feet's lateral separation the kernels' double support needs at least
+// (eq. 16 divides by it): kMinFootSeparation, or a third of the robot's
+// stance (|y_FL - y_FR| at the zero pose) if that is less, so that a small
+// robot's double support stays in the domain.
+double MinFootSeparation(const model::RobotModel& robot);
 // The paper's map when model::PaperParameters accepts the robot, else the
 // general one: the robot's numbers as constants.
 RobotParameters ReadParameters(const model::RobotModel& robot);

@@ -28,6 +28,20 @@ TEST(GeneralDerivation, OnlyThePapersRobotKeepsItsParameters) {
   }
 }
 
+// The valid domain's bound on the feet's lateral separation is the paper's
+// 2 cm, or a third of a narrower robot's stance: the paper's robot (stance
+// 62 mm) and the real robots keep 2 cm, a robot with its hips 30 mm apart
+// gets 1 cm, in its derivation and so in its manifests and header.
+TEST(GeneralDerivation, TheFeetsLateralBoundIsTheRobots) {
+  for (const char* urdf : {"robots/trojnacki2011.urdf", "robots/igus_op.urdf", "robots/unitree_g1_12dof.urdf"})
+    EXPECT_EQ(MinFootSeparation(model::LoadRobot(Source(urdf))), kMinFootSeparation) << urdf;
+  model::RobotModel narrow = model::LoadRobot(Source("robots/trojnacki2011.urdf"));
+  narrow.legs[0].joints[0].origin_xyz.y() = 0.015;
+  narrow.legs[1].joints[0].origin_xyz.y() = -0.015;
+  EXPECT_NEAR(MinFootSeparation(narrow), 0.01, 1e-15);
+  EXPECT_EQ(DeriveBiped(narrow).parameters.min_foot_separation, MinFootSeparation(narrow));
+}
+
 TEST(GeneralDerivation, RefusesALeftLegOnTheRight) {
   model::RobotModel robot = model::LoadRobot(Source("robots/unitree_g1_12dof.urdf"));
   std::swap(robot.legs[0], robot.legs[1]);
