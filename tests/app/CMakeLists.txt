@@ -7,7 +7,7 @@ bipedgen_add_test(app_reporting_tests SOURCES reporting_test.cc LIBS bipedgen_ap
 
 # The kernel loader: the G1's and the igus's packages compiled once into the
 # build tree's kernel cache (every test's BIPEDGEN_KERNEL_CACHE, tests/CMakeLists.txt),
-# one more compile of the igus for the rebuild of a corrupted entry.
+# the rebuild of a corrupted entry links by copying, compiling nothing.
 bipedgen_add_test(app_robot_kernels_tests SOURCES robot_kernels_test.cc LIBS bipedgen_app_jobs bipedgen::derive)
 target_compile_definitions(app_robot_kernels_tests PRIVATE BIPEDGEN_TEST_KERNEL_CACHE="${BIPEDGEN_TEST_KERNEL_CACHE}")
 

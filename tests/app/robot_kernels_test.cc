@@ -171,19 +171,36 @@ class RobotKernelsCache : public test_support::TempDirTest {
 };
 
 // An entry whose library does not load (a crash mid-copy, a disk error) is
-// rebuilt in place, not trusted: the smaller robot, copied from the shared cache.
+// rebuilt in place, not trusted. The "compiler" here links by copying the
+// shared cache's igus library (and compiles nothing), so the rebuild costs no
+// real compile; the digest names its entry as it would a real compiler's.
 TEST_F(RobotKernelsCache, ACorruptedLibraryIsRebuilt) {
   const model::RobotModel robot = Robot("igus_op");
   const LoadedKernels good = LoadRobotKernels(robot, Shared());
-  const fs::path cache = dir_ / "cache", entry = cache / good.folder.filename();
-  fs::create_directories(cache);
-  fs::copy(good.folder, entry, fs::copy_options::recursive);
+  const std::string copier = Write("copying-c++", R"(#!/bin/sh
+out=; shared=
+while [ $# -gt 0 ]; do
+  [ "$1" = -shared ] && shared=1
+  [ "$1" = -o ] && out=$2
+  shift
+done
+if [ -n "$shared" ]; then cp ')" + (good.folder / kEntryLibrary).string() +
+                                                     R"(' "$out"; else : >"$out"; fi
+)");
+  ::chmod(copier.c_str(), 0755);
+  const fs::path cache = dir_ / "cache";
+  fs::path entry;
+  {
+    // Built, loaded and closed again: truncating a mapped library would fault.
+    const LoadedKernels first = LoadRobotKernels(robot, {.folder = cache, .compiler = copier});
+    ASSERT_TRUE(first.compiled);
+    entry = first.folder;
+  }
   std::ofstream(entry / kEntryLibrary, std::ios::binary | std::ios::trunc) << "not a shared library";
-  const LoadedKernels rebuilt = LoadRobotKernels(robot, {.folder = cache, .compiler = {}});
+  const LoadedKernels rebuilt = LoadRobotKernels(robot, {.folder = cache, .compiler = copier});
   EXPECT_TRUE(rebuilt.compiled);
   EXPECT_EQ(rebuilt.folder, entry);
   EXPECT_EQ(EntriesIn(cache), std::vector<std::string>{entry.filename().string()});  // no temporaries left
-  std::printf("igus_op: rebuilt in %.2f s\n", rebuilt.compile_seconds);
   const InterpretedKernels layout(robot);
   const auto samples = test_support::RandomSamples(robot, good.set.params, kSamples, 37);
   const KernelOutputs a = test_support::RunKernelSet(good.set, samples, layout);
