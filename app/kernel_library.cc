@@ -8,7 +8,7 @@
 namespace bipedgen::app {
 namespace {
 
-using runtime::KernelSet;
+using runtime::BipedModel;
 
 // The shim's table, as its source below declares it (the same members in the
 // same order). Its symbol carries the format: a library of another format has
@@ -21,12 +21,12 @@ struct KernelTable {
   const double* default_parameters;
   double min_foot_separation;
   double min_vertical_load_fraction;
-  KernelSet::Balance balance_left, balance_right;
-  KernelSet::BalanceBatch balance_left_batch, balance_right_batch;
-  KernelSet::BalanceBatch zmp_sensitivity_left_batch, zmp_sensitivity_right_batch;
-  KernelSet::JointTorquesBatch joint_torques_left_batch, joint_torques_right_batch;
-  KernelSet::KinematicsBatch skeleton_batch;
-  KernelSet::Kinematics leg_kinematics;
+  BipedModel::Balance balance_left, balance_right;
+  BipedModel::BalanceBatch balance_left_batch, balance_right_batch;
+  BipedModel::BalanceBatch zmp_sensitivity_left_batch, zmp_sensitivity_right_batch;
+  BipedModel::JointTorquesBatch joint_torques_left_batch, joint_torques_right_batch;
+  BipedModel::KinematicsBatch skeleton_batch;
+  BipedModel::Kinematics leg_kinematics;
 };
 using TableFunction = KernelTable (*)() noexcept;
 
@@ -97,7 +97,7 @@ std::string KernelTableShim(const std::string& package_header) {
                      fmt::arg("format", kKernelTableFormat));
 }
 
-std::optional<KernelSet> OpenKernelLibrary(const std::filesystem::path& library, int num_parameters,
+std::optional<BipedModel> OpenKernelLibrary(const std::filesystem::path& library, int num_parameters,
                                            std::string& why) {
   // RTLD_NOW: a missing symbol fails here, not at the first call in a loop.
   void* handle = ::dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -115,7 +115,7 @@ std::optional<KernelSet> OpenKernelLibrary(const std::filesystem::path& library,
   const KernelTable t = table_function();
   why = TableProblem(t, num_parameters);
   if (!why.empty()) return std::nullopt;
-  KernelSet set;
+  BipedModel set;
   set.balance = {t.balance_left, t.balance_right};
   set.balance_batch = {t.balance_left_batch, t.balance_right_batch};
   set.zmp_sensitivity_batch = {t.zmp_sensitivity_left_batch, t.zmp_sensitivity_right_batch};

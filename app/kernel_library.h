@@ -1,4 +1,4 @@
-// A compiled kernel package as a runtime::KernelSet: the shim compiled with the
+// A compiled kernel package as a runtime::BipedModel: the shim compiled with the
 // package (its one exported function returns the kernels' table), and the
 // library opened, checked and read through it (app/robot_kernels.h).
 #pragma once
@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include <bipedgen/runtime/kernel_set.h>
+#include <bipedgen/runtime/biped_model.h>
 
 namespace bipedgen::app {
 
@@ -25,7 +25,7 @@ std::string KernelTableShim(const std::string& package_header);
 // not open (dlopen) or its table is not this format's, with other output
 // counts than the shipped kernels' or `num_parameters` parameters. The set's
 // library owns the handle.
-std::optional<runtime::KernelSet> OpenKernelLibrary(const std::filesystem::path& library, int num_parameters,
+std::optional<runtime::BipedModel> OpenKernelLibrary(const std::filesystem::path& library, int num_parameters,
                                                     std::string& why);
 
 }  // namespace bipedgen::app

@@ -120,7 +120,8 @@ std::string DescribeFailure(const opt::SwaySolution& s) {
   if (!s.worst.empty()) m += "  worst samples:\n";
   for (const opt::WorstSample& w : s.worst)
     m += fmt::format("    t = {:.3f} s  margin {:+.2f} mm  ({}{}{})\n", w.t, w.margin * 1e3,
-                     w.double_support ? "double support" : (w.support == 0 ? "left foot" : "right foot"),
+                     w.double_support ? "double support"
+                                      : (w.support == model::Side::kLeft ? "left foot" : "right foot"),
                      w.limited_by.empty() ? "" : "; limited by ", w.limited_by);
   if (!s.offset.empty() && s.report.status == opt::SolveStatus::kInfeasible)
     m += "  to change: the support polygon limits -> a longer or wider foot, or a slower walk "
@@ -179,7 +180,7 @@ OptimizeJob SolveOptimize(const CommonOptions& common, const PipelineOptions& gi
       shorter.stride_scale = fmt::format("{}", s);
       Inputs next;
       next.robot = in.robot;
-      next.kernels = in.kernels;
+      next.biped = in.biped;
       next.gait = in.gait;
       try {
         PlanInputs(next, shorter);

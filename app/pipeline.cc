@@ -45,7 +45,7 @@ Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) 
   if (!common.quiet && kernels.compiled)
     std::fprintf(stderr, "bipedgen: compiled the kernels of robot '%s' once, in %.1f s: %s\n", in.robot.name.c_str(),
                  kernels.derive_seconds + kernels.compile_seconds, kernels.folder.string().c_str());
-  in.kernels = std::move(kernels.set);
+  in.biped = std::move(kernels.set);
   in.gait = runtime::ReadGait(common.gait, GaitReadOptionsOf(common));
   PlanInputs(in, pipeline);
   if (!common.quiet && !in.plan.phases.touches.empty())
@@ -56,7 +56,7 @@ Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) 
 }
 
 void PlanInputs(Inputs& in, const PipelineOptions& pipeline) {
-  in.plan = runtime::PlanGait(in.robot, in.gait, PlanOptionsOf(pipeline, in.robot), in.kernels);
+  in.plan = runtime::PlanGait(in.robot, in.gait, PlanOptionsOf(pipeline, in.robot), in.biped);
   in.form = pipeline.zmp == "eq6" ? runtime::ZmpForm::kCgOnly : runtime::ZmpForm::kPointMasses;
 }
 
@@ -131,7 +131,7 @@ biped::WalkSamples WalkForComparison(const CommonOptions& common, const runtime:
     walk.q.push_back(r.q);
     walk.qd.push_back(r.qd);
     walk.qdd.push_back(r.qdd);
-    walk.support.push_back(r.support);
+    walk.support.push_back(model::SideIndex(r.support));
   }
   return walk;
 }

@@ -13,7 +13,7 @@ namespace bipedgen::app {
 
 struct Inputs {
   model::RobotModel robot;
-  runtime::KernelSet kernels;  // the robot's (LoadRobotKernels)
+  runtime::BipedModel biped;  // the robot's kernels and values (LoadRobotKernels)
   runtime::GaitRecording gait;
   runtime::GaitPlan plan;
   runtime::ZmpForm form = runtime::ZmpForm::kPointMasses;

@@ -26,7 +26,7 @@ double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 std::string PackageHeader() { return std::string(kEntryPackage) + "/biped_kernels.h"; }
 
 // What the set takes from the entry and the robot, once its library is open.
-LoadedKernels Loaded(const model::RobotModel& robot, runtime::KernelSet set, const fs::path& entry) {
+LoadedKernels Loaded(const model::RobotModel& robot, runtime::BipedModel set, const fs::path& entry) {
   LoadedKernels out;
   set.origin = entry.string();
   runtime::SetRobotValues(robot, set);
@@ -92,7 +92,7 @@ LoadedKernels LoadRobotKernels(const model::RobotModel& robot, const KernelCache
   const fs::path entry = cache / KernelDigest(package, shim, compiler);
   const fs::path library = entry / kEntryLibrary;
   std::string why;
-  const auto open = [&]() -> std::optional<runtime::KernelSet> {
+  const auto open = [&]() -> std::optional<runtime::BipedModel> {
     why.clear();
     std::error_code ec;
     if (!fs::exists(library, ec)) return std::nullopt;
@@ -100,7 +100,7 @@ LoadedKernels LoadRobotKernels(const model::RobotModel& robot, const KernelCache
   };
 
   // A hit needs neither the lock nor a compiler.
-  if (std::optional<runtime::KernelSet> set = open()) {
+  if (std::optional<runtime::BipedModel> set = open()) {
     LoadedKernels out = Loaded(robot, std::move(*set), entry);
     out.derive_seconds = derive_seconds;
     return out;
@@ -109,7 +109,7 @@ LoadedKernels LoadRobotKernels(const model::RobotModel& robot, const KernelCache
   KernelCacheLock lock(cache);
   RemoveDeadTemporaries(cache);
   // Another process may have built it while this one waited for the lock.
-  std::optional<runtime::KernelSet> set = open();
+  std::optional<runtime::BipedModel> set = open();
   double compile_seconds = 0.0;
   bool compiled = false;
   if (!set) {

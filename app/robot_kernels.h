@@ -1,4 +1,4 @@
-// The kernels for any robot as a runtime::KernelSet: the shipped ones for the
+// The kernels for any robot as a runtime::BipedModel: the shipped ones for the
 // paper's layout, another robot's derived, compiled with the system's C++
 // compiler and loaded at run time, cached on disk by the digest of what is
 // compiled (docs/robot-files.md, "Another robot's kernels at run time").
@@ -8,7 +8,7 @@
 #include <string>
 
 #include <bipedgen/model/robot_model.h>
-#include <bipedgen/runtime/kernel_set.h>
+#include <bipedgen/runtime/biped_model.h>
 
 namespace bipedgen::app {
 
@@ -21,7 +21,7 @@ struct KernelCacheOptions {
 };
 
 struct LoadedKernels {
-  runtime::KernelSet set;
+  runtime::BipedModel set;
   bool compiled = false;  // false: the shipped kernels or a cache hit
   std::filesystem::path folder;  // the cache entry (empty for the shipped kernels)
   double derive_seconds = 0.0;   // derivation and emission of the package

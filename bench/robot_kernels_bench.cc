@@ -57,7 +57,7 @@ std::vector<State> RandomStates(const model::RobotModel& robot) {
   return states;
 }
 
-void RunBalance(benchmark::State& state, runtime::KernelSet::Balance balance, const std::vector<double>& params,
+void RunBalance(benchmark::State& state, runtime::BipedModel::Balance balance, const std::vector<double>& params,
                 const model::RobotModel& robot) {
   const std::vector<State> states = RandomStates(robot);
   std::vector<double> out(kernels::BalanceOut::kCount);
@@ -71,8 +71,8 @@ void RunBalance(benchmark::State& state, runtime::KernelSet::Balance balance, co
 }
 
 // All the states in one call, structure of arrays; counted per sample.
-void RunBalanceBatch(benchmark::State& state, runtime::KernelSet::BalanceBatch batch, const std::vector<double>& params,
-                     const model::RobotModel& robot) {
+void RunBalanceBatch(benchmark::State& state, runtime::BipedModel::BalanceBatch batch,
+                     const std::vector<double>& params, const model::RobotModel& robot) {
   const std::vector<State> states = RandomStates(robot);
   std::vector<double> q(12 * kStates), qd(q.size()), qdd(q.size()), p(params.size() * kStates);
   for (int s = 0; s < kStates; ++s) {
@@ -93,7 +93,7 @@ void RunBalanceBatch(benchmark::State& state, runtime::KernelSet::BalanceBatch b
 }
 
 // Arg 0: per sample; 1: the batch over 1,024 samples.
-void Run(benchmark::State& state, const runtime::KernelSet& set, const model::RobotModel& robot) {
+void Run(benchmark::State& state, const runtime::BipedModel& set, const model::RobotModel& robot) {
   if (state.range(0) == 0)
     RunBalance(state, set.balance[0], set.params, robot);
   else
@@ -116,7 +116,7 @@ void BM_LoadedG1BalanceLeft(benchmark::State& state) {
 void BM_AlsoG1BalanceLeft(benchmark::State& state, const std::string& library) {
   const model::RobotModel robot = Robot("unitree_g1_12dof");
   std::string why;
-  const std::optional<runtime::KernelSet> set = app::OpenKernelLibrary(library, 1, why);
+  const std::optional<runtime::BipedModel> set = app::OpenKernelLibrary(library, 1, why);
   if (!set) {
     state.SkipWithError(why.c_str());
     return;

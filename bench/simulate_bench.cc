@@ -70,9 +70,8 @@ BENCHMARK(BM_SimulateDefaultWalk)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecon
 void BM_SimulateStandingForTheWalksLength(benchmark::State& state) {
   const auto& w = Walk().ws.samples;
   const double duration = w.back().t, dt = w[1].t - w[0].t;
-  const auto plan = testing::MakePlan(
-      DefaultRobot(), [](double, testing::Joints& q, testing::Joints& qd) { q.fill(0.0), qd.fill(0.0); }, 1, true,
-      duration, dt);
+  const auto still = [](double, testing::Joints& q, testing::Joints& qd) { q.fill(0.0), qd.fill(0.0); };
+  const auto plan = testing::MakePlan(DefaultRobot(), still, bipedgen::model::Side::kRight, true, duration, dt);
   Replay(state, plan.Planned());
 }
 BENCHMARK(BM_SimulateStandingForTheWalksLength)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond);

@@ -1,3 +1,12 @@
+# The shipped robot's files as text in the library (shipped_robot.h); CMake
+# configures again when they change.
+set(shipped_urdf "${PROJECT_SOURCE_DIR}/robots/trojnacki2011.urdf")
+set(shipped_roles "${PROJECT_SOURCE_DIR}/robots/trojnacki2011.roles.json")
+file(READ "${shipped_urdf}" BIPEDGEN_SHIPPED_URDF)
+file(READ "${shipped_roles}" BIPEDGEN_SHIPPED_ROLES)
+configure_file(shipped_robot_text.cc.in "${CMAKE_CURRENT_BINARY_DIR}/shipped_robot_text.cc" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${shipped_urdf}" "${shipped_roles}")
+
 add_library(bipedgen_model
   input_error.cc
   input_file.cc
@@ -11,7 +20,9 @@ add_library(bipedgen_model
   leg_chain.cc
   foot_sole.cc
   link_masses.cc
-  paper_parameters.cc)
+  paper_parameters.cc
+  shipped_robot.cc
+  "${CMAKE_CURRENT_BINARY_DIR}/shipped_robot_text.cc")
 add_library(bipedgen::model ALIAS bipedgen_model)
 bipedgen_headers(bipedgen_model model)
 target_link_libraries(bipedgen_model

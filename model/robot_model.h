@@ -16,6 +16,9 @@ namespace bipedgen::model {
 
 enum class Side { kLeft = 0, kRight = 1 };
 
+inline constexpr std::array<Side, 2> kSides = {Side::kLeft, Side::kRight};
+// Where a side's entry is in arrays of both legs, left first.
+constexpr int SideIndex(Side s) noexcept { return static_cast<int>(s); }
 // sigma_L = +1, sigma_R = -1 (docs/model.md).
 constexpr double SideSign(Side s) noexcept { return s == Side::kLeft ? 1.0 : -1.0; }
 

@@ -269,7 +269,7 @@ std::vector<WorstSample> WorstSamples(const runtime::GaitPlan& plan, std::span<c
     const bool right_ok = i == n - 1 || margin[i] <= margin[i + 1];
     if (!left_ok || !right_ok) continue;
     const runtime::PhaseSample& ph = plan.phases.samples[i];
-    w.push_back({i, plan.t[i], margin[i], ph.double_support(), static_cast<int>(ph.support), {}});
+    w.push_back({i, plan.t[i], margin[i], ph.double_support(), ph.support, {}});
   }
   std::stable_sort(w.begin(), w.end(), [](const WorstSample& a, const WorstSample& b) { return a.margin < b.margin; });
   if (static_cast<int>(w.size()) > count) w.resize(std::max(0, count));

@@ -31,7 +31,7 @@ struct WorstSample {
   int index = 0;
   double t = 0, margin = 0;  // [s], [m]
   bool double_support = false;
-  int support = 0;  // 0 left, 1 right
+  model::Side support = model::Side::kLeft;  // the standing leg
   // With the body offset: what holds the margin there besides the feet (a
   // joint limit, a drive speed, the offset's room), or "the support polygon".
   std::string limited_by;

@@ -66,7 +66,7 @@ ordered_json SolutionJson(const SwaySolution& s) {
     worst.push_back({{"sample", w.index},
                      {"t_s", w.t},
                      {"margin_m", w.margin},
-                     {"support", w.support == 0 ? "L" : "R"},
+                     {"support", w.support == model::Side::kLeft ? "L" : "R"},
                      {"double_support", w.double_support}});
     if (!w.limited_by.empty()) worst.back()["limited_by"] = w.limited_by;
   }
@@ -132,7 +132,8 @@ std::string TrajectoryJson(const runtime::Workspace& ws, const JointNames& names
 std::string MarginsCsv(const runtime::Workspace& ws) {
   std::string out = "t_s,margin_lateral_m,margin_sagittal_m,margin_2d_m,support_leg_0L_1R,double_support\n";
   for (const runtime::SampleResult& r : ws.samples)
-    out += fmt::format("{},{},{},{},{},{}\n", r.t, r.margin_lateral, r.margin_sagittal, r.margin, r.support,
+    out += fmt::format("{},{},{},{},{},{}\n", r.t, r.margin_lateral, r.margin_sagittal, r.margin,
+                       model::SideIndex(r.support),
                        r.double_support ? 1 : 0);
   return out;
 }

@@ -118,7 +118,7 @@ SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions optio
                         .hint = "start from no offset"});
     offset_var_ = n_vars_;
     n_vars_ += n_off_;
-    offset_scale_ = plan.kernels.leg_length[0];
+    offset_scale_ = plan.biped.leg_length[0];
     moved_ = std::make_unique<runtime::GaitPlan>(plan);
     const int n = static_cast<int>(plan.t.size());
     basis_.resize(n);
@@ -532,7 +532,7 @@ Diagonal DiagonalOf(const SwaySample& s, RowKind kind, double length, double wid
 }  // namespace
 
 double SwayProblem::RowValue(const SwaySample& s, RowKind kind) const {
-  const double L = plan_->foot_length, W = plan_->foot_width;
+  const double L = plan_->biped.sole.length, W = plan_->biped.sole.width;
   switch (kind) {
     case RowKind::kLateralLow: return s.zmp.y - (s.sole[ExtremeFoot(s, 1, true)].y - 0.5 * W);
     case RowKind::kLateralHigh: return s.sole[ExtremeFoot(s, 1, false)].y + 0.5 * W - s.zmp.y;
@@ -564,7 +564,7 @@ double SwayProblem::PolygonDerivative(const SwaySample& s, RowKind kind, const V
     case RowKind::kSagittalHigh: return dS[ExtremeFoot(s, 0, false)].x - dp.x;
     case RowKind::kDiagonalPlus:
     case RowKind::kDiagonalMinus: {
-      const Diagonal d = DiagonalOf(s, kind, plan_->foot_length, plan_->foot_width);
+      const Diagonal d = DiagonalOf(s, kind, plan_->biped.sole.length, plan_->biped.sole.width);
       // d(nu) = sign (I - u u^T) d(-d_y, d_x) / |d|, u = sign nu.
       const Vec2 dd{dS[0].x - dS[1].x, dS[0].y - dS[1].y};
       const Vec2 dn{-d.sign * dd.y, d.sign * dd.x};

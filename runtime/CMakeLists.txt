@@ -9,7 +9,7 @@ add_library(bipedgen_runtime
   smoothing_spline.cc
   phases.cc
   sway.cc
-  kernel_set.cc
+  biped_model.cc
   analysis.cc
   analysis_output.cc
   joint_torques.cc

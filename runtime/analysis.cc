@@ -97,7 +97,7 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
                 const TimeScaleOptions& ts, GaitPlan& plan) {
   RecordedJoints recorded = Retarget(gait, options.stride_scale);
   for (int j = 0; j < kJointCount; ++j)
-    for (double& q : recorded.q[j]) q *= plan.kernels.joint_sign[j];
+    for (double& q : recorded.q[j]) q *= plan.biped.joint_sign[j];
   plan.ankle_stop = StopAnklesAtTheirLimits(robot, recorded);
   CheckRecordedJointLimits(robot, gait, recorded);
   plan.joints = BuildJointTrajectories(recorded, ts);
@@ -113,7 +113,7 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
   {
     const std::size_t m = static_cast<std::size_t>(n);
     std::vector<double> zL(m), zR(m);
-    SampleBlock b(plan.kernels);
+    SampleBlock b(plan.biped);
     double q[kJointCount], qd[kJointCount], qdd[kJointCount];
     for (std::size_t first = 0; first < m; first += static_cast<std::size_t>(kSampleBlock)) {
       const std::size_t count = std::min<std::size_t>(m - first, static_cast<std::size_t>(kSampleBlock));
@@ -121,9 +121,9 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
         const std::size_t i = first + s;
         plan.joints.Evaluate(plan.t[i], q, qd, qdd);
         CheckFiniteMotion(plan, static_cast<int>(i), q, qd, qdd);
-        b.Set(s, count, q, qd, qdd, plan.kernels.params.data());
+        b.Set(s, count, q, qd, qdd, plan.biped.params.data());
       }
-      plan.kernels.balance_batch[0](static_cast<int>(count), b.q.data(), b.qd.data(), b.qdd.data(), b.params.data(),
+      plan.biped.balance_batch[0](static_cast<int>(count), b.q.data(), b.qd.data(), b.qdd.data(), b.params.data(),
                                     b.out.data());
       for (std::size_t s = 0; s < count; ++s) {
         zL[first + s] = b.Out(k::BalanceOut::kF_L_z, s, count);
@@ -137,19 +137,20 @@ void PlanMotion(const model::RobotModel& robot, const GaitRecording& gait, const
     // The contacts of the recorded motion become the footprints, so the
     // phases stay the recording's: a foot is in contact exactly while it
     // stands on its footprint.
-    plan.flat = FlatFloorTargetsOf(plan.joints, plan.phases, plan.t, plan.kernels, robot.spring.h_max - robot.spring.h_min);
+    plan.flat =
+        FlatFloorTargetsOf(plan.joints, plan.phases, plan.t, plan.biped, robot.spring.h_max - robot.spring.h_min);
     // ...except at brief touches, which the flat walk lifts clear.
     for (const BriefTouch& b : plan.phases.touches)
       for (int i = b.first; i <= b.last; ++i)
         (b.side == Side::kLeft ? plan.phases.samples[i].contact_left : plan.phases.samples[i].contact_right) = false;
-    plan.body_lowering = RequiredLowering(plan.flat, plan.kernels, {});
+    plan.body_lowering = RequiredLowering(plan.flat, plan.biped, {});
     plan.offset_room = options.offset_room;
     if (options.offset_room > 0.0)
       for (const double side : {-1.0, 1.0}) {
         const std::vector<Eigen::Vector3d> d(plan.t.size(), Eigen::Vector3d(side * options.offset_room, 0, 0));
-        plan.body_lowering = std::max(plan.body_lowering, RequiredLowering(plan.flat, plan.kernels, d));
+        plan.body_lowering = std::max(plan.body_lowering, RequiredLowering(plan.flat, plan.biped, d));
       }
-    FlatFloorWalk walk = RealizeFlatFloor(plan.flat, plan.kernels, {}, plan.body_lowering);
+    FlatFloorWalk walk = RealizeFlatFloor(plan.flat, plan.biped, {}, plan.body_lowering);
     plan.joints = std::move(walk.joints);
     plan.footprints = std::move(walk.footprints);
   }
@@ -220,7 +221,7 @@ void SlowFlatWalkToDriveLimit(const model::RobotModel& robot, const GaitRecordin
 void AddSway(const GaitPlan& plan, const SwayValue& s, double* q, double* qd, double* qdd) noexcept {
   for (int leg = 0; leg < 2; ++leg) {
     const int roll = leg * model::kJointsPerLeg + kHipRoll, ankle = leg * model::kJointsPerLeg + kAnkleRoll;
-    const double r = plan.kernels.joint_sign[roll], a = plan.kernels.joint_sign[ankle];
+    const double r = plan.biped.joint_sign[roll], a = plan.biped.joint_sign[ankle];
     q[roll] += r * s.q;
     qd[roll] += r * s.qd;
     qdd[roll] += r * s.qdd;
@@ -230,26 +231,12 @@ void AddSway(const GaitPlan& plan, const SwayValue& s, double* q, double* qd, do
   }
 }
 
-SoleSize CommonSole(const model::RobotModel& robot) {
-  const model::FootModel &left = robot.leg(Side::kLeft).foot, &right = robot.leg(Side::kRight).foot;
-  constexpr double kTolerance = 1e-9;  // [m]
-  if (std::abs(left.length_x - right.length_x) > kTolerance || std::abs(left.width_y - right.width_y) > kTolerance)
-    throw InputError({.what = "the feet's soles differ in size",
-                      .where = robot.urdf_path + ": links '" + left.link + "', '" + right.link + "'",
-                      .expected = "one sole rectangle for both feet (the support polygon takes one size)",
-                      .got = fmt::format("left {} x {} m, right {} x {} m", left.length_x, left.width_y,
-                                         right.length_x, right.width_y),
-                      .hint = "give both feet the same sole in the URDF's collision boxes or the role map's "
-                              "\"sole\" (docs/robot-files.md)"});
-  return {left.length_x, left.width_y};
-}
-
 GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options) {
   return PlanGait(robot, gait, options, ShippedKernels(robot));
 }
 
 GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options,
-                  KernelSet kernels) {
+                  BipedModel biped) {
   if (options.oversample < 1)
     throw InputError({.what = "invalid oversampling",
                       .where = "analysis options",
@@ -257,11 +244,7 @@ GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, con
                       .got = fmt::format("{}", options.oversample),
                       .hint = "use 1 for the recorded sample times"});
   GaitPlan plan;
-  plan.kernels = std::move(kernels);
-  plan.total_mass = robot.TotalMass();
-  const SoleSize sole = CommonSole(robot);
-  plan.foot_length = sole.length;
-  plan.foot_width = sole.width;
+  plan.biped = std::move(biped);
   plan.spring = robot.spring;
   plan.drive_speed_limit = robot.drive_speed_limit;
   plan.hip_roll_lower = std::max(robot.joint(Side::kLeft, JointRole::kHipRoll).lower,
@@ -329,7 +312,7 @@ void SetBodyOffset(GaitPlan& plan, const OffsetSpline& offset, std::vector<Joint
     d.reserve(plan.t.size());
     for (const double t : plan.t) d.emplace_back(offset.Evaluate(t).b, 0.0, 0.0);
   }
-  FlatFloorWalk walk = RealizeFlatFloor(plan.flat, plan.kernels, d, plan.body_lowering, dq_doffset);
+  FlatFloorWalk walk = RealizeFlatFloor(plan.flat, plan.biped, d, plan.body_lowering, dq_doffset);
   const TimeScale scale = plan.joints.scale;  // the plan's, not the recorded joints' the walk starts from
   plan.joints = std::move(walk.joints);
   plan.joints.scale = scale;
@@ -337,14 +320,15 @@ void SetBodyOffset(GaitPlan& plan, const OffsetSpline& offset, std::vector<Joint
   plan.body_offset = offset;
 }
 
-PolygonMargin SupportMargin(const Vec2& p, const std::array<Point3, 2>& soles, bool left, bool right, double length,
-                            double width) noexcept {
+PolygonMargin SupportMargin(const Vec2& p, const std::array<Point3, 2>& soles, const SupportState& support,
+                            const SoleSize& sole) noexcept {
   std::array<Vec2, 8> pts;
   int n = 0;
-  for (int j = 0; j < 2; ++j) {
-    if (!(j == 0 ? left : right)) continue;
+  for (const Side side : model::kSides) {
+    if (!support.Carries(side)) continue;
+    const Point3& c = soles[model::SideIndex(side)];
     for (const double sx : {-0.5, 0.5})
-      for (const double sy : {-0.5, 0.5}) pts[n++] = {soles[j].x + sx * length, soles[j].y + sy * width};
+      for (const double sy : {-0.5, 0.5}) pts[n++] = {c.x + sx * sole.length, c.y + sy * sole.width};
   }
   PolygonMargin m;
   if (n == 0) return {-1.0, -1.0, -1.0};
@@ -384,16 +368,16 @@ PolygonMargin SupportMargin(const Vec2& p, const std::array<Point3, 2>& soles, b
   return m;
 }
 
-void EvaluateBalance(const KernelSet& kernels, const double* q, const double* qd, const double* qdd, int support,
+void EvaluateBalance(const BipedModel& biped, const double* q, const double* qd, const double* qdd, Side support,
                      bool double_support, double* out, BalanceSample& s) noexcept {
-  kernels.balance[support](q, qd, qdd, kernels.params.data(), out);
-  ReadBalance(kernels, out, support, double_support, s);
+  biped.balance[model::SideIndex(support)](q, qd, qdd, biped.params.data(), out);
+  ReadBalance(biped, out, support, double_support, s);
 }
 
-void ReadBalance(const KernelSet& kernels, const double* out, int support, bool double_support,
+void ReadBalance(const BipedModel& biped, const double* out, Side support, bool double_support,
                  BalanceSample& s) noexcept {
   using Out = k::BalanceOut;
-  const double gZ = kernels.gravity;
+  const double gZ = biped.gravity;
   s.F = {At(out, Out::kF_L_x), At(out, Out::kF_R_x)};
   s.S = {At(out, Out::kS_L_x), At(out, Out::kS_R_x)};
   s.cg = At(out, Out::kCG_x);
@@ -404,7 +388,7 @@ void ReadBalance(const KernelSet& kernels, const double* out, int support, bool 
   s.Oz_R = out[Out::kOz_R];
   for (int j = 0; j < 2; ++j) {
     s.reaction[j] = {};
-    s.contact_point[j] = {s.S[j].x, s.S[j].y, s.F[j].z - kernels.sole_depth[j]};
+    s.contact_point[j] = {s.S[j].x, s.S[j].y, s.F[j].z - biped.sole_depth[j]};
     s.reaction_moment_x[j] = s.reaction_moment_y[j] = 0.0;
     s.contact_point_valid[j] = false;
     s.mu[j] = 0.0;
@@ -416,21 +400,22 @@ void ReadBalance(const KernelSet& kernels, const double* out, int support, bool 
       s.reaction_moment_y[j] = out[Out::kRZdy_L + j];
       s.contact_point_valid[j] = out[Out::kcontact_ok_L + j] != 0.0;
       s.contact_point[j] = {s.F[j].x + out[Out::kdx_L + j], s.F[j].y + out[Out::kdy_L + j],
-                           s.F[j].z - kernels.sole_depth[j]};
+                           s.F[j].z - biped.sole_depth[j]};
       s.mu[j] = out[Out::kmu_L + j];
     }
   } else {
-    s.reaction[support] = At(out, Out::kRSS_x);
-    s.contact_point[support] = {s.zmp5.x, s.zmp5.y, -s.Oz_R};
-    s.contact_point_valid[support] = true;
-    s.mu[support] = out[Out::kmu_L + support];
+    const int s1 = model::SideIndex(support);
+    s.reaction[s1] = At(out, Out::kRSS_x);
+    s.contact_point[s1] = {s.zmp5.x, s.zmp5.y, -s.Oz_R};
+    s.contact_point_valid[s1] = true;
+    s.mu[s1] = out[Out::kmu_L + s1];
   }
-  s.in_domain = s.a_cg.z - gZ >= kernels.min_vertical_load_fraction * std::abs(gZ) &&
-                std::abs(s.F[0].y - s.F[1].y) >= kernels.min_foot_separation;
+  s.in_domain = s.a_cg.z - gZ >= biped.min_vertical_load_fraction * std::abs(gZ) &&
+                std::abs(s.F[0].y - s.F[1].y) >= biped.min_foot_separation;
 }
 
-SampleBlock::SampleBlock(const KernelSet& kernels)
-    : num_params(kernels.params.size()),
+SampleBlock::SampleBlock(const BipedModel& biped)
+    : num_params(biped.params.size()),
       q(kJointCount * kSampleBlock),
       qd(kJointCount * kSampleBlock),
       qdd(kJointCount * kSampleBlock),
@@ -453,7 +438,7 @@ void SampleBlock::Set(std::size_t s, std::size_t count, const double* q_s, const
   for (std::size_t j = 0; j < num_params; ++j) params[j * count + s] = params_s[j];
 }
 
-std::size_t SampleBlock::NextOfSupport(const std::vector<SampleResult>& samples, int support, std::size_t& i,
+std::size_t SampleBlock::NextOfSupport(const std::vector<SampleResult>& samples, Side support, std::size_t& i,
                                        const double* params_s) noexcept {
   // The block's samples first: their count is the arrays' stride.
   std::size_t count = 0;
@@ -471,17 +456,17 @@ namespace {
 // The Balance kernel of one support leg on every sample that stands on it,
 // kSampleBlock at a time, each sample read as EvaluateBalance reads it (the
 // batch kernels give the per-sample kernels' bits).
-void BalanceOfSupport(const GaitPlan& plan, int support, Workspace& ws) noexcept {
+void BalanceOfSupport(const GaitPlan& plan, Side support, Workspace& ws) noexcept {
   SampleBlock& b = ws.block;
   std::size_t i = 0;
-  while (const std::size_t count = b.NextOfSupport(ws.samples, support, i, plan.kernels.params.data())) {
-    plan.kernels.balance_batch[support](static_cast<int>(count), b.q.data(), b.qd.data(), b.qdd.data(),
+  while (const std::size_t count = b.NextOfSupport(ws.samples, support, i, plan.biped.params.data())) {
+    plan.biped.balance_batch[model::SideIndex(support)](static_cast<int>(count), b.q.data(), b.qd.data(), b.qdd.data(),
                                         b.params.data(), b.out.data());
     double out[k::BalanceOut::kCount];
     for (std::size_t s = 0; s < count; ++s) {
       for (std::size_t e = 0; e < static_cast<std::size_t>(k::BalanceOut::kCount); ++e) out[e] = b.Out(e, s, count);
       SampleResult& r = ws.samples[b.sample[s]];
-      ReadBalance(plan.kernels, out, support, r.double_support, r);
+      ReadBalance(plan.biped, out, support, r.double_support, r);
     }
   }
 }
@@ -490,12 +475,12 @@ void BalanceOfSupport(const GaitPlan& plan, int support, Workspace& ws) noexcept
 // form, the per-sample kernel's bits), into r.skeleton.
 void SkeletonOfSamples(const GaitPlan& plan, Workspace& ws) noexcept {
   SampleBlock& b = ws.block;
-  const double* params = plan.kernels.params.data();
+  const double* params = plan.biped.params.data();
   const std::size_t n = ws.samples.size();
   for (std::size_t first = 0; first < n; first += static_cast<std::size_t>(kSampleBlock)) {
     const std::size_t count = std::min<std::size_t>(n - first, static_cast<std::size_t>(kSampleBlock));
     for (std::size_t s = 0; s < count; ++s) b.Set(s, count, ws.samples[first + s].q.data(), nullptr, nullptr, params);
-    plan.kernels.skeleton_batch(static_cast<int>(count), b.q.data(), b.params.data(), b.out.data());
+    plan.biped.skeleton_batch(static_cast<int>(count), b.q.data(), b.params.data(), b.out.data());
     for (std::size_t s = 0; s < count; ++s) {
       SampleResult& r = ws.samples[first + s];
       for (int j = 0; j < 2; ++j)
@@ -510,8 +495,8 @@ void SkeletonOfSamples(const GaitPlan& plan, Workspace& ws) noexcept {
 }  // namespace
 
 void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Workspace& ws) noexcept {
-  const KernelSet& kernels = plan.kernels;
-  const double gZ = kernels.gravity, m = plan.total_mass;
+  const BipedModel& biped = plan.biped;
+  const double gZ = biped.gravity, m = biped.total_mass;
   const std::size_t n = plan.t.size();
   for (std::size_t i = 0; i < n; ++i) {
     SampleResult& r = ws.samples[i];
@@ -519,11 +504,11 @@ void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Wor
     r.t = plan.t[i];
     plan.joints.Evaluate(r.t, r.q.data(), r.qd.data(), r.qdd.data());
     AddSway(plan, plan.sway.Evaluate(r.t, sway), r.q.data(), r.qd.data(), r.qdd.data());
-    r.support = static_cast<int>(ph.support);
+    r.support = ph.support;
     r.contact = {ph.contact_left, ph.contact_right};
     r.double_support = ph.double_support();
   }
-  for (int support : {0, 1}) BalanceOfSupport(plan, support, ws);
+  for (const Side support : model::kSides) BalanceOfSupport(plan, support, ws);
   SkeletonOfSamples(plan, ws);
 
   Point3 O_Fs1{};
@@ -531,18 +516,19 @@ void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Wor
   for (std::size_t i = 0; i < n; ++i) {
     SampleResult& r = ws.samples[i];
     const double Oz_R = r.Oz_R;
+    const int s1 = model::SideIndex(r.support);
 
     // World frame (section 4.5): the standing foot keeps its place in O; at a
     // change of support the new standing foot keeps the place it has then.
-    const Point3& Fs1 = r.F[r.support];
+    const Point3& Fs1 = r.F[s1];
     if (prev_support < 0) {
-      O_Fs1 = {Fs1.x, Fs1.y, kernels.sole_depth[r.support]};
-    } else if (r.support != prev_support) {
+      O_Fs1 = {Fs1.x, Fs1.y, biped.sole_depth[s1]};
+    } else if (s1 != prev_support) {
       const Point3& Fold = r.F[prev_support];
       const Point3 O_R{O_Fs1.x - Fold.x, O_Fs1.y - Fold.y, O_Fs1.z - Fold.z};
       O_Fs1 = {O_R.x + Fs1.x, O_R.y + Fs1.y, O_R.z + Fs1.z};
     }
-    prev_support = r.support;
+    prev_support = s1;
     r.O_R = {O_Fs1.x - Fs1.x, O_Fs1.y - Fs1.y, O_Fs1.z - Fs1.z};
     for (int j = 0; j < 2; ++j) r.O_F[j] = {r.O_R.x + r.F[j].x, r.O_R.y + r.F[j].y, r.O_R.z + r.F[j].z};
     r.O_cg = {r.O_R.x + r.cg.x, r.O_R.y + r.cg.y, r.O_R.z + r.cg.z};
@@ -550,8 +536,7 @@ void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Wor
     r.O_zmp6 = {r.O_R.x + r.zmp6.x, r.O_R.y + r.zmp6.y, r.O_R.z - Oz_R};
 
     const Vec2& zmp = form == ZmpForm::kPointMasses ? r.zmp5 : r.zmp6;
-    const PolygonMargin pm = SupportMargin(zmp, r.S, r.double_support || r.support == 0,
-                                           r.double_support || r.support == 1, plan.foot_length, plan.foot_width);
+    const PolygonMargin pm = SupportMargin(zmp, r.S, r.support_state(), biped.sole);
     r.margin = pm.signed_distance;
     r.margin_lateral = pm.lateral;
     r.margin_sagittal = pm.sagittal;
@@ -561,7 +546,7 @@ void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Wor
     const model::SpringModel& sp = plan.spring;
     for (int j = 0; j < 2; ++j) {
       const double h = std::min(sp.h_max, sp.h_min + (r.F[j].z - Fs1.z));
-      if (j == r.support) r.spring[j] = r.reaction[j].z - kernels.foot_mass[j] * gZ;
+      if (j == s1) r.spring[j] = r.reaction[j].z - biped.foot_mass[j] * gZ;
       else if (h >= sp.h_max) r.spring[j] = 0.0;
       else r.spring[j] = sp.k_S * (sp.h_max - h);
     }

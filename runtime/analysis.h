@@ -14,7 +14,7 @@
 #include <bipedgen/runtime/body_offset.h>
 #include <bipedgen/runtime/flat_floor.h>
 #include <bipedgen/runtime/gait_io.h>
-#include <bipedgen/runtime/kernel_set.h>
+#include <bipedgen/runtime/biped_model.h>
 #include <bipedgen/runtime/motion.h>
 #include <bipedgen/runtime/phases.h>
 #include <bipedgen/runtime/sway.h>
@@ -64,9 +64,7 @@ struct AnkleStop {
 
 // What stays fixed while the sway is tuned.
 struct GaitPlan {
-  KernelSet kernels;  // the robot's kernels and their parameters
-  double total_mass = 0.0;
-  double foot_length = 0.0, foot_width = 0.0;  // sole rectangle [m]
+  BipedModel biped;  // the robot's kernels, their parameters and the robot's values
   model::SpringModel spring;
   double drive_speed_limit = 0.0;                  // [rad/s]
   double hip_roll_lower = 0, hip_roll_upper = 0;   // th2 limits [rad] (both legs)
@@ -90,20 +88,12 @@ struct GaitPlan {
   OffsetSpline body_offset;
 };
 
-// The sole rectangle both feet share, x by y [m]: the support polygon, the
-// optimizer's rows and the controller take one. Throws InputError for feet
-// whose soles differ in size.
-struct SoleSize {
-  double length = 0.0, width = 0.0;
-};
-SoleSize CommonSole(const model::RobotModel& robot);
-
 // Throws InputError for a robot or recording the method cannot balance (no
 // double support, no step, too short). Without kernels: the shipped ones
 // (ShippedKernels, the paper's layout).
 GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options);
 GaitPlan PlanGait(const model::RobotModel& robot, const GaitRecording& gait, const PlanOptions& options,
-                  KernelSet kernels);
+                  BipedModel biped);
 
 // The plan's walk with the body moved over the feet by b(t) along x of O
 // (flat floor only): the legs' joints by the IK, each foot on its path, the
@@ -146,18 +136,29 @@ struct BalanceSample {
 // standing leg's Balance kernel into out (kernels::BalanceOut::kCount values)
 // and reads it; reactions by (10-11) at the ZMP of (5) in single support, by
 // the staged split (16-20) in double support.
-void EvaluateBalance(const KernelSet& kernels, const double* q, const double* qd, const double* qdd, int support,
-                     bool double_support, double* out, BalanceSample& s) noexcept;
+void EvaluateBalance(const BipedModel& biped, const double* q, const double* qd, const double* qdd,
+                     model::Side support, bool double_support, double* out, BalanceSample& s) noexcept;
 // EvaluateBalance's reading of the kernel's outputs out (kernels::BalanceOut::kCount values).
-void ReadBalance(const KernelSet& kernels, const double* out, int support, bool double_support,
+void ReadBalance(const BipedModel& biped, const double* out, model::Side support, bool double_support,
                  BalanceSample& s) noexcept;
+
+// Which foot stands still in O (s1: its F point does not move) and whether the
+// other one carries load too. In single support the polygon is the standing
+// sole; in double support the convex hull of both soles.
+struct SupportState {
+  model::Side standing = model::Side::kLeft;
+  bool double_support = false;
+  // Whether the side's sole is part of the support polygon.
+  bool Carries(model::Side side) const noexcept { return double_support || side == standing; }
+};
 
 // One sample of a gait: the balance quantities and what needs the gait's
 // history (the world frame O, the spring), the margin, the residual.
 struct SampleResult : BalanceSample {
   double t = 0;
-  int support = 0;  // s1: 0 left, 1 right
+  model::Side support = model::Side::kLeft;  // s1, the leg that stands still in O
   bool double_support = false;
+  SupportState support_state() const noexcept { return {support, double_support}; }
   std::array<bool, 2> contact{};
   std::array<double, kJointCount> q{}, qd{}, qdd{};
   std::array<std::array<Point3, 7>, 2> skeleton;  // per leg: joint origins J1..J6 (J6 = F), then S; in R
@@ -184,14 +185,14 @@ struct SampleBlock {
   std::size_t num_params;  // the kernels' parameters per sample
   std::vector<double> q, qd, qdd, params, reactions, contacts, out;
   std::vector<std::size_t> sample;  // the block's samples
-  explicit SampleBlock(const KernelSet& kernels);
+  explicit SampleBlock(const BipedModel& biped);
   // Block sample s: its angles, its rates unless null, and the parameters.
   void Set(std::size_t s, std::size_t count, const double* q_s, const double* qd_s, const double* qdd_s,
            const double* params_s) noexcept;
   // The next samples from samples[i] on that stand on `support` (at most
   // kSampleBlock), into sample[] with their q, qd, qdd and the parameters; i
   // moves past the last one looked at. Their count (0: none left).
-  std::size_t NextOfSupport(const std::vector<SampleResult>& samples, int support, std::size_t& i,
+  std::size_t NextOfSupport(const std::vector<SampleResult>& samples, model::Side support, std::size_t& i,
                             const double* params_s) noexcept;
   double Out(std::size_t e, std::size_t s, std::size_t count) const noexcept { return out[e * count + s]; }
 };
@@ -199,19 +200,20 @@ struct SampleBlock {
 struct Workspace {
   std::vector<SampleResult> samples;
   SampleBlock block;
-  explicit Workspace(const GaitPlan& plan) : samples(plan.t.size()), block(plan.kernels) {}
+  explicit Workspace(const GaitPlan& plan) : samples(plan.t.size()), block(plan.biped) {}
 };
 
 // Runs every sample for the given sway. No allocation: every buffer is in ws.
 void Analyze(const GaitPlan& plan, const SwayParameters& sway, ZmpForm form, Workspace& ws) noexcept;
 
 // Support polygon: the standing foot, or in double support the convex hull of
-// both soles; the signed distance of p to its edge and the lateral and
-// sagittal parts (distances to its y and x extent).
+// both soles (each a sole rectangle centred on its sole point); the signed
+// distance of p to its edge and the lateral and sagittal parts (distances to
+// its y and x extent).
 struct PolygonMargin {
   double signed_distance = 0, lateral = 0, sagittal = 0;
 };
-PolygonMargin SupportMargin(const Vec2& p, const std::array<Point3, 2>& soles, bool left, bool right,
-                            double length, double width) noexcept;
+PolygonMargin SupportMargin(const Vec2& p, const std::array<Point3, 2>& soles, const SupportState& support,
+                            const SoleSize& sole) noexcept;
 
 }  // namespace bipedgen::runtime

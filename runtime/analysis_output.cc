@@ -31,7 +31,7 @@ void AddPoint(std::vector<Column>& c, const std::string& prefix, const std::stri
 std::vector<Column> Columns() {
   std::vector<Column> c;
   c.push_back({"t_s", [](const SampleResult& r) { return r.t; }});
-  c.push_back({"support_leg_0L_1R", [](const SampleResult& r) { return double(r.support); }});
+  c.push_back({"support_leg_0L_1R", [](const SampleResult& r) { return double(model::SideIndex(r.support)); }});
   c.push_back({"double_support", [](const SampleResult& r) { return double(r.double_support); }});
   for (int j = 0; j < 2; ++j)
     c.push_back({fmt::format("contact_{}", kLeg[j]), [j](const SampleResult& r) { return double(r.contact[j]); }});
@@ -143,7 +143,7 @@ std::string AnalysisSummaryJson(const SummaryInputs& in) {
   int steps = 0;
   for (std::size_t i = 0; i < S.size(); ++i)
     if (i == 0 || S[i].support != S[i - 1].support) {
-      footholds_x.push_back(S[i].O_F[S[i].support].x);
+      footholds_x.push_back(S[i].O_F[model::SideIndex(S[i].support)].x);
       if (i > 0) ++steps;
     }
   std::vector<double> step_lengths;
@@ -161,7 +161,7 @@ std::string AnalysisSummaryJson(const SummaryInputs& in) {
 
   double clearance = 0.0, zmin = 1e300, zmax = -1e300;
   for (const SampleResult& r : S) {
-    for (int k = 0; k < 2; ++k) clearance = std::max(clearance, r.O_F[k].z - plan.kernels.sole_depth[k]);
+    for (int k = 0; k < 2; ++k) clearance = std::max(clearance, r.O_F[k].z - plan.biped.sole_depth[k]);
     zmin = std::min(zmin, r.O_R.z);
     zmax = std::max(zmax, r.O_R.z);
   }
@@ -181,7 +181,7 @@ std::string AnalysisSummaryJson(const SummaryInputs& in) {
     std::size_t at = 0;
     for (std::size_t i = 1; i < S.size(); ++i)
       if (get(S[i]) < get(S[at])) at = i;
-    return ordered_json{{"min_m", get(S[at])}, {"t_s", S[at].t}, {"support", kLeg[S[at].support]},
+    return ordered_json{{"min_m", get(S[at])}, {"t_s", S[at].t}, {"support", kLeg[model::SideIndex(S[at].support)]},
                         {"double_support", S[at].double_support}};
   };
   j["zmp_margin"] = {{"signed", worst([](const SampleResult& r) { return r.margin; })},

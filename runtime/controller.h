@@ -19,21 +19,19 @@ namespace bipedgen::runtime {
 
 // What stays fixed while the controller runs.
 struct ControllerModel {
-  KernelSet kernels;                           // the robot's kernels and parameters
-  double total_mass = 0.0;                     // m0 + 2 (m1 + ... + m6) [kg]
-  double foot_length = 0.0, foot_width = 0.0;  // sole rectangle, x by y [m]
-  ZmpForm form = ZmpForm::kPointMasses;        // the ZMP the margin is taken of
+  BipedModel biped;                      // the robot's kernels, parameters and values
+  ZmpForm form = ZmpForm::kPointMasses;  // the ZMP the margin is taken of
 };
 
-// From a loaded robot (model::LoadRobot) and its kernels: without them the
-// shipped ones, which throw InputError when the robot has not the paper's
-// layout (ShippedKernels).
+// From a loaded robot (model::LoadRobot) with the shipped kernels, which
+// throw InputError when the robot has not the paper's layout (ShippedKernels).
 ControllerModel MakeControllerModel(const model::RobotModel& robot, ZmpForm form = ZmpForm::kPointMasses);
-ControllerModel MakeControllerModel(const model::RobotModel& robot, KernelSet kernels,
-                                    ZmpForm form = ZmpForm::kPointMasses);
+// From any robot's kernels and values, such as app::LoadRobotKernels gives.
+ControllerModel MakeControllerModel(BipedModel biped, ZmpForm form = ZmpForm::kPointMasses);
 
-// Without a robot file: the shipped kernels' defaults (kernels::kDefaultParameters,
-// the shipped robot) and its 0.100 m x 0.060 m sole (docs/model.md).
+// Without a robot file: the shipped robot (model::ShippedRobot, the robot
+// generated/ was derived from), its values read from it as from its files.
+// Allocates (set-up, not a tick).
 ControllerModel DefaultControllerModel(ZmpForm form = ZmpForm::kPointMasses);
 
 // The measured joint state: thL1..thL6, thR1..thR6 (motion.h's layout).
@@ -41,14 +39,6 @@ struct JointState {
   std::array<double, kJointCount> q{};    // [rad]
   std::array<double, kJointCount> qd{};   // [rad/s]
   std::array<double, kJointCount> qdd{};  // [rad/s^2]
-};
-
-// Which foot stands still in O (s1: its F point does not move) and whether the
-// other one carries load too. In single support the polygon is the standing
-// sole; in double support the convex hull of both soles.
-struct SupportState {
-  model::Side standing = model::Side::kLeft;
-  bool double_support = false;
 };
 
 // One tick: the balance quantities (BalanceSample: points, CG, both ZMP forms,

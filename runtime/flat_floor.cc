@@ -15,7 +15,7 @@ namespace {
 using model::JointRole;
 using model::Side;
 
-constexpr Side kSides[2] = {Side::kLeft, Side::kRight};
+using model::kSides;
 constexpr double kDifferenceStep = 1e-5;  // [s], for the swing ends' rates
 constexpr double kMaxLowering = 0.25;     // of l3 + l4: beyond, the walk would be a crouch
 constexpr double kRateBlend = 0.1;
@@ -47,7 +47,7 @@ struct Hermite {
 class Builder {
  public:
   Builder(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-          const KernelSet& kernels, double spring_travel)
+          const BipedModel& kernels, double spring_travel)
       : rec_(recorded), ph_(phases), t_(t), p_(kernels), travel_(spring_travel) {}
 
   // Every sample's body and foot targets, from the footprints.
@@ -331,7 +331,7 @@ class Builder {
   const JointTrajectories& rec_;
   const Phases& ph_;
   std::span<const double> t_;
-  const KernelSet& p_;
+  const BipedModel& p_;
   double travel_;
   std::vector<Footprint> prints_;
   std::vector<Mismatch> lift_, land_;  // per footprint: at its end and at its start
@@ -341,7 +341,7 @@ class Builder {
 // How far the body must come down for the leg to reach F_rel (in R) with
 // the knee bent at least kFlatFloorMinKnee: bisection on the closed-form IK
 // (the paper's layout) or on Newton's from a bent leg.
-double LegLowering(const KernelSet& p, Side s, const Eigen::Vector3d& F_rel) {
+double LegLowering(const BipedModel& p, Side s, const Eigen::Vector3d& F_rel) {
   const double knee_sign = p.joint_sign[JointIndex(s, JointRole::kKnee)];
   const auto knee = [&](double down) {
     const LegTarget target{F_rel + Eigen::Vector3d(0, 0, down), 0.0};
@@ -369,11 +369,11 @@ Eigen::Vector3d OffsetAt(std::span<const Eigen::Vector3d> offset, std::size_t i)
 }  // namespace
 
 FlatFloorTargets FlatFloorTargetsOf(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-                                    const KernelSet& kernels, double spring_travel) {
+                                    const BipedModel& kernels, double spring_travel) {
   return Builder(recorded, phases, t, kernels, spring_travel).Build();
 }
 
-double RequiredLowering(const FlatFloorTargets& f, const KernelSet& p,
+double RequiredLowering(const FlatFloorTargets& f, const BipedModel& p,
                         std::span<const Eigen::Vector3d> offset) {
   double lowering = 0.0;
   std::size_t worst = 0;
@@ -399,7 +399,7 @@ double RequiredLowering(const FlatFloorTargets& f, const KernelSet& p,
   return lowering;
 }
 
-FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& f, const KernelSet& p,
+FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& f, const BipedModel& p,
                                std::span<const Eigen::Vector3d> offset, double lowering,
                                std::vector<JointOffsetJacobian>* dq_doffset) {
   const std::size_t n = f.t.size();
@@ -470,7 +470,7 @@ FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& f, const KernelSet& p,
 }
 
 FlatFloorWalk PutOnFlatFloor(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-                             const KernelSet& kernels, const BodyOffset& offset, double spring_travel) {
+                             const BipedModel& kernels, const BodyOffset& offset, double spring_travel) {
   const FlatFloorTargets f = FlatFloorTargetsOf(recorded, phases, t, kernels, spring_travel);
   std::vector<Eigen::Vector3d> d;
   if (offset)

@@ -28,7 +28,7 @@
 
 #include <bipedgen/model/input_error.h>
 #include <bipedgen/model/paper_parameters.h>
-#include <bipedgen/runtime/kernel_set.h>
+#include <bipedgen/runtime/biped_model.h>
 #include <bipedgen/model/robot_model.h>
 #include <bipedgen/runtime/motion.h>
 #include <bipedgen/runtime/phases.h>
@@ -72,7 +72,7 @@ struct FlatFloorTargets {
 // in the double support, a lifting foot releases it late in it. 0: the feet
 // land and lift with the spring at its stop.
 FlatFloorTargets FlatFloorTargetsOf(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-                                    const KernelSet& kernels, double spring_travel = 0.0);
+                                    const BipedModel& kernels, double spring_travel = 0.0);
 
 // A footprint the legs cannot reach: bad input like any other, told apart so
 // that a planner can try shorter strides (PlanOptions::stride_scale).
@@ -84,7 +84,7 @@ class OutOfReach : public InputError {
 // How far the body must come down for every leg to reach its target with the
 // knee bent, the body displaced by offset[i] at sample i (empty: none).
 // Throws OutOfReach beyond a quarter of thigh and shin, naming the sample.
-double RequiredLowering(const FlatFloorTargets& targets, const KernelSet& kernels,
+double RequiredLowering(const FlatFloorTargets& targets, const BipedModel& kernels,
                         std::span<const Eigen::Vector3d> offset);
 
 // d q / d offset at one sample: how the joints (q order) move when the body
@@ -95,7 +95,7 @@ using JointOffsetJacobian = Eigen::Matrix<double, kJointCount, 3>;
 // none) and lowered by lowering, splined (C2) as PutOnFlatFloor says; with
 // dq_doffset, also each sample's JointOffsetJacobian. Throws InputError when
 // a foot is out of reach.
-FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& targets, const KernelSet& kernels,
+FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& targets, const BipedModel& kernels,
                                std::span<const Eigen::Vector3d> offset, double lowering,
                                std::vector<JointOffsetJacobian>* dq_doffset = nullptr);
 
@@ -107,7 +107,7 @@ using BodyOffset = std::function<Eigen::Vector3d(double t)>;
 // The three steps above. Throws InputError when a foot target is beyond its
 // leg's reach, naming the sample and the foot.
 FlatFloorWalk PutOnFlatFloor(const JointTrajectories& recorded, const Phases& phases, std::span<const double> t,
-                             const KernelSet& kernels, const BodyOffset& offset = nullptr,
+                             const BipedModel& kernels, const BodyOffset& offset = nullptr,
                              double spring_travel = 0.0);
 
 }  // namespace bipedgen::runtime

@@ -13,10 +13,10 @@ namespace {
 // it, kSampleBlock at a time (its batch form, the per-sample kernel's bits),
 // folded into m. at: the sample of m's margin, so that ties go to the earliest
 // sample and joint whichever leg's block comes first.
-void TorquesOfSupport(const GaitPlan& plan, const Workspace& ws, int support, SampleBlock& b, TorqueMargin& m,
+void TorquesOfSupport(const GaitPlan& plan, const Workspace& ws, model::Side support, SampleBlock& b, TorqueMargin& m,
                       std::size_t& at) {
   std::size_t i = 0;
-  while (const std::size_t count = b.NextOfSupport(ws.samples, support, i, plan.kernels.params.data())) {
+  while (const std::size_t count = b.NextOfSupport(ws.samples, support, i, plan.biped.params.data())) {
     for (std::size_t s = 0; s < count; ++s) {
       const SampleResult& r = ws.samples[b.sample[s]];
       for (std::size_t j = 0; j < 2; ++j) {
@@ -28,7 +28,7 @@ void TorquesOfSupport(const GaitPlan& plan, const Workspace& ws, int support, Sa
         }
       }
     }
-    plan.kernels.joint_torques_batch[support](
+    plan.biped.joint_torques_batch[model::SideIndex(support)](
         static_cast<int>(count), b.q.data(), b.qd.data(), b.qdd.data(), b.params.data(), b.reactions.data(),
         b.contacts.data(), b.out.data());
     for (std::size_t s = 0; s < count; ++s)
@@ -49,9 +49,9 @@ void TorquesOfSupport(const GaitPlan& plan, const Workspace& ws, int support, Sa
 TorqueMargin ComputeTorqueMargin(const GaitPlan& plan, const Workspace& ws) {
   TorqueMargin m;
   m.margin = std::numeric_limits<double>::infinity();
-  SampleBlock b(plan.kernels);
+  SampleBlock b(plan.biped);
   std::size_t at = ws.samples.size();
-  for (int support : {0, 1}) TorquesOfSupport(plan, ws, support, b, m, at);
+  for (const model::Side support : model::kSides) TorquesOfSupport(plan, ws, support, b, m, at);
   return m;
 }
 

@@ -27,7 +27,7 @@ constexpr double kMaxStepWithoutClosedForm = 0.3;
 
 // The knee bent by 0.6 rad, the hip and the ankle pitched back by half of it
 // each: the foot level and the knee forward, in the URDF's signs.
-LegAngles BentLeg(const KernelSet& kernels, model::Side side) noexcept {
+LegAngles BentLeg(const BipedModel& kernels, model::Side side) noexcept {
   constexpr LegAngles kPaper = {0.0, 0.0, -0.3, 0.6, -0.3, 0.0};
   LegAngles th{};
   for (int k = 0; k < model::kJointsPerLeg; ++k)
@@ -39,7 +39,7 @@ Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::Unit
 
 }  // namespace
 
-LegKinematicsValue EvaluateLegKinematics(const KernelSet& kernels, model::Side side,
+LegKinematicsValue EvaluateLegKinematics(const BipedModel& kernels, model::Side side,
                                          const LegAngles& th) noexcept {
   double q[k::LegKinematicsDims::kQ] = {};
   const int leg = static_cast<int>(side);
@@ -56,7 +56,7 @@ LegKinematicsValue EvaluateLegKinematics(const KernelSet& kernels, model::Side s
   return v;
 }
 
-LegAngles ClosedFormLegIk(const KernelSet& kernels, model::Side side, const LegTarget& target,
+LegAngles ClosedFormLegIk(const BipedModel& kernels, model::Side side, const LegTarget& target,
                           bool* reachable) noexcept {
   using model::kD0, model::kL1, model::kL2, model::kL3, model::kL4, model::kL5;
   const std::vector<double>& p = kernels.params;
@@ -82,7 +82,7 @@ LegAngles ClosedFormLegIk(const KernelSet& kernels, model::Side side, const LegT
   return th;
 }
 
-LegIkResult SolveLegIk(const KernelSet& kernels, model::Side side, const LegTarget& target,
+LegIkResult SolveLegIk(const BipedModel& kernels, model::Side side, const LegTarget& target,
                        const LegAngles* start) noexcept {
   LegIkResult r;
   const bool guarded = !kernels.paper_layout;

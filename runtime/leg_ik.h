@@ -11,7 +11,7 @@
 #include <array>
 
 #include <bipedgen/model/paper_parameters.h>
-#include <bipedgen/runtime/kernel_set.h>
+#include <bipedgen/runtime/biped_model.h>
 #include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::runtime {
@@ -33,15 +33,15 @@ struct LegIkResult {
 };
 
 // The knee bent forward (th4 >= 0), the solution a walking leg takes. For
-// kernels with the paper's parameters only (KernelSet::paper_layout).
-LegAngles ClosedFormLegIk(const KernelSet& kernels, model::Side side, const LegTarget& target,
+// kernels with the paper's parameters only (BipedModel::paper_layout).
+LegAngles ClosedFormLegIk(const BipedModel& kernels, model::Side side, const LegTarget& target,
                           bool* reachable = nullptr) noexcept;
 
 // Newton from start to a residual below 1e-12 m and rad, at most 20 steps;
 // without a start, from the closed form. Kernels without the paper's layout
 // have none: Newton starts from a bent leg (the knee forward) unless given a
 // start, takes at most 60 steps of at most 0.3 rad, and reachable means converged.
-LegIkResult SolveLegIk(const KernelSet& kernels, model::Side side, const LegTarget& target,
+LegIkResult SolveLegIk(const BipedModel& kernels, model::Side side, const LegTarget& target,
                        const LegAngles* start = nullptr) noexcept;
 
 // F in R, the foot's orientation in R, and the 6 x 6 geometric Jacobian (rows:
@@ -51,7 +51,7 @@ struct LegKinematicsValue {
   Eigen::Matrix3d foot;
   Eigen::Matrix<double, 6, 6> jacobian;
 };
-LegKinematicsValue EvaluateLegKinematics(const KernelSet& kernels, model::Side side,
+LegKinematicsValue EvaluateLegKinematics(const BipedModel& kernels, model::Side side,
                                          const LegAngles& th) noexcept;
 
 }  // namespace bipedgen::runtime

@@ -11,7 +11,7 @@ namespace k = bipedgen::kernels;
 namespace {
 
 // The kernels' arguments per sample: q, qd, qdd and the parameters.
-int ArgsPerSample(const GaitPlan& plan) { return 3 * kJointCount + plan.kernels.num_params(); }
+int ArgsPerSample(const GaitPlan& plan) { return 3 * kJointCount + plan.biped.num_params(); }
 
 // The kernel's gradient block: per level (q, qd, qdd) per value per joint.
 constexpr int kValues = 8;
@@ -25,7 +25,7 @@ int GradientAt(int level, int value, int joint) {
 bool SwayInUrdfSigns(const GaitPlan& plan) {
   for (int leg = 0; leg < 2; ++leg)
     for (const model::JointRole role : {model::JointRole::kHipRoll, model::JointRole::kAnkleRoll})
-      if (plan.kernels.joint_sign[JointIndex(static_cast<model::Side>(leg), role)] != 1.0) return false;
+      if (plan.biped.joint_sign[JointIndex(static_cast<model::Side>(leg), role)] != 1.0) return false;
   return true;
 }
 
@@ -34,7 +34,7 @@ bool SwayInUrdfSigns(const GaitPlan& plan) {
 std::array<int, 2> Group(const GaitPlan& plan, std::vector<int>& column) {
   std::array<int, 2> n{0, 0};
   for (std::size_t i = 0; i < plan.t.size(); ++i)
-    column[i] = n[plan.phases.samples[i].support == model::Side::kLeft ? 0 : 1]++;
+    column[i] = n[model::SideIndex(plan.phases.samples[i].support)]++;
   return n;
 }
 
@@ -76,7 +76,7 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
       std::copy(q, q + kJointCount, ws.state[i].begin());
       std::copy(qd, qd + kJointCount, ws.state[i].begin() + kJointCount);
     }
-    const int g = ph.support == model::Side::kLeft ? 0 : 1;
+    const int g = model::SideIndex(ph.support);
     const std::size_t m = static_cast<std::size_t>(group[g]), c = static_cast<std::size_t>(ws.column[i]);
     double* in = in_of(g);
     for (std::size_t j = 0; j < static_cast<std::size_t>(kJointCount); ++j) {
@@ -84,13 +84,13 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
       in[(kJointCount + j) * m + c] = qd[j];
       in[(2 * kJointCount + j) * m + c] = qdd[j];
     }
-    for (std::size_t j = 0; j < plan.kernels.params.size(); ++j)
-      in[(3 * kJointCount + j) * m + c] = plan.kernels.params[j];
+    for (std::size_t j = 0; j < plan.biped.params.size(); ++j)
+      in[(3 * kJointCount + j) * m + c] = plan.biped.params[j];
   }
   for (int g = 0; g < 2; ++g) {
     const std::size_t m = static_cast<std::size_t>(group[g]);
     const double* in = in_of(g);
-    plan.kernels.zmp_sensitivity_batch[g](
+    plan.biped.zmp_sensitivity_batch[g](
         group[g], in, in + kJointCount * m, in + 2 * kJointCount * m, in + 3 * kJointCount * m, out_of(g));
   }
   const int zx = form == ZmpForm::kPointMasses ? Out::kZMP5_x : Out::kZMP6_x;
@@ -103,7 +103,8 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
     for (int leg = 0; leg < 2; ++leg) {
       const int hip = JointIndex(static_cast<model::Side>(leg), model::JointRole::kHipRoll);
       const int ankle = JointIndex(static_cast<model::Side>(leg), model::JointRole::kAnkleRoll);
-      d += plan.kernels.joint_sign[hip] * out[GradientAt(l, v, hip)] - plan.kernels.joint_sign[ankle] * out[GradientAt(l, v, ankle)];
+      d += plan.biped.joint_sign[hip] * out[GradientAt(l, v, hip)] -
+           plan.biped.joint_sign[ankle] * out[GradientAt(l, v, ankle)];
     }
     return d;
   };
@@ -111,7 +112,7 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
     const double t = plan.t[i];
     SwaySample& s = ws.samples[i];
     const PhaseSample& ph = plan.phases.samples[i];
-    const int g = ph.support == model::Side::kLeft ? 0 : 1;
+    const int g = model::SideIndex(ph.support);
     const std::size_t m = static_cast<std::size_t>(group[g]), c = static_cast<std::size_t>(ws.column[i]);
     const double* o = out_of(g);
     for (std::size_t e = 0; e < static_cast<std::size_t>(Out::kCount); ++e) out[e] = o[e * m + c];

@@ -67,7 +67,7 @@ double TiltY(const mjtNum* xmat) { return std::atan2(-xmat[6], std::hypot(xmat[7
 // Eq. (21)'s spring of leg j as the plan has it: extended by its F point's
 // height above the standing foot's, up to the travel (SpringState::kAsPlanned).
 double PlannedExtension(const model::RobotModel& robot, const runtime::SampleResult& s, int j) {
-  return std::clamp(s.F[j].z - s.F[s.support].z, 0.0, robot.spring.h_max - robot.spring.h_min);
+  return std::clamp(s.F[j].z - s.F[model::SideIndex(s.support)].z, 0.0, robot.spring.h_max - robot.spring.h_min);
 }
 
 // The servos' inputs for the references q, qd.
@@ -210,7 +210,7 @@ void SetPlannedState(const Engine& e, const model::RobotModel& robot, const runt
   // The standing foot's velocity with the trunk at rest, then the trunk's
   // velocity that cancels it (the trunk does not rotate).
   std::vector<mjtNum> jacp(3 * m->nv);
-  mj_jacSite(m, d, jacp.data(), nullptr, e.foot(static_cast<Side>(s.support)).f_site);
+  mj_jacSite(m, d, jacp.data(), nullptr, e.foot(s.support).f_site);
   for (int k = 0; k < 3; ++k) {
     double v = 0;
     for (int j = 0; j < kJointCount; ++j) v += jacp[k * m->nv + e.dof(j)] * s.qd[j];
@@ -230,7 +230,7 @@ SimulationResult Simulate(const model::RobotModel& robot, const PlannedMotion& p
 
   // Start: the plan's first state with the standing sole on the floor.
   SetPlannedState(e, robot, P[0], SpringState::kAsPlanned);
-  const double sole_z = d->site_xpos[3 * e.foot(static_cast<Side>(P[0].support)).s_site + 2];
+  const double sole_z = d->site_xpos[3 * e.foot(P[0].support).s_site + 2];
   d->qpos[e.base_qpos() + 2] -= sole_z;
   d->time = P[0].t;
   mj_forward(m, d);

@@ -93,7 +93,7 @@ void VerdictTracker::Observe(const runtime::SampleResult& plan, const SimSample&
       }
     }
     // The plan keeps this foot in the air, beyond its spring's reach of the floor.
-    const double beyond = plan.F[j].z - plan.F[plan.support].z - travel;
+    const double beyond = plan.F[j].z - plan.F[model::SideIndex(plan.support)].z - travel;
     if (plan.contact[j]) {
       struck_[j] = false;
     } else if (s.contact[j] && beyond > options_.strike_height && !struck_[j]) {

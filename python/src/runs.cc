@@ -174,7 +174,7 @@ void BindRuns(py::module_& m) {
       .def_property_readonly("plan_t", [](py::object self) { return View(self.cast<const app::Inputs&>().plan.t, self); })
       .def_property_readonly("params",
                              [](py::object self) {
-                               const auto& p = self.cast<const app::Inputs&>().plan.kernels.params;
+                               const auto& p = self.cast<const app::Inputs&>().plan.biped.params;
                                return View(p.data(), {py::ssize_t(p.size())}, self);
                              })
       .def_property_readonly("stride_scale", [](const app::Inputs& in) { return in.plan.stride_scale; })

@@ -1,4 +1,4 @@
-// Every kernel of a runtime::KernelSet run at given states, and the same
+// Every kernel of a runtime::BipedModel run at given states, and the same
 // kernels' derivation run by the symbolic engine's reference interpreter
 // (symbolic::Interpret of each kernel's schedule, no compiler): the
 // independent evaluation the loaded kernels are checked against
@@ -17,7 +17,7 @@
 #include <bipedgen/derive/symbolic/graph.h>
 #include <bipedgen/derive/symbolic/kernel.h>
 #include <bipedgen/model/robot_model.h>
-#include <bipedgen/runtime/kernel_set.h>
+#include <bipedgen/runtime/biped_model.h>
 
 namespace bipedgen::test_support {
 
@@ -110,7 +110,7 @@ inline std::vector<double> FromSoa(const std::vector<double>& soa, std::size_t n
 // Each kernel of the set at the samples, by the derivation's kernel names:
 // Balance per sample, and in a batch as "<name>Batch"; the others through the
 // entry the set has for them (a batch, or LegKinematics per sample).
-inline KernelOutputs RunKernelSet(const runtime::KernelSet& set, const std::vector<Sample>& samples,
+inline KernelOutputs RunKernelSet(const runtime::BipedModel& set, const std::vector<Sample>& samples,
                                   const InterpretedKernels& layout) {
   const std::size_t n = samples.size();
   const int batch_n = static_cast<int>(n);

@@ -12,7 +12,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <optional>
 #include <string>
 #include <thread>
@@ -25,6 +24,7 @@
 #include <bipedgen/model/robot_loader.h>
 #include "tests/app/kernel_set_outputs.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/thrown_what.h"
 
 namespace bipedgen::app {
 namespace {
@@ -55,14 +55,7 @@ std::vector<std::string> EntriesIn(const fs::path& cache) {
   return names;
 }
 
-std::string ThrownWhat(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(nothing thrown)";
-}
+using test_support::ThrownWhat;
 
 // Largest difference over every output, scaled by max(1, |reference|).
 double WorstDifference(const std::vector<double>& got, const std::vector<double>& ref) {
@@ -126,6 +119,16 @@ void CheckAgainstInterpreter(const std::string& stem) {
   }
 }
 
+// Every kernel of two sets of the robot gives the same bits at kSamples random states.
+void ExpectBitIdenticalOutputs(const model::RobotModel& robot, const runtime::BipedModel& a,
+                               const runtime::BipedModel& b, unsigned seed) {
+  const InterpretedKernels layout(robot);
+  const auto samples = test_support::RandomSamples(robot, a.params, kSamples, seed);
+  const KernelOutputs got_a = test_support::RunKernelSet(a, samples, layout);
+  const KernelOutputs got_b = test_support::RunKernelSet(b, samples, layout);
+  for (const auto& [name, outputs] : got_a) EXPECT_TRUE(BitIdentical(outputs, got_b.at(name))) << name;
+}
+
 TEST(RobotKernels, TheG1sLoadedKernelsAgreeWithTheInterpreter) { CheckAgainstInterpreter("unitree_g1_12dof"); }
 TEST(RobotKernels, TheIgusLoadedKernelsAgreeWithTheInterpreter) { CheckAgainstInterpreter("igus_op"); }
 
@@ -136,11 +139,7 @@ TEST(RobotKernels, ASecondLoadIsACacheHitWithBitIdenticalOutputs) {
   EXPECT_FALSE(second.compiled);
   EXPECT_EQ(second.compile_seconds, 0.0);
   EXPECT_EQ(second.folder, first.folder);
-  const InterpretedKernels layout(robot);
-  const auto samples = test_support::RandomSamples(robot, first.set.params, kSamples, 31);
-  const KernelOutputs a = test_support::RunKernelSet(first.set, samples, layout);
-  const KernelOutputs b = test_support::RunKernelSet(second.set, samples, layout);
-  for (const auto& [name, outputs] : a) EXPECT_TRUE(BitIdentical(outputs, b.at(name))) << name;
+  ExpectBitIdenticalOutputs(robot, first.set, second.set, 31);
 }
 
 // Two threads at once (each deriving in its own graph): one entry, compiled
@@ -201,11 +200,7 @@ if [ -n "$shared" ]; then cp ')" + (good.folder / kEntryLibrary).string() +
   EXPECT_TRUE(rebuilt.compiled);
   EXPECT_EQ(rebuilt.folder, entry);
   EXPECT_EQ(EntriesIn(cache), std::vector<std::string>{entry.filename().string()});  // no temporaries left
-  const InterpretedKernels layout(robot);
-  const auto samples = test_support::RandomSamples(robot, good.set.params, kSamples, 37);
-  const KernelOutputs a = test_support::RunKernelSet(good.set, samples, layout);
-  const KernelOutputs b = test_support::RunKernelSet(rebuilt.set, samples, layout);
-  for (const auto& [name, outputs] : a) EXPECT_TRUE(BitIdentical(outputs, b.at(name))) << name;
+  ExpectBitIdenticalOutputs(robot, good.set, rebuilt.set, 37);
 }
 
 TEST_F(RobotKernelsCache, AMissingCompilerIsNamedAndLeavesNoCacheFolder) {

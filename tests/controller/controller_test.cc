@@ -51,7 +51,7 @@ TEST(Controller, TickAgreesWithAnalyzeAlongTheDefaultGait) {
     for (const SampleResult& s : analysis.samples) {
       JointState js;
       js.q = s.q, js.qd = s.qd, js.qdd = s.qdd;
-      const SupportState support{static_cast<model::Side>(s.support), s.double_support};
+      const SupportState support = s.support_state();
       const TickResult& r = Tick(model, js, support, ws);
       double_support += s.double_support;
       ASSERT_TRUE(r.finite) << "t = " << s.t;
@@ -80,15 +80,24 @@ TEST(Controller, TickAgreesWithAnalyzeAlongTheDefaultGait) {
   }
 }
 
+// The built-in robot text (model::ShippedRobot) reads as the files do: every
+// value the controller takes, bit for bit.
 TEST(Controller, DefaultModelIsTheShippedRobot) {
   const ControllerModel a = MakeControllerModel(model::LoadRobot(Source("robots/trojnacki2011.urdf")));
   const ControllerModel b = DefaultControllerModel();
-  ASSERT_EQ(a.kernels.params.size(), b.kernels.params.size());
-  for (int i = 0; i < k::kNumParameters; ++i) EXPECT_DOUBLE_EQ(a.kernels.params[i], b.kernels.params[i]) << k::kParameterNames[i];
-  EXPECT_NEAR(a.total_mass, b.total_mass, 1e-12);
-  EXPECT_NEAR(a.total_mass, 1.515, 1e-12);  // docs/model.md
-  EXPECT_DOUBLE_EQ(a.foot_length, b.foot_length);
-  EXPECT_DOUBLE_EQ(a.foot_width, b.foot_width);
+  EXPECT_EQ(a.biped.params, b.biped.params);
+  EXPECT_EQ(a.biped.sole.length, b.biped.sole.length);
+  EXPECT_EQ(a.biped.sole.width, b.biped.sole.width);
+  EXPECT_EQ(a.biped.total_mass, b.biped.total_mass);
+  EXPECT_EQ(a.biped.sole_depth, b.biped.sole_depth);
+  EXPECT_EQ(a.biped.foot_mass, b.biped.foot_mass);
+  EXPECT_EQ(a.biped.leg_length, b.biped.leg_length);
+  EXPECT_EQ(a.biped.joint_sign, b.biped.joint_sign);
+  EXPECT_EQ(a.biped.gravity, b.biped.gravity);
+  // docs/model.md's robot.
+  EXPECT_NEAR(b.biped.total_mass, 1.515, 1e-12);
+  EXPECT_EQ(b.biped.sole.length, 0.100);
+  EXPECT_EQ(b.biped.sole.width, 0.060);
 }
 
 TEST(Controller, ReactionsBalanceTheCgAcceleration) {
@@ -105,7 +114,7 @@ TEST(Controller, ReactionsBalanceTheCgAcceleration) {
         ASSERT_TRUE(r.finite);
         if (!r.in_domain) continue;
         ++checked;
-        const double m = model.total_mass, gZ = model.kernels.gravity;
+        const double m = model.biped.total_mass, gZ = model.biped.gravity;
         EXPECT_NEAR(r.reaction[0].x + r.reaction[1].x, m * r.a_cg.x, 1e-9);
         EXPECT_NEAR(r.reaction[0].y + r.reaction[1].y, m * r.a_cg.y, 1e-9);
         EXPECT_NEAR(r.reaction[0].z + r.reaction[1].z, m * (r.a_cg.z - gZ), 1e-9);

@@ -9,7 +9,6 @@
 #include <Eigen/Geometry>
 #include <cstdio>
 #include <fstream>
-#include <functional>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -19,6 +18,8 @@
 #include <bipedgen/model/paper_parameters.h>
 #include <bipedgen/model/robot_kinematics.h>
 #include <bipedgen/model/robot_loader.h>
+
+#include "tests/support/thrown_what.h"
 
 namespace bipedgen::model {
 namespace {
@@ -63,14 +64,7 @@ double SumOfUrdfMasses(const std::string& path) {
 
 Eigen::Vector3d LeftF(const RobotModel& m, const LegAngles& q) { return LegForward(m.leg(Side::kLeft), q).F; }
 
-std::string ThrownWhat(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(nothing thrown)";
-}
+using test_support::ThrownWhat;
 
 TEST(RealRobots, IgusOpLumpsArmsAndHeadIntoTheTrunk) {
   const RobotModel m = LoadRobot(kIgus + ".urdf");

@@ -129,7 +129,7 @@ TEST(MultiStart, TheTwoDBalanceStartsFromTheLateralOptimumFromAnyStart) {
 // tried and ended below zero, and the note says so.
 TEST(MultiStart, AnInfeasibleProblemIsInfeasibleFromEveryStart) {
   runtime::GaitPlan plan = DefaultPlan();
-  plan.foot_width *= 0.01;
+  plan.biped.sole.width *= 0.01;
   for (const Backend b : {Backend::kIpopt, Backend::kNlopt}) {
     const SwaySolution s = SolveSway(plan, {}, With(b));
     EXPECT_EQ(s.report.status, SolveStatus::kInfeasible) << Describe(s);

@@ -178,7 +178,7 @@ TEST(DefaultGait, TheFullPolygonIsInfeasibleBecauseOfTheSagittalMargin) {
 
 TEST(Infeasible, AFootTooNarrowIsNamedWithItsWorstSamples) {
   runtime::GaitPlan plan = DefaultPlan();
-  plan.foot_width *= 0.01;
+  plan.biped.sole.width *= 0.01;
   for (const Backend b : {Backend::kIpopt, Backend::kNlopt}) {
     const SwaySolution s = SolveSway(plan, {}, With(b));
     EXPECT_EQ(s.report.status, SolveStatus::kInfeasible) << Describe(s);

@@ -62,8 +62,8 @@ TEST_F(DefaultGait, ReportedForcesSatisfyNewtonEuler) {
       contacts[3 * j] = r.contact_point[j].x, contacts[3 * j + 1] = r.contact_point[j].y;
       contacts[3 * j + 2] = r.contact_point[j].z;
     }
-    (r.support == 0 ? k::NewtonEulerLeft : k::NewtonEulerRight)(r.q.data(), r.qd.data(), r.qdd.data(),
-                                                                plan_->kernels.params.data(), reactions, contacts, out);
+    const auto newton_euler = r.support == model::Side::kLeft ? k::NewtonEulerLeft : k::NewtonEulerRight;
+    newton_euler(r.q.data(), r.qd.data(), r.qdd.data(), plan_->biped.params.data(), reactions, contacts, out);
     EXPECT_LT(std::abs(out[0]) + std::abs(out[1]) + std::abs(out[2]), 1e-9) << "t = " << r.t;
     if (r.double_support && r.contact_point_valid[0] && r.contact_point_valid[1]) {
       ++double_support;
@@ -84,8 +84,8 @@ TEST_F(DefaultGait, BlocksGiveThePerSampleStepsBits) {
   int left = 0, right = 0;
   for (const SampleResult& r : ws.samples) {
     BalanceSample s;
-    EvaluateBalance(plan_->kernels, r.q.data(), r.qd.data(), r.qdd.data(), r.support, r.double_support, out, s);
-    (r.support == 0 ? left : right) += 1;
+    EvaluateBalance(plan_->biped, r.q.data(), r.qd.data(), r.qdd.data(), r.support, r.double_support, out, s);
+    (r.support == model::Side::kLeft ? left : right) += 1;
     bool equal = same3(r.cg, s.cg) && same3(r.v_cg, s.v_cg) && same3(r.a_cg, s.a_cg) && same(r.zmp5.x, s.zmp5.x) &&
                  same(r.zmp5.y, s.zmp5.y) && same(r.zmp6.x, s.zmp6.x) && same(r.zmp6.y, s.zmp6.y) &&
                  same(r.Oz_R, s.Oz_R) && r.in_domain == s.in_domain;
@@ -94,11 +94,11 @@ TEST_F(DefaultGait, BlocksGiveThePerSampleStepsBits) {
               same3(r.contact_point[j], s.contact_point[j]) && same(r.reaction_moment_x[j], s.reaction_moment_x[j]) &&
               same(r.reaction_moment_y[j], s.reaction_moment_y[j]) && same(r.mu[j], s.mu[j]) &&
               r.contact_point_valid[j] == s.contact_point_valid[j];
-    ASSERT_TRUE(equal) << "t = " << r.t << ", support " << r.support;
+    ASSERT_TRUE(equal) << "t = " << r.t << ", support " << model::SideIndex(r.support);
     // The skeleton, from SkeletonBatch over consecutive samples, against the
     // per-sample Skeleton kernel.
     double skeleton[k::SkeletonOut::kCount];
-    k::Skeleton(r.q.data(), plan_->kernels.params.data(), skeleton);
+    k::Skeleton(r.q.data(), plan_->biped.params.data(), skeleton);
     for (int j = 0; j < 2; ++j)
       for (int p = 0; p < 7; ++p) {
         const int e = 3 * (7 * j + p);
@@ -132,9 +132,9 @@ TEST_F(DefaultGait, TorqueMarginIsThePerSampleKernels) {
       contacts[3 * j] = r.contact_point[j].x, contacts[3 * j + 1] = r.contact_point[j].y;
       contacts[3 * j + 2] = r.contact_point[j].z;
     }
-    (r.support == 0 ? k::JointTorquesLeft : k::JointTorquesRight)(r.q.data(), r.qd.data(), r.qdd.data(),
-                                                                  plan.kernels.params.data(), reactions, contacts, tau);
-    (r.support == 0 ? left : right) += 1;
+    const auto torques = r.support == model::Side::kLeft ? k::JointTorquesLeft : k::JointTorquesRight;
+    torques(r.q.data(), r.qd.data(), r.qdd.data(), plan.biped.params.data(), reactions, contacts, tau);
+    (r.support == model::Side::kLeft ? left : right) += 1;
     for (int j = 0; j < kJointCount; ++j) {
       want.peak[j] = std::max(want.peak[j], std::abs(tau[j]));
       const double room = plan.joint_effort[j] - std::abs(tau[j]);
@@ -180,8 +180,8 @@ TEST_F(DefaultGait, Eq5ZmpIsTheCentreOfPressure) {
   Analyze(*plan_, sway_, ZmpForm::kPointMasses, ws);
   for (const SampleResult& r : ws.samples) {
     if (!r.double_support) {
-      EXPECT_EQ(r.contact_point[r.support].x, r.zmp5.x);
-      EXPECT_EQ(r.contact_point[r.support].y, r.zmp5.y);
+      EXPECT_EQ(r.contact_point[model::SideIndex(r.support)].x, r.zmp5.x);
+      EXPECT_EQ(r.contact_point[model::SideIndex(r.support)].y, r.zmp5.y);
       continue;
     }
     const double Z = r.reaction[0].z + r.reaction[1].z;
@@ -199,13 +199,13 @@ TEST_F(DefaultGait, StandingFootKeepsItsPlaceInTheWorld) {
   for (std::size_t i = 1; i < ws.samples.size(); ++i) {
     const SampleResult &a = ws.samples[i - 1], &b = ws.samples[i];
     if (a.support == b.support) {
-      EXPECT_NEAR(a.O_F[a.support].x, b.O_F[b.support].x, 1e-12);
-      EXPECT_NEAR(a.O_F[a.support].y, b.O_F[b.support].y, 1e-12);
-      EXPECT_NEAR(a.O_F[a.support].z, b.O_F[b.support].z, 1e-12);
+      EXPECT_NEAR(a.O_F[model::SideIndex(a.support)].x, b.O_F[model::SideIndex(b.support)].x, 1e-12);
+      EXPECT_NEAR(a.O_F[model::SideIndex(a.support)].y, b.O_F[model::SideIndex(b.support)].y, 1e-12);
+      EXPECT_NEAR(a.O_F[model::SideIndex(a.support)].z, b.O_F[model::SideIndex(b.support)].z, 1e-12);
     }
     // Hand-over (section 4.5): R moves opposite to the foot that stood at the
     // previous sample, so its path has no jump where the support changes.
-    const int s = a.support;
+    const int s = model::SideIndex(a.support);
     EXPECT_NEAR(b.O_R.x - a.O_R.x, -(b.F[s].x - a.F[s].x), 1e-12) << "t = " << b.t;
     EXPECT_NEAR(b.O_R.y - a.O_R.y, -(b.F[s].y - a.F[s].y), 1e-12) << "t = " << b.t;
     EXPECT_NEAR(b.O_R.z - a.O_R.z, -(b.F[s].z - a.F[s].z), 1e-12) << "t = " << b.t;
@@ -303,19 +303,19 @@ TEST_F(DefaultGait, EveryOutputIsFiniteAndInTheKernelsDomain) {
 TEST(SupportMargin, SignedDistanceOfARectangleAndAHull) {
   const std::array<Point3, 2> soles = {Point3{0.0, 0.031, 0.0}, Point3{0.05, -0.031, 0.0}};
   // Single support, left foot 0.1 x 0.06 around (0, 0.031): the centre is 30 mm from the long edges.
-  PolygonMargin m = SupportMargin({0.0, 0.031}, soles, true, false, 0.1, 0.06);
+  PolygonMargin m = SupportMargin({0.0, 0.031}, soles, {model::Side::kLeft, false}, {0.1, 0.06});
   EXPECT_NEAR(m.signed_distance, 0.03, 1e-15);
   EXPECT_NEAR(m.lateral, 0.03, 1e-15);
   EXPECT_NEAR(m.sagittal, 0.05, 1e-15);
   // Outside by 10 mm laterally.
-  m = SupportMargin({0.0, 0.071}, soles, true, false, 0.1, 0.06);
+  m = SupportMargin({0.0, 0.071}, soles, {model::Side::kLeft, false}, {0.1, 0.06});
   EXPECT_NEAR(m.signed_distance, -0.01, 1e-15);
   EXPECT_NEAR(m.lateral, -0.01, 1e-15);
   // Outside a corner: Euclidean distance.
-  m = SupportMargin({0.08, 0.081}, soles, true, false, 0.1, 0.06);
+  m = SupportMargin({0.08, 0.081}, soles, {model::Side::kLeft, false}, {0.1, 0.06});
   EXPECT_NEAR(m.signed_distance, -std::hypot(0.03, 0.02), 1e-15);
   // Double support: the hull of both feet contains the midpoint between them.
-  m = SupportMargin({0.025, 0.0}, soles, true, true, 0.1, 0.06);
+  m = SupportMargin({0.025, 0.0}, soles, {model::Side::kLeft, true}, {0.1, 0.06});
   EXPECT_GT(m.signed_distance, 0.0);
   EXPECT_NEAR(m.lateral, 0.061, 1e-15);
 }

@@ -62,6 +62,9 @@ const GaitRecording& Default() {
   return g;
 }
 
+// The standing foot's F point in O.
+const Point3& StandingF(const SampleResult& r) { return r.O_F[model::SideIndex(r.support)]; }
+
 Workspace Analysed(const GaitPlan& plan) {
   Workspace ws(plan);
   Analyze(plan, {{0.0}, 0.0}, ZmpForm::kPointMasses, ws);
@@ -77,7 +80,7 @@ bool InContact(const SampleResult& r, int j) { return r.contact[j]; }
 TEST(FlatFloor, EveryContactIsAStillFootprintOnTheFloor) {
   const GaitPlan plan = Plan(Default(), Floor::kFlat);
   const Workspace ws = Analysed(plan);
-  const double h6 = plan.kernels.sole_depth[0], travel = Robot().spring.h_max - Robot().spring.h_min;
+  const double h6 = plan.biped.sole_depth[0], travel = Robot().spring.h_max - Robot().spring.h_min;
   int settling = 0;
   ASSERT_GE(plan.footprints.size(), 6u);
   int checked = 0;
@@ -92,7 +95,7 @@ TEST(FlatFloor, EveryContactIsAStillFootprintOnTheFloor) {
       for (const Footprint& p : plan.footprints)
         if (static_cast<int>(p.side) == j && static_cast<int>(i) >= p.first && static_cast<int>(i) <= p.last) f = &p;
       ASSERT_NE(f, nullptr) << "sample " << i << " foot " << j;
-      if (r.support == j) {
+      if (model::SideIndex(r.support) == j) {
         EXPECT_NEAR(r.O_F[j].z, h6, 1e-9) << "sample " << i;
       }
       EXPECT_GE(r.O_F[j].z, h6 - 1e-9) << "sample " << i;
@@ -120,7 +123,7 @@ TEST(FlatFloor, BetweenSamplesTheFeetStayLevelAndNearlyStill) {
     for (const Side s : {Side::kLeft, Side::kRight}) {
       LegAngles a;
       std::copy(q + 6 * static_cast<int>(s), q + 6 * static_cast<int>(s) + 6, a.begin());
-      v[static_cast<int>(s)] = EvaluateLegKinematics(plan.kernels, s, a);
+      v[static_cast<int>(s)] = EvaluateLegKinematics(plan.biped, s, a);
     }
     return v;
   };
@@ -151,7 +154,7 @@ TEST(FlatFloor, ABodyOffsetMovesTheBodyAndNotTheFeet) {
   const GaitPlan rec = Plan(Default(), Floor::kRecorded);
   const auto on_floor = [&](const BodyOffset& offset) {
     GaitPlan p = rec;
-    FlatFloorWalk w = PutOnFlatFloor(rec.joints, rec.phases, rec.t, rec.kernels, offset);
+    FlatFloorWalk w = PutOnFlatFloor(rec.joints, rec.phases, rec.t, rec.biped, offset);
     p.joints = std::move(w.joints);
     p.footprints = std::move(w.footprints);
     return std::make_pair(p, Analysed(p));
@@ -163,13 +166,13 @@ TEST(FlatFloor, ABodyOffsetMovesTheBodyAndNotTheFeet) {
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
     const SampleResult &ra = a.samples[i], &rb = b.samples[i];
     const double t = ra.t;
-    EXPECT_NEAR((rb.O_R.x - rb.O_F[rb.support].x) - (ra.O_R.x - ra.O_F[ra.support].x), 0.01 * std::sin(2 * t), 1e-9)
+    EXPECT_NEAR((rb.O_R.x - StandingF(rb).x) - (ra.O_R.x - StandingF(ra).x), 0.01 * std::sin(2 * t), 1e-9)
         << i;
-    EXPECT_NEAR((rb.O_R.y - rb.O_F[rb.support].y) - (ra.O_R.y - ra.O_F[ra.support].y), 0.004, 1e-9) << i;
+    EXPECT_NEAR((rb.O_R.y - StandingF(rb).y) - (ra.O_R.y - StandingF(ra).y), 0.004, 1e-9) << i;
     for (int j = 0; j < 2; ++j)
       if (InContact(ra, j)) {
-        EXPECT_NEAR(rb.O_F[j].x - b0.O_F[b0.support].x, ra.O_F[j].x - a0.O_F[a0.support].x, 1e-9) << i;
-        EXPECT_NEAR(rb.O_F[j].y - b0.O_F[b0.support].y, ra.O_F[j].y - a0.O_F[a0.support].y, 1e-9) << i;
+        EXPECT_NEAR(rb.O_F[j].x - StandingF(b0).x, ra.O_F[j].x - StandingF(a0).x, 1e-9) << i;
+        EXPECT_NEAR(rb.O_F[j].y - StandingF(b0).y, ra.O_F[j].y - StandingF(a0).y, 1e-9) << i;
         EXPECT_NEAR(rb.O_F[j].z, ra.O_F[j].z, 1e-9) << i;
       }
   }
@@ -181,12 +184,12 @@ TEST(FlatFloor, TheJointsOffsetJacobianMatchesCentralDifferences) {
   const GaitPlan plan = Plan(Default(), Floor::kFlat);
   const std::size_t n = plan.t.size();
   std::vector<JointOffsetJacobian> J;
-  RealizeFlatFloor(plan.flat, plan.kernels, {}, plan.body_lowering, &J);
+  RealizeFlatFloor(plan.flat, plan.biped, {}, plan.body_lowering, &J);
   ASSERT_EQ(J.size(), n);
   const auto joints_at = [&](std::size_t i, const Eigen::Vector3d& d) {
     std::vector<Eigen::Vector3d> offset(n, Eigen::Vector3d::Zero());
     offset[i] = d;
-    const FlatFloorWalk w = RealizeFlatFloor(plan.flat, plan.kernels, offset, plan.body_lowering);
+    const FlatFloorWalk w = RealizeFlatFloor(plan.flat, plan.biped, offset, plan.body_lowering);
     double q[kJointCount], qd[kJointCount], qdd[kJointCount];
     w.joints.Evaluate(plan.t[i], q, qd, qdd);
     return Eigen::Matrix<double, kJointCount, 1>(q);
@@ -216,7 +219,7 @@ TEST(FlatFloor, StaysFlatOverAHundredStepRecording) {
     int changes = 0;
     for (std::size_t i = 0; i < ws.samples.size(); ++i) {
       const SampleResult& r = ws.samples[i];
-      lo = std::min(lo, r.O_F[r.support].z), hi = std::max(hi, r.O_F[r.support].z);
+      lo = std::min(lo, StandingF(r).z), hi = std::max(hi, StandingF(r).z);
       if (i > 0 && r.support != ws.samples[i - 1].support) ++changes;
     }
     return std::array<double, 3>{lo, hi, static_cast<double>(changes)};
@@ -255,7 +258,7 @@ TEST(FlatFloor, AFootBeyondItsLegsReachIsABadInput) {
   const JointTrajectories joints = BuildJointTrajectories(rj, ts);
   Phases phases;
   phases.samples.assign(n, PhaseSample{Side::kRight, true, true});
-  const KernelSet kernels = ShippedKernels(Robot());
+  const BipedModel kernels = ShippedKernels(Robot());
   try {
     PutOnFlatFloor(joints, phases, rj.time, kernels);
     FAIL() << "no error";
@@ -277,7 +280,7 @@ TEST(FlatFloor, NewtonWithoutTheClosedFormFindsTheClosedFormsWalk) {
   o.floor = Floor::kFlat;
   o.time_scale.mode = TimeScaleMode::kFixedPerSample;
   const GaitPlan closed = PlanGait(Robot(), Default(), o);
-  KernelSet general = ShippedKernels(Robot());
+  BipedModel general = ShippedKernels(Robot());
   general.paper_layout = false;
   const GaitPlan newton = PlanGait(Robot(), Default(), o, general);
   EXPECT_NEAR(newton.body_lowering, closed.body_lowering, 1e-12);

@@ -19,8 +19,8 @@ namespace {
 
 using model::Side;
 
-const KernelSet& Kernels() {
-  static const KernelSet p =
+const BipedModel& Kernels() {
+  static const BipedModel p =
       ShippedKernels(model::LoadRobot(std::string(BIPEDGEN_SOURCE_DIR) + "/robots/trojnacki2011.urdf"));
   return p;
 }

@@ -575,14 +575,14 @@ TEST(RandomSupportMargin, LiesBetweenTheSolesAndTheirBoundingBox) {
     const std::string context = "case " + std::to_string(k);
     // One foot: the rectangle, exactly.
     for (int j = 0; j < 2; ++j) {
-      const PolygonMargin m = SupportMargin(p, soles, j == 0, j == 1, length, width);
+      const PolygonMargin m = SupportMargin(p, soles, {model::kSides[j], false}, {length, width});
       EXPECT_NEAR(m.signed_distance, RectangleDistance(p, soles[j], length, width), 1e-12) << context;
       EXPECT_NEAR(m.lateral, width / 2 - std::abs(p.y - soles[j].y), 1e-15) << context;
       EXPECT_NEAR(m.sagittal, length / 2 - std::abs(p.x - soles[j].x), 1e-15) << context;
     }
     // Both feet: the hull holds both soles and lies in their bounding box, so
     // its signed distance lies between theirs.
-    const PolygonMargin m = SupportMargin(p, soles, true, true, length, width);
+    const PolygonMargin m = SupportMargin(p, soles, {model::Side::kLeft, true}, {length, width});
     const double inner = std::max(RectangleDistance(p, soles[0], length, width),
                                   RectangleDistance(p, soles[1], length, width));
     const double x_lo = std::min(soles[0].x, soles[1].x) - length / 2;
@@ -597,7 +597,8 @@ TEST(RandomSupportMargin, LiesBetweenTheSolesAndTheirBoundingBox) {
     // The segment between the soles' centres is inside the hull.
     const double u = Uniform(rng, 0.0, 1.0);
     const Vec2 between{soles[0].x + u * (soles[1].x - soles[0].x), soles[0].y + u * (soles[1].y - soles[0].y)};
-    EXPECT_GT(SupportMargin(between, soles, true, true, length, width).signed_distance, 0.0) << context;
+    EXPECT_GT(SupportMargin(between, soles, {model::Side::kLeft, true}, {length, width}).signed_distance, 0.0)
+        << context;
   }
 }
 

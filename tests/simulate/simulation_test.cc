@@ -44,7 +44,7 @@ SimulationResult PureReplay(const testing::SyntheticPlan& plan) {
 }
 
 TEST(Simulate, StandsWithTheCgOverTheSoles) {
-  const auto plan = MakePlan(DefaultRobot(), Lean(0.0), 1, true, 2.0, 0.02);
+  const auto plan = MakePlan(DefaultRobot(), Lean(0.0), model::Side::kRight, true, 2.0, 0.02);
   const SimulationResult r = Replay(plan);
   EXPECT_TRUE(r.verdict.stands);
   EXPECT_EQ(r.samples.size(), plan.samples.size());
@@ -56,13 +56,13 @@ TEST(Simulate, StandsWithTheCgOverTheSoles) {
 }
 
 TEST(Simulate, StandsLeaningWithTheCgStillOverTheSoles) {
-  const auto plan = MakePlan(DefaultRobot(), Lean(0.1), 1, true, 2.0, 0.02);
+  const auto plan = MakePlan(DefaultRobot(), Lean(0.1), model::Side::kRight, true, 2.0, 0.02);
   ASSERT_LT(plan.samples[0].O_zmp5.x - plan.samples[0].O_F[1].x, 0.04);  // inside the 0.05 m half-length
   EXPECT_TRUE(Replay(plan).verdict.stands);
 }
 
 TEST(Simulate, FallsForwardOverTheToesWhenTheCgIsBeyondThem) {
-  const auto plan = MakePlan(DefaultRobot(), Lean(0.55), 1, true, 2.0, 0.02);
+  const auto plan = MakePlan(DefaultRobot(), Lean(0.55), model::Side::kRight, true, 2.0, 0.02);
   ASSERT_GT(plan.samples[0].O_zmp5.x - plan.samples[0].O_F[1].x, 0.055);  // the ZMP beyond the toes
   const SimulationResult r = PureReplay(plan);
   ASSERT_FALSE(r.verdict.stands);
@@ -78,7 +78,7 @@ TEST(Simulate, FallsForwardOverTheToesWhenTheCgIsBeyondThem) {
 }
 
 TEST(Simulate, FallsBackwardOverTheHeelsWhenTheCgIsBehindThem) {
-  const auto plan = MakePlan(DefaultRobot(), Lean(-0.55), 1, true, 2.0, 0.02);
+  const auto plan = MakePlan(DefaultRobot(), Lean(-0.55), model::Side::kRight, true, 2.0, 0.02);
   ASSERT_LT(plan.samples[0].O_zmp5.x - plan.samples[0].O_F[1].x, -0.055);
   const SimulationResult r = Replay(plan);
   ASSERT_FALSE(r.verdict.stands);
@@ -108,7 +108,7 @@ TEST(Simulate, SlowSingleSupportCopFollowsThePlannedZmp) {
   double roll = -0.1, pitch = 0.0;
   for (int it = 0; it < 20; ++it) {
     auto offset = [&](double r, double p) {
-      const auto s = MakePlan(robot, OneFoot(r, p, 0.0, 1.0), 1, false, 0.0, 1.0).samples[0];
+      const auto s = MakePlan(robot, OneFoot(r, p, 0.0, 1.0), model::Side::kRight, false, 0.0, 1.0).samples[0];
       return std::array<double, 2>{s.O_zmp5.x - s.O_F[1].x, s.O_zmp5.y - s.O_F[1].y};
     };
     const auto f = offset(roll, pitch), fr = offset(roll + 1e-6, pitch), fp = offset(roll, pitch + 1e-6);
@@ -117,7 +117,7 @@ TEST(Simulate, SlowSingleSupportCopFollowsThePlannedZmp) {
     roll -= (d * f[0] - b * f[1]) / det;
     pitch -= (-c * f[0] + a * f[1]) / det;
   }
-  const auto plan = MakePlan(robot, OneFoot(roll, pitch, 0.06, 4.0), 1, false, 4.0, 0.02);
+  const auto plan = MakePlan(robot, OneFoot(roll, pitch, 0.06, 4.0), model::Side::kRight, false, 4.0, 0.02);
   double worst_x = 0, worst_y = 0;
   for (const auto& s : plan.samples) {
     worst_x = std::max(worst_x, std::abs(s.O_zmp5.x - s.O_F[1].x));
@@ -151,7 +151,7 @@ std::string MessageOf(const testing::SyntheticPlan& plan, const SimulationOption
 // The same stance swayed the wrong way: the CG beside the right sole, on the
 // lifted foot's side, and the robot tips toward it over the sole's inner edge.
 TEST(Simulate, FallsSidewaysOverTheInnerEdgeWithTheCgBesideTheSole) {
-  const auto plan = MakePlan(DefaultRobot(), OneFoot(-0.05, 0.0, 0.0, 4.0), 1, false, 2.0, 0.02);
+  const auto plan = MakePlan(DefaultRobot(), OneFoot(-0.05, 0.0, 0.0, 4.0), model::Side::kRight, false, 2.0, 0.02);
   ASSERT_GT(plan.samples[0].O_zmp5.y - plan.samples[0].O_F[1].y, 0.035);  // beyond the 0.030 half-width
   const SimulationResult r = Replay(plan);
   ASSERT_FALSE(r.verdict.stands);
@@ -161,7 +161,7 @@ TEST(Simulate, FallsSidewaysOverTheInnerEdgeWithTheCgBesideTheSole) {
 }
 
 TEST(Simulate, RefusesOptionsAndPlansItCannotRun) {
-  auto plan = MakePlan(DefaultRobot(), Lean(0.0), 1, true, 0.1, 0.02);
+  auto plan = MakePlan(DefaultRobot(), Lean(0.0), model::Side::kRight, true, 0.1, 0.02);
   SimulationOptions o;
   o.engine.timestep = 1e-3;
   EXPECT_EQ(MessageOf(plan, o), "invalid simulation time step");
@@ -184,7 +184,7 @@ TEST(Simulate, ADivergingSimulationIsAnEngineError) {
   model::RobotModel robot = DefaultRobot();
   for (model::LegModel& leg : robot.legs)
     for (model::JointModel& j : leg.joints) j.servo = {.kp = 1e9, .kd = 0.0}, j.effort_limit = 0.0;
-  const auto plan = MakePlan(robot, Lean(0.0), 1, true, 0.5, 0.02);
+  const auto plan = MakePlan(robot, Lean(0.0), model::Side::kRight, true, 0.5, 0.02);
   SimulationOptions o;
   o.engine.timestep = 5e-4;
   try {

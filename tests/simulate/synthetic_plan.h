@@ -46,11 +46,11 @@ struct SyntheticPlan {
 // Samples every dt over [0, duration]; the `support` foot stands still in O
 // with its sole on z = 0; double_support: both feet count as in contact.
 // The motion is slow or static, so qdd is taken by central differences of qd.
-inline SyntheticPlan MakePlan(const model::RobotModel& robot, const Motion& motion, int support, bool double_support,
-                              double duration, double dt) {
+inline SyntheticPlan MakePlan(const model::RobotModel& robot, const Motion& motion, model::Side support,
+                              bool double_support, double duration, double dt) {
   SyntheticPlan plan;
   plan.motion = motion;
-  const runtime::KernelSet kernels = runtime::ShippedKernels(robot);
+  const runtime::BipedModel kernels = runtime::ShippedKernels(robot);
   double out[kernels::BalanceOut::kCount];
   runtime::Point3 O_Fs1{};
   const int n = static_cast<int>(duration / dt + 0.5) + 1;
@@ -65,10 +65,10 @@ inline SyntheticPlan MakePlan(const model::RobotModel& robot, const Motion& moti
     for (int j = 0; j < runtime::kJointCount; ++j) r.q[j] = q[j], r.qd[j] = qd[j], r.qdd[j] = (qa[j] - qb[j]) / (2 * h);
     r.support = support;
     r.double_support = double_support;
-    r.contact = {double_support || support == 0, double_support || support == 1};
+    r.contact = {r.support_state().Carries(model::Side::kLeft), r.support_state().Carries(model::Side::kRight)};
     runtime::EvaluateBalance(kernels, r.q.data(), r.qd.data(), r.qdd.data(), support, double_support, out, r);
-    const runtime::Point3& F = r.F[support];
-    if (i == 0) O_Fs1 = {F.x, F.y, kernels.sole_depth[support]};
+    const runtime::Point3& F = r.F[model::SideIndex(support)];
+    if (i == 0) O_Fs1 = {F.x, F.y, kernels.sole_depth[model::SideIndex(support)]};
     r.O_R = {O_Fs1.x - F.x, O_Fs1.y - F.y, O_Fs1.z - F.z};
     for (int j = 0; j < 2; ++j) r.O_F[j] = {r.O_R.x + r.F[j].x, r.O_R.y + r.F[j].y, r.O_R.z + r.F[j].z};
     r.O_cg = {r.O_R.x + r.cg.x, r.O_R.y + r.cg.y, r.O_R.z + r.cg.z};

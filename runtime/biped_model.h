@@ -1,8 +1,11 @@
-// The kernels the runtime evaluates, by pointer: the shipped ones (generated/,
-// the paper's layout) or another robot's package, emitted by `bipedgen derive`
-// and loaded at run time (app/robot_kernels.h). Every package has generated/'s
-// signatures and output layouts; only the parameters differ (the paper's 15
-// lengths, masses and g_Z, or g_Z alone with the robot's values as constants).
+// A robot as the runtime, the optimizer, the simulator and the controller see
+// it: its kernels by pointer, their parameters and valid domain, and the
+// robot's values read beside them (sole, masses, joint signs). The kernels are
+// the shipped ones (generated/, the paper's layout) or another robot's package,
+// emitted by `bipedgen derive` and loaded at run time (app/robot_kernels.h).
+// Every package has generated/'s signatures and output layouts; only the
+// parameters differ (the paper's 15 lengths, masses and g_Z, or g_Z alone with
+// the robot's values as constants).
 #pragma once
 
 #include <array>
@@ -15,7 +18,13 @@
 
 namespace bipedgen::runtime {
 
-struct KernelSet {
+// The sole rectangle both feet share, x by y [m]: the support polygon, the
+// optimizer's rows and the controller take one.
+struct SoleSize {
+  double length = 0.0, width = 0.0;
+};
+
+struct BipedModel {
   using Balance = void (*)(const double* q, const double* qd, const double* qdd, const double* params,
                            double* out) noexcept;
   using BalanceBatch = void (*)(int n, const double* q, const double* qd, const double* qdd, const double* params,
@@ -44,6 +53,8 @@ struct KernelSet {
   double min_vertical_load_fraction = 0.0;  // (zdd_CG - g_Z) / |g_Z|
   // What the runtime reads beside the kernels' outputs, from the same robot
   // (SetRobotValues), per leg (left, right).
+  SoleSize sole;                       // both feet's (CommonSole)
+  double total_mass = 0.0;             // [kg]
   std::array<double, 2> sole_depth{};  // the sole's plane below F, h6 [m]
   std::array<double, 2> foot_mass{};   // the foot's mass, m6 [kg]
   std::array<double, 2> leg_length{};  // thigh and shin: hip pitch to knee to ankle pitch at the zero pose [m]
@@ -62,12 +73,14 @@ struct KernelSet {
 
 // The shipped kernels with the robot's values. Throws InputError for a robot
 // without the paper's layout or with legs that are not mirror images
-// (model::PaperParameters).
-KernelSet ShippedKernels(const model::RobotModel& robot);
-// The shipped kernels with the paper's parameters p, the robot's values read from them.
-KernelSet ShippedKernels(const model::ParameterVector& p);
+// (model::PaperParameters), or whose soles differ (CommonSole).
+BipedModel ShippedKernels(const model::RobotModel& robot);
 
-// The robot's values above (sole_depth .. joint_sign), for any kernel set.
-void SetRobotValues(const model::RobotModel& robot, KernelSet& set);
+// The robot's values above (sole .. joint_sign), for any kernel set. Throws
+// InputError as CommonSole does.
+void SetRobotValues(const model::RobotModel& robot, BipedModel& set);
+
+// The sole both feet share. Throws InputError for feet whose soles differ in size.
+SoleSize CommonSole(const model::RobotModel& robot);
 
 }  // namespace bipedgen::runtime

@@ -1,17 +1,30 @@
-#include <bipedgen/runtime/kernel_set.h>
+#include <bipedgen/runtime/biped_model.h>
 
 #include <Eigen/Core>
+#include <fmt/format.h>
+
+#include <cmath>
 
 #include <bipedgen/generated/biped_kernels.h>
+#include <bipedgen/model/input_error.h>
 
 namespace bipedgen::runtime {
 
+namespace {
+
 namespace k = bipedgen::kernels;
 
-KernelSet ShippedKernels(const model::RobotModel& robot) { return ShippedKernels(model::PaperParameters(robot)); }
+// The values every kernel set takes from the robot itself, not from its kernels' parameters.
+void SetBodyValues(const model::RobotModel& robot, BipedModel& set) {
+  set.sole = CommonSole(robot);
+  set.total_mass = robot.TotalMass();
+}
 
-KernelSet ShippedKernels(const model::ParameterVector& p) {
-  KernelSet set;
+}  // namespace
+
+BipedModel ShippedKernels(const model::RobotModel& robot) {
+  const model::ParameterVector p = model::PaperParameters(robot);
+  BipedModel set;
   set.balance = {k::BalanceLeft, k::BalanceRight};
   set.balance_batch = {k::BalanceLeftBatch, k::BalanceRightBatch};
   set.zmp_sensitivity_batch = {k::ZmpSensitivityLeftBatch, k::ZmpSensitivityRightBatch};
@@ -28,10 +41,11 @@ KernelSet ShippedKernels(const model::ParameterVector& p) {
   set.gravity = p[model::kGZ];
   set.joint_sign.fill(1.0);  // the paper's layout: every axis its role's
   set.origin = "shipped";
+  SetBodyValues(robot, set);
   return set;
 }
 
-void SetRobotValues(const model::RobotModel& robot, KernelSet& set) {
+void SetRobotValues(const model::RobotModel& robot, BipedModel& set) {
   for (const model::Side side : {model::Side::kLeft, model::Side::kRight}) {
     const model::LegModel& leg = robot.leg(side);
     const int s = static_cast<int>(side);
@@ -53,6 +67,21 @@ void SetRobotValues(const model::RobotModel& robot, KernelSet& set) {
     }
   }
   set.gravity = model::kGravityZ;
+  SetBodyValues(robot, set);
+}
+
+SoleSize CommonSole(const model::RobotModel& robot) {
+  const model::FootModel &left = robot.leg(model::Side::kLeft).foot, &right = robot.leg(model::Side::kRight).foot;
+  constexpr double kTolerance = 1e-9;  // [m]
+  if (std::abs(left.length_x - right.length_x) > kTolerance || std::abs(left.width_y - right.width_y) > kTolerance)
+    throw InputError({.what = "the feet's soles differ in size",
+                      .where = robot.urdf_path + ": links '" + left.link + "', '" + right.link + "'",
+                      .expected = "one sole rectangle for both feet (the support polygon takes one size)",
+                      .got = fmt::format("left {} x {} m, right {} x {} m", left.length_x, left.width_y,
+                                         right.length_x, right.width_y),
+                      .hint = "give both feet the same sole in the URDF's collision boxes or the role map's "
+                              "\"sole\" (docs/robot-files.md)"});
+  return {left.length_x, left.width_y};
 }
 
 }  // namespace bipedgen::runtime
