@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <bipedgen/model/input_error.h>
 #include <bipedgen/runtime/leg_ik.h>
@@ -18,7 +19,7 @@ using model::Side;
 using model::kSides;
 constexpr double kDifferenceStep = 1e-5;  // [s], for the swing ends' rates
 constexpr double kMaxLowering = 0.25;     // of l3 + l4: beyond, the walk would be a crouch
-constexpr double kRateBlend = 0.1;
+constexpr double kRateBlend = 0.1;  // [s]: a swing foot brought to rest within this of its ends
 // A spring compressed or released within this share of its double support:
 // a share, not a time, so that slowing the walk slows it too (a straight leg
 // needs fast knees for a small vertical motion of the foot).
@@ -26,7 +27,7 @@ constexpr double kSettleShare = 0.3;
 // A foot lifted over a brief touch passes this far above its spring's reach,
 // its lift ramped up and down over at least kMinTouchRamp where the swing allows.
 constexpr double kTouchClearance = 0.002;  // [m]
-constexpr double kMinTouchRamp = 0.05;     // [s]        // [s]: a swing foot brought to rest within this of its ends
+constexpr double kMinTouchRamp = 0.05;     // [s]
 
 double Smoothstep(double u) { return u * u * u * (10.0 + u * (-15.0 + 6.0 * u)); }
 
@@ -163,6 +164,13 @@ class Builder {
       lift_.push_back(MismatchAt(f, f.t_end, f.settle_out > 0 ? Touching(f) : OnFloor(f)));
       land_.push_back(MismatchAt(f, f.t_begin, f.settle_in > 0 ? Touching(f) : OnFloor(f)));
     }
+    shortest_swing_ = std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < prints_.size(); ++a)
+      for (std::size_t b = a + 1; b < prints_.size(); ++b)
+        if (prints_[b].side == prints_[a].side) {
+          shortest_swing_ = std::min(shortest_swing_, prints_[b].t_begin - prints_[a].t_end);
+          break;
+        }
   }
 
   bool InContact(Side s, std::size_t i) const {
@@ -303,11 +311,18 @@ class Builder {
     // The place mismatch of each end is blended across the whole swing
     // (smoothstep: no rate at the ends); the rate mismatches are cancelled
     // within kRateBlend of each end, so the foot leaves and lands at rest.
-    // The recording starts or ends in the air: no correction at that end.
-    const double ta = before >= 0 ? prints_[before].t_end : t_.front();
-    const double tb = after >= 0 ? prints_[after].t_begin : t_.back();
+    // Where the recording starts or ends with the foot in the air, that end
+    // has no footprint to meet: the blend runs as if the swing lasted at least
+    // the walk's shortest complete swing, beyond the recording's end, so that
+    // a recording cut just before a landing does not jump the foot onto its
+    // footprint (and all of the mismatch applies where no swing is complete).
+    double ta = before >= 0 ? prints_[before].t_end : t_.front();
+    double tb = after >= 0 ? prints_[after].t_begin : t_.back();
+    if (before < 0) ta = std::min(ta, tb - shortest_swing_);
+    if (after < 0) tb = std::max(tb, ta + shortest_swing_);
     const double blend = std::min(kRateBlend, 0.25 * (tb - ta));
-    const double u = Smoothstep(std::clamp((t - ta) / (tb - ta), 0.0, 1.0));
+    const double u = std::isinf(tb - ta) ? (before < 0 ? 1.0 : 0.0)
+                                         : Smoothstep(std::clamp((t - ta) / (tb - ta), 0.0, 1.0));
     Eigen::Vector3d correction = Eigen::Vector3d::Zero();
     if (before >= 0) {
       const Mismatch& m = lift_[before];
@@ -335,6 +350,7 @@ class Builder {
   double travel_;
   std::vector<Footprint> prints_;
   std::vector<Mismatch> lift_, land_;  // per footprint: at its end and at its start
+  double shortest_swing_ = 0;          // between two footprints of one foot [s]; infinite: none
   std::vector<Lift> lifts_;
 };
 

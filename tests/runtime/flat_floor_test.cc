@@ -62,6 +62,15 @@ const GaitRecording& Default() {
   return g;
 }
 
+// The default recording without its first `k` samples.
+GaitRecording From(int k) {
+  GaitRecording r = Default();
+  for (std::vector<double>* v : {&r.time, &r.hip_flexion_left, &r.hip_flexion_right, &r.knee_angle_left,
+                                 &r.knee_angle_right})
+    v->erase(v->begin(), v->begin() + k);
+  return r;
+}
+
 // The standing foot's F point in O.
 const Point3& StandingF(const SampleResult& r) { return r.O_F[model::SideIndex(r.support)]; }
 
@@ -207,6 +216,37 @@ TEST(FlatFloor, TheJointsOffsetJacobianMatchesCentralDifferences) {
       }
     }
   RecordProperty("worst_relative_difference", std::to_string(worst));
+}
+
+// A recording cut just before a landing starts with that foot in the air,
+// off its footprint: the swing's blend then runs beyond the recording's start
+// instead of jumping the foot onto the footprint in one interval (the jump
+// made the drive limit slow the walk 3.2 times more than the whole recording,
+// against 1.08). Every cut of the default recording's first 90 samples whose
+// foot lands at its second or third sample.
+TEST(FlatFloor, ARecordingCutJustBeforeALandingIsNotSlowedByTheCut) {
+  PlanOptions o;
+  o.floor = Floor::kFlat;
+  o.oversample = 2;
+  const double whole = PlanGait(Robot(), Default(), o).joints.scale.factor;
+  int cuts = 0;
+  for (int k = 1; k < 90; ++k) {
+    const GaitRecording g = From(k);
+    const GaitPlan recorded = PlanGait(Robot(), g, {});
+    const Phases& ph = recorded.phases;
+    const auto lands = [&](Side s, int i) {
+      const PhaseSample &a = ph.samples[i - 1], &b = ph.samples[i];
+      return s == Side::kLeft ? !a.contact_left && b.contact_left : !a.contact_right && b.contact_right;
+    };
+    bool cut_before_landing = false;
+    for (const Side s : model::kSides) cut_before_landing = cut_before_landing || lands(s, 1) || lands(s, 2);
+    if (!cut_before_landing) continue;
+    ++cuts;
+    const double factor = PlanGait(Robot(), g, o).joints.scale.factor;
+    EXPECT_LT(factor, 1.25 * whole) << "cut at sample " << k;
+    RecordProperty("cut_" + std::to_string(k) + "_slow_down", std::to_string(factor));
+  }
+  EXPECT_GE(cuts, 2);
 }
 
 // The recorded world frame steps the floor down at each change of support
