@@ -96,7 +96,8 @@ bipedgen_target(batch_bench)
 # Another robot's kernels: compiled and loaded (app/robot_kernels.h, from the
 # build tree's kernel cache, the tests' own), shipped, or interpreted.
 add_executable(robot_kernels_bench robot_kernels_bench.cc)
-target_link_libraries(robot_kernels_bench PRIVATE bipedgen_app_jobs bipedgen::derive benchmark::benchmark)
+target_link_libraries(robot_kernels_bench PRIVATE bipedgen_app_jobs bipedgen::derive bipedgen_bench_kernels
+  benchmark::benchmark)
 target_compile_definitions(robot_kernels_bench PRIVATE BIPEDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BIPEDGEN_BENCH_KERNEL_CACHE="${PROJECT_BINARY_DIR}/kernel_cache")
 bipedgen_target(robot_kernels_bench)

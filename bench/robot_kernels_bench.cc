@@ -9,9 +9,12 @@
 // cache. Inputs: 1,024 random states within the
 // joint limits, cycled; each kernel per sample (/0) and, compiled, its batch
 // over all of them (/1). Prints each one's ns per sample against the shipped
-// kernel's same form.
+// kernel's same form, and each per-sample kernel against the paper's CoreLeft
+// (the benchmark kernel: CG, ZMP and reactions of the left support; issue 17
+// asks a per-sample evaluation within 1.5 times its time).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -22,6 +25,7 @@
 
 #include <bipedgen/app/kernel_library.h>
 #include <bipedgen/app/robot_kernels.h>
+#include <bipedgen/bench_kernels/bench_kernels.h>
 #include <bipedgen/derive/biped/derivation.h>
 #include <bipedgen/derive/biped/kernels.h>
 #include <bipedgen/derive/symbolic/graph.h>
@@ -60,7 +64,7 @@ std::vector<State> RandomStates(const model::RobotModel& robot) {
 void RunBalance(benchmark::State& state, runtime::BipedModel::Balance balance, const std::vector<double>& params,
                 const model::RobotModel& robot) {
   const std::vector<State> states = RandomStates(robot);
-  std::vector<double> out(kernels::BalanceOut::kCount);
+  std::vector<double> out(std::max<int>(kernels::BalanceOut::kCount, kernels::CoreOut::kCount));
   std::size_t i = 0;
   for (auto _ : state) {
     const State& x = states[i++ % kStates];
@@ -103,6 +107,11 @@ void Run(benchmark::State& state, const runtime::BipedModel& set, const model::R
 void BM_ShippedBalanceLeft(benchmark::State& state) {
   const model::RobotModel robot = Robot("trojnacki2011");
   Run(state, app::LoadRobotKernels(robot).set, robot);
+}
+
+void BM_ShippedCoreLeft(benchmark::State& state) {
+  const model::RobotModel robot = Robot("trojnacki2011");
+  RunBalance(state, kernels::CoreLeft, app::LoadRobotKernels(robot).set.params, robot);
 }
 
 void BM_LoadedG1BalanceLeft(benchmark::State& state) {
@@ -178,20 +187,23 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
       const std::string name = r.benchmark_name();
-      const bool balance = name.find("BalanceLeft/") != std::string::npos;
-      if (r.run_type != Run::RT_Iteration || r.error_occurred || !balance) continue;
+      const bool kernel = name.find("BalanceLeft/") != std::string::npos || name == "BM_ShippedCoreLeft";
+      if (r.run_type != Run::RT_Iteration || r.error_occurred || !kernel) continue;
       ns_[name] = r.GetAdjustedRealTime() / (name.ends_with("/1") ? kStates : 1);  // the batch: per sample
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
+    const auto core = ns_.find("BM_ShippedCoreLeft");
     for (const auto& [name, ns] : ns_) {
       // Against the shipped kernel's same form (per sample against per sample).
       const bool batch = name.ends_with("/1");
       const auto shipped = ns_.find(batch ? "BM_ShippedBalanceLeft/1" : "BM_ShippedBalanceLeft/0");
-      if (shipped == ns_.end()) continue;
-      std::printf("%-34s %9.1f ns per sample, %6.2f x the shipped BalanceLeft%s\n", name.c_str(), ns,
+      if (shipped == ns_.end() || name == "BM_ShippedCoreLeft") continue;
+      std::printf("%-34s %9.1f ns per sample, %6.2f x the shipped BalanceLeft%s", name.c_str(), ns,
                   ns / shipped->second, batch ? "Batch" : "");
+      if (core != ns_.end()) std::printf(", %6.2f x the paper's CoreLeft", ns / core->second);
+      std::printf("\n");
     }
   }
 
@@ -212,6 +224,7 @@ int main(int argc, char** argv) {
   }
   int n = static_cast<int>(args.size());
   benchmark::Initialize(&n, args.data());
+  benchmark::RegisterBenchmark("BM_ShippedCoreLeft", bipedgen::BM_ShippedCoreLeft);
   benchmark::RegisterBenchmark("BM_ShippedBalanceLeft", bipedgen::BM_ShippedBalanceLeft)->Arg(0)->Arg(1);
   benchmark::RegisterBenchmark("BM_LoadedG1BalanceLeft", bipedgen::BM_LoadedG1BalanceLeft)->Arg(0)->Arg(1);
   if (!also.empty())

@@ -46,9 +46,9 @@ BipedModel ShippedKernels(const model::RobotModel& robot) {
 }
 
 void SetRobotValues(const model::RobotModel& robot, BipedModel& set) {
-  for (const model::Side side : {model::Side::kLeft, model::Side::kRight}) {
+  for (const model::Side side : model::kSides) {
     const model::LegModel& leg = robot.leg(side);
-    const int s = static_cast<int>(side);
+    const int s = model::SideIndex(side);
     set.sole_depth[s] = -leg.foot.sole_center.z();
     set.foot_mass[s] = leg.segments[static_cast<int>(leg.chain.back())].mass;
     // Joint positions at the zero pose, along the chain.

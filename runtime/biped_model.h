@@ -35,7 +35,7 @@ struct BipedModel {
   using Kinematics = void (*)(const double* q, const double* params, double* out) noexcept;
   using KinematicsBatch = void (*)(int n, const double* q, const double* params, double* out) noexcept;
 
-  // Indexed by the standing leg, 0 left, 1 right.
+  // Indexed by the standing leg's model::SideIndex (left 0, right 1).
   std::array<Balance, 2> balance{};
   std::array<BalanceBatch, 2> balance_batch{};
   std::array<BalanceBatch, 2> zmp_sensitivity_batch{};
