@@ -9,9 +9,9 @@
 // cache. Inputs: 1,024 random states within the
 // joint limits, cycled; each kernel per sample (/0) and, compiled, its batch
 // over all of them (/1). Prints each one's ns per sample against the shipped
-// kernel's same form, and each per-sample kernel against the paper's CoreLeft
-// (the benchmark kernel: CG, ZMP and reactions of the left support; issue 17
-// asks a per-sample evaluation within 1.5 times its time).
+// kernel's same form, and each against the paper's CoreLeft (the benchmark
+// kernel: CG, ZMP and reactions of the left support), the time a per-sample
+// evaluation is held to within 1.5 times of.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

@@ -91,13 +91,18 @@ class Builder {
 
   // A contact's landing or lift-off at te: the spring compressed from rest to
   // its stop (or released) in the first (last) part of the double support,
-  // so that the feet are down before the support changes hands; where no
-  // complete window holds te (a recording that starts inside one), in that
-  // share of the contact.
+  // so that the feet are down before the support changes hands. Where no
+  // complete window holds te (a recording that starts or ends inside one),
+  // that share of the walk's shortest complete window, not of the cut one (a
+  // recording cut late in a double support released the spring several times
+  // faster than the whole walk does); of the contact where no window is complete.
   double SettleTime(const Footprint& f, double te) const {
-    for (const DoubleSupportWindow& w : ph_.windows)
+    double shortest = std::numeric_limits<double>::infinity();
+    for (const DoubleSupportWindow& w : ph_.windows) {
       if (w.t_begin <= te && te <= w.t_end) return kSettleShare * (w.t_end - w.t_begin);
-    return kSettleShare * (f.t_end - f.t_begin);
+      shortest = std::min(shortest, w.t_end - w.t_begin);
+    }
+    return kSettleShare * (ph_.windows.empty() ? f.t_end - f.t_begin : shortest);
   }
 
   // F while in contact: still, level, the spring compressed except while it settles.
@@ -147,15 +152,22 @@ class Builder {
         // before the foot takes the support, begun after it gave it up: the
         // kernels stand the supporting foot on the floor at h6.
         int took = f.last, gave = f.first;
+        bool supports = false;
         for (int k = f.first; k <= f.last; ++k)
-          if (ph_.samples[k].support == s) took = std::min(took, k), gave = std::max(gave, k);
+          if (ph_.samples[k].support == s) took = std::min(took, k), gave = std::max(gave, k), supports = true;
         // Settled a sample before it takes the support, released a sample
         // after it gave it up: at a change of support both feet are on the
         // floor, where the world frame (4.5) hands the standing foot over.
+        // A contact that starts with the recording and never supports hands
+        // nothing over: its release may have begun before the recording, so a
+        // recording cut just before a lift-off starts with the spring partly
+        // released rather than releasing it within a sample.
         const int settled = std::max(f.first, took - 1), released = std::min(f.last, gave + 1);
         f.settle_in = f.first == 0 ? 0.0 : std::min(SettleTime(f, f.t_begin), t_[settled] - f.t_begin);
-        f.settle_out =
-            f.last + 1 == static_cast<int>(n) ? 0.0 : std::min(SettleTime(f, f.t_end), f.t_end - t_[released]);
+        f.settle_out = f.last + 1 == static_cast<int>(n) ? 0.0
+                       : f.first == 0 && !supports
+                           ? SettleTime(f, f.t_end)
+                           : std::min(SettleTime(f, f.t_end), f.t_end - t_[released]);
         prints_.push_back(f);
       }
     }

@@ -218,35 +218,25 @@ TEST(FlatFloor, TheJointsOffsetJacobianMatchesCentralDifferences) {
   RecordProperty("worst_relative_difference", std::to_string(worst));
 }
 
-// A recording cut just before a landing starts with that foot in the air,
-// off its footprint: the swing's blend then runs beyond the recording's start
-// instead of jumping the foot onto the footprint in one interval (the jump
-// made the drive limit slow the walk 3.2 times more than the whole recording,
-// against 1.08). Every cut of the default recording's first 90 samples whose
-// foot lands at its second or third sample.
-TEST(FlatFloor, ARecordingCutJustBeforeALandingIsNotSlowedByTheCut) {
+// A recording may start or end anywhere in a step. Cut just before a landing,
+// it starts with that foot in the air, off its footprint: the swing's blend
+// runs from beyond the recording's start instead of jumping the foot onto the
+// footprint within a sample (the default recording cut at sample 70: the
+// drive limit slowed the walk x11.9, against x3.72 for the whole recording).
+// Cut just before a lift-off, the rear foot's spring is released as in the
+// whole walk, partly before the recording's start, instead of within the cut
+// window's first samples (cut at 43: x14.1). Every odd cut of the first 90
+// samples, against the whole recording.
+TEST(FlatFloor, ARecordingCutAnywhereInAStepIsNotSlowedByTheCut) {
   PlanOptions o;
   o.floor = Floor::kFlat;
   o.oversample = 2;
   const double whole = PlanGait(Robot(), Default(), o).joints.scale.factor;
-  int cuts = 0;
-  for (int k = 1; k < 90; ++k) {
-    const GaitRecording g = From(k);
-    const GaitPlan recorded = PlanGait(Robot(), g, {});
-    const Phases& ph = recorded.phases;
-    const auto lands = [&](Side s, int i) {
-      const PhaseSample &a = ph.samples[i - 1], &b = ph.samples[i];
-      return s == Side::kLeft ? !a.contact_left && b.contact_left : !a.contact_right && b.contact_right;
-    };
-    bool cut_before_landing = false;
-    for (const Side s : model::kSides) cut_before_landing = cut_before_landing || lands(s, 1) || lands(s, 2);
-    if (!cut_before_landing) continue;
-    ++cuts;
-    const double factor = PlanGait(Robot(), g, o).joints.scale.factor;
-    EXPECT_LT(factor, 1.25 * whole) << "cut at sample " << k;
+  for (int k = 1; k < 90; k += 2) {
+    const double factor = PlanGait(Robot(), From(k), o).joints.scale.factor;
+    EXPECT_LT(factor, 1.15 * whole) << "cut at sample " << k;
     RecordProperty("cut_" + std::to_string(k) + "_slow_down", std::to_string(factor));
   }
-  EXPECT_GE(cuts, 2);
 }
 
 // The recorded world frame steps the floor down at each change of support
