@@ -204,13 +204,14 @@ Generated EmitKernels(const model::RobotModel& robot, const biped::BipedDerivati
     // evaluates them over whole recordings, a controller or the Python
     // module over arrays of samples.
     options.batch = true;
-    const symbolic::EmittedKernel k = symbolic::Emit(spec, options);
+    symbolic::EmittedKernel k = symbolic::Emit(spec, options);
     const std::string stem = symbolic::SnakeCase(spec.name);
-    out.files.push_back({k.header_name, k.header});
-    out.files.push_back({k.source_name, k.source});
-    out.files.push_back({stem + ".manifest.json", k.manifest_json});
     headers.push_back(k.header_name);
     sources.push_back(k.source_name);
+    // The texts are moved, not copied: a G1 sensitivity source is 1.4 MB.
+    out.files.push_back({k.header_name, std::move(k.header)});
+    out.files.push_back({k.source_name, std::move(k.source)});
+    out.files.push_back({stem + ".manifest.json", std::move(k.manifest_json)});
     out.kernels.push_back({spec.name, static_cast<int>(spec.outputs.size()), k.temporaries, k.ops, k.ops.div});
   }
   const auto t2 = Clock::now();

@@ -184,7 +184,8 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
   if (!options.header_only_template) {
     std::string& source = k.source;
     source.reserve(2048 + 2 * spec.name.size() + 2 * spec.ns.size() + spec.generator.size() + spec.regenerate.size() +
-                   options.include_prefix.size() + 32 * spec.arguments.size() + BodyLength(spec, program, false, "  "));
+                   options.include_prefix.size() + 32 * spec.arguments.size() + BodyLength(spec, program, false, "  ") +
+                   (options.batch ? BatchSourceLength(spec, program) : 0));
     std::size_t digest_at = AppendBanner(source, spec);
     const std::size_t begin = source.size();
     source += "#include \"";

@@ -6,10 +6,15 @@
 // the per-sample kernel's bit for bit, as long as neither is compiled with
 // FMA contraction (x86-64's baseline has no FMA; the AVX2 clone is built
 // without it).
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <bipedgen/derive/symbolic/kernel_printer.h>
+#include <bipedgen/derive/symbolic/kernel_writer.h>
 
 namespace bipedgen::symbolic::internal {
 
@@ -166,10 +171,19 @@ std::string BatchPrologue(ScalarType scalar) {
 
 namespace {
 
-std::string Lit(double v, ScalarType scalar) {
-  std::string s = FormatLiteral(v, scalar);
-  return std::signbit(v) ? std::string("(").append(s).append(")") : s;
-}
+// Counts what a printing pass would write: the same pass run on a Counter
+// first gives the exact length to reserve, so the text is written in place.
+class Counter {
+ public:
+  void Reserve(std::size_t) {}
+  void Put(std::string_view v) { n_ += v.size(); }
+  void Put(char) { ++n_; }
+  void Int(std::uint64_t v) { n_ += Digits(v); }
+  std::size_t size() const { return n_; }
+
+ private:
+  std::size_t n_ = 0;
+};
 
 class BatchPrinter {
  public:
@@ -195,114 +209,317 @@ class BatchPrinter {
       mark(in.c);
     }
     for (Code o : p.outputs) mark(o);
-  }
-
-  std::string InputName(std::uint32_t i) const {
-    const InputElement& e = p_.inputs[i];
-    return "bipedgen_" + spec_.arguments[static_cast<std::size_t>(e.argument)].name + "_" + std::to_string(e.element);
-  }
-  std::string InputRow(std::uint32_t i) const {
-    const InputElement& e = p_.inputs[i];
-    return spec_.arguments[static_cast<std::size_t>(e.argument)].name + " + " + std::to_string(e.element) + " * n + s";
-  }
-  // A vector operand (constants splatted) or, with scalar_ok, a constant as is.
-  std::string Op(Code o, bool scalar_ok) const {
-    switch (CodeKind(o)) {
-      case 0: return std::string("t").append(std::to_string(CodeIndex(o)));
-      case 1: return InputName(CodeIndex(o));
-      default: {
-        const double v = p_.constants[CodeIndex(o)];
-        return scalar_ok ? Lit(v, spec_.scalar) : std::string("BIPEDGEN_SPLAT(").append(Lit(v, spec_.scalar)).append(")");
-      }
+    // Each input's and constant's text once, not at every use.
+    input_name_.reserve(p.inputs.size());
+    for (const InputElement& e : p.inputs) {
+      input_name_.push_back("bipedgen_" + spec.arguments[static_cast<std::size_t>(e.argument)].name + "_" +
+                            std::to_string(e.element));
+      max_operand_ = std::max(max_operand_, input_name_.back().size());
     }
-  }
-  std::string Instruction(const Instr& in) const {
-    const bool vec_a = CodeKind(in.a) != 2, vec_b = in.b != kNone && CodeKind(in.b) != 2;
-    auto binary = [&](const char* op) {
-      // vector op scalar is GCC's broadcast; two constants need one vector.
-      return Op(in.a, vec_b) + op + Op(in.b, vec_a);
-    };
-    auto lanewise = [&](const char* fn) { return std::string("BIPEDGEN_LANEWISE(") + fn + ", " + Op(in.a, false) + ")"; };
-    switch (in.op) {
-      case OpCode::kAdd: return binary(" + ");
-      case OpCode::kSub: return binary(" - ");
-      case OpCode::kMul: return binary(" * ");
-      case OpCode::kDiv: return binary(" / ");
-      case OpCode::kNeg: return std::string("-").append(Op(in.a, false));
-      case OpCode::kSin:
-      case OpCode::kCos:
-        if (CodeKind(in.a) == 1 && slot_[CodeIndex(in.a)] >= 0)
-          return std::string(in.op == OpCode::kSin ? "bipedgen_vsin[" : "bipedgen_vcos[") +
-                 std::to_string(slot_[CodeIndex(in.a)]) + "]";
-        return lanewise(in.op == OpCode::kSin ? "sin" : "cos");
-      case OpCode::kSqrt: return lanewise("sqrt");
-      case OpCode::kAbs: return lanewise("fabs");
-      case OpCode::kLess: return "BIPEDGEN_LESS(" + Op(in.a, false) + ", " + Op(in.b, false) + ")";
-      case OpCode::kSelect:
-        return "BIPEDGEN_SELECT(" + Op(in.a, false) + ", " + Op(in.b, false) + ", " + Op(in.c, false) + ")";
+    literal_.reserve(p.constants.size());
+    for (double v : p.constants) {
+      const std::string text = FormatLiteral(v, spec.scalar);
+      literal_.push_back(std::signbit(v) ? "(" + text + ")" : text);
+      max_operand_ = std::max(max_operand_, literal_.back().size() + kSplat.size() + 1);
     }
-    return {};
+    for (const KernelArgument& arg : spec.arguments) max_argument_ = std::max(max_argument_, arg.name.size());
   }
 
   // One block of 4 samples from s: loads, the sines and cosines of the
   // angles in 4-lane vectors (bipedgen_kernel_vsincos, the per-sample
   // kernel's bits), the body, stores.
-  void Block(std::string& out, const std::string& ind) const {
+  template <typename Out>
+  void Block(Out& out, std::string_view ind) const {
+    // The longest line but the argument rows' (InputRow reserves for those).
+    const std::size_t line = 4 * ind.size() + 3 * max_operand_ + 128;
     for (std::uint32_t i = 0; i < p_.inputs.size(); ++i) {
       if (!used_[i]) continue;
-      out += ind + "bipedgen_v " + InputName(i) + ";\n";
-      out += ind + "BIPEDGEN_LOAD(" + InputName(i) + ", " + InputRow(i) + ");\n";
+      out.Reserve(2 * line + max_argument_);
+      out.Put(ind);
+      out.Put("bipedgen_v ");
+      out.Put(input_name_[i]);
+      out.Put(";\n");
+      out.Put(ind);
+      out.Put("BIPEDGEN_LOAD(");
+      out.Put(input_name_[i]);
+      out.Put(", ");
+      InputRow(out, i);
+      out.Put(");\n");
     }
-    const std::string k = std::to_string(angles_.size());
-    if (!angles_.empty()) {
-      out += ind + "bipedgen_v bipedgen_vangle[" + k + "], bipedgen_vsin[" + k + "], bipedgen_vcos[" + k + "];\n";
-      for (std::size_t a = 0; a < angles_.size(); ++a)
-        out += ind + "BIPEDGEN_LOAD(bipedgen_vangle[" + std::to_string(a) + "], " + InputRow(angles_[a]) + ");\n";
-      out += ind + "bipedgen_kernel_vsincos<" + k + ">(bipedgen_vangle, bipedgen_vsin, bipedgen_vcos);\n";
+    const std::size_t k = angles_.size();
+    if (k > 0) {
+      out.Reserve(line);
+      out.Put(ind);
+      out.Put("bipedgen_v bipedgen_vangle[");
+      out.Int(k);
+      out.Put("], bipedgen_vsin[");
+      out.Int(k);
+      out.Put("], bipedgen_vcos[");
+      out.Int(k);
+      out.Put("];\n");
+      for (std::size_t a = 0; a < k; ++a) {
+        out.Reserve(line + max_argument_);
+        out.Put(ind);
+        out.Put("BIPEDGEN_LOAD(bipedgen_vangle[");
+        out.Int(a);
+        out.Put("], ");
+        InputRow(out, angles_[a]);
+        out.Put(");\n");
+      }
+      out.Reserve(line);
+      out.Put(ind);
+      out.Put("bipedgen_kernel_vsincos<");
+      out.Int(k);
+      out.Put(">(bipedgen_vangle, bipedgen_vsin, bipedgen_vcos);\n");
     }
+    // Each output is stored after the instruction computing it; outputs that
+    // are inputs or constants at the end, all in output order.
     const std::size_t n = p_.instructions.size();
-    std::vector<std::vector<std::uint32_t>> stores(n + 1);
-    for (std::uint32_t o = 0; o < p_.outputs.size(); ++o) {
+    auto defined_at = [&](std::uint32_t o) {
       const Code c = p_.outputs[o];
-      stores[IsTemporary(c) ? CodeIndex(c) : n].push_back(o);
-    }
+      return IsTemporary(c) ? CodeIndex(c) : n;
+    };
+    std::vector<std::uint32_t> stores(p_.outputs.size());
+    for (std::uint32_t o = 0; o < stores.size(); ++o) stores[o] = o;
+    std::stable_sort(stores.begin(), stores.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return defined_at(a) < defined_at(b); });
+    std::size_t next_store = 0;
     auto store = [&](std::size_t at) {
-      for (std::uint32_t o : stores[at]) {
-        const std::string dst = "out + " + std::to_string(o) + " * n + s";
-        const Code c = p_.outputs[o];
-        out += ind + "{\n" + ind + "  const bipedgen_v bipedgen_o = " + Op(c, false) + ";\n";
-        out += ind + "  BIPEDGEN_MEMCPY(" + dst + ", &bipedgen_o, sizeof bipedgen_o);\n" + ind + "}\n";
+      for (; next_store < stores.size() && defined_at(stores[next_store]) == at; ++next_store) {
+        const std::uint32_t o = stores[next_store];
+        out.Reserve(line);
+        out.Put(ind);
+        out.Put("{\n");
+        out.Put(ind);
+        out.Put("  const bipedgen_v bipedgen_o = ");
+        Op(out, p_.outputs[o], false);
+        out.Put(";\n");
+        out.Put(ind);
+        out.Put("  BIPEDGEN_MEMCPY(out + ");
+        out.Int(o);
+        out.Put(" * n + s, &bipedgen_o, sizeof bipedgen_o);\n");
+        out.Put(ind);
+        out.Put("}\n");
       }
     };
     for (std::size_t i = 0; i < n; ++i) {
-      out += ind + "const bipedgen_v t" + std::to_string(i) + " = " + Instruction(p_.instructions[i]) + ";\n";
+      out.Reserve(line);
+      out.Put(ind);
+      out.Put("const bipedgen_v t");
+      out.Int(i);
+      out.Put(" = ");
+      Instruction(out, p_.instructions[i]);
+      out.Put(";\n");
       store(i);
     }
     store(n);
   }
 
  private:
+  static constexpr std::string_view kSplat = "BIPEDGEN_SPLAT(";
+
+  // Element e of sample s: "name + e * n + s".
+  template <typename Out>
+  void InputRow(Out& out, std::uint32_t i) const {
+    const InputElement& e = p_.inputs[i];
+    out.Put(spec_.arguments[static_cast<std::size_t>(e.argument)].name);
+    out.Put(" + ");
+    out.Int(static_cast<std::uint64_t>(e.element));
+    out.Put(" * n + s");
+  }
+  // A vector operand (constants splatted) or, with scalar_ok, a constant as is.
+  template <typename Out>
+  void Op(Out& out, Code o, bool scalar_ok) const {
+    switch (CodeKind(o)) {
+      case 0:
+        out.Put('t');
+        out.Int(CodeIndex(o));
+        return;
+      case 1:
+        out.Put(input_name_[CodeIndex(o)]);
+        return;
+      default:
+        if (scalar_ok) {
+          out.Put(literal_[CodeIndex(o)]);
+        } else {
+          out.Put(kSplat);
+          out.Put(literal_[CodeIndex(o)]);
+          out.Put(')');
+        }
+    }
+  }
+  template <typename Out>
+  void Instruction(Out& out, const Instr& in) const {
+    const bool vec_a = CodeKind(in.a) != 2, vec_b = in.b != kNone && CodeKind(in.b) != 2;
+    auto binary = [&](std::string_view op) {
+      // vector op scalar is GCC's broadcast; two constants need one vector.
+      Op(out, in.a, vec_b);
+      out.Put(op);
+      Op(out, in.b, vec_a);
+    };
+    auto call = [&](std::string_view macro, std::string_view fn, std::initializer_list<Code> operands) {
+      out.Put(macro);
+      out.Put(fn);
+      bool first = fn.empty();
+      for (Code o : operands) {
+        if (!first) out.Put(", ");
+        first = false;
+        Op(out, o, false);
+      }
+      out.Put(')');
+    };
+    switch (in.op) {
+      case OpCode::kAdd: binary(" + "); return;
+      case OpCode::kSub: binary(" - "); return;
+      case OpCode::kMul: binary(" * "); return;
+      case OpCode::kDiv: binary(" / "); return;
+      case OpCode::kNeg:
+        out.Put('-');
+        Op(out, in.a, false);
+        return;
+      case OpCode::kSin:
+      case OpCode::kCos:
+        if (CodeKind(in.a) == 1 && slot_[CodeIndex(in.a)] >= 0) {
+          out.Put(in.op == OpCode::kSin ? "bipedgen_vsin[" : "bipedgen_vcos[");
+          out.Int(static_cast<std::uint64_t>(slot_[CodeIndex(in.a)]));
+          out.Put(']');
+          return;
+        }
+        call("BIPEDGEN_LANEWISE(", in.op == OpCode::kSin ? "sin" : "cos", {in.a});
+        return;
+      case OpCode::kSqrt: call("BIPEDGEN_LANEWISE(", "sqrt", {in.a}); return;
+      case OpCode::kAbs: call("BIPEDGEN_LANEWISE(", "fabs", {in.a}); return;
+      case OpCode::kLess: call("BIPEDGEN_LESS(", "", {in.a, in.b}); return;
+      case OpCode::kSelect: call("BIPEDGEN_SELECT(", "", {in.a, in.b, in.c}); return;
+    }
+  }
+
   const KernelSpec& spec_;
   const CompactProgram& p_;
   std::vector<int> slot_;
   std::vector<std::uint32_t> angles_;
   std::vector<bool> used_;
+  std::vector<std::string> input_name_;  // by input: "bipedgen_<argument>_<element>"
+  std::vector<std::string> literal_;     // by constant: its literal, parenthesised if negative
+  std::size_t max_operand_ = 24;         // "t" and 20 digits, with room
+  std::size_t max_argument_ = 0;         // the longest argument name
 };
 
-void AppendBatchParameters(std::string& out, const KernelSpec& spec, const char* count = "int") {
-  const std::string scalar(ScalarName(spec.scalar));
-  out += count;
-  out += " n, ";
-  for (const KernelArgument& arg : spec.arguments) out += "const " + scalar + "* " + arg.name + ", ";
-  out += scalar + "* out";
+// At least the length of a signature's parameters and syntax beside its name.
+std::size_t ParametersBound(const KernelSpec& spec) {
+  std::size_t n = 64;
+  for (const KernelArgument& arg : spec.arguments) n += 16 + arg.name.size();
+  return n;
+}
+
+template <typename Out>
+void PutBatchParameters(Out& out, const KernelSpec& spec, std::string_view count) {
+  const std::string_view scalar = ScalarName(spec.scalar);
+  out.Put(count);
+  out.Put(" n, ");
+  for (const KernelArgument& arg : spec.arguments) {
+    out.Put("const ");
+    out.Put(scalar);
+    out.Put("* ");
+    out.Put(arg.name);
+    out.Put(", ");
+  }
+  out.Put(scalar);
+  out.Put("* out");
+}
+
+template <typename Out>
+void PutBatchSignature(Out& out, const KernelSpec& spec) {
+  out.Put("void ");
+  out.Put(spec.name);
+  out.Put("Batch(");
+  PutBatchParameters(out, spec, "int");
+  out.Put(") noexcept");
+}
+
+// The batch entry point's definition. Outside the block, each stretch of
+// text is bounded by a fixed slack, the parameters' bound or, in a loop over
+// the arguments, a bound per argument.
+template <typename Out>
+void PutBatchSource(Out& out, const KernelSpec& spec, const BatchPrinter& printer) {
+  const std::string_view scalar = ScalarName(spec.scalar);
+  const std::string blocks = "bipedgen_" + SnakeCase(spec.name) + "_blocks";
+  const std::size_t slack = 1024 + 4 * spec.name.size() + 2 * blocks.size() + ParametersBound(spec);
+  auto per_argument = [&](const KernelArgument& arg) { out.Reserve(256 + 8 * arg.name.size()); };
+  out.Reserve(slack);
+  out.Put("#if defined(BIPEDGEN_BATCH_SIMD)\nnamespace {\n\n");
+  out.Put("// The samples [0, n - n % 4) in blocks of 4 (n as long long: k * n + s\n// must not overflow).\n"
+          "BIPEDGEN_BATCH_CLONES void ");
+  out.Put(blocks);
+  out.Put("(");
+  PutBatchParameters(out, spec, "long long");
+  out.Put(") noexcept {\n");
+  for (const KernelArgument& arg : spec.arguments) {
+    per_argument(arg);
+    out.Put("  (void)");
+    out.Put(arg.name);
+    out.Put(";\n");
+  }
+  out.Reserve(slack);
+  out.Put("  for (long long s = 0; s + 4 <= n; s += 4) {\n");
+  printer.Block(out, "    ");
+  out.Reserve(slack);
+  out.Put("  }\n}\n\n}  // namespace\n#endif\n\n");
+  PutBatchSignature(out, spec);
+  out.Reserve(slack);
+  out.Put(" {\n  const long long m = n;\n  long long s = 0;\n#if defined(BIPEDGEN_BATCH_SIMD)\n  ");
+  out.Put(blocks);
+  out.Put("(m");
+  for (const KernelArgument& arg : spec.arguments) {
+    per_argument(arg);
+    out.Put(", ");
+    out.Put(arg.name);
+  }
+  out.Reserve(slack);
+  out.Put(", out);\n  s = m - m % 4;\n#endif\n");
+  out.Put("  // The scalar fallback: gather a sample, call the kernel, scatter.\n  for (; s < n; ++s) {\n");
+  for (const KernelArgument& arg : spec.arguments) {
+    per_argument(arg);
+    out.Put("    ");
+    out.Put(scalar);
+    out.Put(" bipedgen_");
+    out.Put(arg.name);
+    out.Put("[");
+    out.Int(arg.symbols.size());
+    out.Put("];\n    for (int k = 0; k < ");
+    out.Int(arg.symbols.size());
+    out.Put("; ++k) bipedgen_");
+    out.Put(arg.name);
+    out.Put("[k] = ");
+    out.Put(arg.name);
+    out.Put("[k * m + s];\n");
+  }
+  out.Reserve(slack);
+  out.Put("    ");
+  out.Put(scalar);
+  out.Put(" bipedgen_out[");
+  out.Int(spec.outputs.size());
+  out.Put("];\n    ");
+  out.Put(spec.name);
+  out.Put("(");
+  for (const KernelArgument& arg : spec.arguments) {
+    per_argument(arg);
+    out.Put("bipedgen_");
+    out.Put(arg.name);
+    out.Put(", ");
+  }
+  out.Reserve(slack);
+  out.Put("bipedgen_out);\n    for (int k = 0; k < ");
+  out.Int(spec.outputs.size());
+  out.Put("; ++k) out[k * m + s] = bipedgen_out[k];\n  }\n}\n");
 }
 
 }  // namespace
 
 void AppendBatchSignature(std::string& out, const KernelSpec& spec) {
-  out += "void " + spec.name + "Batch(";
-  AppendBatchParameters(out, spec);
-  out += ") noexcept";
+  Writer writer(out);
+  writer.Reserve(ParametersBound(spec) + spec.name.size());
+  PutBatchSignature(writer, spec);
 }
 
 void AppendBatchDeclaration(std::string& out, const KernelSpec& spec) {
@@ -317,31 +534,15 @@ void AppendBatchDeclaration(std::string& out, const KernelSpec& spec) {
   out += ";\n";
 }
 
+std::size_t BatchSourceLength(const KernelSpec& spec, const CompactProgram& program) {
+  Counter counter;
+  PutBatchSource(counter, spec, BatchPrinter(spec, program));
+  return counter.size();
+}
+
 void AppendBatchSource(std::string& out, const KernelSpec& spec, const CompactProgram& program) {
-  const std::string blocks = "bipedgen_" + SnakeCase(spec.name) + "_blocks";
-  out += "#if defined(BIPEDGEN_BATCH_SIMD)\nnamespace {\n\n";
-  out += "// The samples [0, n - n % 4) in blocks of 4 (n as long long: k * n + s\n// must not overflow).\nBIPEDGEN_BATCH_CLONES void " + blocks + "(";
-  AppendBatchParameters(out, spec, "long long");
-  out += ") noexcept {\n";
-  for (const KernelArgument& arg : spec.arguments) out += "  (void)" + arg.name + ";\n";
-  out += "  for (long long s = 0; s + 4 <= n; s += 4) {\n";
-  BatchPrinter(spec, program).Block(out, "    ");
-  out += "  }\n}\n\n}  // namespace\n#endif\n\n";
-  AppendBatchSignature(out, spec);
-  out += " {\n  const long long m = n;\n  long long s = 0;\n#if defined(BIPEDGEN_BATCH_SIMD)\n  " + blocks + "(m";
-  for (const KernelArgument& arg : spec.arguments) out += ", " + arg.name;
-  out += ", out);\n  s = m - m % 4;\n#endif\n";
-  out += "  // The scalar fallback: gather a sample, call the kernel, scatter.\n  for (; s < n; ++s) {\n";
-  const std::string scalar(ScalarName(spec.scalar));
-  for (const KernelArgument& arg : spec.arguments) {
-    const std::string size = std::to_string(arg.symbols.size());
-    out += "    " + scalar + " bipedgen_" + arg.name + "[" + size + "];\n";
-    out += "    for (int k = 0; k < " + size + "; ++k) bipedgen_" + arg.name + "[k] = " + arg.name + "[k * m + s];\n";
-  }
-  const std::string outs = std::to_string(spec.outputs.size());
-  out += "    " + scalar + " bipedgen_out[" + outs + "];\n    " + spec.name + "(";
-  for (const KernelArgument& arg : spec.arguments) out += "bipedgen_" + arg.name + ", ";
-  out += "bipedgen_out);\n    for (int k = 0; k < " + outs + "; ++k) out[k * m + s] = bipedgen_out[k];\n  }\n}\n";
+  Writer writer(out);
+  PutBatchSource(writer, spec, BatchPrinter(spec, program));
 }
 
 }  // namespace bipedgen::symbolic::internal

@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include <bipedgen/derive/symbolic/kernel_writer.h>
+
 namespace bipedgen::symbolic::internal {
 
 std::string ElementName(const KernelArgument& arg, std::size_t i) {
@@ -108,44 +110,6 @@ void AppendComment(std::string& out, std::string_view text, std::string_view ind
     start = end + 1;
   }
 }
-
-// Appends to a string through a raw cursor: Reserve(n) once per line, then
-// unchecked writes. The string is grown ahead and cut to size by Finish.
-class Writer {
- public:
-  explicit Writer(std::string& s) : s_(s), p_(s.data() + s.size()), end_(p_) {}
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
-  ~Writer() { Finish(); }
-
-  void Reserve(std::size_t n) {
-    if (static_cast<std::size_t>(end_ - p_) >= n) return;
-    // In steps of 16 KiB within the capacity (each page is zeroed just before
-    // it is written), doubling past it.
-    std::size_t pos = static_cast<std::size_t>(p_ - s_.data());
-    std::size_t capacity = s_.capacity();
-    std::size_t target = pos + n <= capacity ? std::min(capacity, pos + std::max<std::size_t>(n, 16384))
-                                             : std::max(pos + n, 2 * capacity);
-    s_.resize(target);
-    p_ = s_.data() + pos;
-    end_ = s_.data() + s_.size();
-  }
-  void Put(std::string_view v) {
-    std::memcpy(p_, v.data(), v.size());
-    p_ += v.size();
-  }
-  void Put(char c) { *p_++ = c; }
-  void Int(std::uint64_t v) { p_ = std::to_chars(p_, end_, v).ptr; }
-  void Finish() {
-    if (s_.data() + s_.size() != p_) s_.resize(static_cast<std::size_t>(p_ - s_.data()));
-    end_ = p_;
-  }
-
- private:
-  std::string& s_;
-  char* p_;
-  char* end_;
-};
 
 class Printer {
  public:
@@ -268,11 +232,6 @@ class Printer {
                OperandLength(in.c, true);
     }
     return 0;
-  }
-  static std::size_t Digits(std::uint64_t v) {
-    std::size_t n = 1;
-    for (; v >= 10; v /= 10) ++n;
-    return n;
   }
 
   // The longest text of one instruction (three operands and the syntax).
@@ -428,10 +387,10 @@ std::size_t BodyLength(const KernelSpec& spec, const CompactProgram& program, bo
   const std::size_t prefix = indent.size() + 14 + 3 + 2;  // "const double t" (or Scalar) " = " ";\n"
   std::size_t n = 0;
   for (std::size_t i = 0; i < program.instructions.size(); ++i) {
-    n += prefix + Printer::Digits(i) + printer.InstructionLength(program.instructions[i]);
+    n += prefix + Digits(i) + printer.InstructionLength(program.instructions[i]);
   }
   for (std::size_t i = 0; i < program.outputs.size(); ++i) {
-    n += indent.size() + 10 + Printer::Digits(i) + printer.OperandLength(program.outputs[i], true);  // "out[" i "] = " ";\n"
+    n += indent.size() + 10 + Digits(i) + printer.OperandLength(program.outputs[i], true);  // "out[" i "] = " ";\n"
   }
   return n;
 }

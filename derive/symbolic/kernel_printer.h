@@ -43,6 +43,8 @@ void AppendDeclarations(std::string& out, const KernelSpec& spec, const CompactP
 // per-sample kernel, which its scalar fallback calls).
 void AppendBatchSignature(std::string& out, const KernelSpec& spec);
 void AppendBatchDeclaration(std::string& out, const KernelSpec& spec);
+// The exact length of what AppendBatchSource writes (for reserving).
+std::size_t BatchSourceLength(const KernelSpec& spec, const CompactProgram& program);
 void AppendBatchSource(std::string& out, const KernelSpec& spec, const CompactProgram& program);
 std::vector<std::string> NamespaceParts(std::string_view ns);
 

@@ -1,0 +1,60 @@
+// Appending text to a string through a raw cursor, for the kernel printers
+// (kernel_printer.cc, kernel_batch.cc). Internal to derive/symbolic.
+#pragma once
+
+#include <algorithm>
+#include <charconv>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <string_view>
+
+namespace bipedgen::symbolic::internal {
+
+// Reserve(n) once per line, then unchecked writes. The string is grown ahead
+// and cut to size by Finish.
+class Writer {
+ public:
+  explicit Writer(std::string& s) : s_(s), p_(s.data() + s.size()), end_(p_) {}
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+  ~Writer() { Finish(); }
+
+  void Reserve(std::size_t n) {
+    if (static_cast<std::size_t>(end_ - p_) >= n) return;
+    // In steps of 16 KiB within the capacity (each page is zeroed just before
+    // it is written), doubling past it.
+    std::size_t pos = static_cast<std::size_t>(p_ - s_.data());
+    std::size_t capacity = s_.capacity();
+    std::size_t target = pos + n <= capacity ? std::min(capacity, pos + std::max<std::size_t>(n, 16384))
+                                             : std::max(pos + n, 2 * capacity);
+    s_.resize(target);
+    p_ = s_.data() + pos;
+    end_ = s_.data() + s_.size();
+  }
+  void Put(std::string_view v) {
+    std::memcpy(p_, v.data(), v.size());
+    p_ += v.size();
+  }
+  void Put(char c) { *p_++ = c; }
+  void Int(std::uint64_t v) { p_ = std::to_chars(p_, end_, v).ptr; }
+  void Finish() {
+    if (s_.data() + s_.size() != p_) s_.resize(static_cast<std::size_t>(p_ - s_.data()));
+    end_ = p_;
+  }
+
+ private:
+  std::string& s_;
+  char* p_;
+  char* end_;
+};
+
+// The decimal digits of v.
+inline std::size_t Digits(std::uint64_t v) {
+  std::size_t n = 1;
+  for (; v >= 10; v /= 10) ++n;
+  return n;
+}
+
+}  // namespace bipedgen::symbolic::internal
