@@ -13,6 +13,7 @@ add_library(bipedgen_symbolic
   kernel_printer.cc
   kernel_math_prologue.cc
   kernel_batch.cc
+  prefault.cc
   interpret.cc
   zero_test.cc
   solve.cc

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include <bipedgen/derive/symbolic/node_pool.h>
+#include <bipedgen/derive/symbolic/prefault.h>
 #include <bipedgen/derive/symbolic/traversal.h>
 
 namespace bipedgen::symbolic {
@@ -23,6 +24,14 @@ constexpr std::size_t Round8(std::size_t n) { return (n + 7) & ~std::size_t{7}; 
 // The table lives in zero pages (all slots null), touched as slots fill.
 const Node** NewTable(std::size_t size) {
   return static_cast<const Node**>(ZeroedAllocate(size * sizeof(const Node*)));
+}
+
+// A grown table: the old one's nodes, a quarter of its slots spread over all of
+// it, touch every page at once, so they are mapped in together.
+const Node** NewGrownTable(std::size_t size) {
+  const Node** table = NewTable(size);
+  PrefaultPages(table, size * sizeof(const Node*));
+  return table;
 }
 
 }  // namespace
@@ -100,12 +109,13 @@ const Node* NodePool::Create(const Key& k, std::uint64_t h) {
   return n;
 }
 
-// 8-byte aligned, uninitialised (never zero-filled: pages are touched only
-// when nodes are written into them).
+// 8-byte aligned, uninitialised (never zero-filled). A chunk's pages are
+// mapped in when it is made, at once: nodes fill it front to back.
 std::byte* NodePool::Allocate(std::size_t bytes) {
   if (bytes > arena_left_) {
     std::size_t chunk = std::max<std::size_t>(bytes, std::size_t{1} << 18);
     arena_.push_back(std::unique_ptr<std::byte[]>(new std::byte[chunk]));
+    PrefaultPages(arena_.back().get(), chunk);
     arena_next_ = arena_.back().get();
     arena_left_ = chunk;
     bytes_ += chunk;
@@ -119,7 +129,7 @@ std::byte* NodePool::Allocate(std::size_t bytes) {
 
 void NodePool::Rehash() {
   std::size_t size = table_size_ * 2;
-  const Node** table = NewTable(size);
+  const Node** table = NewGrownTable(size);
   std::size_t mask = size - 1;
   for (std::size_t i = 0; i < table_size_; ++i) {
     const Node* n = table_[i];

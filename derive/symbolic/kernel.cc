@@ -16,6 +16,7 @@
 
 #include <bipedgen/derive/symbolic/kernel_printer.h>
 #include <bipedgen/derive/symbolic/kernel_program.h>
+#include <bipedgen/derive/symbolic/kernel_writer.h>
 #include <bipedgen/derive/symbolic/number.h>
 #include <bipedgen/derive/symbolic/print.h>
 
@@ -154,7 +155,7 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
   }
   for (const KernelOutput& o : spec.outputs) fixed += 32 + 2 * o.name.size() + o.doc.size();
   std::string& header = k.header;
-  header.reserve(fixed + (options.header_only_template ? BodyLength(spec, program, true, "  ") : 0));
+  ReserveText(header, fixed + (options.header_only_template ? BodyLength(spec, program, true, "  ") : 0));
   std::size_t header_digest_at = AppendBanner(header, spec);
   const std::size_t header_begin = header.size();
   header += "#pragma once\n\n";
@@ -183,7 +184,7 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
   char source_digest[16];
   if (!options.header_only_template) {
     std::string& source = k.source;
-    source.reserve(2048 + 2 * spec.name.size() + 2 * spec.ns.size() + spec.generator.size() + spec.regenerate.size() +
+    ReserveText(source, 2048 + 2 * spec.name.size() + 2 * spec.ns.size() + spec.generator.size() + spec.regenerate.size() +
                    options.include_prefix.size() + 32 * spec.arguments.size() + BodyLength(spec, program, false, "  ") +
                    (options.batch ? BatchSourceLength(spec, program) : 0));
     std::size_t digest_at = AppendBanner(source, spec);
@@ -226,7 +227,7 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
     manifest_estimate += 96 + texts[denominator_text[i]].size();
     for (const Audit& a : audits[i]) manifest_estimate += 64 + texts[a.factor].size() + a.reason->text.size();
   }
-  m.reserve(manifest_estimate + manifest_estimate / 4);
+  ReserveText(m, manifest_estimate + manifest_estimate / 4);
   auto it = std::back_inserter(m);
   m += "{\n  \"kernel\": ";
   AppendJson(m, spec.name);

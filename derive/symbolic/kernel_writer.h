@@ -10,6 +10,8 @@
 #include <string>
 #include <string_view>
 
+#include <bipedgen/derive/symbolic/prefault.h>
+
 namespace bipedgen::symbolic::internal {
 
 // Reserve(n) once per line, then unchecked writes. The string is grown ahead
@@ -49,6 +51,13 @@ class Writer {
   char* p_;
   char* end_;
 };
+
+// s.reserve(capacity) with the reserved pages mapped in at once: an emitted
+// text (up to a few MiB) is written front to back right after.
+inline void ReserveText(std::string& s, std::size_t capacity) {
+  s.reserve(capacity);
+  detail::PrefaultPages(s.data() + s.size(), s.capacity() - s.size());
+}
 
 // The decimal digits of v.
 inline std::size_t Digits(std::uint64_t v) {
