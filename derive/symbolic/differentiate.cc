@@ -1,5 +1,7 @@
 #include <bipedgen/derive/symbolic/differentiate.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <unordered_set>
 #include <utility>
@@ -20,7 +22,16 @@ class Forward {
   explicit Forward(Seed seed) : seed_(std::move(seed)) {}
 
   std::vector<Expr> Run(std::span<const Expr> roots) {
-    PostOrder(roots, [&](Expr e) { memo_.set(e, Rule(e)); });
+    return Run(roots, [](Expr) { return true; });
+  }
+
+  // The same, where relevant(e) is false only for nodes whose tangent is 0
+  // (free of every seeded symbol): their sub-DAGs are not walked. The other
+  // nodes are reached in the same order as by the full walk, so the same
+  // nodes are made in the same order.
+  template <typename Relevant>
+  std::vector<Expr> Run(std::span<const Expr> roots, Relevant&& relevant) {
+    PostOrder(roots, [&](Expr e) { memo_.set(e, relevant(e) ? Rule(e) : Expr(0)); }, relevant);
     std::vector<Expr> out;
     out.reserve(roots.size());
     for (const Expr& r : roots) out.push_back(memo_.at(r));
@@ -151,9 +162,29 @@ std::vector<Expr> Gradient(Expr f, std::span<const Expr> vars) {
 
 std::vector<std::vector<Expr>> Jacobian(std::span<const Expr> fs, std::span<const Expr> vars) {
   std::vector<std::vector<Expr>> jac(fs.size(), std::vector<Expr>(vars.size()));
-  for (std::size_t j = 0; j < vars.size(); ++j) {
-    std::vector<Expr> column = Differentiate(fs, vars[j]);
-    for (std::size_t i = 0; i < fs.size(); ++i) jac[i][j] = column[i];
+  for (const Expr& v : vars) RequireSymbol(v, "Differentiate");
+  // Which variables each node depends on, for up to 64 at a time: a column's
+  // pass skips the sub-DAGs free of its variable (most of the DAG for a
+  // speed or an acceleration), whose tangents are 0.
+  for (std::size_t first = 0; first < vars.size(); first += 64) {
+    const std::size_t count = std::min<std::size_t>(64, vars.size() - first);
+    NodeMap<std::uint64_t> depends;
+    PostOrder(fs, [&](Expr e) {
+      std::uint64_t mask = 0;
+      if (e.is_symbol()) {
+        for (std::size_t j = 0; j < count; ++j)
+          if (e == vars[first + j]) mask |= std::uint64_t{1} << j;
+      }
+      for (const Expr& a : e.args()) mask |= depends.at(a);
+      depends.set(e, mask);
+    });
+    for (std::size_t j = 0; j < count; ++j) {
+      const Expr symbol = vars[first + j];
+      const std::uint64_t bit = std::uint64_t{1} << j;
+      Forward forward([symbol](Expr s) { return s == symbol ? Expr(1) : Expr(0); });
+      const std::vector<Expr> column = forward.Run(fs, [&](Expr e) { return (depends.at(e) & bit) != 0; });
+      for (std::size_t i = 0; i < fs.size(); ++i) jac[i][first + j] = column[i];
+    }
   }
   return jac;
 }
