@@ -123,7 +123,9 @@ class Lowering {
     // How many products divide by each negative power: a power that several
     // divide by is inverted once and multiplied (Divide).
     divisors_.assign(n, 0);
-    sums_by_first_kid_.resize(n);
+    first_sum_.assign(n, kNoSum);
+    last_sum_.assign(n, kNoSum);
+    next_sum_.assign(n, kNoSum);
     for (std::uint32_t r = 0; r < n; ++r) {
       if (ranker_.node(r).kind() != Kind::kMul) continue;
       for (std::uint32_t f : ranker_.kids(r)) {
@@ -424,7 +426,7 @@ class Lowering {
         terms.push_back(t);
       }
     }
-    sums_by_first_kid_[kids[0]].push_back(r);
+    AddSumOfFirstKid(kids[0], r);
     const std::size_t n = terms.size();
     // Groups of equal magnitude != 1: sorted by (magnitude, position), each
     // group is a run of `order`; it is lowered at its first term.
@@ -488,6 +490,16 @@ class Lowering {
 
   static constexpr std::uint32_t kNoSum = 0xffffffffu;
 
+  // Appends sum r to the lowered sums whose first term is kid.
+  void AddSumOfFirstKid(std::uint32_t kid, std::uint32_t r) {
+    if (last_sum_[kid] == kNoSum) {
+      first_sum_[kid] = r;
+    } else {
+      next_sum_[last_sum_[kid]] = r;
+    }
+    last_sum_[kid] = r;
+  }
+
   // The lowered sum with the most terms, all of them terms of sum r (kNoSum if
   // none). Candidates are found by their first (lowest-rank) term, one of r's.
   std::uint32_t LargestLoweredPart(std::uint32_t r) const {
@@ -495,7 +507,7 @@ class Lowering {
     std::uint32_t best = kNoSum;
     std::size_t best_size = 1;
     for (std::uint32_t k : kids) {
-      for (std::uint32_t candidate : sums_by_first_kid_[k]) {
+      for (std::uint32_t candidate = first_sum_[k]; candidate != kNoSum; candidate = next_sum_[candidate]) {
         const auto part = ranker_.kids(candidate);
         if (part.size() <= best_size || part.size() >= kids.size()) continue;
         if (std::includes(kids.begin(), kids.end(), part.begin(), part.end())) {
@@ -561,7 +573,9 @@ class Lowering {
   std::vector<Code> magnitude_;       // by rank
   std::vector<std::uint8_t> divisors_;  // by rank: products dividing by a negative power, up to 2
   std::vector<Code> input_;           // by rank: the symbol's input code
-  std::vector<std::vector<std::uint32_t>> sums_by_first_kid_;  // by rank: the lowered sums it is the first term of
+  // The lowered sums each node is the first term of, in order: a list by rank
+  // from first_sum_ through next_sum_ (by the sum's rank), ending at last_sum_.
+  std::vector<std::uint32_t> first_sum_, last_sum_, next_sum_;
   std::vector<std::uint8_t> entered_;
   std::vector<Frame> stack_;
   std::vector<Instr> instructions_;
