@@ -1,9 +1,12 @@
 #include <bipedgen/derive/symbolic/number.h>
 
+#include <array>
 #include <bit>
+#include <cstdint>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -47,9 +50,11 @@ Number Normalise(Int128 num, Int128 den) {
   return FromDouble(static_cast<double>(static_cast<long double>(num) / static_cast<long double>(den)));
 }
 
+namespace {
+
 // A double as the integer it is, or as the small rational (q <= 10^6) whose
 // nearest double it is (decimal literals, small dyadics), or as itself.
-Number FromDouble(double v) {
+Number ConvertDouble(double v) {
   if (!std::isfinite(v)) {
     throw std::invalid_argument(fmt::format("symbolic: non-finite constant {}", v));
   }
@@ -92,6 +97,42 @@ Number FromDouble(double v) {
     }
   }
   return Number{false, 0, 1, v};
+}
+
+// The last conversions, by the double's bits. Folding constants converts the
+// same few values over and over (a general robot's axis and length products,
+// none of them small rationals, each a full continued fraction in long
+// double); the conversion is a function of the bits alone.
+class ConversionCache {
+ public:
+  const Number* Find(std::uint64_t bits) const {
+    const Entry& e = entries_[Slot(bits)];
+    return e.used && e.bits == bits ? &e.number : nullptr;
+  }
+  void Store(std::uint64_t bits, const Number& n) { entries_[Slot(bits)] = {bits, true, n}; }
+
+ private:
+  static constexpr std::size_t kSize = 1024;
+  struct Entry {
+    std::uint64_t bits = 0;
+    bool used = false;
+    Number number;
+  };
+  static std::size_t Slot(std::uint64_t bits) { return (bits * 0x9e3779b97f4a7c15ULL) >> 54; }  // top 10 bits
+  std::array<Entry, kSize> entries_{};
+};
+
+}  // namespace
+
+Number FromDouble(double v) {
+  if (v == 0.0 || !std::isfinite(v)) return ConvertDouble(v);  // 0, -0 and the error: not cached
+  thread_local std::unique_ptr<ConversionCache> cache;  // made on a thread's first conversion
+  if (!cache) cache = std::make_unique<ConversionCache>();
+  const auto bits = std::bit_cast<std::uint64_t>(v);
+  if (const Number* n = cache->Find(bits)) return *n;
+  const Number n = ConvertDouble(v);
+  cache->Store(bits, n);
+  return n;
 }
 
 Number NegNumber(const Number& a) { return MulNumbers(a, ExactRational(-1, 1)); }
