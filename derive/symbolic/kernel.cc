@@ -188,7 +188,7 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
                    options.include_prefix.size() + 32 * spec.arguments.size() + BodyLength(spec, program, false, "  ") +
                    (options.batch ? BatchSourceLength(spec, program) : 0));
     std::size_t digest_at = AppendBanner(source, spec);
-    const std::size_t begin = source.size();
+    RunningDigest digest(source.size());  // fed by the printers as they write
     source += "#include \"";
     source += options.include_prefix;
     source += k.header_name;
@@ -200,14 +200,14 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
     source += '\n';
     AppendSignature(source, spec, ScalarName(spec.scalar));
     source += " {\n";
-    AppendBody(source, spec, program, false, "  ");
+    AppendBody(source, spec, program, false, "  ", &digest);
     source += "}\n\n";
     if (options.batch) {
-      AppendBatchSource(source, spec, program);
+      AppendBatchSource(source, spec, program, &digest);
       source += '\n';
     }
     source += close;
-    AppendHex16(source_digest, PatchDigest(source, digest_at, begin));
+    AppendHex16(source_digest, PatchDigest(source, digest_at, digest));
   }
 
   // Manifest: fixed key order, two-space indentation.

@@ -540,8 +540,9 @@ std::size_t BatchSourceLength(const KernelSpec& spec, const CompactProgram& prog
   return counter.size();
 }
 
-void AppendBatchSource(std::string& out, const KernelSpec& spec, const CompactProgram& program) {
-  Writer writer(out);
+void AppendBatchSource(std::string& out, const KernelSpec& spec, const CompactProgram& program,
+                       RunningDigest* digest) {
+  Writer writer(out, digest);
   PutBatchSource(writer, spec, BatchPrinter(spec, program));
 }
 

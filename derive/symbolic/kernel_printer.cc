@@ -365,6 +365,12 @@ std::uint64_t PatchDigest(std::string& out, std::size_t digest_at, std::size_t b
   return h;
 }
 
+std::uint64_t PatchDigest(std::string& out, std::size_t digest_at, RunningDigest& digest) {
+  digest.CatchUp(out);
+  AppendHex16(out.data() + digest_at, digest.value());
+  return digest.value();
+}
+
 void AppendSignature(std::string& out, const KernelSpec& spec, std::string_view scalar) {
   out += "void ";
   out += spec.name;
@@ -396,10 +402,10 @@ std::size_t BodyLength(const KernelSpec& spec, const CompactProgram& program, bo
 }
 
 void AppendBody(std::string& text, const KernelSpec& spec, const CompactProgram& program, bool tmpl,
-                std::string_view indent) {
+                std::string_view indent, RunningDigest* digest) {
   Printer printer(spec, program, tmpl);
   const std::string_view scalar = tmpl ? std::string_view("Scalar") : ScalarName(spec.scalar);
-  Writer out(text);
+  Writer out(text, digest);
   if (tmpl) {
     bool uses[4] = {false, false, false, false};
     for (const Instr& in : program.instructions) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <bipedgen/derive/symbolic/kernel_program.h>
+#include <bipedgen/derive/symbolic/kernel_writer.h>
 
 namespace bipedgen::symbolic::internal {
 
@@ -31,12 +32,14 @@ std::string BatchPrologue(ScalarType scalar);
 std::size_t AppendBanner(std::string& out, const KernelSpec& spec);
 // Fills the digest of the text after body_begin; returns it.
 std::uint64_t PatchDigest(std::string& out, std::size_t digest_at, std::size_t body_begin);
+// The same with the digest fed as the text was written (to its end now).
+std::uint64_t PatchDigest(std::string& out, std::size_t digest_at, RunningDigest& digest);
 void AppendSignature(std::string& out, const KernelSpec& spec, std::string_view scalar);
 // The length of the instruction and output lines AppendBody writes (exact;
 // the few other lines are bounded by the slack callers add).
 std::size_t BodyLength(const KernelSpec& spec, const CompactProgram& program, bool tmpl, std::string_view indent);
 void AppendBody(std::string& text, const KernelSpec& spec, const CompactProgram& program, bool tmpl,
-                std::string_view indent);
+                std::string_view indent, RunningDigest* digest = nullptr);
 void AppendDeclarations(std::string& out, const KernelSpec& spec, const CompactProgram& program);
 // The batch entry point (kernel_batch.cc): its declaration with the layout
 // comment for the header, and its definition for the source (after the
@@ -45,7 +48,8 @@ void AppendBatchSignature(std::string& out, const KernelSpec& spec);
 void AppendBatchDeclaration(std::string& out, const KernelSpec& spec);
 // The exact length of what AppendBatchSource writes (for reserving).
 std::size_t BatchSourceLength(const KernelSpec& spec, const CompactProgram& program);
-void AppendBatchSource(std::string& out, const KernelSpec& spec, const CompactProgram& program);
+void AppendBatchSource(std::string& out, const KernelSpec& spec, const CompactProgram& program,
+                       RunningDigest* digest = nullptr);
 std::vector<std::string> NamespaceParts(std::string_view ns);
 
 }  // namespace bipedgen::symbolic::internal

@@ -14,16 +14,44 @@
 
 namespace bipedgen::symbolic::internal {
 
+// Fnv1a64 (kernel.h) of a text from a given offset on, fed as the text grows.
+// A Writer given one feeds it each line as the next begins: the hash is a
+// chain of dependent multiplies (a few cycles a byte) that the processor then
+// runs beside the printing of the next line, instead of after the whole text.
+class RunningDigest {
+ public:
+  explicit RunningDigest(std::size_t from) : at_(from) {}
+  // Hashes text[at, upto), where at is where the previous call stopped.
+  void CatchUp(const char* text, std::size_t upto) {
+    std::uint64_t h = h_;
+    for (std::size_t i = at_; i < upto; ++i) {
+      h ^= static_cast<unsigned char>(text[i]);
+      h *= 0x100000001b3ULL;
+    }
+    h_ = h;
+    at_ = std::max(at_, upto);
+  }
+  void CatchUp(const std::string& text) { CatchUp(text.data(), text.size()); }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ULL;
+  std::size_t at_;
+};
+
 // Reserve(n) once per line, then unchecked writes. The string is grown ahead
 // and cut to size by Finish.
 class Writer {
  public:
-  explicit Writer(std::string& s) : s_(s), p_(s.data() + s.size()), end_(p_) {}
+  // digest, if given, is fed the string's text up to each line's start.
+  explicit Writer(std::string& s, RunningDigest* digest = nullptr)
+      : s_(s), p_(s.data() + s.size()), end_(p_), digest_(digest) {}
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
   ~Writer() { Finish(); }
 
   void Reserve(std::size_t n) {
+    if (digest_) digest_->CatchUp(s_.data(), static_cast<std::size_t>(p_ - s_.data()));
     if (static_cast<std::size_t>(end_ - p_) >= n) return;
     // In steps of 16 KiB within the capacity (each page is zeroed just before
     // it is written), doubling past it.
@@ -50,6 +78,7 @@ class Writer {
   std::string& s_;
   char* p_;
   char* end_;
+  RunningDigest* digest_;
 };
 
 // s.reserve(capacity) with the reserved pages mapped in at once: an emitted
