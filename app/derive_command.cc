@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <bipedgen/app/commands.h>
@@ -91,7 +92,7 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
                         .expected = "the paper's joint layout and mirror-image legs (docs/derivation.md)",
                         .got = "robot '" + robot.name + "' (" + common.robot + ")",
                         .hint = "leave --compare-paper out"});
-    gen.files = derive::PackageFiles(robot, gen);
+    gen.files = derive::PackageFiles(robot, std::move(gen.files));
   }
 
   if (options.check) {
@@ -125,7 +126,7 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
     if (options.walk) inputs.push_back(common.gait);
   }
   OutputSet out(common.out, inputs, OutputFolder::kReplaceRun);
-  for (const derive::GeneratedFile& f : gen.files) out.Add(f.path, f.content);
+  for (derive::GeneratedFile& f : gen.files) out.Add(f.path, std::move(f.content));  // written once, not copied
   if (cmp) out.AddFile(options.compare_paper, cmp->markdown);
   out.Commit();
   if (cmp && !common.quiet) {

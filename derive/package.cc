@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <utility>
 
 namespace bipedgen::derive {
 namespace {
@@ -69,13 +70,17 @@ std::string PackageName(const model::RobotModel& robot) {
 }
 
 std::vector<GeneratedFile> PackageFiles(const model::RobotModel& robot, const Generated& kernels) {
+  return PackageFiles(robot, kernels.files);
+}
+
+std::vector<GeneratedFile> PackageFiles(const model::RobotModel& robot, std::vector<GeneratedFile> kernel_files) {
   const std::string pkg = PackageName(robot);
   std::vector<GeneratedFile> files;
   std::vector<std::string> sources;
-  for (const GeneratedFile& f : kernels.files) {
+  for (GeneratedFile& f : kernel_files) {
     if (f.path == "CMakeLists.txt") continue;  // the in-tree one needs bipedgen's build
-    files.push_back(f);
     if (f.path.ends_with(".cc")) sources.push_back(f.path);
+    files.push_back(std::move(f));
   }
   files.push_back({"CMakeLists.txt", PackageCMakeLists(robot, pkg, sources)});
   files.push_back({pkg + "Config.cmake", PackageConfig(pkg)});

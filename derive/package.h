@@ -20,5 +20,7 @@ std::string PackageName(const model::RobotModel& robot);
 // generated/, a CMakeLists.txt in place of the in-tree one that builds and
 // installs the one library, and <package>Config.cmake for find_package.
 std::vector<GeneratedFile> PackageFiles(const model::RobotModel& robot, const Generated& kernels);
+// The same from the kernels' files, moved (a G1's are 4.3 MB).
+std::vector<GeneratedFile> PackageFiles(const model::RobotModel& robot, std::vector<GeneratedFile> files);
 
 }  // namespace bipedgen::derive
