@@ -13,6 +13,7 @@
 
 #include <bipedgen/derive/symbolic/kernel_program.h>
 #include <bipedgen/derive/symbolic/kernel_rank.h>
+#include <bipedgen/derive/symbolic/prefault.h>
 #include <bipedgen/derive/symbolic/small_vec.h>
 #include <bipedgen/derive/symbolic/traversal.h>
 
@@ -133,9 +134,14 @@ class Lowering {
         if (x.kind() == Kind::kPow && x.exponent() < 0 && divisors_[f] < 2) ++divisors_[f];
       }
     }
-    // About two instructions a node; the table grows when 3/4 full.
+    // About two instructions a node; the table grows when 3/4 full. Both are
+    // written through soon after: their pages are mapped in at once.
     instructions_.reserve(3 * ranker_.size() + 16);
-    table_.assign(std::bit_ceil(4 * ranker_.size() + 16), -1);
+    detail::PrefaultPages(instructions_.data(), instructions_.capacity() * sizeof(Instr));
+    const std::size_t table_size = std::bit_ceil(4 * ranker_.size() + 16);
+    table_.reserve(table_size);
+    detail::PrefaultPages(table_.data(), table_size * sizeof(std::int32_t));
+    table_.assign(table_size, -1);
     constant_table_.assign(64, -1);
   }
 
