@@ -1,5 +1,6 @@
-// Appending text to a string through a raw cursor, for the kernel printers
-// (kernel_printer.cc, kernel_batch.cc). Internal to derive/symbolic.
+// Appending text to a string through a raw cursor, and its digest as it is
+// written, for the kernel printers (kernel_printer.cc, kernel_batch.cc) and
+// the emitter (kernel.cc). Internal to derive/symbolic.
 #pragma once
 
 #include <algorithm>
