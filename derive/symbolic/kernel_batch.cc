@@ -230,7 +230,7 @@ class BatchPrinter {
   // kernel's bits), the body, stores.
   template <typename Out>
   void Block(Out& out, std::string_view ind) const {
-    // The longest line but the argument rows' (InputRow reserves for those).
+    // The longest line, but for an argument's name in a load's row (added there).
     const std::size_t line = 4 * ind.size() + 3 * max_operand_ + 128;
     for (std::uint32_t i = 0; i < p_.inputs.size(); ++i) {
       if (!used_[i]) continue;
