@@ -26,8 +26,8 @@ const Node** NewTable(std::size_t size) {
   return static_cast<const Node**>(ZeroedAllocate(size * sizeof(const Node*)));
 }
 
-// A grown table: the old one's nodes, a quarter of its slots spread over all of
-// it, touch every page at once, so they are mapped in together.
+// A grown table is filled at once with the old one's nodes, a quarter of its
+// slots spread over all its pages: they are mapped in together.
 const Node** NewGrownTable(std::size_t size) {
   const Node** table = NewTable(size);
   PrefaultPages(table, size * sizeof(const Node*));

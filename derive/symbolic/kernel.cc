@@ -184,9 +184,10 @@ EmittedKernel Emit(const KernelSpec& spec, const EmitOptions& options) {
   char source_digest[16];
   if (!options.header_only_template) {
     std::string& source = k.source;
-    ReserveText(source, 2048 + 2 * spec.name.size() + 2 * spec.ns.size() + spec.generator.size() + spec.regenerate.size() +
-                   options.include_prefix.size() + 32 * spec.arguments.size() + BodyLength(spec, program, false, "  ") +
-                   (options.batch ? BatchSourceLength(spec, program) : 0));
+    ReserveText(source, 2048 + 2 * spec.name.size() + 2 * spec.ns.size() + spec.generator.size() +
+                            spec.regenerate.size() + options.include_prefix.size() + 32 * spec.arguments.size() +
+                            BodyLength(spec, program, false, "  ") +
+                            (options.batch ? BatchSourceLength(spec, program) : 0));
     std::size_t digest_at = AppendBanner(source, spec);
     RunningDigest digest(source.size());  // fed by the printers as they write
     source += "#include \"";
