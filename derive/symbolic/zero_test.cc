@@ -110,8 +110,9 @@ class BoundEvaluator {
       }
       case Kind::kMul: {
         std::size_t k = op.count;
-        std::vector<long double>& suffix = scratch_;
-        suffix.assign(k + 1, 1.0L);
+        std::vector<long double>& suffix = scratch_;  // [i]: the product of |a_j| for j >= i
+        if (suffix.size() < k + 1) suffix.resize(k + 1);  // every product, every sample: no refill
+        suffix[k] = 1.0L;
         for (std::size_t i = k; i-- > 0;) suffix[i] = suffix[i + 1] * std::fabs(Arg(op, i).value);
         long double p = 1.0L, prefix = 1.0L, bound = 0.0L;
         for (std::size_t i = 0; i < k; ++i) {
