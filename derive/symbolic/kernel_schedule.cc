@@ -13,6 +13,7 @@
 
 #include <bipedgen/derive/symbolic/kernel_program.h>
 #include <bipedgen/derive/symbolic/kernel_rank.h>
+#include <bipedgen/derive/symbolic/prefault.h>
 #include <bipedgen/derive/symbolic/small_vec.h>
 #include <bipedgen/derive/symbolic/traversal.h>
 
@@ -123,7 +124,9 @@ class Lowering {
     // How many products divide by each negative power: a power that several
     // divide by is inverted once and multiplied (Divide).
     divisors_.assign(n, 0);
-    sums_by_first_kid_.resize(n);
+    first_sum_.assign(n, kNoSum);
+    last_sum_.assign(n, kNoSum);
+    next_sum_.assign(n, kNoSum);
     for (std::uint32_t r = 0; r < n; ++r) {
       if (ranker_.node(r).kind() != Kind::kMul) continue;
       for (std::uint32_t f : ranker_.kids(r)) {
@@ -131,9 +134,14 @@ class Lowering {
         if (x.kind() == Kind::kPow && x.exponent() < 0 && divisors_[f] < 2) ++divisors_[f];
       }
     }
-    // About two instructions a node; the table grows when 3/4 full.
+    // About two instructions a node; the table grows when 3/4 full. Both are
+    // written through soon after: their pages are mapped in at once.
     instructions_.reserve(3 * ranker_.size() + 16);
-    table_.assign(std::bit_ceil(4 * ranker_.size() + 16), -1);
+    detail::PrefaultPages(instructions_.data(), instructions_.capacity() * sizeof(Instr));
+    const std::size_t table_size = std::bit_ceil(4 * ranker_.size() + 16);
+    table_.reserve(table_size);
+    detail::PrefaultPages(table_.data(), table_size * sizeof(std::int32_t));
+    table_.assign(table_size, -1);
     constant_table_.assign(64, -1);
   }
 
@@ -424,7 +432,7 @@ class Lowering {
         terms.push_back(t);
       }
     }
-    sums_by_first_kid_[kids[0]].push_back(r);
+    AddSumOfFirstKid(kids[0], r);
     const std::size_t n = terms.size();
     // Groups of equal magnitude != 1: sorted by (magnitude, position), each
     // group is a run of `order`; it is lowered at its first term.
@@ -488,6 +496,16 @@ class Lowering {
 
   static constexpr std::uint32_t kNoSum = 0xffffffffu;
 
+  // Appends sum r to the lowered sums whose first term is kid.
+  void AddSumOfFirstKid(std::uint32_t kid, std::uint32_t r) {
+    if (last_sum_[kid] == kNoSum) {
+      first_sum_[kid] = r;
+    } else {
+      next_sum_[last_sum_[kid]] = r;
+    }
+    last_sum_[kid] = r;
+  }
+
   // The lowered sum with the most terms, all of them terms of sum r (kNoSum if
   // none). Candidates are found by their first (lowest-rank) term, one of r's.
   std::uint32_t LargestLoweredPart(std::uint32_t r) const {
@@ -495,7 +513,7 @@ class Lowering {
     std::uint32_t best = kNoSum;
     std::size_t best_size = 1;
     for (std::uint32_t k : kids) {
-      for (std::uint32_t candidate : sums_by_first_kid_[k]) {
+      for (std::uint32_t candidate = first_sum_[k]; candidate != kNoSum; candidate = next_sum_[candidate]) {
         const auto part = ranker_.kids(candidate);
         if (part.size() <= best_size || part.size() >= kids.size()) continue;
         if (std::includes(kids.begin(), kids.end(), part.begin(), part.end())) {
@@ -561,7 +579,9 @@ class Lowering {
   std::vector<Code> magnitude_;       // by rank
   std::vector<std::uint8_t> divisors_;  // by rank: products dividing by a negative power, up to 2
   std::vector<Code> input_;           // by rank: the symbol's input code
-  std::vector<std::vector<std::uint32_t>> sums_by_first_kid_;  // by rank: the lowered sums it is the first term of
+  // The lowered sums each node is the first term of, in order: a list by rank
+  // from first_sum_ through next_sum_ (by the sum's rank), ending at last_sum_.
+  std::vector<std::uint32_t> first_sum_, last_sum_, next_sum_;
   std::vector<std::uint8_t> entered_;
   std::vector<Frame> stack_;
   std::vector<Instr> instructions_;
