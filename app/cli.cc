@@ -126,6 +126,11 @@ void AddCommonOptions(CLI::App& cmd, CommonOptions& o, const std::string& defaul
       ->check(PathValue())
       ->capture_default_str();
   cmd.add_option("--roles", o.roles, "role map (default: beside the URDF)")->check(PathValue());
+  cmd.add_option("--inertia", o.inertia,
+                 "the leg segments: point masses (the paper's eq. 5) or rigid bodies with the URDF's inertia "
+                 "tensors (their rates of angular momentum move the ZMP)")
+      ->check(CLI::IsMember({"point", "rigid"}))
+      ->capture_default_str();
   cmd.add_option("--gait", o.gait, "recorded gait: OpenSim .mot/.sto, .csv or BVH motion capture .bvh")
       ->check(PathValue())
       ->capture_default_str();

@@ -19,6 +19,7 @@ struct CommonOptions {
   std::string csv_angle_unit = "deg";
   std::string knee_sign = "auto";  // or "negative" (Gait2392), "positive" (Rajagopal)
   std::string bvh_map;  // a .bvh gait's role map (runtime/bvh_map.h); empty: the common names
+  std::string inertia = "point";  // the leg segments: "point" masses or "rigid" bodies (model/rigid_inertia.h)
   std::string out;     // output folder
   bool quiet = false;
 };

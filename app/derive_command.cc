@@ -45,7 +45,11 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
   // Every expression of this derivation (kernels and comparison) lives in it.
   symbolic::Graph graph;
   symbolic::GraphScope scope(graph);
-  const biped::BipedDerivation derivation = biped::DeriveBiped(robot);
+  const biped::BipedDerivation derivation =
+      biped::DeriveBiped(robot, model::ParseInertiaModel(common.inertia, "--inertia"));
+  if (!common.quiet)
+    for (const std::string& w : derivation.parameters.inertia_warnings)
+      std::fprintf(stderr, "bipedgen: warning: %s\n", w.c_str());
   // The paper's robot fills the repository's generated/; any other robot gets
   // its kernels as a CMake package of their own (derive/package.h).
   const bool package = !derivation.parameters.paper_layout;
@@ -109,8 +113,8 @@ ExitCode RunDerive(const CommonOptions& common, const DeriveOptions& options) {
     for (const auto& f : s.missing) std::fprintf(stderr, "  missing:   %s\n", f.c_str());
     for (const auto& f : s.differing) std::fprintf(stderr, "  differs:   %s\n", f.c_str());
     for (const auto& f : s.extra) std::fprintf(stderr, "  not made by the derivation: %s\n", f.c_str());
-    std::fprintf(stderr, "  hint: run 'bipedgen derive%s%s --out %s' and commit the result\n",
-                 options.bench_kernels ? " --bench-kernels" : "",
+    std::fprintf(stderr, "  hint: run 'bipedgen derive%s%s%s --out %s' and commit the result\n",
+                 options.bench_kernels ? " --bench-kernels" : "", common.inertia == "rigid" ? " --inertia rigid" : "",
                  scalar == symbolic::ScalarType::kFloat ? " --scalar float" : "", common.out.c_str());
     return ExitCode::kStale;
   }

@@ -35,7 +35,9 @@ ordered_json RangeDeg(const std::vector<double>& v) {
 }  // namespace
 
 ordered_json InputsJson(const Inputs& in, const PipelineOptions& pipeline) {
-  return {{"robot", SummariseRobot(in.robot)},
+  ordered_json robot = SummariseRobot(in.robot);
+  robot["inertia"] = model::InertiaModelName(in.inertia);
+  return {{"robot", robot},
           {"gait", SummariseGait(in.gait)},
           {"pipeline",
            {{"time_scale", pipeline.time_scale},

@@ -41,7 +41,10 @@ runtime::PlanOptions PlanOptionsOf(const PipelineOptions& pipeline, const model:
 Inputs LoadInputs(const CommonOptions& common, const PipelineOptions& pipeline) {
   Inputs in;
   in.robot = model::LoadRobot(common.robot, common.roles);
-  LoadedKernels kernels = LoadRobotKernels(in.robot);
+  in.inertia = model::ParseInertiaModel(common.inertia, "--inertia");
+  LoadedKernels kernels = LoadRobotKernels(in.robot, {}, in.inertia);
+  if (!common.quiet)
+    for (const std::string& w : kernels.warnings) std::fprintf(stderr, "bipedgen: warning: %s\n", w.c_str());
   if (!common.quiet && kernels.compiled)
     std::fprintf(stderr, "bipedgen: compiled the kernels of robot '%s' once, in %.1f s: %s\n", in.robot.name.c_str(),
                  kernels.derive_seconds + kernels.compile_seconds, kernels.folder.string().c_str());

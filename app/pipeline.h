@@ -5,6 +5,7 @@
 
 #include <bipedgen/app/commands.h>
 #include <bipedgen/derive/biped/paper.h>
+#include <bipedgen/model/rigid_inertia.h>
 #include <bipedgen/model/robot_model.h>
 #include <bipedgen/runtime/analysis.h>
 #include <bipedgen/runtime/gait_io.h>
@@ -13,6 +14,7 @@ namespace bipedgen::app {
 
 struct Inputs {
   model::RobotModel robot;
+  model::InertiaModel inertia = model::InertiaModel::kPoint;  // the kernels' (--inertia)
   runtime::BipedModel biped;  // the robot's kernels and values (LoadRobotKernels)
   runtime::GaitRecording gait;
   runtime::GaitPlan plan;

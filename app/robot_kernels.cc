@@ -73,17 +73,21 @@ bool BuildEntry(const std::vector<derive::GeneratedFile>& package, const std::st
 
 }  // namespace
 
-LoadedKernels LoadRobotKernels(const model::RobotModel& robot, const KernelCacheOptions& options) {
-  if (model::HasPaperParameters(robot)) {
+LoadedKernels LoadRobotKernels(const model::RobotModel& robot, const KernelCacheOptions& options,
+                               model::InertiaModel inertia) {
+  const biped::RobotParameters parameters = biped::ReadParameters(robot, inertia);
+  if (parameters.paper_layout) {
     LoadedKernels shipped;
     shipped.set = runtime::ShippedKernels(robot);
+    shipped.warnings = parameters.inertia_warnings;
     return shipped;
   }
 
   const auto t0 = Clock::now();
-  const derive::Generated gen = derive::GenerateKernels(robot);
+  const derive::Generated gen =
+      derive::GenerateKernels(robot, derive::KernelSet::kProduct, symbolic::ScalarType::kDouble, inertia);
   const std::vector<derive::GeneratedFile> package = derive::PackageFiles(robot, gen);
-  const int num_parameters = static_cast<int>(biped::ReadParameters(robot).kernel_params.size());
+  const int num_parameters = static_cast<int>(parameters.kernel_params.size());
   const double derive_seconds = Since(t0);
 
   const std::string shim = KernelTableShim(PackageHeader());
@@ -103,6 +107,7 @@ LoadedKernels LoadRobotKernels(const model::RobotModel& robot, const KernelCache
   if (std::optional<runtime::BipedModel> set = open()) {
     LoadedKernels out = Loaded(robot, std::move(*set), entry);
     out.derive_seconds = derive_seconds;
+    out.warnings = parameters.inertia_warnings;
     return out;
   }
   RequireCompiler(compiler);  // before anything is written
@@ -126,6 +131,7 @@ LoadedKernels LoadRobotKernels(const model::RobotModel& robot, const KernelCache
   out.compiled = compiled;
   out.derive_seconds = derive_seconds;
   out.compile_seconds = compile_seconds;
+  out.warnings = parameters.inertia_warnings;
   return out;
 }
 

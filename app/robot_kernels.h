@@ -6,7 +6,9 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include <bipedgen/model/rigid_inertia.h>
 #include <bipedgen/model/robot_model.h>
 #include <bipedgen/runtime/biped_model.h>
 
@@ -26,6 +28,7 @@ struct LoadedKernels {
   std::filesystem::path folder;  // the cache entry (empty for the shipped kernels)
   double derive_seconds = 0.0;   // derivation and emission of the package
   double compile_seconds = 0.0;  // the compiler's run (0 on a hit)
+  std::vector<std::string> warnings;  // segments kept as point masses under kRigid (model::RigidInertias)
 };
 
 // The paper's layout with mirror-image legs (model::HasPaperParameters):
@@ -37,6 +40,9 @@ struct LoadedKernels {
 // Safe to call from several threads and processes at once. Throws InputError
 // when no compiler is found, the compile fails, the cache cannot be written
 // or the library does not load; nothing half-written is left in the cache.
-LoadedKernels LoadRobotKernels(const model::RobotModel& robot, const KernelCacheOptions& options = {});
+// kRigid: the kernels with the leg segments' inertia tensors; a robot without
+// any (the paper's) gets the same kernels as kPoint.
+LoadedKernels LoadRobotKernels(const model::RobotModel& robot, const KernelCacheOptions& options = {},
+                               model::InertiaModel inertia = model::InertiaModel::kPoint);
 
 }  // namespace bipedgen::app

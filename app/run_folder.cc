@@ -85,6 +85,8 @@ RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const 
   if (gait.empty()) Bad(inputs_path, "gait.source", "the recording's path", At(inputs, {"gait", "source"}));
   if (common.robot == DefaultRobotPath()) r.common.robot = urdf, r.common.roles = common.roles.empty() ? roles : common.roles;
   if (common.gait == DefaultGaitPath()) r.common.gait = gait;
+  if (common.inertia == CommonOptions{}.inertia && JsonString(inputs, {"robot", "inertia"}) == "rigid")
+    r.common.inertia = "rigid";
   // A knee convention the run was told is told again; a detected one is found again.
   if (common.knee_sign == CommonOptions{}.knee_sign &&
       JsonString(inputs, {"gait", "knee_convention", "decided_by"}) == "option")

@@ -54,7 +54,8 @@ enum class KernelSet { kProduct, kBench };
 // (tests/controller builds them so). The manifests then give float's figures.
 // kBench is double only (std::invalid_argument otherwise).
 Generated GenerateKernels(const model::RobotModel& robot, KernelSet set = KernelSet::kProduct,
-                          symbolic::ScalarType scalar = symbolic::ScalarType::kDouble);
+                          symbolic::ScalarType scalar = symbolic::ScalarType::kDouble,
+                          model::InertiaModel inertia = model::InertiaModel::kPoint);
 // The same from a derivation already made (derive_seconds is then 0), in the
 // current graph of the thread (the derivation's).
 Generated EmitKernels(const model::RobotModel& robot, const biped::BipedDerivation& derivation,

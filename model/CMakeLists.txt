@@ -21,6 +21,7 @@ add_library(bipedgen_model
   foot_sole.cc
   link_masses.cc
   paper_parameters.cc
+  rigid_inertia.cc
   shipped_robot.cc
   "${CMAKE_CURRENT_BINARY_DIR}/shipped_robot_text.cc")
 add_library(bipedgen::model ALIAS bipedgen_model)

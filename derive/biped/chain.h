@@ -25,6 +25,7 @@ struct LegGeometry {
   std::array<JointAxis, kJoints> axis{};      // joint k turns about this axis of its own frame
   std::array<Vec3<T>, kJoints> com;           // segment k (child of joint k) CoM in its frame
   std::array<T, kJoints> mass{};              // segment k mass
+  std::array<Matrix3, kJoints> inertia{};     // segment k about its CoM, in its frame; zero: a point mass
   Vec3<T> sole;                               // S in the foot (segment 5) frame
 };
 
@@ -63,6 +64,9 @@ struct LegRates {
   std::array<Vec3<T>, kJoints> com_velocity, com_acceleration;
   Vec3<T> F_velocity, F_acceleration;
   Vec3<T> momentum;  // sum_k m_k com_velocity[k]
+  // Each segment's rate of angular momentum about its CoM, I al + w x I w in
+  // R; set only for segments with an inertia (rigid bodies).
+  std::array<std::optional<Vec3<T>>, kJoints> spin_rate;
 };
 
 // s with e = s d for a constant s, when that shows in the expressions (a CoM
@@ -117,6 +121,12 @@ LegRates<T> LegRatesLinkByLink(const LegGeometry<T>& g, const LegPoints<T>& poin
     const Vec3<T> u = Column(points.frame[k], g.axis[k]);
     al += thdd[k] * u + thd[k] * Cross(w, u);
     w += thd[k] * u;
+    if (!IsZero(g.inertia[k])) {
+      // In the segment's own axes, where its tensor is constant.
+      const Rot3<T>& f = points.frame[k];
+      const Vec3<T> wb = TransposeTimes(f, w);
+      out.spin_rate[k] = f * (Times(g.inertia[k], TransposeTimes(f, al)) + Cross(wb, Times(g.inertia[k], wb)));
+    }
     const bool last = k + 1 == kJoints;
     const Relative next = last ? Relative{zero, zero} : relative(w, al, points.frame[k] * g.joint_origin[k + 1]);
     const std::optional<T> s = last ? std::nullopt : ConstantRatio(g.com[k], g.joint_origin[k + 1]);

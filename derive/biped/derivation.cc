@@ -32,10 +32,10 @@ BipedSymbols BipedSymbols::Make() {
   return s;
 }
 
-BipedDerivation DeriveBiped(const model::RobotModel& robot) {
+BipedDerivation DeriveBiped(const model::RobotModel& robot, model::InertiaModel inertia) {
   BipedDerivation d;
   d.symbols = BipedSymbols::Make();
-  d.parameters = ReadParameters(robot);
+  d.parameters = ReadParameters(robot, inertia);
   const BipedSymbols& s = d.symbols;
   d.geometry = MakeGeometry<Expr>(d.parameters.map, std::span<const Expr>(s.params));
   const BipedGeometry<Expr>& g = d.geometry;
@@ -58,7 +58,13 @@ BipedDerivation DeriveBiped(const model::RobotModel& robot) {
     d.F_velocity[j] = rates.F_velocity;
     d.F_acceleration[j] = rates.F_acceleration;
     momentum[j] = rates.momentum;
+    d.spin_rate[j] = rates.spin_rate;
   }
+  // The rigid segments' rates of angular momentum, summed (R does not rotate).
+  std::optional<Vec3<Expr>> spin;
+  for (const auto& leg : d.spin_rate)
+    for (const std::optional<Vec3<Expr>>& h : leg)
+      if (h) spin = spin ? *spin + *h : *h;
 
   // CG (eq. 4), and its velocity and acceleration relative to R.
   Vec3<Expr> mr = g.body_mass * g.body_com, mv = momentum[0] + momentum[1], ma;
@@ -92,13 +98,15 @@ BipedDerivation DeriveBiped(const model::RobotModel& robot) {
     sq.vertical_load = g.total_mass * sq.zdd_cg_minus_gZ;
 
     // (eq. 5): every segment with its acceleration relative to R (the body's
-    // is zero), the rest through the CG's sums (dynamics.h).
+    // is zero), the rest through the CG's sums (dynamics.h); rigid segments
+    // add their spin.
     std::vector<PointMassState<Expr>> segments;
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < kJoints; ++k)
         segments.push_back({g.legs[j].mass[k], d.points[j].com[k], d.com_acceleration[j][k]});
     const Vec3<Expr> m_a_cg = ma + g.total_mass * sq.a_R;
-    sq.zmp5 = ZmpFromPointMassMoments(segments, mr, m_a_cg, sq.a_R, sq.Oz_R, g.gZ, sq.vertical_load);
+    sq.zmp5 = ZmpFromPointMassMoments(segments, mr, m_a_cg, sq.a_R, sq.Oz_R, g.gZ, sq.vertical_load,
+                                      spin ? &*spin : nullptr);
     sq.zmp6 = ZmpFromCg(d.r_cg, sq.a_cg, sq.Oz_R + d.r_cg.z, sq.zdd_cg_minus_gZ);
     sq.single_support_reaction = SingleSupportReaction(g.total_mass, sq.a_cg, g.gZ);
 

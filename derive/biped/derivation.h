@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,8 @@ struct BipedDerivation {
   std::array<LegPoints<Expr>, 2> points;   // in R, L then R
   std::array<std::array<Vec3<Expr>, kJoints>, 2> com_velocity, com_acceleration;  // relative to R
   std::array<Vec3<Expr>, 2> F_velocity, F_acceleration;                          // relative to R
+  // Rigid segments' rates of angular momentum about their CoMs (chain.h), by chain position.
+  std::array<std::array<std::optional<Vec3<Expr>>, kJoints>, 2> spin_rate;
   Vec3<Expr> r_cg;        // (eq. 4) in R
   Vec3<Expr> v_cg_rel, a_cg_rel;
   std::array<SupportQuantities, 2> support;  // s1 = L, s1 = R
@@ -62,6 +65,9 @@ struct BipedDerivation {
 
 // Any robot the loader accepts: the paper's with its named parameters, any
 // other with its numbers as constants (parameters.h, docs/derivation.md).
-BipedDerivation DeriveBiped(const model::RobotModel& robot);
+// kRigid: eq. (5) and the joint torques with the segments' rotational inertia
+// where the URDF gives a plausible one (model/rigid_inertia.h).
+BipedDerivation DeriveBiped(const model::RobotModel& robot,
+                            model::InertiaModel inertia = model::InertiaModel::kPoint);
 
 }  // namespace bipedgen::biped

@@ -40,11 +40,13 @@ std::array<T, 2> ZmpFromPointMasses(const std::vector<PointMassState<T>>& masses
 // m a_CG = sum m_i a_i, the numerator of x is
 //   sum m_i (r_iz p_ix - r_ix p_iz) + (a_Rz - g_Z) m x_CG - a_Rx m z_CG - Oz_R m a_CGx
 // (y likewise), so that per mass only its relative acceleration's moment is
-// summed. relative: the masses with r_i in place of a_i.
+// summed. relative: the masses with r_i in place of a_i. spin: the rigid
+// segments' summed rate of angular momentum about their CoMs, if any; its
+// horizontal moment moves the ZMP by (-spin_y, spin_x) / den.
 template <typename T>
 std::array<T, 2> ZmpFromPointMassMoments(const std::vector<PointMassState<T>>& relative, const Vec3<T>& m_r_cg,
                                          const Vec3<T>& m_a_cg, const Vec3<T>& a_R, const T& Oz_R, const T& gZ,
-                                         const T& den) {
+                                         const T& den, const Vec3<T>* spin = nullptr) {
   T num_x{}, num_y{};
   for (const PointMassState<T>& pm : relative) {
     num_x = num_x + pm.m * (pm.a.z * pm.p.x - pm.a.x * pm.p.z);
@@ -53,6 +55,10 @@ std::array<T, 2> ZmpFromPointMassMoments(const std::vector<PointMassState<T>>& r
   const T lift = a_R.z - gZ;
   num_x = num_x + lift * m_r_cg.x - a_R.x * m_r_cg.z - Oz_R * m_a_cg.x;
   num_y = num_y + lift * m_r_cg.y - a_R.y * m_r_cg.z - Oz_R * m_a_cg.y;
+  if (spin) {
+    num_x = num_x - spin->y;
+    num_y = num_y + spin->x;
+  }
   return {num_x / den, num_y / den};
 }
 

@@ -379,6 +379,7 @@ KernelSpec JointTorqueKernelSpec(const BipedDerivation& d, Side s1) {
       const Vec3<Expr> f = leg.mass[k] * (sq.a_R + d.com_acceleration[j][k] - gravity);
       force += f;
       moment += Cross(p.com[k], f);
+      if (d.spin_rate[j][k]) moment += *d.spin_rate[j][k];
       const Vec3<Expr>& pk = p.joint[k];
       const Vec3<Expr> about = moment - Cross(pk, force) - Cross(c - pk, r);
       tau[j * kJoints + leg.role[k]] = Dot(Column(p.frame[k], leg.axis[k]), about);
@@ -391,7 +392,7 @@ KernelSpec JointTorqueKernelSpec(const BipedDerivation& d, Side s1) {
                                d.symbols.q[i].symbol_name())});
   return Spec(d, fmt::format("JointTorques{}", SupportName(s1)),
               "Joint torques (Newton-Euler of each leg's segments beyond the joint) of given reactions and contact "
-              "points, point masses. " + SupportDoc(s1),
+              "points, " + std::string(d.parameters.rigid_segments ? "rigid segments" : "point masses") + ". " + SupportDoc(s1),
               std::move(args), std::move(out), sq);
 }
 

@@ -65,9 +65,16 @@ void RequireLeftOnTheLeft(const model::RobotModel& robot) {
                     .hint = "swap the legs in the role map"});
 }
 
+Matrix3 ToMatrix3(const Eigen::Matrix3d& m) {
+  Matrix3 out{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) out[i][j] = m(i, j);
+  return out;
+}
+
 // Any other robot: each leg's own joints in its chain order, every number a
-// constant; only g_Z is a parameter.
-RobotParameters GeneralMap(const model::RobotModel& robot) {
+// constant; only g_Z is a parameter. `inertias`: the rigid segments' tensors.
+RobotParameters GeneralMap(const model::RobotModel& robot, const model::SegmentInertias* inertias) {
   RequireLeftOnTheLeft(robot);
   RobotParameters out;
   out.paper_layout = false;
@@ -84,6 +91,7 @@ RobotParameters GeneralMap(const model::RobotModel& robot) {
       m.axis[k] = JointAxis::Of({j.axis_vector.x(), j.axis_vector.y(), j.axis_vector.z()});
       m.com[k] = Constants(leg.segments[role].com);
       m.mass[k] = Constant(leg.segments[role].mass);
+      if (inertias) m.inertia[k] = ToMatrix3(inertias->tensor[side][role]);
     }
     // The foot is the last link of the chain: the sole is in its frame.
     m.sole = Constants(leg.foot.sole_center);
@@ -96,9 +104,18 @@ RobotParameters GeneralMap(const model::RobotModel& robot) {
 
 }  // namespace
 
-RobotParameters ReadParameters(const model::RobotModel& robot) {
-  RobotParameters p =
-      model::HasPaperParameters(robot) ? PaperMap(robot, model::PaperParameters(robot)) : GeneralMap(robot);
+RobotParameters ReadParameters(const model::RobotModel& robot, model::InertiaModel inertia) {
+  RobotParameters p;
+  if (inertia == model::InertiaModel::kRigid) {
+    const model::SegmentInertias rigid = model::RigidInertias(robot);
+    if (rigid.any() || !model::HasPaperParameters(robot)) p = GeneralMap(robot, &rigid);
+    else p = PaperMap(robot, model::PaperParameters(robot));
+    p.inertia_warnings = rigid.warnings;
+    p.rigid_segments = rigid.any();
+  } else {
+    p = model::HasPaperParameters(robot) ? PaperMap(robot, model::PaperParameters(robot)) : GeneralMap(robot, nullptr);
+  }
+  p.inertia = inertia;
   p.min_foot_separation = MinFootSeparation(robot);
   return p;
 }

@@ -13,6 +13,7 @@
 
 #include <bipedgen/derive/biped/chain.h>
 #include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/model/rigid_inertia.h>
 #include <bipedgen/model/robot_model.h>
 
 namespace bipedgen::biped {
@@ -46,6 +47,7 @@ struct ParameterMap {
     std::array<JointAxis, kJoints> axis{};
     std::array<std::array<Entry, 3>, kJoints> com;
     std::array<Entry, kJoints> mass;
+    std::array<Matrix3, kJoints> inertia{};  // rigid segments' tensors (constants); zero: point masses
     std::array<Entry, 3> sole;
   };
   std::array<Leg, 2> legs;
@@ -61,6 +63,9 @@ struct RobotParameters {
   // paper's case, g_Z alone otherwise.
   std::vector<int> kernel_params;
   bool paper_layout = true;  // the paper's parameters (not a general robot)
+  model::InertiaModel inertia = model::InertiaModel::kPoint;
+  bool rigid_segments = false;  // some segment has a tensor in the map (kRigid)
+  std::vector<std::string> inertia_warnings;  // segments kept as point masses under kRigid (model::RigidInertias)
   ParameterMap map;
   // The valid domain's lateral bound on the feet, |y_FL - y_FR| >= it [m]:
   // MinFootSeparation of the robot.
@@ -76,8 +81,12 @@ inline constexpr double kMinFootSeparation = 0.02;  // |y_Fs1 - y_Fs2| [m]
 // robot's double support stays in the domain.
 double MinFootSeparation(const model::RobotModel& robot);
 // The paper's map when model::PaperParameters accepts the robot, else the
-// general one: the robot's numbers as constants.
-RobotParameters ReadParameters(const model::RobotModel& robot);
+// general one: the robot's numbers as constants. With kRigid and a segment
+// that has a plausible tensor, the general map with the tensors (the paper's
+// parameters are masses and lengths only); a robot without any tensor, like
+// the paper's, keeps the point-mass map, so its kernels stay the same.
+RobotParameters ReadParameters(const model::RobotModel& robot,
+                               model::InertiaModel inertia = model::InertiaModel::kPoint);
 
 template <typename T>
 T Apply(const Entry& e, std::span<const T> params) {
@@ -108,6 +117,7 @@ BipedGeometry<T> MakeGeometry(const ParameterMap& map, std::span<const T> params
       leg.axis[k] = m.axis[k];
       leg.com[k] = Apply(m.com[k], params);
       leg.mass[k] = Apply(m.mass[k], params);
+      leg.inertia[k] = m.inertia[k];
     }
     leg.sole = Apply(m.sole, params);
   }

@@ -56,6 +56,41 @@ struct Rot3 {
   }
 };
 
+// r^T v: v in the axes of the frame r is turned to.
+template <typename T>
+Vec3<T> TransposeTimes(const Rot3<T>& r, const Vec3<T>& v) {
+  return {r.m[0][0] * v.x + r.m[1][0] * v.y + r.m[2][0] * v.z,
+          r.m[0][1] * v.x + r.m[1][1] * v.y + r.m[2][1] * v.z,
+          r.m[0][2] * v.x + r.m[1][2] * v.y + r.m[2][2] * v.z};
+}
+
+// A constant 3x3 (an inertia tensor), row-major; zero entries add no term.
+using Matrix3 = std::array<std::array<double, 3>, 3>;
+
+inline bool IsZero(const Matrix3& a) {
+  for (const auto& row : a)
+    for (double v : row)
+      if (v != 0.0) return false;
+  return true;
+}
+
+template <typename T>
+Vec3<T> Times(const Matrix3& a, const Vec3<T>& v) {
+  const std::array<const T*, 3> in = {&v.x, &v.y, &v.z};
+  std::array<T, 3> out{};
+  for (int i = 0; i < 3; ++i) {
+    bool any = false;
+    for (int j = 0; j < 3; ++j) {
+      if (a[i][j] == 0.0) continue;
+      const T term = T(a[i][j]) * *in[j];
+      out[i] = any ? out[i] + term : term;
+      any = true;
+    }
+    if (!any) out[i] = T(0.0);
+  }
+  return {out[0], out[1], out[2]};
+}
+
 // The axis's direction in the frame r is turned to: r's column for it.
 template <typename T>
 Vec3<T> Column(const Rot3<T>& r, model::Axis axis) {

@@ -7,7 +7,8 @@ bipedgen_add_test(robot_package_tests
   SOURCES robot_package_test.cc
   LIBS bipedgen::derive mujoco::mujoco fmt::fmt Eigen3::Eigen)
 target_compile_definitions(robot_package_tests PRIVATE BIPEDGEN_CMAKE="${CMAKE_COMMAND}")
-# The joint-torque derivation against MuJoCo's inverse dynamics of the same URDFs.
-bipedgen_add_test(joint_torque_tests
-  SOURCES joint_torques_test.cc
+# The joint torques and the ZMP, point masses and rigid bodies, against MuJoCo's
+# inverse dynamics of the same URDFs.
+bipedgen_add_test(mujoco_dynamics_tests
+  SOURCES mujoco_dynamics_test.cc
   LIBS bipedgen::derive mujoco::mujoco fmt::fmt Eigen3::Eigen)
