@@ -35,9 +35,7 @@ ordered_json RangeDeg(const std::vector<double>& v) {
 }  // namespace
 
 ordered_json InputsJson(const Inputs& in, const PipelineOptions& pipeline) {
-  ordered_json robot = SummariseRobot(in.robot);
-  robot["inertia"] = model::InertiaModelName(in.inertia);
-  return {{"robot", robot},
+  return {{"robot", SummariseRobot(in.robot, in.inertia)},
           {"gait", SummariseGait(in.gait)},
           {"pipeline",
            {{"time_scale", pipeline.time_scale},
@@ -50,7 +48,7 @@ ordered_json InputsJson(const Inputs& in, const PipelineOptions& pipeline) {
             {"stride_scale_used", in.plan.stride_scale}}}};
 }
 
-ordered_json SummariseRobot(const model::RobotModel& robot) {
+ordered_json SummariseRobot(const model::RobotModel& robot, model::InertiaModel inertia) {
   ordered_json legs = ordered_json::object();
   for (const model::LegModel& leg : robot.legs) {
     ordered_json joints = ordered_json::array();
@@ -81,7 +79,8 @@ ordered_json SummariseRobot(const model::RobotModel& robot) {
                       {"h_min_m", robot.spring.h_min},
                       {"h_max_m", robot.spring.h_max},
                       {"R_min_N", robot.spring.k_S * (robot.spring.h_max - robot.spring.h_min)}}},
-          {"drive_speed_limit_deg_s", robot.drive_speed_limit * kDeg}};
+          {"drive_speed_limit_deg_s", robot.drive_speed_limit * kDeg},
+          {"inertia", model::InertiaModelName(inertia)}};
 }
 
 ordered_json SummariseGait(const runtime::GaitRecording& gait) {

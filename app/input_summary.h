@@ -6,13 +6,15 @@
 
 #include <string>
 
+#include <bipedgen/model/rigid_inertia.h>
 #include <bipedgen/model/robot_model.h>
 #include <bipedgen/runtime/analysis.h>
 #include <bipedgen/runtime/gait_io.h>
 
 namespace bipedgen::app {
 
-nlohmann::ordered_json SummariseRobot(const model::RobotModel& robot);
+// The robot as loaded, and the inertia model its kernels take (--inertia).
+nlohmann::ordered_json SummariseRobot(const model::RobotModel& robot, model::InertiaModel inertia);
 nlohmann::ordered_json SummariseGait(const runtime::GaitRecording& gait);
 
 struct PipelineOptions;

@@ -55,7 +55,7 @@ def _options(command, options, only=None):
     return _core.parse_options(command, _args(options))
 
 
-_ROBOT = ("robot", "roles")
+_ROBOT = ("robot", "roles", "inertia")
 _GAIT = ("gait", "csv_angle_unit", "knee_sign", "bvh_map")
 
 
@@ -235,10 +235,10 @@ def simulate(run, **options):
 
 
 def derive(**options):
-    """bipedgen derive for the robot (robot, roles): {"files": {path: text}, "kernels": [...], ...}."""
-    return _core.derive(_options("analyze", options, _ROBOT))
+    """bipedgen derive for the robot (robot, roles, inertia): {"files": {path: text}, "kernels": [...], ...}."""
+    return _core.derive(_options("analyze", options, _ROBOT + ("inertia",)))
 
 
 def derive_check(folder, **options):
-    """bipedgen derive --check: {"stale", "missing", "differing", "extra"} for the folder."""
-    return _core.derive_check(_options("analyze", options, _ROBOT), os.fspath(folder))
+    """bipedgen derive --check (robot, roles, inertia): {"stale", "missing", "differing", "extra"} for the folder."""
+    return _core.derive_check(_options("analyze", options, _ROBOT + ("inertia",)), os.fspath(folder))

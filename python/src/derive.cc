@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include <bipedgen/derive/generate.h>
+#include <bipedgen/model/rigid_inertia.h>
 #include <bipedgen/model/robot_loader.h>
 #include "python/src/bindings.h"
 #include "python/src/options.h"
@@ -20,7 +21,8 @@ void BindDerive(py::module_& m) {
         derive::Generated gen;
         {
           py::gil_scoped_release free;
-          gen = derive::GenerateKernels(robot);
+          gen = derive::GenerateKernels(robot, derive::KernelSet::kProduct, symbolic::ScalarType::kDouble,
+                                        model::ParseInertiaModel(o.common.inertia, "inertia"));
         }
         py::dict files;
         for (const derive::GeneratedFile& f : gen.files) files[py::str(f.path)] = f.content;
@@ -40,7 +42,10 @@ void BindDerive(py::module_& m) {
         derive::Staleness s;
         {
           py::gil_scoped_release free;
-          s = derive::CompareWithFolder(derive::GenerateKernels(robot), folder);
+          s = derive::CompareWithFolder(
+              derive::GenerateKernels(robot, derive::KernelSet::kProduct, symbolic::ScalarType::kDouble,
+                                      model::ParseInertiaModel(o.common.inertia, "inertia")),
+              folder);
         }
         return py::dict(py::arg("stale") = s.stale(), py::arg("missing") = s.missing,
                         py::arg("differing") = s.differing, py::arg("extra") = s.extra);

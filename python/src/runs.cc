@@ -162,7 +162,7 @@ void BindRuns(py::module_& m) {
       });
 
   py::class_<app::Inputs>(m, "Inputs", "A loaded robot and gait, and the plan made of them.")
-      .def_property_readonly("robot_json", [](const app::Inputs& in) { return app::SummariseRobot(in.robot).dump(); })
+      .def_property_readonly("robot_json", [](const app::Inputs& in) { return app::SummariseRobot(in.robot, in.inertia).dump(); })
       .def_property_readonly("urdf_path", [](const app::Inputs& in) { return in.robot.urdf_path; })
       .def_property_readonly("roles_path", [](const app::Inputs& in) { return in.robot.roles_path; })
       .def_property_readonly("joint_names",
@@ -189,7 +189,11 @@ void BindRuns(py::module_& m) {
   m.def("load", [](const Options& o) { return app::LoadInputs(o.common, o.pipeline); }, py::arg("options"),
         "The robot, the gait and the plan, as analyze and optimize load them.");
   m.def("load_robot_json",
-        [](const Options& o) { return app::SummariseRobot(model::LoadRobot(o.common.robot, o.common.roles)).dump(); },
+        [](const Options& o) {
+          return app::SummariseRobot(model::LoadRobot(o.common.robot, o.common.roles),
+                                     model::ParseInertiaModel(o.common.inertia, "inertia"))
+              .dump();
+        },
         py::arg("options"));
   m.def("read_gait", [](const Options& o) { return runtime::ReadGait(o.common.gait, app::GaitReadOptionsOf(o.common)); },
         py::arg("options"));

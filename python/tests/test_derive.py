@@ -23,3 +23,14 @@ def test_derive_check_finds_a_changed_file(tmp_path):
     (tmp_path / "skeleton.cc").write_text("// edited\n")
     r = bipedgen.derive_check(tmp_path)
     assert r["stale"] and r["differing"] == ["skeleton.cc"]
+
+
+def test_derive_with_rigid_segments():
+    igus = os.path.join(source_dir(), "robots", "igus_op.urdf")
+    point, rigid = bipedgen.derive(robot=igus), bipedgen.derive(robot=igus, inertia="rigid")
+    assert sorted(point["files"]) == sorted(rigid["files"])
+    assert "--inertia rigid" in rigid["files"]["biped_kernels.h"]
+    assert "--inertia rigid" not in point["files"]["biped_kernels.h"]
+    assert rigid["files"]["balance_left.cc"] != point["files"]["balance_left.cc"]
+    # The shipped robot has no tensors: rigid bodies are its point masses.
+    assert bipedgen.derive(inertia="rigid")["files"] == bipedgen.derive()["files"]

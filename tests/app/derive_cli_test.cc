@@ -121,6 +121,36 @@ TEST(Cli, DeriveARobotPackage) {
   fs::remove_all(dir);
 }
 
+// --inertia rigid: the G1's kernels with its segments' tensors, a warning for
+// each tensor taken as a point mass; the check knows the two apart. The
+// paper's robot has no tensors, so its kernels are generated/'s.
+TEST(Cli, DeriveWithRigidSegments) {
+  const fs::path dir = TempDir("rigid");
+  const std::string g1 = std::string(BIPEDGEN_SOURCE_DIR) + "/robots/unitree_g1_12dof.urdf";
+  const fs::path out = dir / "g1";
+  CliRun r = Bipedgen("derive --inertia rigid --robot " + g1 + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: " + g1 + ": link 'left_ankle_pitch_link': inertia radius of gyration"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("link 'right_ankle_pitch_link'"), std::string::npos) << r.output;
+  EXPECT_NE(ReadText(out / "biped_kernels.h").find("Regenerate: bipedgen derive --robot <urdf> --inertia rigid\n"
+                                                   "// Kernels for robot 'g1_12dof'"),
+            std::string::npos);
+  EXPECT_NE(ReadText(out / "joint_torques_left.h").find("rigid segments"), std::string::npos);
+  EXPECT_EQ(Bipedgen("derive -q --inertia rigid --check --robot " + g1 + " --out " + out.string()).code, 0);
+  r = Bipedgen("derive --check --robot " + g1 + " --out " + out.string());
+  EXPECT_EQ(r.code, 4) << r.output;
+  EXPECT_NE(r.output.find("differs:   balance_left.cc"), std::string::npos) << r.output;
+  EXPECT_EQ(Bipedgen("derive -q --inertia rigid --check --out " + std::string(BIPEDGEN_SOURCE_DIR) + "/generated").code,
+            0);
+  r = Bipedgen("derive -q --inertia stiff --robot " + g1 + " --out " + (dir / "bad").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--inertia"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+  fs::remove_all(dir);
+}
+
 // --scalar: float kernels into a folder of their own; a bad value, float into
 // the shipped generated/, or float for a robot package exit 2 with nothing written.
 TEST(Cli, DeriveScalarOption) {

@@ -88,6 +88,12 @@ TEST(RobotKernels, ThePapersRobotGetsTheShippedKernelsAndCompilesNothing) {
   EXPECT_FALSE(k.compiled);
   EXPECT_TRUE(k.folder.empty());
   EXPECT_FALSE(fs::exists(cache));  // nothing derived, written or compiled
+  // Its segments have no inertia tensors: rigid bodies are its point masses.
+  const LoadedKernels rigid =
+      LoadRobotKernels(Robot("trojnacki2011"), {.folder = cache, .compiler = "/nonexistent"}, model::InertiaModel::kRigid);
+  EXPECT_EQ(rigid.set.balance[0], &g::BalanceLeft);
+  EXPECT_TRUE(rigid.warnings.empty());
+  EXPECT_FALSE(fs::exists(cache));
 }
 
 // The loaded kernels against the interpreter, every kernel at random states;

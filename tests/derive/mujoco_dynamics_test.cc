@@ -296,7 +296,10 @@ TEST_P(Dynamics, ZmpAgreesWithMujocosGroundWrench) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, Dynamics,
                          testing::Combine(testing::Values("trojnacki2011", "igus_op", "unitree_g1_12dof"),
-                                          testing::Values(model::InertiaModel::kPoint, model::InertiaModel::kRigid)));
+                                          testing::Values(model::InertiaModel::kPoint, model::InertiaModel::kRigid)),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_" + model::InertiaModelName(std::get<1>(info.param));
+                         });
 
 // The checks can fail: the G1 with its left knee's axis flipped in the model
 // (not in MuJoCo's file) gives other torques.
