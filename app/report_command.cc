@@ -87,6 +87,7 @@ std::optional<ColumnTable> UnbalancedForRun(const fs::path& dir, const CommonOpt
     const std::string gait = JsonString(*inputs, {"gait", "source"});
     if (c.robot == DefaultRobotPath() && !urdf.empty()) c.robot = urdf, c.roles = c.roles.empty() ? roles : c.roles;
     if (c.gait == DefaultGaitPath() && !gait.empty()) c.gait = gait;
+    c.inertia = RecordedInertia(*inputs, c.inertia);
   }
   PipelineOptions p = pipeline;
   const PipelineOptions defaults;

@@ -66,6 +66,11 @@ std::string JsonString(const ordered_json& j, std::initializer_list<const char*>
   return v.is_string() ? v.get<std::string>() : std::string();
 }
 
+std::string RecordedInertia(const ordered_json& inputs, const std::string& given) {
+  if (given != CommonOptions{}.inertia) return given;
+  return JsonString(inputs, {"robot", "inertia"}) == "rigid" ? "rigid" : given;
+}
+
 RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const PipelineOptions& pipeline) {
   const char* hint = "give --from the folder a bipedgen analyze or optimize run wrote (inputs.json, analysis.json)";
   if (!fs::is_directory(dir))
@@ -85,8 +90,7 @@ RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const 
   if (gait.empty()) Bad(inputs_path, "gait.source", "the recording's path", At(inputs, {"gait", "source"}));
   if (common.robot == DefaultRobotPath()) r.common.robot = urdf, r.common.roles = common.roles.empty() ? roles : common.roles;
   if (common.gait == DefaultGaitPath()) r.common.gait = gait;
-  if (common.inertia == CommonOptions{}.inertia && JsonString(inputs, {"robot", "inertia"}) == "rigid")
-    r.common.inertia = "rigid";
+  r.common.inertia = RecordedInertia(inputs, common.inertia);
   // A knee convention the run was told is told again; a detected one is found again.
   if (common.knee_sign == CommonOptions{}.knee_sign &&
       JsonString(inputs, {"gait", "knee_convention", "decided_by"}) == "option")

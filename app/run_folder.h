@@ -21,6 +21,9 @@ std::string ReadFile(const std::filesystem::path& p, const char* hint);
 nlohmann::ordered_json ReadJson(const std::filesystem::path& p, const char* hint);
 // The string at a path of keys, or "" where there is none.
 std::string JsonString(const nlohmann::ordered_json& j, std::initializer_list<const char*> path);
+// --inertia as the run had it (inputs.json's robot.inertia), unless `given` is
+// not the default.
+std::string RecordedInertia(const nlohmann::ordered_json& inputs, const std::string& given);
 
 struct RunInputs {
   CommonOptions common;      // robot, roles and gait as the run had them (options given here win)

@@ -61,6 +61,20 @@ TEST(Cli, BadGaitExitsTwoWithFileLineAndNoOutput) {
   fs::remove_all(dir);
 }
 
+// --inertia rigid on the paper's robot, whose segments have no tensors: the
+// same analysis, and inputs.json records the choice for the commands that
+// replan from the folder (simulate --from, report --from).
+TEST(Cli, InertiaIsRecordedInTheRunsInputs) {
+  const fs::path dir = TempDir("inertia");
+  ASSERT_EQ(Bipedgen("analyze -q --out " + (dir / "point").string()).code, 0);
+  const CliRun r = Bipedgen("analyze -q --inertia rigid --out " + (dir / "rigid").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(ReadText(dir / "rigid" / "inputs.json").find("\"inertia\": \"rigid\""), std::string::npos);
+  EXPECT_NE(ReadText(dir / "point" / "inputs.json").find("\"inertia\": \"point\""), std::string::npos);
+  EXPECT_EQ(ReadText(dir / "rigid" / "analysis.csv"), ReadText(dir / "point" / "analysis.csv"));
+  fs::remove_all(dir);
+}
+
 // The default walk with its knees in Rajagopal's convention: detected, and
 // the same analysis; read in the other convention, its knees would bend
 // backwards past the joint limit, which is refused with the hint.
