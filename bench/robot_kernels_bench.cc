@@ -1,7 +1,8 @@
 // Another robot's kernels at run time (docs/benchmarks.md):
 //   robot_kernels_bench [--also=<kernels.so>] [benchmark flags]
 // BalanceLeft per sample, three ways in one run: the G1's, compiled and loaded
-// by app::LoadRobotKernels (from the build tree's kernel cache, compiled there
+// by app::LoadRobotKernels, with point masses and with rigid segments (from the
+// build tree's kernel cache, compiled there
 // first when it is cold); the shipped kernel (the paper's robot, generated/);
 // and the G1's derivation run by the engine's interpreter (symbolic::Interpret
 // of the kernel's schedule: no compiler). --also adds a library built by hand
@@ -122,6 +123,16 @@ void BM_LoadedG1BalanceLeft(benchmark::State& state) {
   Run(state, k.set, robot);
 }
 
+// The same with its segments' inertia tensors (--inertia rigid).
+void BM_LoadedG1RigidBalanceLeft(benchmark::State& state) {
+  const model::RobotModel robot = Robot("unitree_g1_12dof");
+  const app::LoadedKernels k = app::LoadRobotKernels(robot, {.folder = BIPEDGEN_BENCH_KERNEL_CACHE, .compiler = {}},
+                                                     model::InertiaModel::kRigid);
+  state.SetLabel(k.compiled ? "compiled now" : "cache hit");
+  state.counters["compile_s"] = k.compile_seconds;
+  Run(state, k.set, robot);
+}
+
 void BM_AlsoG1BalanceLeft(benchmark::State& state, const std::string& library) {
   const model::RobotModel robot = Robot("unitree_g1_12dof");
   std::string why;
@@ -227,6 +238,7 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("BM_ShippedCoreLeft", bipedgen::BM_ShippedCoreLeft);
   benchmark::RegisterBenchmark("BM_ShippedBalanceLeft", bipedgen::BM_ShippedBalanceLeft)->Arg(0)->Arg(1);
   benchmark::RegisterBenchmark("BM_LoadedG1BalanceLeft", bipedgen::BM_LoadedG1BalanceLeft)->Arg(0)->Arg(1);
+  benchmark::RegisterBenchmark("BM_LoadedG1RigidBalanceLeft", bipedgen::BM_LoadedG1RigidBalanceLeft)->Arg(0)->Arg(1);
   if (!also.empty())
     benchmark::RegisterBenchmark("BM_AlsoG1BalanceLeft", [also](benchmark::State& s) {
       bipedgen::BM_AlsoG1BalanceLeft(s, also);
