@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
+
 #include <bipedgen/app/run_folder.h>
 #include <bipedgen/model/input_error.h>
 
@@ -24,6 +26,11 @@ PlanToSimulate LoadPlanToSimulate(const CommonOptions& common, const PipelineOpt
     c = run.common, r.pipeline = run.pipeline, r.sway = run.sway, r.read = run.read, run_samples = run.samples;
   }
   r.in = LoadInputs(c, r.pipeline);
+  // MuJoCo takes an implausible tensor as a point mass (simulate/mjcf.h);
+  // with --inertia rigid LoadInputs has said so already.
+  if (!c.quiet && r.in.inertia == model::InertiaModel::kPoint)
+    for (const std::string& w : model::RigidInertias(r.in.robot).warnings)
+      std::fprintf(stderr, "bipedgen: warning: %s (in MuJoCo too)\n", w.c_str());
   ApplyBodyOffset(run, r.in.plan);
   CheckSway(r.in, r.sway);
   const runtime::Workspace& ws = r.ws.emplace(r.in.plan);

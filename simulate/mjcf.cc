@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include <bipedgen/model/paper_parameters.h>
+#include <bipedgen/model/rigid_inertia.h>
 
 namespace bipedgen::simulate {
 namespace {
@@ -61,7 +62,10 @@ std::string Visuals(const Eigen::Vector3d& next, const Eigen::Vector3d& com, std
   return s;
 }
 
-std::string Leg(const model::RobotModel& robot, Side side, const MjcfOptions& o) {
+// inertias: the segments' tensors a body can have (model::RigidInertias); an
+// implausible one is simulated as the point mass the derivation takes.
+std::string Leg(const model::RobotModel& robot, Side side, const MjcfOptions& o,
+                const model::SegmentInertias& inertias) {
   const model::LegModel& leg = robot.leg(side);
   std::string s;
   std::string indent = "      ";
@@ -70,6 +74,7 @@ std::string Leg(const model::RobotModel& robot, Side side, const MjcfOptions& o)
     const int role = static_cast<int>(leg.chain[k]);
     const model::JointModel& j = leg.joints[role];
     const model::PointMass& seg = leg.segments[role];
+    const Eigen::Matrix3d& inertia = inertias.tensor[model::SideIndex(side)][role];
     const bool foot = k == model::kJointsPerLeg - 1;
     const Eigen::Vector3d next =
         foot ? leg.foot.sole_center : leg.joints[static_cast<int>(leg.chain[k + 1])].origin_xyz;
@@ -78,7 +83,7 @@ std::string Leg(const model::RobotModel& robot, Side side, const MjcfOptions& o)
     s += fmt::format("{}<joint name=\"{}\" type=\"hinge\" axis=\"{}\" limited=\"true\" range=\"{} {}\"/>\n", indent,
                      Xml(j.name), Vec(j.axis_vector), j.lower, j.upper);
     if (!foot) {
-      s += indent + Inertial(seg.mass, seg.com, seg.inertia) + "\n";
+      s += indent + Inertial(seg.mass, seg.com, inertia) + "\n";
       s += Visuals(next, seg.com, indent);
       continue;
     }
@@ -87,7 +92,7 @@ std::string Leg(const model::RobotModel& robot, Side side, const MjcfOptions& o)
     const double m_sole = kSoleMassFraction * seg.mass, m_foot = seg.mass - m_sole;
     const Eigen::Vector3d com = (seg.mass * seg.com - m_sole * f.sole_center) / m_foot;
     const double travel = robot.spring.h_max - robot.spring.h_min;
-    s += indent + Inertial(m_foot, com, seg.inertia) + "\n";
+    s += indent + Inertial(m_foot, com, inertia) + "\n";
     s += Visuals(next, com, indent);
     s += fmt::format("{}<site name=\"{}\"/>\n", indent, FSiteName(side));
     s += fmt::format("{}<body name=\"{}\" pos=\"{}\">\n", indent, SoleBodyName(side), Vec(f.sole_center));
@@ -148,8 +153,9 @@ std::string BuildMjcf(const model::RobotModel& robot, const MjcfOptions& o, cons
   s += fmt::format("      <geom type=\"capsule\" fromto=\"{} {}\" size=\"0.006\" class=\"visual\"/>\n", Vec(hip_l),
                    Vec(hip_r));
   s += Visuals(Eigen::Vector3d::Zero(), body.com, "      ");
-  s += Leg(robot, Side::kLeft, o);
-  s += Leg(robot, Side::kRight, o);
+  const model::SegmentInertias inertias = model::RigidInertias(robot);
+  s += Leg(robot, Side::kLeft, o, inertias);
+  s += Leg(robot, Side::kRight, o, inertias);
   s += "    </body>\n";
   s += "  </worldbody>\n";
   // Position servos: kp ctrl - kp q - kd qd, within the URDF's effort limit.

@@ -43,7 +43,8 @@ struct Keyframe {
 
 // The MJCF text; keyframes are written into <keyframe> (none for a model that
 // is only simulated here). Deterministic: the same robot and options give the
-// same bytes.
+// same bytes. A leg segment whose tensor no body can have (model::RigidInertias
+// warns of it) is the point mass's small sphere, as in the derivation.
 std::string BuildMjcf(const model::RobotModel& robot, const MjcfOptions& options,
                       const std::vector<Keyframe>& keyframes = {});
 

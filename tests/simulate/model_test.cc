@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 
 #include <cstdio>
 #include <filesystem>
@@ -158,6 +159,26 @@ TEST(MujocoModel, KeepsTheUrdfsInertiaWhereItHasOne) {
   // A point mass gets the documented sphere.
   const int shin = mj_name2id(e.model(), mjOBJ_BODY, "L_shin");
   EXPECT_DOUBLE_EQ(e.model()->body_inertia[3 * shin], 0.4 * 0.103 * kPointMassRadius * kPointMassRadius);
+}
+
+// The G1's ankle pitch links carry 0.01 kg m^2 about every axis on 0.074 kg, a
+// tensor no link 3 cm across has (model::RigidInertias): MuJoCo gets the point
+// mass's sphere there, and the URDF's tensor on the knee beside it.
+TEST(MujocoModel, TakesAnImplausibleTensorAsAPointMass) {
+  const model::RobotModel robot = model::LoadRobot(Source("robots/unitree_g1_12dof.urdf"));
+  const Engine e(robot, BuildMjcf(robot, {}));
+  const model::PointMass& ankle = robot.legs[0].segments[static_cast<int>(model::JointRole::kAnklePitch)];
+  const int ankle_body = mj_name2id(e.model(), mjOBJ_BODY, ankle.link.c_str());
+  ASSERT_GE(ankle_body, 0);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_DOUBLE_EQ(e.model()->body_inertia[3 * ankle_body + k], 0.4 * ankle.mass * kPointMassRadius * kPointMassRadius);
+  const model::PointMass& knee = robot.legs[0].segments[static_cast<int>(model::JointRole::kKnee)];
+  const int knee_body = mj_name2id(e.model(), mjOBJ_BODY, knee.link.c_str());
+  ASSERT_GE(knee_body, 0);
+  Eigen::Vector3d want = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(knee.inertia).eigenvalues();
+  Eigen::Vector3d have(e.model()->body_inertia + 3 * knee_body);
+  std::sort(have.data(), have.data() + 3);
+  EXPECT_LT((have - want).cwiseAbs().maxCoeff(), 1e-6 * want.maxCoeff()) << have.transpose() << " vs " << want.transpose();
 }
 
 TEST(MujocoModel, TheExportLoadsInMujocoWithAKeyframePerSample) {
