@@ -76,7 +76,6 @@ SegmentInertias RigidInertias(const RobotModel& robot) {
     const LegModel& leg = robot.legs[side];
     for (int role = 0; role < kJointsPerLeg; ++role) {
       const PointMass& m = leg.segments[role];
-      out.tensor[side][role].setZero();
       if (m.mass == 0.0 || m.inertia.isZero(0.0)) continue;
       const std::string why = Implausibility(m, Reach(leg, role));
       if (why.empty()) {

@@ -33,7 +33,11 @@ inline constexpr double kGyrationSlack = 0.05;
 // stays a point mass and a warning says why. A zero tensor is a point mass
 // without a warning (the paper's robot).
 struct SegmentInertias {
-  std::array<std::array<Eigen::Matrix3d, kJointsPerLeg>, 2> tensor{};
+  SegmentInertias() {
+    for (auto& leg : tensor)
+      for (Eigen::Matrix3d& t : leg) t.setZero();
+  }
+  std::array<std::array<Eigen::Matrix3d, kJointsPerLeg>, 2> tensor;
   std::vector<std::string> warnings;
   bool any() const noexcept;  // some segment has a non-zero tensor
 };

@@ -390,9 +390,11 @@ KernelSpec JointTorqueKernelSpec(const BipedDerivation& d, Side s1) {
     out.push_back({fmt::format("tau_{}", d.symbols.q[i].symbol_name()), tau[i],
                    fmt::format("torque of the drive of {} on its child segment, about the joint's axis [N m]",
                                d.symbols.q[i].symbol_name())});
+  const char* segments = d.parameters.rigid_segments ? "rigid segments" : "point masses";
   return Spec(d, fmt::format("JointTorques{}", SupportName(s1)),
-              "Joint torques (Newton-Euler of each leg's segments beyond the joint) of given reactions and contact "
-              "points, " + std::string(d.parameters.rigid_segments ? "rigid segments" : "point masses") + ". " + SupportDoc(s1),
+              fmt::format("Joint torques (Newton-Euler of each leg's segments beyond the joint) of given reactions and "
+                          "contact points, {}. {}",
+                          segments, SupportDoc(s1)),
               std::move(args), std::move(out), sq);
 }
 

@@ -105,17 +105,14 @@ RobotParameters GeneralMap(const model::RobotModel& robot, const model::SegmentI
 }  // namespace
 
 RobotParameters ReadParameters(const model::RobotModel& robot, model::InertiaModel inertia) {
-  RobotParameters p;
-  if (inertia == model::InertiaModel::kRigid) {
-    const model::SegmentInertias rigid = model::RigidInertias(robot);
-    if (rigid.any() || !model::HasPaperParameters(robot)) p = GeneralMap(robot, &rigid);
-    else p = PaperMap(robot, model::PaperParameters(robot));
-    p.inertia_warnings = rigid.warnings;
-    p.rigid_segments = rigid.any();
-  } else {
-    p = model::HasPaperParameters(robot) ? PaperMap(robot, model::PaperParameters(robot)) : GeneralMap(robot, nullptr);
-  }
+  const model::SegmentInertias rigid =
+      inertia == model::InertiaModel::kRigid ? model::RigidInertias(robot) : model::SegmentInertias{};
+  RobotParameters p = model::HasPaperParameters(robot) && !rigid.any()
+                          ? PaperMap(robot, model::PaperParameters(robot))
+                          : GeneralMap(robot, rigid.any() ? &rigid : nullptr);
   p.inertia = inertia;
+  p.rigid_segments = rigid.any();
+  p.inertia_warnings = rigid.warnings;
   p.min_foot_separation = MinFootSeparation(robot);
   return p;
 }

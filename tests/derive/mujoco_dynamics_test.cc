@@ -222,46 +222,49 @@ struct Pairing {
   model::InertiaModel derived = model::InertiaModel::kPoint, engine = model::InertiaModel::kPoint;
 };
 
-Comparison CompareTorques(const RobotModel& robot, const Pairing& s, int n) {
-  MujocoDynamics ref(robot, kSourceDir + "/robots/" + s.stem + ".urdf", s.stem, s.engine);
+// check(ref, d, state, s1, where, out) at each of n random states and both supports.
+template <typename Check>
+Comparison Compare(const RobotModel& robot, const Pairing& p, int n, Check check) {
+  MujocoDynamics ref(robot, kSourceDir + "/robots/" + p.stem + ".urdf", p.stem, p.engine);
   Comparison out;
   EXPECT_TRUE(ref.ok());
   if (!ref.ok()) return {1e300, "no MuJoCo model"};
-  const biped::BipedDerivation d = biped::DeriveBiped(robot, s.derived);
+  const biped::BipedDerivation d = biped::DeriveBiped(robot, p.derived);
   const std::vector<Case> cases = RandomCases(robot, n);
   for (std::size_t c = 0; c < cases.size(); ++c)
-    for (int s1 = 0; s1 < 2; ++s1) {
-      const std::array<double, 12> got = InterpretedTorques(d, cases[c], s1), want = ref.Torques(cases[c], s1);
-      for (int i = 0; i < 12; ++i)
-        out.Add(got[i], want[i],
-                fmt::format("joint {} ({}), case {}, s1 = {}", i, robot.legs[i / 6].joints[i % 6].name, c, s1 ? "R" : "L"));
-    }
+    for (int s1 = 0; s1 < 2; ++s1) check(ref, d, cases[c], s1, fmt::format("case {}, s1 = {}", c, s1 ? "R" : "L"), out);
   return out;
+}
+
+Comparison CompareTorques(const RobotModel& robot, const Pairing& p, int n) {
+  return Compare(robot, p, n,
+                 [&](MujocoDynamics& ref, const biped::BipedDerivation& d, const Case& x, int s1,
+                     const std::string& where, Comparison& out) {
+                   const std::array<double, 12> got = InterpretedTorques(d, x, s1), want = ref.Torques(x, s1);
+                   for (int i = 0; i < 12; ++i)
+                     out.Add(got[i], want[i],
+                             fmt::format("joint {} ({}), {}", i, robot.legs[i / 6].joints[i % 6].name, where));
+                 });
 }
 
 // The ZMP in R [m], scaled by max(1, |MuJoCo's|); states whose vertical load
 // is under a tenth of the weight (the ZMP runs off to infinity) are skipped.
-Comparison CompareZmp(const RobotModel& robot, const Pairing& s, int n) {
-  MujocoDynamics ref(robot, kSourceDir + "/robots/" + s.stem + ".urdf", s.stem, s.engine);
-  Comparison out;
-  EXPECT_TRUE(ref.ok());
-  if (!ref.ok()) return {1e300, "no MuJoCo model"};
-  const biped::BipedDerivation d = biped::DeriveBiped(robot, s.derived);
-  const std::vector<Case> cases = RandomCases(robot, n);
+Comparison CompareZmp(const RobotModel& robot, const Pairing& p, int n) {
   int compared = 0;
-  for (std::size_t c = 0; c < cases.size(); ++c)
-    for (int s1 = 0; s1 < 2; ++s1) {
-      const biped::SupportQuantities& sq = d.support[s1];
-      const symbolic::Environment<double> env = StateEnvironment(d, cases[c]);
-      if (symbolic::Evaluate(sq.zdd_cg_minus_gZ, env) < 0.1 * -kGZ) continue;
-      const std::array<double, 2> want = ref.Zmp(cases[c], s1, -symbolic::Evaluate(sq.Oz_R, env));
-      for (int k = 0; k < 2; ++k)
-        out.Add(symbolic::Evaluate(sq.zmp5[k], env), want[k],
-                fmt::format("ZMP {}, case {}, s1 = {}", k ? "y" : "x", c, s1 ? "R" : "L"));
-      ++compared;
-    }
+  const Comparison c = Compare(robot, p, n,
+                               [&](MujocoDynamics& ref, const biped::BipedDerivation& d, const Case& x, int s1,
+                                   const std::string& where, Comparison& out) {
+                                 const biped::SupportQuantities& sq = d.support[s1];
+                                 const symbolic::Environment<double> env = StateEnvironment(d, x);
+                                 if (symbolic::Evaluate(sq.zdd_cg_minus_gZ, env) < 0.1 * -kGZ) return;
+                                 const std::array<double, 2> want = ref.Zmp(x, s1, -symbolic::Evaluate(sq.Oz_R, env));
+                                 for (int k = 0; k < 2; ++k)
+                                   out.Add(symbolic::Evaluate(sq.zmp5[k], env), want[k],
+                                           fmt::format("ZMP {}, {}", k ? "y" : "x", where));
+                                 ++compared;
+                               });
   EXPECT_GE(compared, n / 2) << "too few states with a vertical load";
-  return out;
+  return c;
 }
 
 // Point masses agree to rounding. Rigid bodies agree as far as MuJoCo keeps
