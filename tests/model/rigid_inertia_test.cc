@@ -23,7 +23,8 @@ TEST(RigidInertia, KeepsEveryTensorOfTheIgus) {
 }
 
 // The G1's ankle pitch links: 0.074 kg with 0.01 kg m^2 about every axis, a
-// radius of gyration of 0.37 m on a link 3 cm across (a placeholder tensor).
+// radius of gyration of 0.37 m on a link whose joints are 3 cm from its centre of
+// mass (a placeholder tensor).
 TEST(RigidInertia, TakesTheG1sPlaceholderTensorsAsPointMasses) {
   const RobotModel robot = LoadRobot(kRobots + "unitree_g1_12dof.urdf");
   const SegmentInertias s = RigidInertias(robot);

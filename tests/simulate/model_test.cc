@@ -162,8 +162,9 @@ TEST(MujocoModel, KeepsTheUrdfsInertiaWhereItHasOne) {
 }
 
 // The G1's ankle pitch links carry 0.01 kg m^2 about every axis on 0.074 kg, a
-// tensor no link 3 cm across has (model::RigidInertias): MuJoCo gets the point
-// mass's sphere there, and the URDF's tensor on the knee beside it.
+// tensor no link with its joints 3 cm from its centre of mass has
+// (model::RigidInertias): MuJoCo gets the point mass's sphere there, and the
+// URDF's tensor on the knee beside it.
 TEST(MujocoModel, TakesAnImplausibleTensorAsAPointMass) {
   const model::RobotModel robot = model::LoadRobot(Source("robots/unitree_g1_12dof.urdf"));
   const Engine e(robot, BuildMjcf(robot, {}));
