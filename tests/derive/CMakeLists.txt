@@ -11,4 +11,4 @@ target_compile_definitions(robot_package_tests PRIVATE BIPEDGEN_CMAKE="${CMAKE_C
 # inverse dynamics of the same URDFs.
 bipedgen_add_test(mujoco_dynamics_tests
   SOURCES mujoco_dynamics_test.cc
-  LIBS bipedgen::derive mujoco::mujoco fmt::fmt Eigen3::Eigen)
+  LIBS bipedgen::derive mujoco::mujoco fmt::fmt Eigen3::Eigen urdfdom::urdfdom_model)

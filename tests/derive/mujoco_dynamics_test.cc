@@ -6,13 +6,17 @@
 //   interaction force on the root (cfrc_int), has no horizontal moment.
 // With --inertia point MuJoCo's bodies are made point masses as the model is;
 // with rigid they keep the URDF's tensors (but the ones the model finds
-// implausible, which it takes as point masses). R's acceleration (the standing
-// foot still in O) is carried by MuJoCo's gravity, since its root is fixed.
+// implausible, which it takes as point masses), each turned into principal
+// moments and axes here (Eigen) from urdfdom's reading of the file: MuJoCo's
+// own compile of a full tensor rounds it to a millionth. Both agree to 1e-12.
+// R's acceleration (the standing foot still in O) is carried by MuJoCo's
+// gravity, since its root is fixed.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <memory>
@@ -26,6 +30,7 @@
 #include <bipedgen/derive/symbolic/evaluate.h>
 #include <bipedgen/model/rigid_inertia.h>
 #include <bipedgen/model/robot_loader.h>
+#include <urdf_parser/urdf_parser.h>
 #include "tests/support/mujoco_urdf.h"
 
 namespace bipedgen::derive {
@@ -80,6 +85,32 @@ std::vector<std::string> PointMassLinks(const RobotModel& robot, model::InertiaM
 // MuJoCo's torques and ZMP for one case and one standing foot.
 class MujocoDynamics {
  public:
+  // Body b's inertia from its URDF link's tensor, to rounding: MuJoCo's frames
+  // of a URDF link are the link's, its inertial's position already the URDF's.
+  // A link without an inertial has none (MuJoCo's is its lower bound, 1e-12).
+  static void SetPrincipalInertia(mjModel* m, int b, const urdf::ModelInterface& urdf) {
+    const char* name = mj_id2name(m, mjOBJ_BODY, b);
+    const urdf::LinkConstSharedPtr link = name ? urdf.getLink(name) : nullptr;
+    if (!link || !link->inertial) {
+      mju_zero(m->body_inertia + 3 * b, 3);
+      return;
+    }
+    const urdf::Inertial& in = *link->inertial;
+    Eigen::Matrix3d tensor;
+    tensor << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    if (tensor.isZero(0.0)) return;
+    double x, y, z, w;
+    in.origin.rotation.getQuaternion(x, y, z, w);
+    const Eigen::Matrix3d axes = Eigen::Quaterniond(w, x, y, z).toRotationMatrix();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(axes * tensor * axes.transpose());
+    Eigen::Matrix3d v = eig.eigenvectors();
+    if (v.determinant() < 0.0) v.col(2) = -v.col(2);
+    const Eigen::Quaterniond q(v);
+    for (int k = 0; k < 3; ++k) m->body_inertia[3 * b + k] = eig.eigenvalues()[k];
+    const double quat[4] = {q.w(), q.x(), q.y(), q.z()};
+    mju_copy(m->body_iquat + 4 * b, quat, 4);
+  }
+
   MujocoDynamics(const RobotModel& robot, const std::string& urdf, const std::string& name,
                  model::InertiaModel inertia)
       : robot_(robot), m_(test_support::LoadUrdfInMujoco(urdf, name)) {
@@ -88,6 +119,9 @@ class MujocoDynamics {
     // The model's point masses, with the links welded to them (MuJoCo keeps
     // them as bodies of their own), and nothing but the multibody's dynamics.
     const std::vector<std::string> points = PointMassLinks(robot, inertia);
+    const urdf::ModelInterfaceSharedPtr parsed = urdf::parseURDFFile(urdf);
+    EXPECT_TRUE(parsed) << urdf;
+    if (!parsed) return;
     for (int b = 1; b < m->nbody; ++b) {
       int moving = b;  // the body b is welded to
       while (moving > 0 && m->body_jntnum[moving] == 0) moving = m->body_parentid[moving];
@@ -95,6 +129,8 @@ class MujocoDynamics {
       if (inertia == model::InertiaModel::kPoint ||
           (link && std::find(points.begin(), points.end(), link) != points.end()))
         mju_zero(m->body_inertia + 3 * b, 3);
+      else
+        SetPrincipalInertia(m, b, *parsed);
     }
     mju_zero(m->dof_armature, m->nv);
     mju_zero(m->dof_damping, m->nv);
@@ -267,12 +303,7 @@ Comparison CompareZmp(const RobotModel& robot, const Pairing& p, int n) {
   return c;
 }
 
-// Point masses agree to rounding. Rigid bodies agree as far as MuJoCo keeps
-// the URDF's tensors: it compiles each into principal moments and axes, and
-// those give back the igus thigh's tensor (2.1e-3 kg m^2) only to 2.2e-9
-// kg m^2, a millionth (the others to 3e-11 or better). A missing term of the
-// rigid body's dynamics is some 1e-2 (DynamicsCheck below).
-double Tolerance(model::InertiaModel m) { return m == model::InertiaModel::kRigid ? 1e-6 : 1e-12; }
+constexpr double kTolerance = 1e-12;  // [N m] and [m], scaled by max(1, |MuJoCo's|)
 
 class Dynamics : public testing::TestWithParam<std::tuple<std::string, model::InertiaModel>> {
  protected:
@@ -283,7 +314,7 @@ class Dynamics : public testing::TestWithParam<std::tuple<std::string, model::In
 TEST_P(Dynamics, JointTorquesAgreeWithMujocoInverseDynamics) {
   const RobotModel robot = model::LoadRobot(kSourceDir + "/robots/" + Same().stem + ".urdf");
   const Comparison c = CompareTorques(robot, Same(), 20);
-  EXPECT_LT(c.most, Tolerance(Same().derived)) << c.where;
+  EXPECT_LT(c.most, kTolerance) << c.where;
   std::printf("%s, --inertia %s: joint torques against MuJoCo's inverse dynamics, 20 states x 2 supports: largest "
               "%.3g (%s)\n",
               Same().stem.c_str(), Inertia(), c.most, c.where.c_str());
@@ -292,7 +323,7 @@ TEST_P(Dynamics, JointTorquesAgreeWithMujocoInverseDynamics) {
 TEST_P(Dynamics, ZmpAgreesWithMujocosGroundWrench) {
   const RobotModel robot = model::LoadRobot(kSourceDir + "/robots/" + Same().stem + ".urdf");
   const Comparison c = CompareZmp(robot, Same(), 40);
-  EXPECT_LT(c.most, Tolerance(Same().derived)) << c.where;
+  EXPECT_LT(c.most, kTolerance) << c.where;
   std::printf("%s, --inertia %s: ZMP against MuJoCo's ground wrench, 40 states x 2 supports: largest %.3g (%s)\n",
               Same().stem.c_str(), Inertia(), c.most, c.where.c_str());
 }
