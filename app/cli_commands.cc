@@ -100,6 +100,11 @@ void AddSimulateOptions(CLI::App& cmd, SimulateOptions& o) {
   cmd.add_option("--friction", o.friction, "friction coefficient of the soles on the floor")
       ->check(PositiveReal())
       ->capture_default_str();
+  cmd.add_option("--contact-time-constant", o.contact_time_constant,
+                 "the soles' contact with the floor settles with this time constant (MuJoCo's solref) [s], at least "
+                 "twice the time step: smaller is a harder floor")
+      ->check(RealIn(1e-5, 1.0, "s"))
+      ->capture_default_str();
   cmd.add_option("--foot-spring-gain", o.foot_spring_gain,
                  "the replayed controller raises a landing foot by this share of how much further its spring is "
                  "compressed than planned (0: off)")

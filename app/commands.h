@@ -93,6 +93,7 @@ struct SimulateOptions {
   std::string export_mjcf;             // write the MJCF model with keyframes here, and do not simulate
   double timestep = 1e-4;              // [s]
   double friction = 1.0;
+  double contact_time_constant = 0.001;  // [s], MuJoCo's solref for the soles on the floor
   double fall_tilt_deg = 30.0;
   // The feet's give under load (simulate/foot_admittance.h); with the CoP feedback, all 0: a pure replay.
   double foot_spring_gain = 1.0;

@@ -51,6 +51,7 @@ sim::SimulationOptions ToSimulationOptions(const SimulateOptions& options) {
   sim::SimulationOptions o;
   o.engine.timestep = options.timestep;
   o.engine.friction = options.friction;
+  o.engine.contact_time_constant = options.contact_time_constant;
   o.fall_tilt = options.fall_tilt_deg * sim::kRadPerDeg;
   o.feet.spring_gain = options.foot_spring_gain;
   o.feet.compliance = options.foot_compliance;

@@ -32,7 +32,7 @@ struct MjcfOptions {
   double timestep = 1e-4;  // [s]
   double friction = 1.0;   // sliding friction of the soles on the floor
   // Contact softness (MuJoCo solref: time constant [s], damping ratio).
-  double contact_time_constant = 0.005, contact_damping_ratio = 1.0;
+  double contact_time_constant = 0.001, contact_damping_ratio = 1.0;
 };
 
 // One keyframe of the exported model: the full MuJoCo state and the servos' input.
