@@ -69,18 +69,19 @@ CLI::Validator RealIn(double lo, double hi, const std::string& unit) {
   return RealCheck([lo, hi](double x) { return x >= lo && x <= hi; }, range, "in " + range);
 }
 
-// "auto" or a scale of the hips' flexion in [0.1, 1] (runtime::PlanOptions::stride_scale).
-CLI::Validator StrideValue() {
+// "auto" or a number in [lo, hi], `noun` naming it in the message.
+CLI::Validator AutoOrIn(double lo, double hi, const std::string& noun, const std::string& unit = "") {
+  const std::string range = fmt::format("{:.6g} to {:.6g}{}{}", lo, hi, unit.empty() ? "" : " ", unit);
   return CLI::Validator(
-      [](std::string& text) -> std::string {
+      [=](std::string& text) -> std::string {
         if (text == "auto") return "";
         std::string why;
         const std::optional<double> x = Decimal(text, why);
-        if (!x) return "expected auto or a scale in 0.1 to 1, " + why.substr(why.find("got"));
-        if (!(*x >= 0.1 && *x <= 1.0)) return fmt::format("expected auto or a scale in 0.1 to 1, got {:.6g}", *x);
+        if (!x) return fmt::format("expected auto or {} in {}, {}", noun, range, why.substr(why.find("got")));
+        if (!(*x >= lo && *x <= hi)) return fmt::format("expected auto or {} in {}, got {:.6g}", noun, range, *x);
         return "";
       },
-      "auto|SCALE");
+      "auto|" + noun.substr(noun.find(' ') + 1));
 }
 
 CLI::Validator PhaseValue() { return RealIn(-2 * std::numbers::pi, 2 * std::numbers::pi, "rad"); }
@@ -174,7 +175,12 @@ void AddPipelineOptions(CLI::App& cmd, PipelineOptions& o) {
   cmd.add_option("--stride-scale", o.stride_scale,
                  "the hips' flexion scaled about its mean by this (0.1 to 1), shortening the steps; auto: on the flat "
                  "floor, the longest of 1, 0.9, ..., 0.5 the robot's legs reach (and, for optimize, balance), else 1")
-      ->check(StrideValue())
+      ->check(AutoOrIn(0.1, 1.0, "a scale"))
+      ->capture_default_str();
+  cmd.add_option("--smoothing", o.smoothing,
+                 "each recorded joint's smoothing spline leaves this RMS residual [deg]; auto: 0.1 deg, or the "
+                 "recording's noise where its fourth differences show more (docs/motion.md)")
+      ->check(AutoOrIn(0.0, 5.0, "an RMS", "deg"))
       ->capture_default_str();
 }
 

@@ -47,6 +47,7 @@ struct PipelineOptions {
   std::string floor = "recorded";          // or "flat" (runtime/flat_floor.h)
   double offset_room = 0.0;                // [m] flat floor: the legs reach with the body this far along x
   std::string stride_scale = "auto";       // or a scale in [0.1, 1] (runtime::PlanOptions::stride_scale)
+  std::string smoothing = "auto";          // or a residual target in [0, 5] deg (runtime::TimeScaleOptions)
 };
 
 struct AnalyzeOptions {

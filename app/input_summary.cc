@@ -45,7 +45,10 @@ ordered_json InputsJson(const Inputs& in, const PipelineOptions& pipeline) {
             {"floor", pipeline.floor},
             {"offset_room_m", pipeline.offset_room},
             {"stride_scale", pipeline.stride_scale},
-            {"stride_scale_used", in.plan.stride_scale}}}};
+            {"stride_scale_used", in.plan.stride_scale},
+            {"smoothing", pipeline.smoothing},
+            {"smoothing_target_deg", in.plan.joints.smoothing_target * kDeg},
+            {"recording_noise_deg", in.plan.joints.recording_noise * kDeg}}}};
 }
 
 ordered_json SummariseRobot(const model::RobotModel& robot, model::InertiaModel inertia) {
@@ -127,6 +130,8 @@ std::string FormatAnalysisSummary(const Inputs& in, const runtime::Workspace& ws
                    p.joints.scale.factor,
                    p.joints.scale.mode == runtime::TimeScaleMode::kDriveLimit ? "drive limit" : "fixed",
                    p.joints.scale.seconds_per_sample, p.joints.scale.peak_speed * kDeg);
+  s += fmt::format("smooth {:.3f} deg RMS left by each joint's spline (the recording's noise {:.3f} deg)\n",
+                   p.joints.smoothing_target * kDeg, p.joints.recording_noise * kDeg);
   if (p.stride_scale != 1.0)
     s += fmt::format("stride x{:.1f}: the hips' flexion scaled about its mean, the recording's steps being longer than "
                      "this robot's legs reach on the flat floor\n",

@@ -30,6 +30,8 @@ runtime::PlanOptions PlanOptionsOf(const PipelineOptions& pipeline, const model:
       pipeline.time_scale == "fixed" ? runtime::TimeScaleMode::kFixedPerSample : runtime::TimeScaleMode::kDriveLimit;
   plan.time_scale.seconds_per_sample = pipeline.seconds_per_sample;
   plan.time_scale.speed_limit = robot.drive_speed_limit;
+  plan.time_scale.smoothing_to_noise = pipeline.smoothing == "auto";
+  if (pipeline.smoothing != "auto") plan.time_scale.smoothing_rms = std::stod(pipeline.smoothing) * std::numbers::pi / 180.0;  // checked by the CLI
   plan.oversample = pipeline.oversample;
   plan.floor = pipeline.floor == "flat" ? runtime::Floor::kFlat : runtime::Floor::kRecorded;
   plan.offset_room = pipeline.offset_room;

@@ -115,6 +115,8 @@ RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const 
       r.pipeline.floor = p.value("floor", defaults.floor);
     if (pipeline.offset_room == defaults.offset_room && p.contains("offset_room_m") && p["offset_room_m"].is_number())
       r.pipeline.offset_room = p["offset_room_m"].get<double>();
+    if (pipeline.smoothing == defaults.smoothing && p.contains("smoothing") && p["smoothing"].is_string())
+      r.pipeline.smoothing = p["smoothing"].get<std::string>();
     // The stride the run walked, which auto may have found by solving.
     if (pipeline.stride_scale == defaults.stride_scale && p.contains("stride_scale_used") &&
         p["stride_scale_used"].is_number())

@@ -93,6 +93,24 @@ void JointTrajectories::Evaluate(double t, double* q, double* qd, double* qdd) c
   }
 }
 
+double RecordingNoise(const RecordedJoints& joints) {
+  double sum = 0.0;
+  int series = 0;
+  for (const model::Side side : {model::Side::kLeft, model::Side::kRight})
+    for (const JointRole role : {JointRole::kHipPitch, JointRole::kKnee}) {
+      const std::vector<double>& y = joints.q[JointIndex(side, role)];
+      if (y.size() < 5) return 0.0;
+      double d4_squares = 0.0;
+      for (std::size_t i = 0; i + 4 < y.size(); ++i) {
+        const double d4 = y[i] - 4.0 * y[i + 1] + 6.0 * y[i + 2] - 4.0 * y[i + 3] + y[i + 4];
+        d4_squares += d4 * d4;
+      }
+      sum += d4_squares / static_cast<double>(y.size() - 4) / 70.0;
+      ++series;
+    }
+  return std::sqrt(sum / series);
+}
+
 JointTrajectories BuildJointTrajectories(const RecordedJoints& joints,
                                          const TimeScaleOptions& options) {
   const std::size_t n = joints.time.size();
@@ -145,9 +163,11 @@ JointTrajectories BuildJointTrajectories(const RecordedJoints& joints,
   // Smoothing in recorded time: the residual target does not depend on the time
   // axis, and the scale is only known once the smoothed peak speed is.
   const std::span<const double> t(joints.time);
+  const double noise = RecordingNoise(joints);
+  const double target = options.smoothing_to_noise ? std::max(options.smoothing_rms, noise) : options.smoothing_rms;
   std::array<SmoothingSpline, kJointCount> recorded;
   for (int j = 0; j < kJointCount; ++j) {
-    recorded[j] = SmoothingSpline::FitToResidual(t, joints.q[j], options.smoothing_rms);
+    recorded[j] = SmoothingSpline::FitToResidual(t, joints.q[j], target);
   }
   // th5 = -th3 - th4 (eq. 1) exactly at every time, so the feet stay level.
   for (const model::Side side : {model::Side::kLeft, model::Side::kRight}) {
@@ -173,6 +193,8 @@ JointTrajectories BuildJointTrajectories(const RecordedJoints& joints,
   out.scale.seconds_per_sample = factor / rate;
   out.t_begin = 0.0;
   out.t_end = factor * duration;
+  out.smoothing_target = target;
+  out.recording_noise = noise;
   for (int j = 0; j < kJointCount; ++j) {
     out.joint[j] = recorded[j].TimeScaled(0.0, factor);
     out.max_abs_smoothing[j] = recorded[j].max_abs_residual();

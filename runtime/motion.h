@@ -70,7 +70,19 @@ struct TimeScaleOptions {
   // Residual target [rad] of each joint's smoothing spline (RMS over the
   // samples); 0 interpolates the recorded angles.
   double smoothing_rms = kDefaultSmoothingRms;
+  // Raise the target to the recording's noise (RecordingNoise) where that is
+  // larger (the CLI's and Python's default, --smoothing auto): a 100 Hz
+  // recording with 0.25 deg of jitter left at 0.1 deg keeps enough of it in
+  // qdd to shake the ZMP by 15 mm at 30 Hz. Off, smoothing_rms is the target.
+  bool smoothing_to_noise = false;
 };
+
+// The white noise in a recording's angles [rad], estimated from fourth
+// differences (the gait's own fourth difference is small at 60-120 Hz, and
+// white noise of sigma has one of variance 70 sigma^2): per joint
+// sqrt(mean(D4^2) / 70), over the hip pitch and knee joints (the retargeted
+// ones) their RMS. 0 with fewer than 5 samples. Assumes about even sampling.
+double RecordingNoise(const RecordedJoints& joints);
 
 struct TimeScale {
   TimeScaleMode mode = TimeScaleMode::kDriveLimit;
@@ -90,6 +102,8 @@ struct JointTrajectories {
   // How much the smoothing moved the recorded angles [rad]: max and RMS of
   // |recorded - smoothed| over the samples.
   std::array<double, kJointCount> max_abs_smoothing{}, rms_smoothing{};
+  double smoothing_target = 0.0;  // the residual target used [rad]
+  double recording_noise = 0.0;   // RecordingNoise of the recording [rad]
   double t_begin = 0.0, t_end = 0.0;  // robot time span [s]; t_begin = 0
 
   // q, qd, qdd (each kJointCount long) of every joint at robot time t [s, rad,

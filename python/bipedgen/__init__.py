@@ -218,14 +218,14 @@ class Simulation:
         return {"sim.csv": self._sim.sim_csv(), "sim.json": self._sim.sim_json()}
 
 
-_SIMULATE = ("timestep", "friction", "fall_tilt")
-_PIPELINE = ("time_scale", "seconds_per_sample", "zmp", "oversample", "floor", "stride_scale")
+_SIMULATE = ("timestep", "friction", "contact_time_constant", "fall_tilt")
+_PIPELINE = ("time_scale", "seconds_per_sample", "zmp", "oversample", "floor", "stride_scale", "smoothing")
 
 
 def simulate(run, **options):
     """bipedgen simulate: run is a Run from analyze() or optimize(), or a run's folder
     (what the command or Run.save wrote), as bipedgen simulate --from folder takes it
-    with the other options. timestep, friction, fall_tilt as the command's."""
+    with the other options. timestep, friction, contact_time_constant, fall_tilt as the command's."""
     if isinstance(run, Run):
         return Simulation(_core.simulate(run._run, _options("simulate", options, _SIMULATE)), run)
     if isinstance(run, (str, os.PathLike)):

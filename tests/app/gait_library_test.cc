@@ -3,7 +3,9 @@
 // floor) and simulate. The walks differ
 // in source (OpenSim Gait2392 and Rajagopal, CMU BVH), knee convention, brief
 // touches and stride length; each must come out balanced with 5 mm to spare,
-// its standing sole on one flat floor, and standing in MuJoCo throughout.
+// its standing sole on one flat floor, and standing in MuJoCo throughout with
+// the floor's CoP within 5 mm RMS of the planned ZMP (the walk-that-stands
+// issue's criterion).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -25,6 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 using bipedgen::test_support::Bipedgen;
 using bipedgen::test_support::CommandResult;
+using bipedgen::test_support::CsvColumn;
 using bipedgen::test_support::Quote;
 using bipedgen::test_support::ReadText;
 
@@ -38,23 +41,22 @@ std::vector<std::string> Recordings() {
   return names;
 }
 
-// One column of a CSV with a header row, by name.
-std::vector<double> Column(const std::string& csv, const std::string& name) {
-  std::istringstream in(csv);
-  std::string line, field;
-  std::getline(in, line);
-  std::istringstream header(line);
-  int index = -1;
-  for (int k = 0; std::getline(header, field, ','); ++k)
-    if (field == name) index = k;
-  std::vector<double> values;
-  if (index < 0) return values;
-  while (std::getline(in, line)) {
-    std::istringstream row(line);
-    for (int k = 0; std::getline(row, field, ','); ++k)
-      if (k == index) values.push_back(std::stod(field));
-  }
-  return values;
+// The CoP's RMS departures from the planned ZMP in sim.json above `limit` [m],
+// one line each ("single_support x 7.64 mm"); empty when every one is within.
+std::vector<std::string> CopBeyond(const nlohmann::json& sim, double limit) {
+  std::vector<std::string> beyond;
+  for (const char* phase : {"single_support", "double_support"})
+    for (const char* axis : {"x", "y"}) {
+      const double rms = sim["cop_minus_zmp_m"][phase][axis]["rms"].get<double>();
+      if (!(rms <= limit)) beyond.push_back(std::string(phase) + " " + axis + " " + std::to_string(rms * 1e3) + " mm");
+    }
+  return beyond;
+}
+
+std::string Joined(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const std::string& l : lines) s += l + "\n";
+  return s;
 }
 
 class GaitLibrary : public ::testing::TestWithParam<std::string> {};
@@ -74,8 +76,8 @@ TEST_P(GaitLibrary, BalancesOnTheFlatFloorAndStandsInMuJoCo) {
 
   // The standing foot's F point at one height on every sample: one flat floor.
   const std::string csv = ReadText(out / "analysis.csv");
-  const std::vector<double> support = Column(csv, "support_leg_0L_1R"), zl = Column(csv, "O_F_L_z_m"),
-                            zr = Column(csv, "O_F_R_z_m");
+  const std::vector<double> support = CsvColumn(csv, "support_leg_0L_1R"), zl = CsvColumn(csv, "O_F_L_z_m"),
+                            zr = CsvColumn(csv, "O_F_R_z_m");
   ASSERT_FALSE(support.empty());
   ASSERT_EQ(zl.size(), support.size());
   ASSERT_EQ(zr.size(), support.size());
@@ -88,10 +90,28 @@ TEST_P(GaitLibrary, BalancesOnTheFlatFloorAndStandsInMuJoCo) {
   const auto s = nlohmann::json::parse(ReadText(out / "sim.json"));
   EXPECT_EQ(s["verdict"], "stands");
   EXPECT_EQ(s["plan"]["simulated_samples"], s["plan"]["samples"]);
+  EXPECT_TRUE(CopBeyond(s, 0.005).empty()) << Joined(CopBeyond(s, 0.005));
   const auto inputs = nlohmann::json::parse(ReadText(out / "inputs.json"));
   RecordProperty("stride_scale", std::to_string(inputs["pipeline"]["stride_scale_used"].get<double>()));
   RecordProperty("cop_single_support_x_rms_mm",
                  std::to_string(s["cop_minus_zmp_m"]["single_support"]["x"]["rms"].get<double>() * 1e3));
+  fs::remove_all(out);
+}
+
+// The CoP check above fails where it should: the default walk replayed by the
+// servos alone (no feet's give, no CoP feedback) stands, but its double
+// support's CoP is 7-8 mm RMS off the plan's ZMP.
+TEST(GaitLibraryCop, ThePureReplaysDoubleSupportIsBeyondFiveMillimetres) {
+  const fs::path out = fs::temp_directory_path() / ("bipedgen_library_replay_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const CommandResult opt = Bipedgen("optimize -q --floor flat --balance 2d --oversample 2 --out " + Quote(out.string()));
+  ASSERT_EQ(opt.code, 0) << opt.output;
+  const CommandResult sim = Bipedgen("simulate -q --foot-spring-gain 0 --foot-compliance 0 --cop-shift-rate 0 --from " +
+                                     Quote(out.string()));
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  const std::vector<std::string> beyond = CopBeyond(nlohmann::json::parse(ReadText(out / "sim.json")), 0.005);
+  EXPECT_EQ(beyond.size(), 2u) << Joined(beyond);
+  for (const std::string& b : beyond) EXPECT_EQ(b.rfind("double_support", 0), 0u) << b;
   fs::remove_all(out);
 }
 

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "tests/support/temp_dir.h"
 #include "tests/support/command.h"
@@ -17,6 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using bipedgen::test_support::Bipedgen;
+using bipedgen::test_support::CsvColumn;
 using bipedgen::test_support::Quote;
 using bipedgen::test_support::ReadText;
 using nlohmann::json;
@@ -124,6 +126,26 @@ TEST(SimulateCli, SimulatesAWalkPlannedHereWithAGivenSway) {
   const json j = json::parse(ReadText(out / "sim.json"));
   EXPECT_EQ(j["verdict"] == "stands", r.code == 0);
   EXPECT_TRUE(r.output.empty()) << r.output;
+}
+
+// A run's --smoothing travels in inputs.json: simulate --from replans with it,
+// so the ZMP it replays is the analysed one, sample for sample (the recording's
+// sample count does not tell the smoothing apart: only this does).
+TEST(SimulateCli, ARunsSmoothingIsReplayed) {
+  const fs::path run = TempDir("smoothing"), plain = TempDir("smoothing_auto");
+  ASSERT_EQ(Bipedgen("analyze -q --smoothing 0.5 --amplitude 0.2289 --phase 1.566 --out " + Quote(run.string())).code, 0);
+  ASSERT_EQ(Bipedgen("analyze -q --amplitude 0.2289 --phase 1.566 --out " + Quote(plain.string())).code, 0);
+  const json inputs = json::parse(ReadText(run / "inputs.json"));
+  EXPECT_EQ(inputs["pipeline"]["smoothing"], "0.5");
+  EXPECT_NEAR(inputs["pipeline"]["smoothing_target_deg"].get<double>(), 0.5, 1e-12);
+  EXPECT_NE(ReadText(run / "analysis.csv"), ReadText(plain / "analysis.csv"));
+  const auto r = Bipedgen("simulate -q --from " + Quote(run.string()));
+  EXPECT_TRUE(r.code == 0 || r.code == 6) << r.output;
+  const std::vector<double> replayed = CsvColumn(ReadText(run / "sim.csv"), "zmp_plan_x_m");
+  const std::vector<double> analysed = CsvColumn(ReadText(run / "analysis.csv"), "O_ZMP5_x_m");
+  ASSERT_FALSE(replayed.empty());
+  ASSERT_LE(replayed.size(), analysed.size());
+  for (std::size_t i = 0; i < replayed.size(); ++i) EXPECT_NEAR(replayed[i], analysed[i], 1e-9) << "sample " << i;
 }
 
 // A run on the flat floor is simulated on it: the pipeline's floor travels in

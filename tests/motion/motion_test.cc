@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -252,6 +253,78 @@ TEST(MotionTest, DefaultSmoothingMovesThePitchJointsByTheTargetAndLeavesZerosZer
       EXPECT_EQ(qdd[j], 0.0);
     }
   }
+}
+
+// A gait-like recording at 100 Hz (harmonics of a 1 Hz stride on the hips
+// and knees), with white noise of `sigma` [rad] on those joints (seeded).
+RecordedJoints NoisyRecording(double sigma) {
+  RecordedJoints r;
+  const int n = 500;
+  for (int i = 0; i < n; ++i) r.time.push_back(0.01 * i);
+  for (auto& q : r.q) q.assign(n, 0.0);
+  std::mt19937 rng(20261224);
+  std::normal_distribution<double> noise(0.0, sigma);
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    const double shift = side == Side::kLeft ? 0.0 : std::numbers::pi;
+    const int th3 = JointIndex(side, JointRole::kHipPitch), th4 = JointIndex(side, JointRole::kKnee);
+    const int th5 = JointIndex(side, JointRole::kAnklePitch);
+    for (int i = 0; i < n; ++i) {
+      const double w = 2.0 * std::numbers::pi * r.time[i] + shift;
+      r.q[th3][i] = (5.0 + 25.0 * std::sin(w) + 4.0 * std::sin(2.0 * w)) * kDeg + noise(rng);
+      r.q[th4][i] = (-30.0 + 28.0 * std::cos(w) - 8.0 * std::sin(3.0 * w)) * kDeg + noise(rng);
+      r.q[th5][i] = -r.q[th3][i] - r.q[th4][i];
+    }
+  }
+  return r;
+}
+
+TEST(MotionTest, RecordingNoiseFindsTheWhiteNoiseOfTheAngles) {
+  EXPECT_LT(RecordingNoise(NoisyRecording(0.0)), 0.01 * kDeg);  // the gait's own fourth difference
+  for (const double sigma : {0.1 * kDeg, 0.3 * kDeg, 1.0 * kDeg})
+    EXPECT_NEAR(RecordingNoise(NoisyRecording(sigma)), sigma, 0.05 * sigma) << sigma / kDeg << " deg";
+  // The default recording is within the default target (docs/motion.md: 0.094 deg).
+  EXPECT_NEAR(RecordingNoise(RealJoints()), 0.094 * kDeg, 0.001 * kDeg);
+  RecordedJoints short_one = NoisyRecording(0.3 * kDeg);
+  short_one.time.resize(4);
+  for (auto& q : short_one.q) q.resize(4);
+  EXPECT_EQ(RecordingNoise(short_one), 0.0);
+}
+
+// With smoothing_to_noise the target is the noise where the noise is larger,
+// and then the accelerations are closer to the clean gait's than at 0.1 deg.
+TEST(MotionTest, SmoothingToNoiseRaisesTheTargetToANoisyRecordingsNoise) {
+  const RecordedJoints clean = NoisyRecording(0.0), noisy = NoisyRecording(0.3 * kDeg);
+  TimeScaleOptions to_noise = FixedPerSample(0.01);
+  to_noise.smoothing_to_noise = true;
+  const JointTrajectories raised = BuildJointTrajectories(noisy, to_noise);
+  const JointTrajectories fixed = BuildJointTrajectories(noisy, FixedPerSample(0.01));
+  const JointTrajectories truth = BuildJointTrajectories(clean, FixedPerSample(0.01, 0.0));
+  EXPECT_EQ(raised.recording_noise, RecordingNoise(noisy));
+  EXPECT_EQ(raised.smoothing_target, raised.recording_noise);
+  EXPECT_EQ(fixed.smoothing_target, kDefaultSmoothingRms);
+  const int th3 = JointIndex(Side::kLeft, JointRole::kHipPitch);
+  EXPECT_NEAR(raised.rms_smoothing[th3], raised.smoothing_target, 1e-3 * raised.smoothing_target);
+
+  double err_raised = 0.0, err_fixed = 0.0;
+  std::vector<double> q(kJointCount), qd(kJointCount), a(kJointCount), b(kJointCount), c(kJointCount);
+  for (int i = 20; i < 480; ++i) {
+    const double t = 0.01 * i;
+    raised.Evaluate(t, q.data(), qd.data(), a.data());
+    fixed.Evaluate(t, q.data(), qd.data(), b.data());
+    truth.Evaluate(t, q.data(), qd.data(), c.data());
+    err_raised += (a[th3] - c[th3]) * (a[th3] - c[th3]);
+    err_fixed += (b[th3] - c[th3]) * (b[th3] - c[th3]);
+  }
+  EXPECT_LT(err_raised, 0.5 * err_fixed);
+
+  // A recording within the default target is smoothed exactly as without the raise.
+  TimeScaleOptions real = DriveLimit(200.0 * kDeg);
+  const JointTrajectories plain = BuildJointTrajectories(RealJoints(), real);
+  real.smoothing_to_noise = true;
+  const JointTrajectories auto_real = BuildJointTrajectories(RealJoints(), real);
+  EXPECT_EQ(auto_real.smoothing_target, kDefaultSmoothingRms);
+  EXPECT_EQ(auto_real.rms_smoothing, plain.rms_smoothing);
+  EXPECT_EQ(auto_real.scale.factor, plain.scale.factor);
 }
 
 // The robot-time derivatives are the recorded-time ones divided by factor and

@@ -1,5 +1,5 @@
 // Running shell commands and the bipedgen executable from tests, and reading
-// files: shared by the CLI, adversarial, optimize and report tests.
+// files and CSV columns: shared by the CLI, adversarial, optimize and report tests.
 #pragma once
 
 #include <sys/wait.h>
@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace bipedgen::test_support {
 
@@ -47,6 +48,25 @@ inline std::string ReadText(const std::filesystem::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// One column of CSV text with a header row, by name; empty if there is none.
+inline std::vector<double> CsvColumn(const std::string& csv, const std::string& name) {
+  std::istringstream in(csv);
+  std::string line, field;
+  std::getline(in, line);
+  std::istringstream header(line);
+  int index = -1;
+  for (int k = 0; std::getline(header, field, ','); ++k)
+    if (field == name) index = k;
+  std::vector<double> values;
+  if (index < 0) return values;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    for (int k = 0; std::getline(row, field, ','); ++k)
+      if (k == index) values.push_back(std::stod(field));
+  }
+  return values;
 }
 
 }  // namespace bipedgen::test_support
