@@ -81,7 +81,7 @@ CLI::Validator AutoOrIn(double lo, double hi, const std::string& noun, const std
         if (!(*x >= lo && *x <= hi)) return fmt::format("expected auto or {} in {}, got {:.6g}", noun, range, *x);
         return "";
       },
-      "auto|" + noun.substr(noun.find(' ') + 1));
+      "auto|VALUE");
 }
 
 CLI::Validator PhaseValue() { return RealIn(-2 * std::numbers::pi, 2 * std::numbers::pi, "rad"); }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -115,8 +116,16 @@ RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const 
       r.pipeline.floor = p.value("floor", defaults.floor);
     if (pipeline.offset_room == defaults.offset_room && p.contains("offset_room_m") && p["offset_room_m"].is_number())
       r.pipeline.offset_room = p["offset_room_m"].get<double>();
-    if (pipeline.smoothing == defaults.smoothing && p.contains("smoothing") && p["smoothing"].is_string())
-      r.pipeline.smoothing = p["smoothing"].get<std::string>();
+    if (pipeline.smoothing == defaults.smoothing && p.contains("smoothing")) {
+      const ordered_json& smoothing = p["smoothing"];
+      const std::string text = smoothing.is_string() ? smoothing.get<std::string>() : "";
+      char* end = nullptr;
+      const double deg = text == "auto" ? 0.0 : std::strtod(text.c_str(), &end);
+      if (text.empty() || (text != "auto" && (end != text.c_str() + text.size() || !(deg >= 0.0 && deg <= 5.0))))
+        Bad(inputs_path, "pipeline.smoothing", "auto or a residual target in 0 to 5 deg, as --smoothing takes",
+            smoothing);
+      r.pipeline.smoothing = text;
+    }
     // The stride the run walked, which auto may have found by solving.
     if (pipeline.stride_scale == defaults.stride_scale && p.contains("stride_scale_used") &&
         p["stride_scale_used"].is_number())

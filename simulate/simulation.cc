@@ -40,10 +40,10 @@ void CheckOptions(const SimulationOptions& o, const PlannedMotion& plan) {
                       .hint = "1 is rubber on a hard floor"});
   if (!(o.engine.contact_time_constant >= 2.0 * dt))
     throw InputError({.what = "contact time constant below two time steps",
-                      .where = "simulation options",
+                      .where = "--contact-time-constant",
                       .expected = fmt::format(">= {} s (2 x the time step)", 2.0 * dt),
                       .got = fmt::format("{}", o.engine.contact_time_constant),
-                      .hint = "MuJoCo's soft contact is unstable below that; take a smaller time step"});
+                      .hint = "MuJoCo's soft contact is unstable below that; take a smaller --timestep"});
   if (plan.samples.size() < 2)
     throw InputError({.what = "too short a plan to simulate",
                       .where = "the planned motion",

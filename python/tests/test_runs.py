@@ -26,6 +26,8 @@ def test_analyze_takes_the_sway_and_pipeline_options():
     assert r.analysis_json["sway"]["amplitude_rad"] == [0.15]
     assert r.analysis_json["sway"]["zmp_form"] == "eq6_cg_only"
     assert r.analysis_json["time_scale"]["mode"] == "fixed_per_sample"
+    smoothed = bipedgen.analyze(quiet=True, amplitude=0.15, smoothing=0.5)
+    assert smoothed.inputs_json["pipeline"]["smoothing_target_deg"] == pytest.approx(0.5, abs=1e-12)
     windows = len(r.plan.double_support_windows)
     per_step = bipedgen.analyze(quiet=True, amplitude=[0.1] * windows)
     assert per_step.amplitude == [0.1] * windows
@@ -82,6 +84,9 @@ def test_simulate_returns_sim_csv_and_json(main_job_sim, main_job):
         bipedgen.simulate(main_job, amplitude=0.1)
     with pytest.raises(TypeError):
         bipedgen.simulate(42)
+    soft = bipedgen.simulate(main_job, contact_time_constant=0.005)
+    assert soft.sim_json["engine"]["contact_solref"][0] == 0.005
+    assert s.sim_json["engine"]["contact_solref"][0] == 0.001
     with pytest.raises(bipedgen.InputError) as e:
         bipedgen.simulate("no-such-run-folder")
     assert e.value.where == "no-such-run-folder" and e.value.what == "not a folder"

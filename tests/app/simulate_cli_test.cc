@@ -223,9 +223,23 @@ TEST(SimulateCli, BrokenRunFoldersExitTwoAndWriteNothing) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("does not match the inputs it names"), std::string::npos) << r.output;
 
+  json inputs = json::parse(ReadText(OptimizedRun() / "inputs.json"));
+  inputs["pipeline"]["smoothing"] = "0.1deg";
+  std::ofstream(run / "inputs.json") << inputs.dump();
+  std::ofstream(run / "analysis.json") << analysis.dump();
+  r = Bipedgen("simulate --from " + Quote(run.string()) + " --out " + Quote(out.string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("pipeline.smoothing"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("auto or a residual target in 0 to 5 deg"), std::string::npos) << r.output;
+
   r = Bipedgen("simulate --from " + Quote(OptimizedRun().string()) + " --timestep 0.001 --out " + Quote(out.string()));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("invalid simulation time step"), std::string::npos) << r.output;
+  r = Bipedgen("simulate --from " + Quote(OptimizedRun().string()) +
+               " --timestep 0.0005 --contact-time-constant 0.0005 --out " + Quote(out.string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("contact time constant below two time steps"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("take a smaller --timestep"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::is_empty(out));
 }
 
