@@ -16,11 +16,15 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "tests/support/command.h"
+#include "tests/support/recording_text.h"
 
 namespace {
 
@@ -30,6 +34,7 @@ using bipedgen::test_support::CommandResult;
 using bipedgen::test_support::CsvColumn;
 using bipedgen::test_support::Quote;
 using bipedgen::test_support::ReadText;
+using bipedgen::test_support::TransformColumns;
 
 std::vector<std::string> Recordings() {
   std::vector<std::string> names;
@@ -113,6 +118,44 @@ TEST(GaitLibraryCop, ThePureReplaysDoubleSupportIsBeyondFiveMillimetres) {
   EXPECT_EQ(beyond.size(), 2u) << Joined(beyond);
   for (const std::string& b : beyond) EXPECT_EQ(b.rfind("double_support", 0), 0u) << b;
   fs::remove_all(out);
+}
+
+// A recording the library does not hold: the default walk with seeded white
+// noise of 0.3 deg on its hips and knees, as a noisier motion capture would
+// give. Smoothed to its noise (--smoothing auto) it walks as the default does,
+// at the recorded stride and within 5 mm RMS of its planned ZMP; smoothed to
+// 0.1 deg its planned ZMP keeps the jitter and the CoP check fails.
+TEST(GaitLibraryCop, ANoisierRecordingIsSmoothedToItsNoiseAndFollowed) {
+  const fs::path dir = fs::temp_directory_path() / ("bipedgen_library_noisy_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::mt19937 rng(20261224);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  const std::set<std::string> joints{"hip_flexion_r", "hip_flexion_l", "knee_angle_r", "knee_angle_l"};
+  const fs::path gait = dir / "noisy.mot";
+  std::ofstream(gait) << TransformColumns(
+      ReadText(fs::path(BIPEDGEN_SOURCE_DIR) / "data/gait/subject01_walk1_ik.mot"),
+      [&](const std::string& name) { return joints.count(name) > 0; }, [&](double v) { return v + noise(rng); });
+
+  std::map<std::string, nlohmann::json> sims;
+  for (const std::string smoothing : {"auto", "0.1"}) {
+    const fs::path out = dir / smoothing;
+    const CommandResult opt = Bipedgen("optimize -q --floor flat --balance 2d --oversample 2 --smoothing " + smoothing +
+                                       " --gait " + Quote(gait.string()) + " --out " + Quote(out.string()));
+    ASSERT_EQ(opt.code, 0) << opt.output;
+    const CommandResult sim = Bipedgen("simulate -q --from " + Quote(out.string()));
+    ASSERT_EQ(sim.code, 0) << sim.output;
+    sims[smoothing] = nlohmann::json::parse(ReadText(out / "sim.json"));
+    if (smoothing == "auto") {
+      const auto pipeline = nlohmann::json::parse(ReadText(out / "inputs.json"))["pipeline"];
+      EXPECT_NEAR(pipeline["smoothing_target_deg"].get<double>(), 0.3, 0.03);
+      EXPECT_EQ(pipeline["stride_scale_used"].get<double>(), 1.0);
+    }
+  }
+  EXPECT_EQ(sims["auto"]["verdict"], "stands");
+  EXPECT_TRUE(CopBeyond(sims["auto"], 0.005).empty()) << Joined(CopBeyond(sims["auto"], 0.005));
+  EXPECT_FALSE(CopBeyond(sims["0.1"], 0.005).empty());
+  fs::remove_all(dir);
 }
 
 // One gait cycle at 50 Hz cut from the Rajagopal overground walk (every other

@@ -9,23 +9,23 @@
 
 namespace bipedgen::test_support {
 
-// An OpenSim file's text with every column whose name starts with `prefix`
-// negated, every digit kept (the default recording's knees in Rajagopal's
-// convention, for prefix "knee_angle_").
-inline std::string NegateColumns(const std::string& mot, const std::string& prefix) {
+// An OpenSim file's text with f applied to every value of the columns whose
+// name `pick` accepts, written with 17 digits; the other fields as they were.
+template <class Pick, class F>
+std::string TransformColumns(const std::string& mot, Pick pick, F f) {
   std::istringstream in(mot);
   std::string line, out;
   bool header_done = false, names_read = false;
-  std::vector<std::size_t> negate;
+  std::vector<std::size_t> picked;
   while (std::getline(in, line)) {
     if (names_read) {
       std::vector<std::string> fields;
       std::istringstream ls(line);
       for (std::string v; ls >> v;) fields.push_back(v);
-      for (const std::size_t k : negate)
+      for (const std::size_t k : picked)
         if (k < fields.size()) {
           char digits[32];
-          std::snprintf(digits, sizeof digits, "%.17g", -std::stod(fields[k]));
+          std::snprintf(digits, sizeof digits, "%.17g", f(std::stod(fields[k])));
           fields[k] = digits;
         }
       line.clear();
@@ -34,13 +34,20 @@ inline std::string NegateColumns(const std::string& mot, const std::string& pref
       std::istringstream ls(line);
       std::size_t k = 0;
       for (std::string v; ls >> v; ++k)
-        if (v.rfind(prefix, 0) == 0) negate.push_back(k);
+        if (pick(v)) picked.push_back(k);
       names_read = true;
     }
     if (line == "endheader") header_done = true;
     out += line + "\n";
   }
   return out;
+}
+
+// Every column whose name starts with `prefix` negated, every digit kept (the
+// default recording's knees in Rajagopal's convention, for prefix "knee_angle_").
+inline std::string NegateColumns(const std::string& mot, const std::string& prefix) {
+  return TransformColumns(
+      mot, [&](const std::string& name) { return name.rfind(prefix, 0) == 0; }, [](double v) { return -v; });
 }
 
 }  // namespace bipedgen::test_support
