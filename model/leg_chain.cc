@@ -167,10 +167,8 @@ class LegReader {
             .upper = upper,
             .velocity_limit = velocity,
             .effort_limit = effort,
-            .servo = roles_.servo ? *roles_.servo
-                     : effort > 0.0 ? ServoModel{.kp = effort / kServoFullEffortError,
-                                                 .kd = effort / kServoFullEffortError * kServoDampingTime}
-                                    : kFallbackServo};
+            // Without an effort limit, kp 0 here: the loader gives it WeightServo once the mass is known.
+            .servo = roles_.servo ? *roles_.servo : effort > 0.0 ? EffortServo(effort) : ServoModel{}};
   }
 
   void CheckRoleAxis(const RoleSpec& spec, const urdf::Joint& j, const Eigen::Vector3d& axis) const {

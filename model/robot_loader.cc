@@ -103,6 +103,12 @@ RobotModel Assemble(const urdf::ModelInterface& urdf, const loader::Roles& roles
          fmt::format("a robot of {:.6g} to {:.6g} kg (the body and the 12 segments)", loader::kMinTotalMass,
                      loader::kMaxTotalMass),
          fmt::format("{:.6g} kg", total), "check the links' masses (kg)");
+  for (LegModel& leg : m.legs) {
+    Eigen::Vector3d sole = leg.foot.sole_center;  // from the leg's first joint, at the zero pose
+    for (int k = 1; k < kJointsPerLeg; ++k) sole += leg.joints[static_cast<int>(leg.chain[k])].origin_xyz;
+    for (JointModel& j : leg.joints)
+      if (j.servo.kp == 0.0) j.servo = WeightServo(total, sole.norm());
+  }
   m.spring = roles.spring;
   m.drive_speed_limit = roles.drive_speed_limit;
   return m;

@@ -11,6 +11,11 @@ Eigen::Vector3d UnitVector(Axis a) noexcept {
   return Eigen::Vector3d::UnitZ();
 }
 
+ServoModel WeightServo(double mass, double reach) noexcept {
+  constexpr double kStandardGravity = 9.81;  // [m/s^2], docs/model.md's g
+  return EffortServo(mass * kStandardGravity * reach);
+}
+
 double RobotModel::TotalMass() const noexcept {
   double m = body.mass;
   for (const LegModel& leg : legs)

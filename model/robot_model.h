@@ -32,14 +32,23 @@ Eigen::Vector3d UnitVector(Axis a) noexcept;
 // A position servo of simulate/: tau = kp (q_ref - q) + kd (qd_ref - qd),
 // clamped to the joint's effort limit. From the role map's "servo", else
 // scaled to the joint's effort: full effort at kServoFullEffortError, damping
-// kd = kp kServoDampingTime; a joint without an effort limit gets kFallbackServo.
+// kd = kp kServoDampingTime. A joint without an effort limit is scaled the
+// same way to the robot's weight at its leg's reach (WeightServo).
 struct ServoModel {
   double kp = 0.0;  // [N m / rad]
   double kd = 0.0;  // [N m s / rad]
 };
 inline constexpr double kServoFullEffortError = 0.015;  // [rad], 0.86 deg
 inline constexpr double kServoDampingTime = 0.01;       // [s]
-inline constexpr ServoModel kFallbackServo{.kp = 100.0, .kd = 1.0};
+
+// The servo of a joint with this effort [N m].
+inline constexpr ServoModel EffortServo(double effort) noexcept {
+  return {.kp = effort / kServoFullEffortError, .kd = effort / kServoFullEffortError * kServoDampingTime};
+}
+// For a joint without an effort limit: the effort of the robot's whole weight
+// [kg] at the leg's reach [m] (from its first joint to the sole centre), the
+// largest static torque a leg joint carries (1.5 kg at 0.2 m: 2.9 N m).
+ServoModel WeightServo(double mass, double reach) noexcept;
 
 // Frames: every link's frame is taken parallel to the body's at the zero pose
 // (the URDF's origin rotations folded in), with its origin at its joint. So a

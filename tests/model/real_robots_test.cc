@@ -88,6 +88,30 @@ TEST(RealRobots, IgusOpLumpsArmsAndHeadIntoTheTrunk) {
   EXPECT_NEAR(m.leg(Side::kRight).foot.sole_center.z(), -0.039, kTol);
 }
 
+// The igus URDF gives no effort limits: its servos are scaled to the robot's
+// weight at the leg's reach (the first joint to the sole at the zero pose, by
+// the model's forward kinematics), 6.46 kg at about 0.45 m, not a fixed gain
+// that sags a 6.5 kg robot by degrees. The G1's joints keep their efforts'.
+TEST(RealRobots, ServosWithoutAnEffortLimitAreScaledToTheRobotsWeight) {
+  const RobotModel igus = LoadRobot(kIgus + ".urdf");
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    const LegModel& leg = igus.leg(side);
+    const Eigen::Vector3d hip = leg.joints[static_cast<int>(leg.chain[0])].origin_xyz;
+    const double reach = (LegForward(leg, LegAngles{}).S - hip).norm();
+    EXPECT_GT(reach, 0.3);
+    for (const JointModel& j : leg.joints) {
+      EXPECT_EQ(j.effort_limit, 0.0) << j.name;
+      EXPECT_NEAR(j.servo.kp, igus.TotalMass() * 9.81 * reach / kServoFullEffortError, 1e-9) << j.name;
+      EXPECT_NEAR(j.servo.kd, j.servo.kp * kServoDampingTime, 1e-12) << j.name;
+    }
+  }
+  const RobotModel g1 = LoadRobot(kG1 + ".urdf");
+  for (const JointModel& j : g1.leg(Side::kLeft).joints) {
+    ASSERT_GT(j.effort_limit, 0.0) << j.name;
+    EXPECT_DOUBLE_EQ(j.servo.kp, j.effort_limit / kServoFullEffortError) << j.name;
+  }
+}
+
 TEST(RealRobots, UnitreeG1ChainsPitchRollYawWithTiltedAxes) {
   const RobotModel m = LoadRobot(kG1 + ".urdf");
   EXPECT_NEAR(m.TotalMass(), SumOfUrdfMasses(kG1 + ".urdf"), kTol);
