@@ -103,6 +103,8 @@ RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const 
   r.pipeline = pipeline;
   const PipelineOptions defaults;
   const ordered_json& p = At(inputs, {"pipeline"});
+  // Runs written before --smoothing were smoothed to a fixed 0.1 deg.
+  if (pipeline.smoothing == defaults.smoothing) r.pipeline.smoothing = "0.1";
   if (p.is_object()) {
     if (pipeline.time_scale == defaults.time_scale && p.value("time_scale", "").size())
       r.pipeline.time_scale = p.value("time_scale", defaults.time_scale);

@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "tests/support/temp_dir.h"
 #include "tests/support/command.h"
+#include "tests/support/recording_text.h"
 
 namespace {
 
@@ -146,6 +148,30 @@ TEST(SimulateCli, ARunsSmoothingIsReplayed) {
   ASSERT_FALSE(replayed.empty());
   ASSERT_LE(replayed.size(), analysed.size());
   for (std::size_t i = 0; i < replayed.size(); ++i) EXPECT_NEAR(replayed[i], analysed[i], 1e-9) << "sample " << i;
+
+  // A run written before --smoothing (no key) was smoothed to 0.1 deg, and is
+  // replayed so even where auto would smooth more: a recording with 0.3 deg of noise.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  const fs::path gait = run / "noisy.mot";
+  std::ofstream(gait) << bipedgen::test_support::TransformColumns(
+      ReadText(fs::path(BIPEDGEN_SOURCE_DIR) / "data/gait/subject01_walk1_ik.mot"),
+      [](const std::string& name) { return name.rfind("hip_flexion_", 0) == 0 || name.rfind("knee_angle_", 0) == 0; },
+      [&](double v) { return v + noise(rng); });
+  const fs::path old = TempDir("smoothing_old");
+  ASSERT_EQ(Bipedgen("analyze -q --smoothing 0.1 --gait " + Quote(gait.string()) + " --out " + Quote(old.string())).code,
+            0);
+  json written = json::parse(ReadText(old / "inputs.json"));
+  EXPECT_GT(written["pipeline"]["recording_noise_deg"].get<double>(), 0.2);
+  for (const char* key : {"smoothing", "smoothing_target_deg", "recording_noise_deg"}) written["pipeline"].erase(key);
+  std::ofstream(old / "inputs.json") << written.dump();
+  const auto o = Bipedgen("simulate -q --from " + Quote(old.string()));
+  EXPECT_TRUE(o.code == 0 || o.code == 6) << o.output;
+  const std::vector<double> old_replayed = CsvColumn(ReadText(old / "sim.csv"), "zmp_plan_x_m");
+  const std::vector<double> old_analysed = CsvColumn(ReadText(old / "analysis.csv"), "O_ZMP5_x_m");
+  ASSERT_FALSE(old_replayed.empty());
+  for (std::size_t i = 0; i < old_replayed.size(); ++i)
+    EXPECT_NEAR(old_replayed[i], old_analysed[i], 1e-9) << "sample " << i;
 }
 
 // A run on the flat floor is simulated on it: the pipeline's floor travels in
