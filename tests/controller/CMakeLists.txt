@@ -9,15 +9,20 @@ set(_strict -Wall -Wextra -Wpedantic -Werror -fno-exceptions -fno-rtti)
 file(GLOB _gen_cc CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.cc)
 file(GLOB _gen_h CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.h)
 
-add_library(kernels_cxx17_double OBJECT ${_gen_cc})
-set_target_properties(kernels_cxx17_double PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-target_compile_options(kernels_cxx17_double PRIVATE ${_strict} -fstack-usage)
+# Under the sanitizers the double builds are left out, with the stack figures
+# and the symbols below: instrumentation changes neither the compiler's verdict
+# on the code nor the plain build's figures, and adds stack and calls of its own.
+if(NOT BIPEDGEN_SANITIZE)
+  add_library(kernels_cxx17_double OBJECT ${_gen_cc})
+  set_target_properties(kernels_cxx17_double PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(kernels_cxx17_double PRIVATE ${_strict} -fstack-usage)
 
-# The same with BIPEDGEN_KERNEL_LIBM (the C library's sin and cos), which must keep compiling.
-add_library(kernels_cxx17_double_libm OBJECT ${_gen_cc})
-set_target_properties(kernels_cxx17_double_libm PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-target_compile_options(kernels_cxx17_double_libm PRIVATE ${_strict})
-target_compile_definitions(kernels_cxx17_double_libm PRIVATE BIPEDGEN_KERNEL_LIBM)
+  # The same with BIPEDGEN_KERNEL_LIBM (the C library's sin and cos), which must keep compiling.
+  add_library(kernels_cxx17_double_libm OBJECT ${_gen_cc})
+  set_target_properties(kernels_cxx17_double_libm PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(kernels_cxx17_double_libm PRIVATE ${_strict})
+  target_compile_definitions(kernels_cxx17_double_libm PRIVATE BIPEDGEN_KERNEL_LIBM)
+endif()
 
 # The float kernels: bipedgen-derive --scalar float into the build tree (the
 # same kernels as generated/, emitted in float: docs/controller.md). The files
@@ -55,18 +60,21 @@ bipedgen_add_test(controller_tests
 bipedgen_add_test(eigen_reference_tests
   SOURCES eigen_reference_test.cc ${PROJECT_SOURCE_DIR}/bench/eigen_reference.cc
   LIBS bipedgen::kernels kernels_cxx17_float Eigen3::Eigen)
-add_dependencies(eigen_reference_tests kernels_cxx17_double kernels_cxx17_double_libm)
 
-# ---- what the kernels' objects call: sin, cos, sqrt and nothing that allocates.
-add_test(NAME kernels_call_no_allocator
-  COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBS=$<TARGET_FILE:bipedgen_kernels>|$<TARGET_FILE:kernels_cxx17_float>
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_kernel_symbols.cmake)
+if(NOT BIPEDGEN_SANITIZE)
+  add_dependencies(eigen_reference_tests kernels_cxx17_double kernels_cxx17_double_libm)
 
-# ---- stack use of each kernel (gcc -fstack-usage of the C++17 builds above).
-add_test(NAME kernels_stack_usage
-  COMMAND ${CMAKE_COMMAND} -DDIRS=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles -DLIMIT=65536
-          -DMANIFESTS=${PROJECT_SOURCE_DIR}/generated -DFLOAT_MANIFESTS=${_float_dir}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/report_stack_usage.cmake)
+  # ---- what the kernels' objects call: sin, cos, sqrt and nothing that allocates.
+  add_test(NAME kernels_call_no_allocator
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBS=$<TARGET_FILE:bipedgen_kernels>|$<TARGET_FILE:kernels_cxx17_float>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_kernel_symbols.cmake)
+
+  # ---- stack use of each kernel (gcc -fstack-usage of the C++17 builds above).
+  add_test(NAME kernels_stack_usage
+    COMMAND ${CMAKE_COMMAND} -DDIRS=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles -DLIMIT=65536
+            -DMANIFESTS=${PROJECT_SOURCE_DIR}/generated -DFLOAT_MANIFESTS=${_float_dir}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/report_stack_usage.cmake)
+endif()
 
 # ---- install this build tree into a fresh prefix, then configure, build and
 # run examples/controller against it (twice: whole package, kernels only).

@@ -231,6 +231,11 @@ void WritePackage(const RobotModel& robot, const fs::path& dir) {
     std::ofstream(dir / f.path, std::ios::binary) << f.content;
 }
 
+// Without optimisation (no build type): the outputs are the same IEEE arithmetic
+// at any level, and -O0 compiles the kernels in about a third of Release's -O3
+// time (the G1's largest file: 44 s against 121 s).
+constexpr const char* kBuildType = " -DCMAKE_BUILD_TYPE=";
+
 // Builds the consumer on the package and runs it on the states.
 std::vector<BothSupports> CompiledKernels(const RobotModel& robot, const fs::path& work, bool installed,
                                           const std::vector<State>& states) {
@@ -242,7 +247,7 @@ std::vector<BothSupports> CompiledKernels(const RobotModel& robot, const fs::pat
   std::string where = "-DBIPEDGEN_PACKAGE_DIR=" + package.string();
   if (installed) {
     if (Run(cmake + " -S " + package.string() + " -B " + (work / "package_build").string() +
-                " -DCMAKE_BUILD_TYPE=Release",
+                kBuildType,
             work / "configure_package.log") ||
         Run(cmake + " --build " + (work / "package_build").string() + " -j2", work / "build_package.log") ||
         Run(cmake + " --install " + (work / "package_build").string() + " --prefix " + (work / "prefix").string(),
@@ -252,7 +257,7 @@ std::vector<BothSupports> CompiledKernels(const RobotModel& robot, const fs::pat
   }
   const fs::path build = work / "consumer_build";
   if (Run(cmake + " -S " + kSourceDir + "/tests/derive/package_consumer -B " + build.string() + " " + where +
-              " -DBIPEDGEN_TARGET=" + target + " -DCMAKE_BUILD_TYPE=Release",
+              " -DBIPEDGEN_TARGET=" + target + kBuildType,
           work / "configure.log") ||
       Run(cmake + " --build " + build.string() + " -j2", work / "build.log"))
     return {};

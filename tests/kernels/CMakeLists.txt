@@ -1,6 +1,7 @@
 # The compiled kernels of generated/ against the derivation they come from,
 # their outputs over the gait and at the boundaries, the Newton-Euler
-# residuals, and generated/'s freshness and plainness.
+# residuals, and generated/'s freshness (tests/controller builds it as plain
+# C++17 without exceptions or RTTI).
 bipedgen_add_test(kernels_tests
   SOURCES kernel_harness.cc kernels_vs_interpreter_test.cc finite_outputs_test.cc newton_euler_test.cc
           freshness_test.cc
@@ -22,16 +23,6 @@ target_include_directories(kernel_sincos_tests PRIVATE $<TARGET_PROPERTY:bipedge
 bipedgen_add_test(kernel_sincos_fast_math_tests SOURCES kernel_sincos_fast_math_test.cc LIBS)
 target_include_directories(kernel_sincos_fast_math_tests PRIVATE $<TARGET_PROPERTY:bipedgen_kernels,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_options(kernel_sincos_fast_math_tests PRIVATE -ffast-math)
-
-# Emitted kernels are plain C++17 without exceptions or RTTI and compile
-# warning-free, with no include path (they include only what lies beside
-# them): an object library, so a regression breaks the build.
-add_library(kernels_plain_cxx17 OBJECT
-  ${PROJECT_SOURCE_DIR}/generated/balance_left.cc
-  ${PROJECT_SOURCE_DIR}/generated/zmp_sensitivity_left.cc)
-set_target_properties(kernels_plain_cxx17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-target_compile_options(kernels_plain_cxx17 PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror)
-add_dependencies(kernels_tests kernels_plain_cxx17)
 
 # generated/ is what `bipedgen derive` gives for the default robot (exit 4 when stale).
 add_test(NAME generated_is_fresh
