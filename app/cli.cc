@@ -69,20 +69,24 @@ CLI::Validator RealIn(double lo, double hi, const std::string& unit) {
   return RealCheck([lo, hi](double x) { return x >= lo && x <= hi; }, range, "in " + range);
 }
 
-// "auto" or a number in [lo, hi], `noun` naming it in the message.
-CLI::Validator AutoOrIn(double lo, double hi, const std::string& noun, const std::string& unit = "") {
+std::string AutoOrInProblem(const std::string& text, double lo, double hi, const std::string& noun,
+                            const std::string& unit) {
+  if (text == "auto") return "";
   const std::string range = fmt::format("{:.6g} to {:.6g}{}{}", lo, hi, unit.empty() ? "" : " ", unit);
-  return CLI::Validator(
-      [=](std::string& text) -> std::string {
-        if (text == "auto") return "";
-        std::string why;
-        const std::optional<double> x = Decimal(text, why);
-        if (!x) return fmt::format("expected auto or {} in {}, {}", noun, range, why.substr(why.find("got")));
-        if (!(*x >= lo && *x <= hi)) return fmt::format("expected auto or {} in {}, got {:.6g}", noun, range, *x);
-        return "";
-      },
-      "auto|VALUE");
+  std::string why;
+  const std::optional<double> x = Decimal(text, why);
+  if (!x) return fmt::format("expected auto or {} in {}, {}", noun, range, why.substr(why.find("got")));
+  if (!(*x >= lo && *x <= hi)) return fmt::format("expected auto or {} in {}, got {:.6g}", noun, range, *x);
+  return "";
 }
+
+namespace {
+
+CLI::Validator AutoOrIn(double lo, double hi, const std::string& noun, const std::string& unit = "") {
+  return CLI::Validator([=](std::string& text) { return AutoOrInProblem(text, lo, hi, noun, unit); }, "auto|VALUE");
+}
+
+}  // namespace
 
 CLI::Validator PhaseValue() { return RealIn(-2 * std::numbers::pi, 2 * std::numbers::pi, "rad"); }
 
@@ -180,7 +184,7 @@ void AddPipelineOptions(CLI::App& cmd, PipelineOptions& o) {
   cmd.add_option("--smoothing", o.smoothing,
                  "each recorded joint's smoothing spline leaves this RMS residual [deg]; auto: 0.1 deg, or the "
                  "recording's noise where its fourth differences show more (docs/motion.md)")
-      ->check(AutoOrIn(0.0, 5.0, "an RMS", "deg"))
+      ->check(AutoOrIn(0.0, kMaxSmoothingDeg, "an RMS", "deg"))
       ->capture_default_str();
 }
 

@@ -23,10 +23,17 @@ CLI::Validator FiniteReal();
 // an hour (docs/errors.md).
 constexpr double kMinSecondsPerSample = 1e-3;
 constexpr double kMaxSecondsPerSample = 60.0;
+// The largest RMS residual --smoothing takes [deg].
+constexpr double kMaxSmoothingDeg = 5.0;
 // ... and > 0, >= 0, or within [lo, hi] (unit for the message).
 CLI::Validator PositiveReal();
 CLI::Validator NonNegativeReal();
 CLI::Validator RealIn(double lo, double hi, const std::string& unit = "");
+// What is wrong with `text` as "auto" or a decimal number in [lo, hi] ("" when
+// nothing), `noun` naming the number: the check of AutoOrIn (cli.cc), for
+// values read from files.
+std::string AutoOrInProblem(const std::string& text, double lo, double hi, const std::string& noun,
+                            const std::string& unit = "");
 // A sway phase [rad]: within one turn either way, +-2 pi. A phase is an angle
 // (the sway repeats with 2 pi), and far beyond a turn cos() loses its digits
 // (1e308 gives a constant th2); refused, not reduced, so the outputs record

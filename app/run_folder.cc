@@ -3,10 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
+#include <bipedgen/app/cli.h>
 #include <bipedgen/model/input_error.h>
 #include <bipedgen/model/input_file.h>
 
@@ -121,11 +121,9 @@ RunInputs ReadRunInputs(const fs::path& dir, const CommonOptions& common, const 
     if (pipeline.smoothing == defaults.smoothing && p.contains("smoothing")) {
       const ordered_json& smoothing = p["smoothing"];
       const std::string text = smoothing.is_string() ? smoothing.get<std::string>() : "";
-      char* end = nullptr;
-      const double deg = text == "auto" ? 0.0 : std::strtod(text.c_str(), &end);
-      if (text.empty() || (text != "auto" && (end != text.c_str() + text.size() || !(deg >= 0.0 && deg <= 5.0))))
-        Bad(inputs_path, "pipeline.smoothing", "auto or a residual target in 0 to 5 deg, as --smoothing takes",
-            smoothing);
+      if (!AutoOrInProblem(text, 0.0, kMaxSmoothingDeg, "an RMS", "deg").empty())
+        Bad(inputs_path, "pipeline.smoothing",
+            fmt::format("auto or a residual target in 0 to {} deg, as --smoothing takes", kMaxSmoothingDeg), smoothing);
       r.pipeline.smoothing = text;
     }
     // The stride the run walked, which auto may have found by solving.

@@ -11,6 +11,7 @@
 #include <bipedgen/model/input_file.h>
 #include <bipedgen/model/leg_chain.h>
 #include <bipedgen/model/link_masses.h>
+#include <bipedgen/model/robot_kinematics.h>
 #include <bipedgen/model/loader_support.h>
 #include <bipedgen/model/role_map.h>
 #include <bipedgen/model/urdf_checks.h>
@@ -104,10 +105,11 @@ RobotModel Assemble(const urdf::ModelInterface& urdf, const loader::Roles& roles
                      loader::kMaxTotalMass),
          fmt::format("{:.6g} kg", total), "check the links' masses (kg)");
   for (LegModel& leg : m.legs) {
-    Eigen::Vector3d sole = leg.foot.sole_center;  // from the leg's first joint, at the zero pose
-    for (int k = 1; k < kJointsPerLeg; ++k) sole += leg.joints[static_cast<int>(leg.chain[k])].origin_xyz;
+    // From the leg's first joint to its sole centre, at the zero pose.
+    const double reach =
+        (LegForward(leg, LegAngles{}).S - leg.joints[static_cast<int>(leg.chain[0])].origin_xyz).norm();
     for (JointModel& j : leg.joints)
-      if (j.servo.kp == 0.0) j.servo = WeightServo(total, sole.norm());
+      if (j.servo.kp == 0.0) j.servo = WeightServo(total, reach);
   }
   m.spring = roles.spring;
   m.drive_speed_limit = roles.drive_speed_limit;

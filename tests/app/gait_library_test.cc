@@ -17,8 +17,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <random>
-#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,7 +32,7 @@ using bipedgen::test_support::CommandResult;
 using bipedgen::test_support::CsvColumn;
 using bipedgen::test_support::Quote;
 using bipedgen::test_support::ReadText;
-using bipedgen::test_support::TransformColumns;
+using bipedgen::test_support::WithWhiteNoise;
 
 std::vector<std::string> Recordings() {
   std::vector<std::string> names;
@@ -129,13 +127,9 @@ TEST(GaitLibraryCop, ANoisierRecordingIsSmoothedToItsNoiseAndFollowed) {
   const fs::path dir = fs::temp_directory_path() / ("bipedgen_library_noisy_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::mt19937 rng(20261224);
-  std::normal_distribution<double> noise(0.0, 0.3);
-  const std::set<std::string> joints{"hip_flexion_r", "hip_flexion_l", "knee_angle_r", "knee_angle_l"};
   const fs::path gait = dir / "noisy.mot";
-  std::ofstream(gait) << TransformColumns(
-      ReadText(fs::path(BIPEDGEN_SOURCE_DIR) / "data/gait/subject01_walk1_ik.mot"),
-      [&](const std::string& name) { return joints.count(name) > 0; }, [&](double v) { return v + noise(rng); });
+  std::ofstream(gait) << WithWhiteNoise(
+      ReadText(fs::path(BIPEDGEN_SOURCE_DIR) / "data/gait/subject01_walk1_ik.mot"), 0.3, 20261224);
 
   std::map<std::string, nlohmann::json> sims;
   for (const std::string smoothing : {"auto", "0.1"}) {

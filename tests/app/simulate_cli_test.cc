@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -151,13 +150,9 @@ TEST(SimulateCli, ARunsSmoothingIsReplayed) {
 
   // A run written before --smoothing (no key) was smoothed to 0.1 deg, and is
   // replayed so even where auto would smooth more: a recording with 0.3 deg of noise.
-  std::mt19937 rng(7);
-  std::normal_distribution<double> noise(0.0, 0.3);
   const fs::path gait = run / "noisy.mot";
-  std::ofstream(gait) << bipedgen::test_support::TransformColumns(
-      ReadText(fs::path(BIPEDGEN_SOURCE_DIR) / "data/gait/subject01_walk1_ik.mot"),
-      [](const std::string& name) { return name.rfind("hip_flexion_", 0) == 0 || name.rfind("knee_angle_", 0) == 0; },
-      [&](double v) { return v + noise(rng); });
+  std::ofstream(gait) << bipedgen::test_support::WithWhiteNoise(
+      ReadText(fs::path(BIPEDGEN_SOURCE_DIR) / "data/gait/subject01_walk1_ik.mot"), 0.3, 7);
   const fs::path old = TempDir("smoothing_old");
   ASSERT_EQ(Bipedgen("analyze -q --smoothing 0.1 --gait " + Quote(gait.string()) + " --out " + Quote(old.string())).code,
             0);

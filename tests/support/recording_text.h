@@ -1,8 +1,9 @@
 // Recordings made from others as text, for the tests: the same walk written in
-// another model's convention.
+// another model's convention, or with more noise.
 #pragma once
 
 #include <cstdio>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -48,6 +49,16 @@ std::string TransformColumns(const std::string& mot, Pick pick, F f) {
 inline std::string NegateColumns(const std::string& mot, const std::string& prefix) {
   return TransformColumns(
       mot, [&](const std::string& name) { return name.rfind(prefix, 0) == 0; }, [](double v) { return -v; });
+}
+
+// Seeded white noise of standard deviation `sigma` (the file's unit) added to
+// the hip flexion and knee columns, as a noisier motion capture would give.
+inline std::string WithWhiteNoise(const std::string& mot, double sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  return TransformColumns(
+      mot, [](const std::string& name) { return name.rfind("hip_flexion_", 0) == 0 || name.rfind("knee_angle_", 0) == 0; },
+      [&](double v) { return v + noise(rng); });
 }
 
 }  // namespace bipedgen::test_support
