@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <span>
@@ -93,19 +94,48 @@ void JointTrajectories::Evaluate(double t, double* q, double* qd, double* qdd) c
   }
 }
 
+namespace {
+
+// The fourth divided difference's weights on samples i .. i + 4, scaled to unit
+// length: sum c_j y_j is zero on any cubic and has variance sigma^2 on white
+// noise of sigma. Even sampling gives (1, -4, 6, -4, 1) / sqrt(70). False for
+// a window with a repeated time.
+bool UnitFourthDifference(const std::vector<double>& t, std::size_t i, std::array<double, 5>& c) {
+  const double span = t[i + 4] - t[i];
+  double length = 0.0;
+  for (int j = 0; j < 5; ++j) {
+    double product = 1.0;
+    for (int k = 0; k < 5; ++k)
+      if (k != j) product *= (t[i + j] - t[i + k]) / span;  // in units of the span: no overflow
+    c[j] = 1.0 / product;
+    length += c[j] * c[j];
+  }
+  if (!(span > 0.0) || !std::isfinite(length)) return false;
+  for (double& w : c) w /= std::sqrt(length);
+  return true;
+}
+
+}  // namespace
+
 double RecordingNoise(const RecordedJoints& joints) {
+  const std::vector<double>& t = joints.time;
   double sum = 0.0;
   int series = 0;
   for (const model::Side side : {model::Side::kLeft, model::Side::kRight})
     for (const JointRole role : {JointRole::kHipPitch, JointRole::kKnee}) {
       const std::vector<double>& y = joints.q[JointIndex(side, role)];
-      if (y.size() < 5) return 0.0;
-      double d4_squares = 0.0;
-      for (std::size_t i = 0; i + 4 < y.size(); ++i) {
-        const double d4 = y[i] - 4.0 * y[i + 1] + 6.0 * y[i + 2] - 4.0 * y[i + 3] + y[i + 4];
-        d4_squares += d4 * d4;
+      double squares = 0.0;
+      int windows = 0;
+      std::array<double, 5> c{};
+      for (std::size_t i = 0; i + 4 < std::min(t.size(), y.size()); ++i) {
+        if (!UnitFourthDifference(t, i, c)) continue;
+        double d = 0.0;
+        for (int j = 0; j < 5; ++j) d += c[j] * y[i + j];
+        squares += d * d;
+        ++windows;
       }
-      sum += d4_squares / static_cast<double>(y.size() - 4) / 70.0;
+      if (windows == 0) return 0.0;
+      sum += squares / windows;
       ++series;
     }
   return std::sqrt(sum / series);

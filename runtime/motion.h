@@ -78,10 +78,13 @@ struct TimeScaleOptions {
 };
 
 // The white noise in a recording's angles [rad], estimated from fourth
-// differences (the gait's own fourth difference is small at 60-120 Hz, and
-// white noise of sigma has one of variance 70 sigma^2): per joint
-// sqrt(mean(D4^2) / 70), over the hip pitch and knee joints (the retargeted
-// ones) their RMS. 0 with fewer than 5 samples. Assumes about even sampling.
+// divided differences scaled to unit variance on white noise (the gait's own
+// is small at 60-120 Hz; even sampling: sqrt(mean(D4^2) / 70), D4 the fourth
+// difference), per joint, over the hip pitch and knee joints (the retargeted
+// ones) their RMS. Any sampling: the divided differences are zero on cubics
+// whatever the spacing, where D4 takes timing jitter for noise (4 ms at 100 Hz
+// read as 0.34 deg on a gait-like recording, tests/motion). 0 without five
+// distinct times.
 double RecordingNoise(const RecordedJoints& joints);
 
 struct TimeScale {

@@ -256,11 +256,14 @@ TEST(MotionTest, DefaultSmoothingMovesThePitchJointsByTheTargetAndLeavesZerosZer
 }
 
 // A gait-like recording at 100 Hz (harmonics of a 1 Hz stride on the hips
-// and knees), with white noise of `sigma` [rad] on those joints (seeded).
-RecordedJoints NoisyRecording(double sigma) {
+// and knees), with white noise of `sigma` [rad] on those joints (seeded), its
+// sample times moved by up to `jitter` [s] either way (uniform, seeded).
+RecordedJoints NoisyRecording(double sigma, double jitter = 0.0) {
   RecordedJoints r;
   const int n = 500;
-  for (int i = 0; i < n; ++i) r.time.push_back(0.01 * i);
+  std::mt19937 clock(7);
+  std::uniform_real_distribution<double> late(-jitter, jitter);
+  for (int i = 0; i < n; ++i) r.time.push_back(0.01 * i + (jitter > 0.0 ? late(clock) : 0.0));
   for (auto& q : r.q) q.assign(n, 0.0);
   std::mt19937 rng(20261224);
   std::normal_distribution<double> noise(0.0, sigma);
@@ -288,6 +291,42 @@ TEST(MotionTest, RecordingNoiseFindsTheWhiteNoiseOfTheAngles) {
   short_one.time.resize(4);
   for (auto& q : short_one.q) q.resize(4);
   EXPECT_EQ(RecordingNoise(short_one), 0.0);
+}
+
+// Unevenly sampled (times off by up to 4 ms at 100 Hz, a recorder's jitter):
+// the divided differences find the noise as on the even grid, where the plain
+// fourth difference (1, -4, 6, -4, 1) / sqrt(70), the estimate before, takes
+// the jitter for noise.
+TEST(MotionTest, RecordingNoiseFindsTheNoiseOfAnUnevenlySampledRecording) {
+  const auto plain = [](const RecordedJoints& r) {
+    double sum = 0.0;
+    for (const Side side : {Side::kLeft, Side::kRight})
+      for (const JointRole role : {JointRole::kHipPitch, JointRole::kKnee}) {
+        const std::vector<double>& y = r.q[JointIndex(side, role)];
+        double squares = 0.0;
+        for (std::size_t i = 0; i + 4 < y.size(); ++i) {
+          const double d = y[i] - 4.0 * y[i + 1] + 6.0 * y[i + 2] - 4.0 * y[i + 3] + y[i + 4];
+          squares += d * d / 70.0;
+        }
+        sum += squares / static_cast<double>(y.size() - 4) / 4.0;
+      }
+    return std::sqrt(sum);
+  };
+  // Without noise: the jitter alone reads as 0.34 deg of noise to the plain difference.
+  const RecordedJoints clean = NoisyRecording(0.0, 0.004);
+  EXPECT_LT(RecordingNoise(clean), 0.01 * kDeg);
+  EXPECT_GT(plain(clean), 0.3 * kDeg);
+  for (const double sigma : {0.1 * kDeg, 0.3 * kDeg}) {
+    const RecordedJoints r = NoisyRecording(sigma, 0.004);
+    EXPECT_NEAR(RecordingNoise(r), sigma, 0.05 * sigma) << sigma / kDeg << " deg";
+    EXPECT_GT(plain(r), sigma + 0.1 * kDeg) << sigma / kDeg << " deg";
+    // On the even grid the two are one estimate.
+    EXPECT_NEAR(plain(NoisyRecording(sigma)), RecordingNoise(NoisyRecording(sigma)), 1e-12 * sigma);
+  }
+  // Repeated times give no difference, not a NaN.
+  RecordedJoints still = NoisyRecording(0.3 * kDeg);
+  std::fill(still.time.begin(), still.time.end(), 1.0);
+  EXPECT_EQ(RecordingNoise(still), 0.0);
 }
 
 // With smoothing_to_noise the target is the noise where the noise is larger,
