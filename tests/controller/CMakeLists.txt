@@ -17,10 +17,11 @@ if(NOT BIPEDGEN_SANITIZE)
   set_target_properties(kernels_cxx17_double PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   target_compile_options(kernels_cxx17_double PRIVATE ${_strict} -fstack-usage)
 
-  # The same with BIPEDGEN_KERNEL_LIBM (the C library's sin and cos), which must keep compiling.
+  # The same with BIPEDGEN_KERNEL_LIBM (the C library's sin and cos), which must keep compiling:
+  # at -O0 (after the build type's flags), as compiling is all it checks, in a third of -O3's time.
   add_library(kernels_cxx17_double_libm OBJECT ${_gen_cc})
   set_target_properties(kernels_cxx17_double_libm PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-  target_compile_options(kernels_cxx17_double_libm PRIVATE ${_strict})
+  target_compile_options(kernels_cxx17_double_libm PRIVATE ${_strict} -O0)
   target_compile_definitions(kernels_cxx17_double_libm PRIVATE BIPEDGEN_KERNEL_LIBM)
 endif()
 
