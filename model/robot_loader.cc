@@ -11,8 +11,8 @@
 #include <bipedgen/model/input_file.h>
 #include <bipedgen/model/leg_chain.h>
 #include <bipedgen/model/link_masses.h>
-#include <bipedgen/model/robot_kinematics.h>
 #include <bipedgen/model/loader_support.h>
+#include <bipedgen/model/robot_kinematics.h>
 #include <bipedgen/model/role_map.h>
 #include <bipedgen/model/urdf_checks.h>
 

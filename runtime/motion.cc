@@ -102,6 +102,7 @@ namespace {
 // a window with a repeated time.
 bool UnitFourthDifference(const std::vector<double>& t, std::size_t i, std::array<double, 5>& c) {
   const double span = t[i + 4] - t[i];
+  if (!(span > 0.0)) return false;
   double length = 0.0;
   for (int j = 0; j < 5; ++j) {
     double product = 1.0;
@@ -110,7 +111,7 @@ bool UnitFourthDifference(const std::vector<double>& t, std::size_t i, std::arra
     c[j] = 1.0 / product;
     length += c[j] * c[j];
   }
-  if (!(span > 0.0) || !std::isfinite(length)) return false;
+  if (!std::isfinite(length)) return false;  // a repeated time inside the window
   for (double& w : c) w /= std::sqrt(length);
   return true;
 }

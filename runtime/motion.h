@@ -77,14 +77,14 @@ struct TimeScaleOptions {
   bool smoothing_to_noise = false;
 };
 
-// The white noise in a recording's angles [rad], estimated from fourth
-// divided differences scaled to unit variance on white noise (the gait's own
-// is small at 60-120 Hz; even sampling: sqrt(mean(D4^2) / 70), D4 the fourth
-// difference), per joint, over the hip pitch and knee joints (the retargeted
-// ones) their RMS. Any sampling: the divided differences are zero on cubics
-// whatever the spacing, where D4 takes timing jitter for noise (4 ms at 100 Hz
-// read as 0.34 deg on a gait-like recording, tests/motion). 0 without five
-// distinct times.
+// The white noise in a recording's angles [rad]: per joint, the RMS of the
+// fourth divided differences over windows of five samples, each scaled to unit
+// variance on white noise (on an even grid sqrt(mean(D4^2) / 70), D4 the plain
+// fourth difference); over the hip pitch and knee joints (the retargeted ones)
+// their RMS. The gait's own part is small at 60-120 Hz. The divided
+// differences vanish on cubics at any spacing, so timing jitter is not taken
+// for noise (D4 reads 4 ms of jitter at 100 Hz as 0.34 deg: tests/motion).
+// 0 without a window of five distinct times.
 double RecordingNoise(const RecordedJoints& joints);
 
 struct TimeScale {
