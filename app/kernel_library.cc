@@ -17,7 +17,8 @@ struct KernelTable {
   int format;
   int size;  // sizeof(KernelTable) in the shim
   int num_parameters;
-  int balance_outputs, zmp_sensitivity_outputs, joint_torques_outputs, skeleton_outputs, leg_kinematics_outputs;
+  int balance_outputs, zmp_sensitivity_outputs, joint_torques_outputs, skeleton_outputs, leg_kinematics_outputs,
+      torque_sensitivity_outputs;
   const double* default_parameters;
   double min_foot_separation;
   double min_vertical_load_fraction;
@@ -27,6 +28,7 @@ struct KernelTable {
   BipedModel::JointTorquesBatch joint_torques_left_batch, joint_torques_right_batch;
   BipedModel::KinematicsBatch skeleton_batch;
   BipedModel::Kinematics leg_kinematics;
+  BipedModel::TorqueSensitivityBatch torque_sensitivity_left_batch, torque_sensitivity_right_batch;
 };
 using TableFunction = KernelTable (*)() noexcept;
 
@@ -43,6 +45,8 @@ using Balance = void (*)(const double*, const double*, const double*, const doub
 using BalanceBatch = void (*)(int, const double*, const double*, const double*, const double*, double*) noexcept;
 using JointTorquesBatch = void (*)(int, const double*, const double*, const double*, const double*, const double*,
                                    const double*, double*) noexcept;
+using TorqueSensitivityBatch = void (*)(int, const double*, const double*, const double*, const double*,
+                                        const double*, const double*, double*) noexcept;
 using Kinematics = void (*)(const double*, const double*, double*) noexcept;
 using KinematicsBatch = void (*)(int, const double*, const double*, double*) noexcept;
 }}  // namespace
@@ -52,7 +56,8 @@ struct BipedgenKernelTable {{
   int format;
   int size;
   int num_parameters;
-  int balance_outputs, zmp_sensitivity_outputs, joint_torques_outputs, skeleton_outputs, leg_kinematics_outputs;
+  int balance_outputs, zmp_sensitivity_outputs, joint_torques_outputs, skeleton_outputs, leg_kinematics_outputs,
+      torque_sensitivity_outputs;
   const double* default_parameters;
   double min_foot_separation;
   double min_vertical_load_fraction;
@@ -62,15 +67,17 @@ struct BipedgenKernelTable {{
   JointTorquesBatch joint_torques_left_batch, joint_torques_right_batch;
   KinematicsBatch skeleton_batch;
   Kinematics leg_kinematics;
+  TorqueSensitivityBatch torque_sensitivity_left_batch, torque_sensitivity_right_batch;
 }};
 
 __attribute__((visibility("default"))) BipedgenKernelTable {symbol}() noexcept {{
   return {{{format}, static_cast<int>(sizeof(BipedgenKernelTable)), k::kNumParameters,
           k::BalanceOut::kCount, k::ZmpSensitivityOut::kCount, k::JointTorquesOut::kCount, k::SkeletonOut::kCount,
-          k::LegKinematicsOut::kCount, k::kDefaultParameters, k::kMinFootSeparation, k::kMinVerticalLoadFraction,
+          k::LegKinematicsOut::kCount, k::TorqueSensitivityOut::kCount, k::kDefaultParameters, k::kMinFootSeparation, k::kMinVerticalLoadFraction,
           k::BalanceLeft, k::BalanceRight, k::BalanceLeftBatch, k::BalanceRightBatch,
           k::ZmpSensitivityLeftBatch, k::ZmpSensitivityRightBatch, k::JointTorquesLeftBatch,
-          k::JointTorquesRightBatch, k::SkeletonBatch, k::LegKinematics}};
+          k::JointTorquesRightBatch, k::SkeletonBatch, k::LegKinematics, k::TorqueSensitivityLeftBatch,
+          k::TorqueSensitivityRightBatch}};
 }}
 }}
 )";
@@ -85,7 +92,8 @@ std::string TableProblem(const KernelTable& t, int num_parameters) {
     return fmt::format("{} parameters, the derivation's kernels take {}", t.num_parameters, num_parameters);
   if (t.balance_outputs != k::BalanceOut::kCount || t.zmp_sensitivity_outputs != k::ZmpSensitivityOut::kCount ||
       t.joint_torques_outputs != k::JointTorquesOut::kCount || t.skeleton_outputs != k::SkeletonOut::kCount ||
-      t.leg_kinematics_outputs != k::LegKinematicsOut::kCount)
+      t.leg_kinematics_outputs != k::LegKinematicsOut::kCount ||
+      t.torque_sensitivity_outputs != k::TorqueSensitivityOut::kCount)
     return "output counts other than the shipped kernels' layouts";
   return {};
 }
@@ -120,6 +128,7 @@ std::optional<BipedModel> OpenKernelLibrary(const std::filesystem::path& library
   set.balance_batch = {t.balance_left_batch, t.balance_right_batch};
   set.zmp_sensitivity_batch = {t.zmp_sensitivity_left_batch, t.zmp_sensitivity_right_batch};
   set.joint_torques_batch = {t.joint_torques_left_batch, t.joint_torques_right_batch};
+  set.torque_sensitivity_batch = {t.torque_sensitivity_left_batch, t.torque_sensitivity_right_batch};
   set.skeleton_batch = t.skeleton_batch;
   set.leg_kinematics = t.leg_kinematics;
   set.params.assign(t.default_parameters, t.default_parameters + t.num_parameters);

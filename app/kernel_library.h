@@ -13,7 +13,7 @@ namespace bipedgen::app {
 
 // Bumped whenever the shim's table changes: a library of another format is
 // rebuilt, never read.
-inline constexpr int kKernelTableFormat = 1;
+inline constexpr int kKernelTableFormat = 2;
 
 // The shim's source, compiled beside the package's sources; it includes
 // `package_header` (the package's biped_kernels.h, relative to the shim). A

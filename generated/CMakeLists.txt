@@ -12,6 +12,8 @@ add_library(bipedgen_kernels
   zmp_sensitivity_right.cc
   skeleton.cc
   leg_kinematics.cc
+  torque_sensitivity_left.cc
+  torque_sensitivity_right.cc
   kernel_math.h
 )
 add_library(bipedgen::kernels ALIAS bipedgen_kernels)

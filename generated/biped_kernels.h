@@ -12,6 +12,8 @@
 #include "zmp_sensitivity_right.h"
 #include "skeleton.h"
 #include "leg_kinematics.h"
+#include "torque_sensitivity_left.h"
+#include "torque_sensitivity_right.h"
 
 namespace bipedgen::kernels {
 
@@ -591,8 +593,39 @@ struct LegKinematicsOut {
   };
 };
 
+// Output indices of TorqueSensitivityLeft and TorqueSensitivityRight.
+struct TorqueSensitivityOut {
+  enum : int {
+    ktau_planned_thL1 = 0,
+    ktau_planned_thL2 = 1,
+    ktau_planned_thL3 = 2,
+    ktau_planned_thL4 = 3,
+    ktau_planned_thL5 = 4,
+    ktau_planned_thL6 = 5,
+    ktau_planned_thR1 = 6,
+    ktau_planned_thR2 = 7,
+    ktau_planned_thR3 = 8,
+    ktau_planned_thR4 = 9,
+    ktau_planned_thR5 = 10,
+    ktau_planned_thR6 = 11,
+    kdtau_planned_thL1 = 12,
+    kdtau_planned_thL2 = 13,
+    kdtau_planned_thL3 = 14,
+    kdtau_planned_thL4 = 15,
+    kdtau_planned_thL5 = 16,
+    kdtau_planned_thL6 = 17,
+    kdtau_planned_thR1 = 18,
+    kdtau_planned_thR2 = 19,
+    kdtau_planned_thR3 = 20,
+    kdtau_planned_thR4 = 21,
+    kdtau_planned_thR5 = 22,
+    kdtau_planned_thR6 = 23,
+    kCount = 24
+  };
+};
+
 // Every kernel of this folder.
-inline constexpr const char* kKernelNames[] = {"BalanceLeft", "NewtonEulerLeft", "JointTorquesLeft", "ZmpSensitivityLeft", "BalanceRight", "NewtonEulerRight", "JointTorquesRight", "ZmpSensitivityRight", "Skeleton", "LegKinematics"};
+inline constexpr const char* kKernelNames[] = {"BalanceLeft", "NewtonEulerLeft", "JointTorquesLeft", "ZmpSensitivityLeft", "BalanceRight", "NewtonEulerRight", "JointTorquesRight", "ZmpSensitivityRight", "Skeleton", "LegKinematics", "TorqueSensitivityLeft", "TorqueSensitivityRight"};
 
 // The kernels with a batch entry point, beside their per-sample form, each with
 // its own arguments (argument a: argument_names[a], argument_sizes[a]
@@ -621,6 +654,10 @@ inline void SkeletonArgs(const double* const* a, double* out) noexcept { Skeleto
 inline void SkeletonBatchArgs(int n, const double* const* a, double* out) noexcept { SkeletonBatch(n, a[0], a[1], out); }
 inline void LegKinematicsArgs(const double* const* a, double* out) noexcept { LegKinematics(a[0], a[1], out); }
 inline void LegKinematicsBatchArgs(int n, const double* const* a, double* out) noexcept { LegKinematicsBatch(n, a[0], a[1], out); }
+inline void TorqueSensitivityLeftArgs(const double* const* a, double* out) noexcept { TorqueSensitivityLeft(a[0], a[1], a[2], a[3], a[4], a[5], out); }
+inline void TorqueSensitivityLeftBatchArgs(int n, const double* const* a, double* out) noexcept { TorqueSensitivityLeftBatch(n, a[0], a[1], a[2], a[3], a[4], a[5], out); }
+inline void TorqueSensitivityRightArgs(const double* const* a, double* out) noexcept { TorqueSensitivityRight(a[0], a[1], a[2], a[3], a[4], a[5], out); }
+inline void TorqueSensitivityRightBatchArgs(int n, const double* const* a, double* out) noexcept { TorqueSensitivityRightBatch(n, a[0], a[1], a[2], a[3], a[4], a[5], out); }
 }  // namespace batch_table
 struct BatchKernel {
   const char* name;
@@ -642,6 +679,8 @@ inline constexpr BatchKernel kBatchKernels[] = {
     {"ZmpSensitivityRight", 4, {"q", "qd", "qdd", "params"}, {12, 12, 12, 15}, ZmpSensitivityRightDims::kOut, batch_table::ZmpSensitivityRightArgs, batch_table::ZmpSensitivityRightBatchArgs},
     {"Skeleton", 2, {"q", "params"}, {12, 15}, SkeletonDims::kOut, batch_table::SkeletonArgs, batch_table::SkeletonBatchArgs},
     {"LegKinematics", 2, {"q", "params"}, {12, 15}, LegKinematicsDims::kOut, batch_table::LegKinematicsArgs, batch_table::LegKinematicsBatchArgs},
+    {"TorqueSensitivityLeft", 6, {"q", "qd", "qdd", "params", "double_support", "direction"}, {12, 12, 12, 15, 1, 36}, TorqueSensitivityLeftDims::kOut, batch_table::TorqueSensitivityLeftArgs, batch_table::TorqueSensitivityLeftBatchArgs},
+    {"TorqueSensitivityRight", 6, {"q", "qd", "qdd", "params", "double_support", "direction"}, {12, 12, 12, 15, 1, 36}, TorqueSensitivityRightDims::kOut, batch_table::TorqueSensitivityRightArgs, batch_table::TorqueSensitivityRightBatchArgs},
 };
 
 }  // namespace bipedgen::kernels

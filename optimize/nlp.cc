@@ -11,6 +11,12 @@ std::string Nlp::VariableName(int i) const {
   return name;
 }
 
+void Nlp::ConstraintsOfRows(std::span<const double> x, std::span<const int> rows, std::span<double> g) {
+  std::vector<double> all(num_constraints());
+  Constraints(x, all);
+  for (std::size_t i = 0; i < rows.size(); ++i) g[i] = all[rows[i]];
+}
+
 void Nlp::JacobianValuesOfRows(std::span<const double> x, std::span<const int> rows, std::span<double> values) {
   const SparsityPattern& p = JacobianStructure();
   std::vector<double> all(p.size());

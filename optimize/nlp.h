@@ -38,6 +38,10 @@ class Nlp {
   virtual double Objective(std::span<const double> x) = 0;
   virtual void ObjectiveGradient(std::span<const double> x, std::span<double> gradient) = 0;
   virtual void Constraints(std::span<const double> x, std::span<double> g) = 0;
+  // The values of the rows in rows (ascending), in that order; a working set
+  // (working_set.h) asks for its rows only. The default computes every row
+  // and picks; a problem may compute fewer.
+  virtual void ConstraintsOfRows(std::span<const double> x, std::span<const int> rows, std::span<double> g);
   virtual const SparsityPattern& JacobianStructure() const noexcept = 0;
   virtual void JacobianValues(std::span<const double> x, std::span<double> values) = 0;
   // The values of the entries whose row is in rows (ascending), in the order

@@ -33,6 +33,7 @@ std::string LimitedBy(const runtime::GaitPlan& plan, const SwayProblem& problem,
     switch (info.kind) {
       case RowKind::kJointLimit: add(symbol(info.joint) + " at its limit"); break;
       case RowKind::kJointSpeed: add(symbol(info.joint) + " at the drive speed"); break;
+      case RowKind::kJointTorque: add(symbol(info.joint) + " at its effort"); break;
       case RowKind::kRollLimit: add("the sway at the roll limit"); break;
       case RowKind::kSpeedLimit: add("the sway at the drive speed"); break;
       default: break;

@@ -22,13 +22,17 @@ using runtime::Vec2;
 
 bool IsPolygonRow(RowKind k) noexcept {
   return k != RowKind::kRollLimit && k != RowKind::kSpeedLimit && k != RowKind::kJointLimit &&
-         k != RowKind::kJointSpeed;
+         k != RowKind::kJointSpeed && k != RowKind::kJointTorque;
 }
 bool IsJointRow(RowKind k) noexcept { return k == RowKind::kJointLimit || k == RowKind::kJointSpeed; }
 
 // The joints the body offset moves most, whose limits and speeds get rows: hip
 // pitch, knee and ankle pitch of both legs (q indices).
 constexpr std::array<int, 6> kPitchJoints = {2, 3, 4, 8, 9, 10};
+
+// A torque row starts a working set (CandidateRows) when its slack is a local
+// minimum within this share of the effort; the rounds add any other it violates.
+constexpr double kTorqueCandidateShare = 0.1;
 
 int PitchSlot(int joint) noexcept {
   return static_cast<int>(std::find(kPitchJoints.begin(), kPitchJoints.end(), joint) - kPitchJoints.begin());
@@ -54,7 +58,7 @@ double MaxSwayAmplitude(const runtime::GaitPlan& plan) noexcept {
 }
 
 SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions options)
-    : plan_(&plan), options_(std::move(options)), ws_(plan, options_.offset_spacing > 0.0) {
+    : plan_(&plan), options_(std::move(options)), ws_(plan, options_.offset_spacing > 0.0), torque_kernels_(plan.biped) {
   const SwayProblemOptions& o = options_;
   const int events = plan.sway.num_events();
   n_amp_ = o.per_step ? events : 1;
@@ -143,6 +147,12 @@ SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions optio
     for (int i = 0; i < n; ++i) effect_begin_[i + 1] = effect_begin_[i] + std::max(0, coef_hi_[i] - coef_lo_[i] + 1);
     effect_.resize(effect_begin_[n]);
     pitch_state_.resize(n);
+    for (int j = 0; j < runtime::kJointCount; ++j)
+      if (plan.joint_effort[j] > 0.0) torque_joints_.push_back(j);
+    torque_.resize(n);
+    torque_jacobian_.resize(n);
+    torque_ready_.assign(n, 0);
+    torque_jacobian_ready_.assign(n, 0);
   }
   if (o.objective == SwayObjective::kMaxMargin) margin_var_ = n_vars_++;
   th2_lower_ = std::max(plan.hip_roll_lower, -plan.ankle_roll_upper);
@@ -170,10 +180,12 @@ SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions optio
     kinds.push_back(RowKind::kSpeedLimit);
     std::vector<RowInfo> sample_rows;
     for (RowKind kind : kinds) sample_rows.push_back({static_cast<int>(i), kind});
-    if (n_off_ > 0)
+    if (n_off_ > 0) {
       for (RowKind kind : {RowKind::kJointLimit, RowKind::kJointSpeed})
         for (int jj = 0; jj < static_cast<int>(kPitchJoints.size()); ++jj)
           sample_rows.push_back({static_cast<int>(i), kind, kPitchJoints[jj]});
+      for (const int j : torque_joints_) sample_rows.push_back({static_cast<int>(i), RowKind::kJointTorque, j});
+    }
     for (const RowInfo& info : sample_rows) {
       const RowKind kind = info.kind;
       const int row = static_cast<int>(rows_.size());
@@ -197,6 +209,8 @@ SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions optio
     }
   }
   row_begin_.push_back(jacobian_.size());
+  all_rows_.resize(rows_.size());
+  for (std::size_t r = 0; r < rows_.size(); ++r) all_rows_[r] = static_cast<int>(r);
 
   // The epigraph starts feasible: m at the smallest margin of the start.
   if (margin_var_ >= 0) {
@@ -208,7 +222,7 @@ SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions optio
 }
 
 bool SwayProblem::DependsOnOffset(RowKind kind) const noexcept {
-  return n_off_ > 0 && (IsPolygonRow(kind) || IsJointRow(kind));
+  return n_off_ > 0 && (IsPolygonRow(kind) || IsJointRow(kind) || kind == RowKind::kJointTorque);
 }
 
 int SwayProblem::VariableOf(int param) const noexcept {
@@ -248,6 +262,9 @@ void SwayProblem::ConstraintBounds(std::span<double> lower, std::span<double> up
           lower[r] = std::max(lower[r], runtime::kFlatFloorMinKnee);
         break;
       }
+      case RowKind::kJointTorque:
+        lower[r] = -plan_->joint_effort[rows_[r].joint], upper[r] = plan_->joint_effort[rows_[r].joint];
+        break;
       default:
         lower[r] = polygon_lower, upper[r] = kInfinity;
     }
@@ -297,30 +314,36 @@ void SwayProblem::ObjectiveGradient(std::span<const double> x, std::span<double>
   for (int k = 0; k < n_amp_; ++k) gradient[k] = 2.0 * x[k];
 }
 
-void SwayProblem::Constraints(std::span<const double> x, std::span<double> g) {
+void SwayProblem::Constraints(std::span<const double> x, std::span<double> g) { ConstraintsOfRows(x, all_rows_, g); }
+
+void SwayProblem::ConstraintsOfRows(std::span<const double> x, std::span<const int> rows, std::span<double> g) {
   Update(x);
+  UpdateTorques(rows, false);
   const double m = margin_var_ >= 0 ? x[margin_var_] : 0.0;
-  for (std::size_t r = 0; r < rows_.size(); ++r) {
-    const SwaySample& s = ws_.samples[rows_[r].sample];
-    switch (rows_[r].kind) {
-      case RowKind::kRollLimit: g[r] = s.th2; break;
-      case RowKind::kSpeedLimit: g[r] = s.th2d; break;
-      case RowKind::kJointLimit: g[r] = pitch_state_[rows_[r].sample][PitchSlot(rows_[r].joint)]; break;
-      case RowKind::kJointSpeed: g[r] = pitch_state_[rows_[r].sample][6 + PitchSlot(rows_[r].joint)]; break;
-      default: g[r] = RowValue(s, rows_[r].kind) - m;
-    }
+  for (std::size_t k = 0; k < rows.size(); ++k) g[k] = RowConstraint(rows[k], m);
+}
+
+double SwayProblem::RowConstraint(int r, double margin) const {
+  const RowInfo& info = rows_[r];
+  const SwaySample& s = ws_.samples[info.sample];
+  switch (info.kind) {
+    case RowKind::kRollLimit: return s.th2;
+    case RowKind::kSpeedLimit: return s.th2d;
+    case RowKind::kJointLimit: return pitch_state_[info.sample][PitchSlot(info.joint)];
+    case RowKind::kJointSpeed: return pitch_state_[info.sample][6 + PitchSlot(info.joint)];
+    case RowKind::kJointTorque: return torque_[info.sample][info.joint];
+    default: return RowValue(s, info.kind) - margin;
   }
 }
 
 void SwayProblem::JacobianValues(std::span<const double> x, std::span<double> values) {
-  Update(x);
-  UpdateOffsetJacobian(x);
-  for (std::size_t r = 0; r < rows_.size(); ++r) RowJacobian(static_cast<int>(r), values.data() + row_begin_[r]);
+  JacobianValuesOfRows(x, all_rows_, values);  // the pattern is row by row
 }
 
 void SwayProblem::JacobianValuesOfRows(std::span<const double> x, std::span<const int> rows, std::span<double> values) {
   Update(x);
   UpdateOffsetJacobian(x);
+  UpdateTorques(rows, true);
   double* v = values.data();
   for (const int r : rows) {
     RowJacobian(r, v);
@@ -332,6 +355,12 @@ void SwayProblem::RowJacobian(int r, double* values) const {
   const int i = rows_[r].sample;
   const SwaySample& s = ws_.samples[i];
   const RowKind kind = rows_[r].kind;
+  if (kind == RowKind::kJointTorque) {
+    const auto& columns = torque_jacobian_[i];
+    assert(static_cast<int>(columns.size()) == row_begin_[r + 1] - row_begin_[r]);
+    for (std::size_t c = 0; c < columns.size(); ++c) values[c] = columns[c][rows_[r].joint];
+    return;
+  }
   int k = 0;
   for (int j = 0; j < s.n_nonzero && !IsJointRow(kind); ++j) {
     if (VariableOf(s.param[j]) < 0) continue;
@@ -347,8 +376,8 @@ void SwayProblem::RowJacobian(int r, double* values) const {
       const OffsetEffect& e = effect_[effect_begin_[i] + m - coef_lo_[i]];
       const auto& d = e.d_polygon;
       switch (kind) {
-        case RowKind::kJointLimit: values[k++] = e.d_q[PitchSlot(rows_[r].joint)]; break;
-        case RowKind::kJointSpeed: values[k++] = e.d_qd[PitchSlot(rows_[r].joint)]; break;
+        case RowKind::kJointLimit: values[k++] = e.d_state[rows_[r].joint]; break;
+        case RowKind::kJointSpeed: values[k++] = e.d_state[runtime::kJointCount + rows_[r].joint]; break;
         default: values[k++] = PolygonDerivative(s, kind, {d[0], d[1]}, {Vec2{d[2], d[3]}, Vec2{d[4], d[5]}});
       }
     }
@@ -416,8 +445,11 @@ std::vector<int> SwayProblem::CandidateRows(std::span<const double> x) {
       if (IsPolygonRow(rows_[r].kind)) out.push_back(r);
   for (const auto& [kind, rs] : by_kind) {
     const int n = static_cast<int>(rs.size());
+    // A torque row's Jacobian costs kernel calls: only those near the effort.
+    const bool torque = kind.first == static_cast<int>(RowKind::kJointTorque);
     for (int j = 0; j < n; ++j) {
       const double s = slack[rs[j]];
+      if (torque && s > kTorqueCandidateShare * plan_->joint_effort[kind.second]) continue;
       if ((j == 0 || s <= slack[rs[j - 1]]) && (j == n - 1 || s <= slack[rs[j + 1]])) out.push_back(rs[j]);
     }
   }
@@ -429,6 +461,8 @@ std::vector<int> SwayProblem::CandidateRows(std::span<const double> x) {
 void SwayProblem::Update(std::span<const double> x) {
   if (cached_x_.size() == x.size() && std::equal(x.begin(), x.end(), cached_x_.begin())) return;
   cached_x_.assign(x.begin(), x.end());
+  std::fill(torque_ready_.begin(), torque_ready_.end(), 0);
+  std::fill(torque_jacobian_ready_.begin(), torque_jacobian_ready_.end(), 0);
   sway_.amplitude.resize(n_amp_);
   std::copy(x.begin(), x.begin() + n_amp_, sway_.amplitude.begin());
   sway_.phase = phase_var_ >= 0 ? x[phase_var_] : options_.start_phase;
@@ -452,6 +486,52 @@ void SwayProblem::Update(std::span<const double> x) {
       pitch_state_[i][jj] = state[kPitchJoints[jj]], pitch_state_[i][6 + jj] = state[runtime::kJointCount + kPitchJoints[jj]];
   }
   if (!rows_.empty()) smallest_.emplace_back(cached_x_, SmallestRowValue());
+}
+
+// One kernel call per torque-row sample not yet evaluated at this point, and
+// with derivatives one per variable of its rows, in their Jacobian order:
+// the sway's parameters move the roll joints (AddSway), the offset's
+// coefficients every joint (OffsetEffect::d_state).
+void SwayProblem::UpdateTorques(std::span<const int> rows, bool derivatives) {
+  if (torque_joints_.empty()) return;
+  constexpr int kJ = runtime::kJointCount;
+  torque_kernels_.Clear();
+  torque_queued_.clear();
+  for (const int r : rows) {
+    if (rows_[r].kind != RowKind::kJointTorque) continue;
+    const int i = rows_[r].sample;
+    const bool value = !torque_ready_[i], jacobian = derivatives && !torque_jacobian_ready_[i];
+    if (!value && !jacobian) continue;
+    const SwaySample& s = ws_.samples[i];
+    const model::Side support = plan_->phases.samples[i].support;
+    const bool both = s.left && s.right;
+    torque_ready_[i] = 1;
+    if (!jacobian) {
+      torque_queued_.push_back({i, -1, torque_kernels_.Add(ws_.state[i], support, both, nullptr)});
+      continue;
+    }
+    torque_jacobian_ready_[i] = 1;
+    int column = 0;
+    runtime::TorqueSensitivity::State d;
+    for (int j = 0; j < s.n_nonzero; ++j) {
+      if (VariableOf(s.param[j]) < 0) continue;
+      d.fill(0.0);
+      runtime::AddSway(*plan_, {s.d_th2[j], s.d_th2d[j], s.d_th2dd[j]}, d.data(), d.data() + kJ, d.data() + 2 * kJ);
+      torque_queued_.push_back({i, column++, torque_kernels_.Add(ws_.state[i], support, both, &d)});
+    }
+    for (int m = coef_lo_[i]; m <= coef_hi_[i]; ++m)
+      torque_queued_.push_back({i, column++, torque_kernels_.Add(ws_.state[i], support, both,
+                                                                 &effect_[effect_begin_[i] + m - coef_lo_[i]].d_state)});
+    torque_jacobian_[i].resize(column);
+    if (column == 0) torque_queued_.push_back({i, -1, torque_kernels_.Add(ws_.state[i], support, both, nullptr)});
+  }
+  if (torque_queued_.empty()) return;
+  torque_kernels_.Evaluate();
+  for (const TorqueQuery& q : torque_queued_)
+    for (int j = 0; j < kJ; ++j) {
+      torque_[q.sample][j] = torque_kernels_.Torque(q.query, j);
+      if (q.column >= 0) torque_jacobian_[q.sample][q.column][j] = torque_kernels_.Derivative(q.query, j);
+    }
 }
 
 // Coefficient m moves the body by B_m(t_i) at sample i, so the joints the IK
@@ -498,11 +578,10 @@ void SwayProblem::UpdateOffsetJacobian(std::span<const double> x) {
     for (int i = a; i <= b; ++i) {
       if (m < coef_lo_[i] || m > coef_hi_[i]) continue;
       OffsetEffect& e = effect_[effect_begin_[i] + m - coef_lo_[i]];
-      const Eigen::Map<const Eigen::Matrix<double, 3 * kJ, 1>> ds(dstate[i - a].data());
+      e.d_state = dstate[i - a];
+      const Eigen::Map<const Eigen::Matrix<double, 3 * kJ, 1>> ds(e.d_state.data());
       const Eigen::Matrix<double, 6, 1> dp = ws_.state_gradient[i] * ds;
       for (int r = 0; r < 6; ++r) e.d_polygon[r] = dp[r];
-      for (std::size_t jj = 0; jj < kPitchJoints.size(); ++jj)
-        e.d_q[jj] = ds[kPitchJoints[jj]], e.d_qd[jj] = ds[kJ + kPitchJoints[jj]];
     }
   }
 }

@@ -20,8 +20,10 @@
 // sum_k c_k B_k(t) (runtime/body_offset.h), realised by the legs' IK: the
 // coefficients c_k are variables after the phase, and every sample also has
 // rows for the pitch joints' (hip, knee, ankle of both legs) position limits
-// and speeds. |c_k| <= the plan's offset_room, within which the legs reach
-// (so |b| does too: B-spline weights are positive and sum to 1).
+// and speeds, and for each joint with an effort in the URDF its planned torque
+// (runtime/torque_sensitivity.h) within +-effort. |c_k| <= the plan's
+// offset_room, within which the legs reach (so |b| does too: B-spline weights
+// are positive and sum to 1).
 // Objectives: max-margin minimises -m (+ offset_weight sum c_k^2); min-amplitude
 // minimises sum A_k^2 (+ sum (c_k / (l3 + l4))^2, the legs' pitch change);
 // both add offset_smoothing times the integral of the offset's acceleration
@@ -41,6 +43,7 @@
 #include <bipedgen/optimize/nlp.h>
 #include <bipedgen/runtime/analysis.h>
 #include <bipedgen/runtime/sensitivity.h>
+#include <bipedgen/runtime/torque_sensitivity.h>
 
 namespace bipedgen::optimize {
 
@@ -92,11 +95,12 @@ enum class RowKind {
   kSpeedLimit,  // th2d
   kJointLimit,  // a pitch joint's angle (sagittal balance)
   kJointSpeed,  // a pitch joint's speed (sagittal balance)
+  kJointTorque,  // a joint's planned torque (sagittal balance, joints with an effort)
 };
 struct RowInfo {
   int sample = 0;
   RowKind kind = RowKind::kLateralLow;
-  int joint = -1;  // kJointLimit, kJointSpeed: the joint's q index
+  int joint = -1;  // kJointLimit, kJointSpeed, kJointTorque: the joint's q index
 };
 
 // The amplitudes' upper bound [rad] (the lower is 0): the largest |th2| the
@@ -120,6 +124,7 @@ class SwayProblem final : public Nlp {
   double Objective(std::span<const double> x) override;
   void ObjectiveGradient(std::span<const double> x, std::span<double> gradient) override;
   void Constraints(std::span<const double> x, std::span<double> g) override;
+  void ConstraintsOfRows(std::span<const double> x, std::span<const int> rows, std::span<double> g) override;
   const SparsityPattern& JacobianStructure() const noexcept override { return jacobian_; }
   void JacobianValues(std::span<const double> x, std::span<double> values) override;
   // The pattern is row by row: the rows' entries in turn, only theirs computed.
@@ -156,8 +161,14 @@ class SwayProblem final : public Nlp {
 
  private:
   void Update(std::span<const double> x);
-  // Row r's Jacobian entries at the point Update and UpdateOffsetJacobian were last given.
+  // Row r's value at the point Update was last given (its torques evaluated).
+  double RowConstraint(int r, double margin) const;
+  // Row r's Jacobian entries at the point Update and UpdateOffsetJacobian were
+  // last given (its torques' derivatives evaluated).
   void RowJacobian(int r, double* values) const;
+  // The torques of the torque rows' samples among rows at the analysed point,
+  // and with derivatives also their derivatives along the samples' variables.
+  void UpdateTorques(std::span<const int> rows, bool derivatives);
   double SmallestRowValue() const;  // the smallest polygon row's h at the analysed point
   // The offset coefficients' effect on every sample (OffsetEffect).
   void UpdateOffsetJacobian(std::span<const double> x);
@@ -200,10 +211,24 @@ class SwayProblem final : public Nlp {
   // rows), the six pitch joints' angles and speeds.
   struct OffsetEffect {
     std::array<double, 6> d_polygon{};
-    std::array<double, 6> d_q{}, d_qd{};
+    runtime::TorqueSensitivity::State d_state{};  // every joint's q, qd, qdd
   };
   std::vector<OffsetEffect> effect_;
   std::vector<double> effect_x_;  // the point effect_ is for
+
+  // The torque rows: per sample, at the analysed point, the torques (when
+  // torque_ready_) and their derivatives along the row's variables in its
+  // Jacobian order (when torque_jacobian_ready_), q order each.
+  std::vector<int> torque_joints_;  // the joints with an effort
+  runtime::TorqueSensitivity torque_kernels_;
+  std::vector<std::array<double, runtime::kJointCount>> torque_;
+  std::vector<std::vector<std::array<double, runtime::kJointCount>>> torque_jacobian_;
+  std::vector<char> torque_ready_, torque_jacobian_ready_;
+  struct TorqueQuery {
+    int sample = 0, column = -1, query = 0;  // column -1: the value only
+  };
+  std::vector<TorqueQuery> torque_queued_;
+  std::vector<int> all_rows_;  // 0 .. num_constraints() - 1
 };
 
 }  // namespace bipedgen::optimize

@@ -24,7 +24,6 @@ RowSubset::RowSubset(Nlp& base, std::vector<int> rows, std::vector<double> x0)
   lower_.resize(m);
   upper_.resize(m);
   base.ConstraintBounds(lower_, upper_);
-  g_.resize(m);
 }
 
 void RowSubset::VariableBounds(std::span<double> lower, std::span<double> upper) const {
@@ -37,10 +36,7 @@ void RowSubset::ConstraintBounds(std::span<double> lower, std::span<double> uppe
 
 void RowSubset::InitialPoint(std::span<double> x) const { std::copy(x0_.begin(), x0_.end(), x.begin()); }
 
-void RowSubset::Constraints(std::span<const double> x, std::span<double> g) {
-  base_.Constraints(x, g_);
-  for (std::size_t i = 0; i < rows_.size(); ++i) g[i] = g_[rows_[i]];
-}
+void RowSubset::Constraints(std::span<const double> x, std::span<double> g) { base_.ConstraintsOfRows(x, rows_, g); }
 
 void RowSubset::JacobianValues(std::span<const double> x, std::span<double> values) {
   // The kept entries are the base's entries of rows_, in the base's order.

@@ -38,7 +38,7 @@ class RowSubset final : public Nlp {
   std::vector<int> rows_;     // base rows, increasing
   std::vector<int> entries_;  // base Jacobian entries kept, in order
   SparsityPattern pattern_;
-  std::vector<double> x0_, lower_, upper_, g_;
+  std::vector<double> x0_, lower_, upper_;
 };
 
 struct WorkingSetReport {

@@ -13,6 +13,7 @@ add_library(bipedgen_runtime
   analysis.cc
   analysis_output.cc
   joint_torques.cc
+  torque_sensitivity.cc
   leg_ik.cc
   flat_floor.cc
   body_offset.cc

@@ -29,6 +29,7 @@ BipedModel ShippedKernels(const model::RobotModel& robot) {
   set.balance_batch = {k::BalanceLeftBatch, k::BalanceRightBatch};
   set.zmp_sensitivity_batch = {k::ZmpSensitivityLeftBatch, k::ZmpSensitivityRightBatch};
   set.joint_torques_batch = {k::JointTorquesLeftBatch, k::JointTorquesRightBatch};
+  set.torque_sensitivity_batch = {k::TorqueSensitivityLeftBatch, k::TorqueSensitivityRightBatch};
   set.skeleton_batch = k::SkeletonBatch;
   set.leg_kinematics = k::LegKinematics;
   set.params.assign(p.begin(), p.end());

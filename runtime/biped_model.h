@@ -32,6 +32,9 @@ struct BipedModel {
   using JointTorquesBatch = void (*)(int n, const double* q, const double* qd, const double* qdd,
                                      const double* params, const double* reactions, const double* contacts,
                                      double* out) noexcept;
+  using TorqueSensitivityBatch = void (*)(int n, const double* q, const double* qd, const double* qdd,
+                                          const double* params, const double* double_support,
+                                          const double* direction, double* out) noexcept;
   using Kinematics = void (*)(const double* q, const double* params, double* out) noexcept;
   using KinematicsBatch = void (*)(int n, const double* q, const double* params, double* out) noexcept;
 
@@ -40,6 +43,7 @@ struct BipedModel {
   std::array<BalanceBatch, 2> balance_batch{};
   std::array<BalanceBatch, 2> zmp_sensitivity_batch{};
   std::array<JointTorquesBatch, 2> joint_torques_batch{};
+  std::array<TorqueSensitivityBatch, 2> torque_sensitivity_batch{};
   KinematicsBatch skeleton_batch = nullptr;
   Kinematics leg_kinematics = nullptr;
 

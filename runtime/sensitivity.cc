@@ -75,6 +75,7 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
     if (!ws.state.empty()) {
       std::copy(q, q + kJointCount, ws.state[i].begin());
       std::copy(qd, qd + kJointCount, ws.state[i].begin() + kJointCount);
+      std::copy(qdd, qdd + kJointCount, ws.state[i].begin() + 2 * kJointCount);
     }
     const int g = model::SideIndex(ph.support);
     const std::size_t m = static_cast<std::size_t>(group[g]), c = static_cast<std::size_t>(ws.column[i]);
@@ -130,6 +131,7 @@ void AnalyzeSensitivity(const GaitPlan& plan, const SwayParameters& sway, ZmpFor
       s.d_sole[j] = {Vec2{along(4), along(5)}, Vec2{along(6), along(7)}};
       s.d_th2[j] = d.q;
       s.d_th2d[j] = d.qd;
+      s.d_th2dd[j] = d.qdd;
     }
     if (!ws.state_gradient.empty()) {
       constexpr std::array<int, 6> kRow = {0, 1, 4, 5, 6, 7};  // ZMP (chosen form) x, y, S_L, S_R

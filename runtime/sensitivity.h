@@ -25,7 +25,7 @@ struct SwaySample {
   std::array<int, 3> param{};
   std::array<Vec2, 3> d_zmp{};
   std::array<std::array<Vec2, 2>, 3> d_sole{};
-  std::array<double, 3> d_th2{}, d_th2d{};
+  std::array<double, 3> d_th2{}, d_th2d{}, d_th2dd{};
 };
 
 // A sample's ZMP (the chosen form) and soles, rows zmp x, y, S_L x, y, S_R
@@ -37,8 +37,8 @@ struct SensitivityWorkspace {
   std::vector<SwaySample> samples;
   std::vector<StateGradient> state_gradient;  // filled when with_state_gradient
   // With the state gradient, per sample: the state the kernels were given,
-  // q then qd (the sway added), so a caller need not evaluate the joints again.
-  std::vector<std::array<double, 2 * kJointCount>> state;
+  // q, qd, then qdd (the sway added), so a caller need not evaluate the joints again.
+  std::vector<std::array<double, 3 * kJointCount>> state;
   // The batch kernels' arguments and outputs (structure of arrays), the
   // left-support samples first, then the right-support ones; column[i] is
   // sample i's place in its group (set by each call).

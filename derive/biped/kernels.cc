@@ -351,6 +351,8 @@ KernelSpec FullKernelSpec(const BipedDerivation& d, Side s1) {
               StateArguments(d), std::move(out), sq);
 }
 
+namespace {
+
 // The joint torques the planned motion needs, from each leg's Newton-Euler
 // equations: the segments beyond joint k (toward the foot) are moved by the
 // joint's wrench, gravity and the foot's reaction, so the drive's torque on
@@ -359,18 +361,15 @@ KernelSpec FullKernelSpec(const BipedDerivation& d, Side s1) {
 // with R the reaction on the leg at its contact point c (zero for a foot in
 // the air) and a_i absolute (R's acceleration plus the segment's relative).
 // Positive tau turns the child segment positively about the URDF's axis.
-KernelSpec JointTorqueKernelSpec(const BipedDerivation& d, Side s1) {
-  const SupportQuantities& sq = d.support[static_cast<int>(s1)];
+std::array<Expr, kQ> LegTorques(const BipedDerivation& d, const SupportQuantities& sq,
+                                const std::array<Vec3<Expr>, 2>& reaction, const std::array<Vec3<Expr>, 2>& contact) {
   const BipedGeometry<Expr>& g = d.geometry;
-  std::vector<KernelArgument> args = StateArguments(d);
-  const ContactSymbols cs =
-      AddContactArguments(args, "reactions on the legs R_L, R_R (positive up) [N]; zero for a foot in the air");
   const Vec3<Expr> gravity{Expr(0.0), Expr(0.0), g.gZ};
   std::array<Expr, kQ> tau;
   for (int j = 0; j < 2; ++j) {
     const LegPoints<Expr>& p = d.points[j];
     const LegGeometry<Expr>& leg = g.legs[j];
-    const Vec3<Expr>&r = cs.reaction[j], &c = cs.contact[j];
+    const Vec3<Expr>&r = reaction[j], &c = contact[j];
     // Walking inward from the foot, the distal sums grow by one segment per
     // joint: sum m_i (a_i - g) and sum r_i x m_i (a_i - g), so that the moment
     // about p_k is sum r_i x f_i - p_k x sum f_i.
@@ -385,16 +384,88 @@ KernelSpec JointTorqueKernelSpec(const BipedDerivation& d, Side s1) {
       tau[j * kJoints + leg.role[k]] = Dot(Column(p.frame[k], leg.axis[k]), about);
     }
   }
+  return tau;
+}
+
+const char* SegmentsName(const BipedDerivation& d) {
+  return d.parameters.rigid_segments ? "rigid segments" : "point masses";
+}
+
+}  // namespace
+
+KernelSpec JointTorqueKernelSpec(const BipedDerivation& d, Side s1) {
+  const SupportQuantities& sq = d.support[static_cast<int>(s1)];
+  std::vector<KernelArgument> args = StateArguments(d);
+  const ContactSymbols cs =
+      AddContactArguments(args, "reactions on the legs R_L, R_R (positive up) [N]; zero for a foot in the air");
+  const std::array<Expr, kQ> tau = LegTorques(d, sq, cs.reaction, cs.contact);
   std::vector<KernelOutput> out;
   for (int i = 0; i < kQ; ++i)
     out.push_back({fmt::format("tau_{}", d.symbols.q[i].symbol_name()), tau[i],
                    fmt::format("torque of the drive of {} on its child segment, about the joint's axis [N m]",
                                d.symbols.q[i].symbol_name())});
-  const char* segments = d.parameters.rigid_segments ? "rigid segments" : "point masses";
   return Spec(d, fmt::format("JointTorques{}", SupportName(s1)),
               fmt::format("Joint torques (Newton-Euler of each leg's segments beyond the joint) of given reactions and "
                           "contact points, {}. {}",
-                          segments, SupportDoc(s1)),
+                          SegmentsName(d), SupportDoc(s1)),
+              std::move(args), std::move(out), sq);
+}
+
+// The joint torques of the motion alone: JointTorques on the force
+// distribution the runtime reads from Balance (single support: eq. 10-11 at
+// the ZMP on s1, nothing on s2; double support: eq. 16-20b, each contact point
+// F_k + (dx_k, dy_k, -h6)), with their derivative along a direction of the
+// state. The optimizer's torque rows take one call per variable a sample
+// depends on; a full Jacobian in the 36 state entries would be 36 times the
+// torques' size.
+KernelSpec TorqueSensitivityKernelSpec(const BipedDerivation& d, Side s1) {
+  const SupportQuantities& sq = d.support[static_cast<int>(s1)];
+  const BipedSymbols& s = d.symbols;
+  const int i1 = static_cast<int>(s1);
+  std::vector<KernelArgument> args = StateArguments(d);
+  const Expr both = Expr::Symbol("double_support");
+  args.push_back({"double_support", {both}, {"double_support"}, "1 in double support, 0 in single support on s1"});
+  std::vector<Expr> state, direction;
+  std::vector<std::string> names;
+  for (const std::array<Expr, kQ>* level : {&s.q, &s.qd, &s.qdd})
+    for (const Expr& e : *level) {
+      state.push_back(e);
+      names.push_back(fmt::format("d{}", e.symbol_name()));
+      direction.push_back(Expr::Symbol(names.back()));
+    }
+  args.push_back({"direction", direction, names, "the direction of the state: dq, then dqd, then dqdd"});
+
+  const DoubleSupportSolution& ds = sq.double_support;
+  const Expr zero(0.0);
+  std::array<Vec3<Expr>, 2> reaction, contact;
+  for (int j = 0; j < 2; ++j) {
+    const int k = j == i1 ? 0 : 1;  // ds is indexed s1, s2
+    const Vec3<Expr> F = d.points[j].F();
+    const Vec3<Expr> r_ds{ds.RX[k], ds.RY[k], ds.RZ[k]};
+    const Vec3<Expr> c_ds{F.x + ds.dx[k], F.y + ds.dy[k], F.z - d.geometry.leg_h6[j]};
+    const Vec3<Expr> r_ss = j == i1 ? sq.single_support_reaction : Vec3<Expr>{zero, zero, zero};
+    const Vec3<Expr> c_ss = j == i1 ? Vec3<Expr>{sq.zmp5[0], sq.zmp5[1], -sq.Oz_R} : Vec3<Expr>{zero, zero, zero};
+    reaction[j] = {symbolic::select(both, r_ds.x, r_ss.x), symbolic::select(both, r_ds.y, r_ss.y),
+                   symbolic::select(both, r_ds.z, r_ss.z)};
+    contact[j] = {symbolic::select(both, c_ds.x, c_ss.x), symbolic::select(both, c_ds.y, c_ss.y),
+                  symbolic::select(both, c_ds.z, c_ss.z)};
+  }
+  const std::array<Expr, kQ> tau = LegTorques(d, sq, reaction, contact);
+  const std::vector<Expr> fs(tau.begin(), tau.end());
+  const std::vector<Expr> dtau = symbolic::DirectionalDerivative(fs, state, direction);
+  std::vector<KernelOutput> out;
+  for (int i = 0; i < kQ; ++i)
+    out.push_back({fmt::format("tau_planned_{}", s.q[i].symbol_name()), tau[i],
+                   fmt::format("torque of the drive of {} under the planned force distribution [N m]",
+                               s.q[i].symbol_name())});
+  for (int i = 0; i < kQ; ++i)
+    out.push_back({fmt::format("dtau_planned_{}", s.q[i].symbol_name()), dtau[i],
+                   fmt::format("derivative of tau_planned_{} along the direction [N m per unit]",
+                               s.q[i].symbol_name())});
+  return Spec(d, fmt::format("TorqueSensitivity{}", SupportName(s1)),
+              fmt::format("Joint torques of the planned force distribution (JointTorques on Balance's reactions and "
+                          "contact points), {}, with their derivative along a direction of the state. {}",
+                          SegmentsName(d), SupportDoc(s1)),
               std::move(args), std::move(out), sq);
 }
 
@@ -408,6 +479,7 @@ std::vector<KernelSpec> BuildKernelSpecs(const BipedDerivation& d) {
   }
   specs.push_back(SkeletonKernelSpec(d));
   specs.push_back(LegKinematicsKernelSpec(d));
+  for (Side s1 : {Side::kLeft, Side::kRight}) specs.push_back(TorqueSensitivityKernelSpec(d, s1));
   return specs;
 }
 

@@ -19,7 +19,9 @@ inline constexpr double kMinVerticalLoadFraction = 0.2;  // (zdd_CG - g_Z) / |g_
 // runtime evaluates per sample), Newton-Euler residuals, joint torques, ZMP
 // sensitivities for the optimizer, each for both support legs (suffix Left /
 // Right: s1); the skeleton, for drawing; and the legs' kinematics with their
-// Jacobians, for the leg IK.
+// Jacobians, for the leg IK; the joint torques of the planned force
+// distribution with their directional derivative, for the optimizer's torque
+// rows (both support legs).
 std::vector<symbolic::KernelSpec> BuildKernelSpecs(const BipedDerivation& d);
 // The benchmark's kernels (docs/benchmarks.md), emitted only on request
 // (bipedgen derive --bench-kernels, into bench's build tree): core and full,
@@ -31,5 +33,8 @@ symbolic::KernelSpec CoreKernelSpec(const BipedDerivation& d, model::Side s1);
 symbolic::KernelSpec FullKernelSpec(const BipedDerivation& d, model::Side s1);
 // The joint torques of given reactions and contact points (one support leg).
 symbolic::KernelSpec JointTorqueKernelSpec(const BipedDerivation& d, model::Side s1);
+// The joint torques of the force distribution Balance gives, from the state
+// alone, with their derivative along a direction of the state.
+symbolic::KernelSpec TorqueSensitivityKernelSpec(const BipedDerivation& d, model::Side s1);
 
 }  // namespace bipedgen::biped

@@ -122,7 +122,8 @@ TEST(FloatKernels, EveryKernelCloseToDoubleAndItsBatchBitIdentical) {
   std::mt19937_64 rng(14);
   std::uniform_real_distribution<double> q(-0.4, 0.4), qd(-0.5, 0.5), qdd(-2.5, 2.5), force(-10, 10), point(-0.05, 0.05);
   const auto known = [](const std::string& arg) {
-    return arg == "q" || arg == "qd" || arg == "qdd" || arg == "params" || arg == "reactions" || arg == "contacts";
+    return arg == "q" || arg == "qd" || arg == "qdd" || arg == "params" || arg == "reactions" || arg == "contacts" ||
+           arg == "double_support" || arg == "direction";
   };
   // Small accelerations, so zdd_CG - g_Z stays in the kernels' domain; the robot's parameters.
   // A state in the kernels' valid domain (the manifests' divisions rely on
@@ -152,6 +153,8 @@ TEST(FloatKernels, EveryKernelCloseToDoubleAndItsBatchBitIdentical) {
     if (arg == "qdd") return state[2][i];
     if (arg == "reactions") v = force(rng);
     else if (arg == "contacts") v = point(rng);
+    else if (arg == "double_support") v = force(rng) < 0.0 ? 1.0 : 0.0;
+    else if (arg == "direction") v = 0.1 * force(rng);
     return static_cast<float>(v);
   };
   for (std::size_t r = 0; r < std::size(doubles); ++r) {
@@ -196,7 +199,7 @@ TEST(FloatKernels, EveryKernelCloseToDoubleAndItsBatchBitIdentical) {
     // Worst seen (gcc 12, -O3, this seed): 1.2e-4 to 1.7e-4 for Balance, whose
     // double-support contact points divide by a foot's load; 2.5e-6 at most for
     // the others.
-    const bool splits_the_load = name.rfind("Balance", 0) == 0;
+    const bool splits_the_load = name.rfind("Balance", 0) == 0 || name.rfind("TorqueSensitivity", 0) == 0;
     const double bound = splits_the_load ? 5e-4 : 1e-5;
     std::printf("%-20s float vs double, worst relative error %.3g (output %d)\n", kd.name, worst, worst_output);
     EXPECT_LE(worst, bound) << name << " output " << worst_output;

@@ -292,9 +292,9 @@ TEST_P(Derivation, EveryDivisionIsAudited) {
   // Building the specs proves each divisor is an audited quantity (or throws):
   // the product's and the benchmark's.
   std::vector<symbolic::KernelSpec> specs = BuildKernelSpecs(d_);
-  EXPECT_EQ(specs.size(), 10u);
+  EXPECT_EQ(specs.size(), 12u);
   for (symbolic::KernelSpec& s : BuildBenchKernelSpecs(d_)) specs.push_back(std::move(s));
-  EXPECT_EQ(specs.size(), 14u);
+  EXPECT_EQ(specs.size(), 16u);
   for (const symbolic::KernelSpec& s : specs) EXPECT_NO_THROW(symbolic::Emit(s)) << s.name;
 }
 

@@ -39,7 +39,7 @@ TEST(Freshness, SecondRobotDerivesDeterministically) {
   const derive::Generated first = derive::GenerateKernels(robot);
   const derive::Generated second = derive::GenerateKernels(robot);
   ExpectIdentical(first, second, "biped_b");
-  EXPECT_EQ(first.kernels.size(), 10u);
+  EXPECT_EQ(first.kernels.size(), 12u);
   // Its defaults differ, so its umbrella header does; the folder is not the default's.
   const derive::Generated def = derive::GenerateKernels(model::LoadRobot(SourcePath("robots/trojnacki2011.urdf")));
   EXPECT_TRUE(derive::CompareWithFolder(first, SourcePath("generated")).stale());

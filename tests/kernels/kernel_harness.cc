@@ -23,6 +23,8 @@ std::span<const double> KernelInputs::Argument(const std::string& name) const {
   if (name == "reactions") return reactions;
   if (name == "contacts") return contacts;
   if (name == "dsway") return dsway;
+  if (name == "double_support") return double_support;
+  if (name == "direction") return direction;
   throw std::invalid_argument("kernel argument '" + name + "' has no input in the test harness");
 }
 
@@ -58,6 +60,16 @@ void CallSensitivity(const KernelInputs& in, double* out) {
         }                                                                                              \
   }
 
+// The torques of the force distribution, along a direction of the state.
+#define BIPEDGEN_TORQUE_SENSITIVITY_KERNEL(Name, Side_)                                                \
+  CompiledKernel {                                                                                     \
+    #Name, Family::kTorqueSensitivity, Side::Side_, k::Name##Dims::kOut, k::k##Name##OutputNames,      \
+        [](const KernelInputs& in, double* out) {                                                      \
+          k::Name(in.q.data(), in.qd.data(), in.qdd.data(), in.params.data(), in.double_support.data(), \
+                  in.direction.data(), out);                                                           \
+        }                                                                                              \
+  }
+
 const CompiledKernel kKernels[] = {
     BIPEDGEN_STATE_KERNEL(BalanceLeft, kBalance, kLeft),
     BIPEDGEN_REACTION_KERNEL(NewtonEulerLeft, kNewtonEuler, kLeft),
@@ -74,10 +86,13 @@ const CompiledKernel kKernels[] = {
      [](const KernelInputs& in, double* out) { k::Skeleton(in.q.data(), in.params.data(), out); }},
     {"LegKinematics", Family::kLegKinematics, Side::kLeft, k::LegKinematicsDims::kOut, k::kLegKinematicsOutputNames,
      [](const KernelInputs& in, double* out) { k::LegKinematics(in.q.data(), in.params.data(), out); }},
+    BIPEDGEN_TORQUE_SENSITIVITY_KERNEL(TorqueSensitivityLeft, kLeft),
+    BIPEDGEN_TORQUE_SENSITIVITY_KERNEL(TorqueSensitivityRight, kRight),
 };
 
 #undef BIPEDGEN_STATE_KERNEL
 #undef BIPEDGEN_REACTION_KERNEL
+#undef BIPEDGEN_TORQUE_SENSITIVITY_KERNEL
 
 }  // namespace
 
@@ -114,6 +129,8 @@ KernelInputs RandomInputs(std::mt19937_64& rng) {
   for (double& r : in.reactions) r = 20.0 * u(rng);
   for (double& c : in.contacts) c = 0.2 * u(rng);
   for (double& s : in.dsway) s = u(rng);
+  for (double& d : in.direction) d = u(rng);
+  in.double_support[0] = u(rng) < 0.0 ? 1.0 : 0.0;
   return in;
 }
 

@@ -34,13 +34,25 @@ struct KernelInputs {
   std::array<double, kernels::kNumParameters> params{};
   std::array<double, 6> reactions{}, contacts{};  // NewtonEuler and JointTorques only
   std::array<double, 3> dsway{};                  // ZmpSensitivity, if it takes a sway direction
+  std::array<double, 1> double_support{};         // TorqueSensitivity: 1 or 0
+  std::array<double, 3 * kernels::kNumJoints> direction{};  // TorqueSensitivity: dq, dqd, dqdd
 
   // The values of a kernel argument, by its name in the KernelSpec.
   std::span<const double> Argument(const std::string& name) const;
 };
 
 // kCore and kFull: the benchmark's (bench_kernels_test.cc), not in CompiledKernels().
-enum class Family { kCore, kFull, kBalance, kNewtonEuler, kJointTorques, kZmpSensitivity, kSkeleton, kLegKinematics };
+enum class Family {
+  kCore,
+  kFull,
+  kBalance,
+  kNewtonEuler,
+  kJointTorques,
+  kZmpSensitivity,
+  kSkeleton,
+  kLegKinematics,
+  kTorqueSensitivity
+};
 
 struct CompiledKernel {
   const char* name;
@@ -57,7 +69,7 @@ struct CompiledKernel {
   }
 };
 
-// The ten kernels of generated/ in kernels::kKernelNames order (= BuildKernelSpecs order).
+// The twelve kernels of generated/ in kernels::kKernelNames order (= BuildKernelSpecs order).
 std::span<const CompiledKernel> CompiledKernels();
 const CompiledKernel& Kernel(Family family, model::Side s1);  // of CompiledKernels()
 
@@ -73,7 +85,7 @@ const Derived& DefaultDerived();
 std::string SourcePath(const std::string& relative);  // under BIPEDGEN_SOURCE_DIR
 
 // q in +-0.4 rad, qd +-2 rad/s, qdd +-10 rad/s^2, parameters at their defaults,
-// reactions +-20 N, contacts +-0.2 m, dsway +-1.
+// reactions +-20 N, contacts +-0.2 m, dsway +-1, direction +-1, double support 0 or 1.
 KernelInputs RandomInputs(std::mt19937_64& rng);
 // The same with equal rolls on both legs (th2R = th2L, th6R = th6L, rates
 // too), as in the sway of eq. (3). Independent rolls of +-0.4 rad bring the

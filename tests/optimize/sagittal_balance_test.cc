@@ -12,6 +12,7 @@
 #include <bipedgen/optimize/sway_optimizer.h>
 #include <bipedgen/optimize/sway_problem.h>
 #include <bipedgen/runtime/analysis.h>
+#include <bipedgen/runtime/joint_torques.h>
 #include "tests/optimize/default_gait.h"
 
 namespace bipedgen::optimize {
@@ -207,6 +208,48 @@ TEST(SagittalBalance, AMarginWiderThanTheFootIsInfeasible) {
   // The feet limit it (no joint at a bound there); said for each worst sample.
   for (const WorstSample& w : s.worst) EXPECT_FALSE(w.limited_by.empty());
   RecordProperty("limited_by", s.worst.front().limited_by);
+}
+
+// The planned torques as the analysis reports them (the JointTorques kernels
+// on Analyze's force distribution, not the problem's rows).
+runtime::TorqueMargin Torques(const runtime::GaitPlan& base, const SwaySolution& s) {
+  runtime::GaitPlan plan = base;
+  if (!s.offset.empty()) runtime::SetBodyOffset(plan, s.offset);
+  return runtime::ComputeTorqueMargin(plan, Analysed(base, s));
+}
+
+// With the knees' drives weaker than the default walk's knee torques, the
+// torque rows change the motion: every planned torque within its effort
+// (as the analysis finds it), 5 mm of 2-D margin kept. Weaker still, no motion
+// keeps the robot up on its knees: infeasible, the knees' efforts named.
+TEST(SagittalBalance, TheTorqueRowsKeepEveryDriveWithinItsEffort) {
+  runtime::GaitPlan plan = FlatPlan();
+  SwayProblemOptions o = TwoD(SwayObjective::kMinAmplitude);
+  const SwaySolution free = SolveSway(plan, o, {});
+  ASSERT_EQ(free.report.status, SolveStatus::kSolved) << free.report.note;
+  const runtime::TorqueMargin urdf = Torques(plan, free);
+  const int knees[] = {3, 9};  // thL4, thR4
+  const double peak = std::max(urdf.peak[knees[0]], urdf.peak[knees[1]]);
+  const double effort = 0.95 * peak;
+  for (const int k : knees) plan.joint_effort[k] = effort;
+  EXPECT_LT(Torques(plan, free).margin, -0.04 * peak) << "the free optimum must be beyond the weaker knees";
+
+  const SwaySolution held = SolveSway(plan, o, {});
+  ASSERT_EQ(held.report.status, SolveStatus::kSolved) << held.report.note;
+  const runtime::TorqueMargin t = Torques(plan, held);
+  EXPECT_GE(t.margin, -1e-6);
+  EXPECT_GE(Smallest2dMargin(Analysed(plan, held)), o.required_margin - 1e-6);
+  RecordProperty("knee_peak_free_nm", std::to_string(peak));
+  RecordProperty("knee_peak_held_nm", std::to_string(std::max(t.peak[knees[0]], t.peak[knees[1]])));
+
+  for (const int k : knees) plan.joint_effort[k] = 0.3 * peak;
+  const SwaySolution weak = SolveSway(plan, o, {});
+  EXPECT_EQ(weak.report.status, SolveStatus::kInfeasible);
+  ASSERT_FALSE(weak.worst.empty());
+  bool named = false;
+  for (const WorstSample& w : weak.worst) named = named || w.limited_by.find("4 at its effort") != std::string::npos;
+  EXPECT_TRUE(named) << weak.worst.front().limited_by;
+  RecordProperty("limited_by", weak.worst.front().limited_by);
 }
 
 // The problem refuses what it cannot realise.

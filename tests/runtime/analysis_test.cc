@@ -11,7 +11,9 @@
 #include <iterator>
 #include <cstdlib>
 #include <limits>
+#include <random>
 #include <string>
+#include <vector>
 
 #include <bipedgen/generated/biped_kernels.h>
 #include <bipedgen/model/input_error.h>
@@ -20,6 +22,7 @@
 #include <bipedgen/runtime/gait_io.h>
 #include <bipedgen/runtime/joint_torques.h>
 #include <bipedgen/runtime/sensitivity.h>
+#include <bipedgen/runtime/torque_sensitivity.h>
 #include "tests/support/counting_allocator.h"
 
 
@@ -170,6 +173,71 @@ TEST_F(DefaultGait, TorqueMarginFindsTheDriveBeyondItsEffort) {
   EXPECT_DOUBLE_EQ(beyond.margin, -0.5 * urdf.peak[knee]);
   weak.joint_effort.fill(0.0);
   EXPECT_TRUE(std::isinf(ComputeTorqueMargin(weak, ws).margin));
+}
+
+// The TorqueSensitivity kernels fold the force distribution into the torques:
+// at every sample, single and double support, their torques are the
+// JointTorques kernels' on Analyze's reactions and contact points, and their
+// derivative along a direction of the state is the central difference of
+// their own torques.
+TEST_F(DefaultGait, TorqueSensitivityIsJointTorquesOnTheDistributionWithItsDerivative) {
+  Workspace ws(*plan_);
+  Analyze(*plan_, sway_, ZmpForm::kPointMasses, ws);
+  TorqueSensitivity ts(plan_->biped);
+  std::vector<int> at;
+  for (const SampleResult& r : ws.samples) {
+    TorqueSensitivity::State state;
+    std::copy(r.q.begin(), r.q.end(), state.begin());
+    std::copy(r.qd.begin(), r.qd.end(), state.begin() + kJointCount);
+    std::copy(r.qdd.begin(), r.qdd.end(), state.begin() + 2 * kJointCount);
+    at.push_back(ts.Add(state, r.support, r.double_support, nullptr));
+  }
+  ts.Evaluate();
+  int double_support = 0, single_support = 0;
+  for (std::size_t i = 0; i < ws.samples.size(); ++i) {
+    const SampleResult& r = ws.samples[i];
+    double reactions[6], contacts[6], tau[kJointCount];
+    for (int j = 0; j < 2; ++j)
+      for (int c = 0; c < 3; ++c) {
+        reactions[3 * j + c] = c == 0 ? r.reaction[j].x : c == 1 ? r.reaction[j].y : r.reaction[j].z;
+        contacts[3 * j + c] = c == 0 ? r.contact_point[j].x : c == 1 ? r.contact_point[j].y : r.contact_point[j].z;
+      }
+    const auto torques = r.support == model::Side::kLeft ? k::JointTorquesLeft : k::JointTorquesRight;
+    torques(r.q.data(), r.qd.data(), r.qdd.data(), plan_->biped.params.data(), reactions, contacts, tau);
+    (r.double_support ? double_support : single_support) += 1;
+    for (int j = 0; j < kJointCount; ++j)
+      ASSERT_NEAR(ts.Torque(at[i], j), tau[j], 1e-12 * (1.0 + std::abs(tau[j]))) << "t = " << r.t << ", joint " << j;
+  }
+  EXPECT_GT(double_support, 20);
+  EXPECT_GT(single_support, 20);
+
+  // Central differences along random directions, at single- and double-support samples.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int checked_ds = 0, checked_ss = 0;
+  for (std::size_t i = 0; i < ws.samples.size(); i += 7) {
+    const SampleResult& r = ws.samples[i];
+    TorqueSensitivity::State state, direction, plus, minus;
+    std::copy(r.q.begin(), r.q.end(), state.begin());
+    std::copy(r.qd.begin(), r.qd.end(), state.begin() + kJointCount);
+    std::copy(r.qdd.begin(), r.qdd.end(), state.begin() + 2 * kJointCount);
+    for (double& d : direction) d = u(rng);
+    const double h = 1e-6;
+    for (int e = 0; e < TorqueSensitivity::kStateSize; ++e)
+      plus[e] = state[e] + h * direction[e], minus[e] = state[e] - h * direction[e];
+    ts.Clear();
+    const int a = ts.Add(state, r.support, r.double_support, &direction);
+    const int p = ts.Add(plus, r.support, r.double_support, nullptr);
+    const int m = ts.Add(minus, r.support, r.double_support, nullptr);
+    ts.Evaluate();
+    for (int j = 0; j < kJointCount; ++j) {
+      const double fd = (ts.Torque(p, j) - ts.Torque(m, j)) / (2 * h);
+      ASSERT_NEAR(ts.Derivative(a, j), fd, 1e-6 * (1.0 + std::abs(fd))) << "t = " << r.t << ", joint " << j;
+    }
+    (r.double_support ? checked_ds : checked_ss) += 1;
+  }
+  EXPECT_GT(checked_ds, 3);
+  EXPECT_GT(checked_ss, 3);
 }
 
 // Eq. (11) and (12): the ZMP of eq. (5) is the centre of pressure of the
