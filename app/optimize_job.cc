@@ -126,7 +126,7 @@ std::string DescribeFailure(const opt::SwaySolution& s) {
   if (!s.offset.empty() && s.report.status == opt::SolveStatus::kInfeasible)
     m += "  to change: the support polygon limits -> a longer or wider foot, or a slower walk "
          "(--time-scale fixed --seconds-per-sample); the offset's room -> a larger --offset-room; "
-         "a joint -> its limits or drive speed in the robot file\n";
+         "a joint -> its limits, drive speed or effort in the robot file\n";
   if (s.multi_start) m += fmt::format("  starts: {}\n", StartsLine(*s.multi_start));
   m += fmt::format("  solver: {}\n", SolverLine(s));
   if (s.report.status != opt::SolveStatus::kInfeasible)

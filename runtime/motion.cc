@@ -120,26 +120,30 @@ bool UnitFourthDifference(const std::vector<double>& t, std::size_t i, std::arra
 
 double RecordingNoise(const RecordedJoints& joints) {
   const std::vector<double>& t = joints.time;
-  double sum = 0.0;
-  int series = 0;
+  std::array<const std::vector<double>*, 4> series{};  // hip pitch and knee of both legs
+  std::size_t n = t.size(), s = 0;
   for (const model::Side side : {model::Side::kLeft, model::Side::kRight})
     for (const JointRole role : {JointRole::kHipPitch, JointRole::kKnee}) {
-      const std::vector<double>& y = joints.q[JointIndex(side, role)];
-      double squares = 0.0;
-      int windows = 0;
-      std::array<double, 5> c{};
-      for (std::size_t i = 0; i + 4 < std::min(t.size(), y.size()); ++i) {
-        if (!UnitFourthDifference(t, i, c)) continue;
-        double d = 0.0;
-        for (int j = 0; j < 5; ++j) d += c[j] * y[i + j];
-        squares += d * d;
-        ++windows;
-      }
-      if (windows == 0) return 0.0;
-      sum += squares / windows;
-      ++series;
+      series[s] = &joints.q[JointIndex(side, role)];
+      n = std::min(n, series[s++]->size());
     }
-  return std::sqrt(sum / series);
+  // Each window's weights depend on its times only: computed once for the four series.
+  std::array<double, 4> squares{};
+  int windows = 0;
+  std::array<double, 5> c{};
+  for (std::size_t i = 0; i + 4 < n; ++i) {
+    if (!UnitFourthDifference(t, i, c)) continue;
+    ++windows;
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      double d = 0.0;
+      for (int j = 0; j < 5; ++j) d += c[j] * (*series[k])[i + j];
+      squares[k] += d * d;
+    }
+  }
+  if (windows == 0) return 0.0;
+  double sum = 0.0;
+  for (const double q : squares) sum += q / windows;
+  return std::sqrt(sum / static_cast<double>(series.size()));
 }
 
 JointTrajectories BuildJointTrajectories(const RecordedJoints& joints,

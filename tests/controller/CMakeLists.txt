@@ -9,22 +9,6 @@ set(_strict -Wall -Wextra -Wpedantic -Werror -fno-exceptions -fno-rtti)
 file(GLOB _gen_cc CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.cc)
 file(GLOB _gen_h CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.h)
 
-# Under the sanitizers the double builds are left out, with the stack figures
-# and the symbols below: instrumentation changes neither the compiler's verdict
-# on the code nor the plain build's figures, and adds stack and calls of its own.
-if(NOT BIPEDGEN_SANITIZE)
-  add_library(kernels_cxx17_double OBJECT ${_gen_cc})
-  set_target_properties(kernels_cxx17_double PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-  target_compile_options(kernels_cxx17_double PRIVATE ${_strict} -fstack-usage)
-
-  # The same with BIPEDGEN_KERNEL_LIBM (the C library's sin and cos), which must keep compiling:
-  # at -O0 (after the build type's flags), as compiling is all it checks, in a third of -O3's time.
-  add_library(kernels_cxx17_double_libm OBJECT ${_gen_cc})
-  set_target_properties(kernels_cxx17_double_libm PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-  target_compile_options(kernels_cxx17_double_libm PRIVATE ${_strict} -O0)
-  target_compile_definitions(kernels_cxx17_double_libm PRIVATE BIPEDGEN_KERNEL_LIBM)
-endif()
-
 # The float kernels: bipedgen-derive --scalar float into the build tree (the
 # same kernels as generated/, emitted in float: docs/controller.md). The files
 # are named as generated/'s, so the globs above give the outputs.
@@ -62,7 +46,20 @@ bipedgen_add_test(eigen_reference_tests
   SOURCES eigen_reference_test.cc ${PROJECT_SOURCE_DIR}/bench/eigen_reference.cc
   LIBS bipedgen::kernels kernels_cxx17_float Eigen3::Eigen)
 
+# Under the sanitizers the double builds are left out, with the stack figures
+# and the symbols: instrumentation changes neither the compiler's verdict on
+# the code nor the plain build's figures, and adds stack and calls of its own.
 if(NOT BIPEDGEN_SANITIZE)
+  add_library(kernels_cxx17_double OBJECT ${_gen_cc})
+  set_target_properties(kernels_cxx17_double PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(kernels_cxx17_double PRIVATE ${_strict} -fstack-usage)
+
+  # The same with BIPEDGEN_KERNEL_LIBM (the C library's sin and cos), which must keep compiling:
+  # at -O0 (after the build type's flags), as compiling is all it checks, in a third of -O3's time.
+  add_library(kernels_cxx17_double_libm OBJECT ${_gen_cc})
+  set_target_properties(kernels_cxx17_double_libm PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(kernels_cxx17_double_libm PRIVATE ${_strict} -O0)
+  target_compile_definitions(kernels_cxx17_double_libm PRIVATE BIPEDGEN_KERNEL_LIBM)
   add_dependencies(eigen_reference_tests kernels_cxx17_double kernels_cxx17_double_libm)
 
   # ---- what the kernels' objects call: sin, cos, sqrt and nothing that allocates.
