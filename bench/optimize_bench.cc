@@ -6,12 +6,14 @@
 // sensitivity pass), and Ipopt's fixed cost on a one-variable problem.
 // The 2-D balance (the body offset too, issue 16) on the main job's plan
 // (flat floor, two samples per recorded one): with each backend, and its
-// growth with the recording's length. Figures: docs/benchmarks.md.
+// growth with the recording's length, and with its torque rows binding.
+// Figures: docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <bipedgen/model/robot_loader.h>
@@ -109,11 +111,26 @@ struct Case {
   // 2-D balance's before issue 16: AMF (2) and Sherman-Morrison (false).
   std::optional<int> mumps_pivot_order = std::nullopt;
   std::optional<bool> extended_low_rank = std::nullopt;
+  double knee_effort = 0.0;  // > 0: both knees' drives limited to this [N m] (the torque rows bind)
 };
+
+// FlatPlan(times) with both knees' efforts set to `effort`.
+const runtime::GaitPlan& WeakKneesPlan(int times, double effort) {
+  static std::map<std::pair<int, double>, runtime::GaitPlan> plans;
+  auto it = plans.find({times, effort});
+  if (it == plans.end()) {
+    runtime::GaitPlan plan = FlatPlan(times);
+    for (const int knee : {3, 9}) plan.joint_effort[knee] = effort;
+    it = plans.emplace(std::make_pair(times, effort), std::move(plan)).first;
+  }
+  return it->second;
+}
 
 // One SolveSway: the max-margin problem, no comparisons.
 void Run(benchmark::State& state, const Case& c) {
-  const runtime::GaitPlan& plan = c.two_d ? FlatPlan(c.times - 1) : Plan(c.times);
+  const runtime::GaitPlan& plan = !c.two_d               ? Plan(c.times)
+                                  : c.knee_effort > 0.0 ? WeakKneesPlan(c.times - 1, c.knee_effort)
+                                                        : FlatPlan(c.times - 1);
   SwayProblemOptions problem;
   problem.per_step = c.per_step;
   problem.multi_start = c.multi_start;
@@ -175,6 +192,9 @@ void BM_TwoDIpoptBefore(benchmark::State& state) {
   Run(state, {.two_d = true, .mumps_pivot_order = 2, .extended_low_rank = false});
 }
 void BM_TwoDNlopt(benchmark::State& state) { Run(state, {.backend = Backend::kNlopt, .two_d = true}); }
+// The knees limited below the free optimum's 0.959 N m peak: the torque rows
+// enter the working set and their derivatives are evaluated.
+void BM_TwoDIpoptKneeEffort(benchmark::State& state) { Run(state, {.two_d = true, .knee_effort = 0.9}); }
 // Over 2, 4 and 8 cycles of the recording.
 void BM_CyclesTwoDIpopt(benchmark::State& state) {
   Run(state, {.times = static_cast<int>(state.range(0)) + 1, .two_d = true});
@@ -245,6 +265,7 @@ BENCHMARK(BM_TwoDIpoptSingleStart)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpoptBefore)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDNlopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TwoDIpoptKneeEffort)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CyclesTwoDIpopt)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_CyclesTwoDIpoptBefore)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_SensitivityPass)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMicrosecond);
