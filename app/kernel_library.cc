@@ -73,7 +73,8 @@ struct BipedgenKernelTable {{
 __attribute__((visibility("default"))) BipedgenKernelTable {symbol}() noexcept {{
   return {{{format}, static_cast<int>(sizeof(BipedgenKernelTable)), k::kNumParameters,
           k::BalanceOut::kCount, k::ZmpSensitivityOut::kCount, k::JointTorquesOut::kCount, k::SkeletonOut::kCount,
-          k::LegKinematicsOut::kCount, k::TorqueSensitivityOut::kCount, k::kDefaultParameters, k::kMinFootSeparation, k::kMinVerticalLoadFraction,
+          k::LegKinematicsOut::kCount, k::TorqueSensitivityOut::kCount, k::kDefaultParameters,
+          k::kMinFootSeparation, k::kMinVerticalLoadFraction,
           k::BalanceLeft, k::BalanceRight, k::BalanceLeftBatch, k::BalanceRightBatch,
           k::ZmpSensitivityLeftBatch, k::ZmpSensitivityRightBatch, k::JointTorquesLeftBatch,
           k::JointTorquesRightBatch, k::SkeletonBatch, k::LegKinematics, k::TorqueSensitivityLeftBatch,

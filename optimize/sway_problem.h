@@ -208,7 +208,8 @@ class SwayProblem final : public Nlp {
   std::vector<int> coef_lo_, coef_hi_;                // per sample: the coefficients within kOffsetWindow
   std::vector<int> effect_begin_;                     // per sample: its first OffsetEffect
   // What c_(coef_lo + e) does to a sample: the ZMP and soles (StateGradient's
-  // rows), the six pitch joints' angles and speeds.
+  // rows) and the whole state (the pitch rows read their joints' q and qd,
+  // the torque rows all of it).
   struct OffsetEffect {
     std::array<double, 6> d_polygon{};
     runtime::TorqueSensitivity::State d_state{};  // every joint's q, qd, qdd
