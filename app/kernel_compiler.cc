@@ -168,9 +168,12 @@ fs::path ChosenCompiler(const std::string& requested) {
   return name;
 }
 
-const std::vector<std::string>& KernelCompileFlags() {
-  static const std::vector<std::string> flags = {"-std=c++17", "-O2", "-fPIC", "-fvisibility=hidden",
-                                                 "-ffp-contract=off"};
+std::vector<std::string> KernelCompileFlags() {
+  std::vector<std::string> flags = {"-std=c++17", "-O2", "-fPIC", "-fvisibility=hidden", "-ffp-contract=off"};
+  if (const char* extra = std::getenv(kKernelFlagsVariable); extra != nullptr) {
+    std::istringstream words(extra);
+    for (std::string w; words >> w;) flags.push_back(w);
+  }
   return flags;
 }
 

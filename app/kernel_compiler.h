@@ -22,8 +22,11 @@ void RequireCompiler(const std::filesystem::path& compiler);
 // The flags of every compile and of the link, in order (the cache's digest
 // covers them): C++17, -O2, position-independent, hidden symbols but the
 // shim's table, and no floating-point contraction (the kernels are IEEE-exact
-// and bit-identical to their batch forms).
-const std::vector<std::string>& KernelCompileFlags();
+// and bit-identical to their batch forms); then, for the compiles, the words
+// of $BIPEDGEN_KERNEL_CXXFLAGS if it is set (kKernelFlagsVariable: -O0 for a
+// faster compile, -march=native for the machine's vectors).
+inline constexpr const char* kKernelFlagsVariable = "BIPEDGEN_KERNEL_CXXFLAGS";
+std::vector<std::string> KernelCompileFlags();
 const std::vector<std::string>& KernelLinkFlags();
 
 // Compiles each source to an object in work/ (at most as many at once as the

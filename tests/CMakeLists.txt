@@ -4,6 +4,9 @@ include(GoogleTest)
 # each robot's kernels are compiled once per build, and never into $HOME. An
 # entry is named by the digest of what is compiled (the compiler too), so two
 # build trees may share one (scripts/test-sanitize uses the ordinary build's).
+# The tests compile those kernels at -O0 (BIPEDGEN_KERNEL_CXXFLAGS, after the
+# product's -O2): they check that the kernels compile, load and agree, which
+# holds at any level (IEEE arithmetic, no contraction), in half the time.
 set(BIPEDGEN_TEST_KERNEL_CACHE "${PROJECT_BINARY_DIR}/kernel_cache" CACHE PATH
   "The kernel cache the tests share (BIPEDGEN_KERNEL_CACHE of every test)")
 
@@ -21,7 +24,8 @@ function(bipedgen_add_test name)
     BIPEDGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   bipedgen_target(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${name}."
-    PROPERTIES ENVIRONMENT "BIPEDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};BIPEDGEN_KERNEL_CACHE=${BIPEDGEN_TEST_KERNEL_CACHE}")
+    PROPERTIES ENVIRONMENT
+      "BIPEDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};BIPEDGEN_KERNEL_CACHE=${BIPEDGEN_TEST_KERNEL_CACHE};BIPEDGEN_KERNEL_CXXFLAGS=-O0")
 endfunction()
 
 add_subdirectory(model)

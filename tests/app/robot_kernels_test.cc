@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <bipedgen/app/kernel_cache.h>
+#include <bipedgen/app/kernel_compiler.h>
 #include <bipedgen/app/robot_kernels.h>
 #include <bipedgen/generated/biped_kernels.h>
 #include <bipedgen/model/input_error.h>
@@ -324,6 +325,28 @@ TEST(KernelDigest, CoversTheFilesAndTheCompiler) {
   EXPECT_NE(d, KernelDigest({{"a.cc", "int a;"}, {"c.h", "int b;"}}, "shim", "/usr/bin/c++"));
   EXPECT_NE(d, KernelDigest(files, "shim ", "/usr/bin/c++"));
   EXPECT_NE(d, KernelDigest(files, "shim", "/usr/bin/clang++"));
+}
+
+// $BIPEDGEN_KERNEL_CXXFLAGS adds its words after bipedgen's flags (ctest sets
+// -O0: compiling is what the tests check), and a digest covers them.
+TEST(KernelDigest, CoversTheExtraCompileFlags) {
+  const char* set = std::getenv(kKernelFlagsVariable);
+  const std::optional<std::string> saved = set != nullptr ? std::optional<std::string>(set) : std::nullopt;
+  const std::vector<derive::GeneratedFile> files = {{"a.cc", "int a;"}};
+  ::unsetenv(kKernelFlagsVariable);
+  const std::vector<std::string> plain = KernelCompileFlags();
+  const std::string d = KernelDigest(files, "shim", "/usr/bin/c++");
+  EXPECT_EQ(plain.back(), "-ffp-contract=off");
+  ::setenv(kKernelFlagsVariable, "  -O0\t-march=x86-64 ", 1);
+  std::vector<std::string> want = plain;
+  want.insert(want.end(), {"-O0", "-march=x86-64"});
+  EXPECT_EQ(KernelCompileFlags(), want);
+  EXPECT_NE(KernelDigest(files, "shim", "/usr/bin/c++"), d);
+  ::setenv(kKernelFlagsVariable, "", 1);
+  EXPECT_EQ(KernelCompileFlags(), plain);
+  EXPECT_EQ(KernelDigest(files, "shim", "/usr/bin/c++"), d);
+  if (saved) ::setenv(kKernelFlagsVariable, saved->c_str(), 1);
+  else ::unsetenv(kKernelFlagsVariable);
 }
 
 }  // namespace
