@@ -111,6 +111,7 @@ struct Case {
   // 2-D balance's before issue 16: AMF (2) and Sherman-Morrison (false).
   std::optional<int> mumps_pivot_order = std::nullopt;
   std::optional<bool> extended_low_rank = std::nullopt;
+  std::optional<KktSolver> kkt_solver = std::nullopt;  // unset: SolveSway's (the Schur complement for 2-D)
   double knee_effort = 0.0;  // > 0: both knees' drives limited to this [N m] (the torque rows bind)
 };
 
@@ -141,6 +142,7 @@ void Run(benchmark::State& state, const Case& c) {
   solver.ipopt.hessian = c.hessian;
   solver.ipopt.mumps_pivot_order = c.mumps_pivot_order;
   solver.ipopt.extended_low_rank = c.extended_low_rank;
+  solver.ipopt.kkt_solver = c.kkt_solver;
   SwaySolution s;
   for (auto _ : state) {
     s = SolveSway(plan, problem, solver, 5, c.working_set, /*history=*/false);
@@ -189,8 +191,11 @@ void BM_TwoDIpopt(benchmark::State& state) { Run(state, {.two_d = true}); }
 // The same with Ipopt's linear algebra as before issue 16 (AMF ordering,
 // Sherman-Morrison low-rank solves), for the ratio in one session.
 void BM_TwoDIpoptBefore(benchmark::State& state) {
-  Run(state, {.two_d = true, .mumps_pivot_order = 2, .extended_low_rank = false});
+  Run(state, {.two_d = true, .mumps_pivot_order = 2, .extended_low_rank = false, .kkt_solver = KktSolver::kMumps});
 }
+// With MUMPS (SCOTCH, the extended low-rank system) instead of the Schur
+// complement (schur_kkt_solver.h).
+void BM_TwoDIpoptMumps(benchmark::State& state) { Run(state, {.two_d = true, .kkt_solver = KktSolver::kMumps}); }
 void BM_TwoDNlopt(benchmark::State& state) { Run(state, {.backend = Backend::kNlopt, .two_d = true}); }
 // The knees limited below the free optimum's 0.959 N m peak: the torque rows
 // enter the working set and their derivatives are evaluated.
@@ -201,7 +206,10 @@ void BM_CyclesTwoDIpopt(benchmark::State& state) {
 }
 void BM_CyclesTwoDIpoptBefore(benchmark::State& state) {
   Run(state, {.times = static_cast<int>(state.range(0)) + 1, .two_d = true, .mumps_pivot_order = 2,
-              .extended_low_rank = false});
+              .extended_low_rank = false, .kkt_solver = KktSolver::kMumps});
+}
+void BM_CyclesTwoDIpoptMumps(benchmark::State& state) {
+  Run(state, {.times = static_cast<int>(state.range(0)) + 1, .two_d = true, .kkt_solver = KktSolver::kMumps});
 }
 void BM_RepeatedGaitIpoptAllRows(benchmark::State& state) {
   Run(state, {.times = static_cast<int>(state.range(0)), .working_set = false});
@@ -264,10 +272,12 @@ BENCHMARK(BM_AmplitudePhaseNloptFromPhaseZero)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpoptSingleStart)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpoptBefore)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TwoDIpoptMumps)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDNlopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpoptKneeEffort)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CyclesTwoDIpopt)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_CyclesTwoDIpoptBefore)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_CyclesTwoDIpoptMumps)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_SensitivityPass)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IpoptOneVariable)->Unit(benchmark::kMillisecond);
 

@@ -1,4 +1,5 @@
 #include <bipedgen/optimize/ipopt_backend.h>
+#include <bipedgen/optimize/schur_kkt_solver.h>
 
 #include <algorithm>
 #include <chrono>
@@ -237,6 +238,11 @@ SolveReport SolveWithIpopt(Nlp& nlp, const IpoptSettings& settings) {
   // system, which SolveSway sets there (IpoptSettings; docs/benchmarks.md).
   o.SetIntegerValue("mumps_pivot_order", settings.mumps_pivot_order.value_or(2));
   if (settings.extended_low_rank.value_or(false)) o.SetStringValue("limited_memory_aug_solver", "extended");
+  if (settings.kkt_solver.value_or(KktSolver::kMumps) == KktSolver::kSchurComplement) {
+    RegisterSchurKktSolver();  // as "ma27", through Ipopt's HSL loader
+    o.SetStringValue("linear_solver", "ma27");
+    o.SetStringValue("linear_system_scaling", "none");  // MC19 is HSL's, not here
+  }
   // Ipopt relaxes every bound by this (relative) before solving; keep it below
   // the tolerance the result is checked against.
   o.SetNumericValue("bound_relax_factor", 0.1 * settings.constraint_tolerance);

@@ -63,6 +63,8 @@ enum class IpoptHessian {
   kFiniteDifference,  // NOT exact: central differences of the exact Lagrangian gradient
 };
 
+enum class KktSolver { kMumps, kSchurComplement };
+
 struct IpoptSettings {
   IpoptHessian hessian = IpoptHessian::kLimitedMemory;
   int max_iterations = 1000;
@@ -79,6 +81,11 @@ struct IpoptSettings {
   // takes 2 and false.
   std::optional<int> mumps_pivot_order = std::nullopt;
   std::optional<bool> extended_low_rank = std::nullopt;
+  // The KKT systems' solver: MUMPS, or condensed onto the variables
+  // (schur_kkt_solver.h) for problems of few variables and many rows. Unset:
+  // SolveSway chooses (the Schur complement for the 2-D balance); Solve on its
+  // own takes MUMPS.
+  std::optional<KktSolver> kkt_solver = std::nullopt;
 };
 
 enum class NloptAlgorithm { kSlsqp, kMma, kCobyla };

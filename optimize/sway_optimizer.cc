@@ -72,13 +72,16 @@ SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, cons
   SwaySolution s;
   SolverSettings solver = given;
   // Unless the caller chose (IpoptSettings): the body offset's KKT system
-  // with MUMPS's SCOTCH ordering and L-BFGS's low-rank part inside the
-  // factorized system. On the main job they took the job's CPU from 1.06 s to
-  // 0.67 s and 0.52 s, the same 42 iterations, the margin the same to 1e-14 m
-  // (docs/benchmarks.md). The sway alone keeps what it had, byte for byte.
+  // condensed onto the variables (schur_kkt_solver.h), with L-BFGS's
+  // low-rank part inside the factorized system; with MUMPS, its SCOTCH
+  // ordering. On the main job MUMPS with those took the job's CPU from 1.06 s
+  // to 0.52 s, and the Schur complement the solve a further 1.4 times faster,
+  // the same 42 iterations (docs/benchmarks.md). The sway alone keeps what it
+  // had, byte for byte.
   const bool two_d = problem.num_offsets() > 0;
   if (!solver.ipopt.mumps_pivot_order) solver.ipopt.mumps_pivot_order = two_d ? 3 : 2;
   if (!solver.ipopt.extended_low_rank) solver.ipopt.extended_low_rank = two_d;
+  if (!solver.ipopt.kkt_solver) solver.ipopt.kkt_solver = two_d ? KktSolver::kSchurComplement : KktSolver::kMumps;
   SolveReport report;
   if (working_set) {
     std::vector<double> x0(problem.num_variables());

@@ -111,6 +111,11 @@ SolverSettings Ipopt(IpoptHessian h = IpoptHessian::kLimitedMemory) {
   s.ipopt.hessian = h;
   return s;
 }
+SolverSettings IpoptSchur() {
+  SolverSettings s = Ipopt();
+  s.ipopt.kkt_solver = KktSolver::kSchurComplement;
+  return s;
+}
 SolverSettings Nlopt(NloptAlgorithm a) {
   SolverSettings s;
   s.backend = Backend::kNlopt;
@@ -133,6 +138,7 @@ struct Case {
 
 std::vector<Case> Cases() {
   return {{"ipopt-lbfgs", Ipopt(), 1e-6},
+          {"ipopt-lbfgs-schur", IpoptSchur(), 1e-6},
           {"ipopt-fd-hessian", Ipopt(IpoptHessian::kFiniteDifference), 1e-6},
           {"nlopt-slsqp", Nlopt(NloptAlgorithm::kSlsqp), 1e-6},
           // MMA's separable approximations converge slowly along y, which only
