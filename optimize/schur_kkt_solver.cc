@@ -55,8 +55,7 @@ struct Layout {
   int n = 0, blocks = 0, dense = 0, couplings = 0, nz = 0;
   int *block_begin = nullptr;     // [blocks + 1], into order
   int *order = nullptr;           // [n]: the blocks' nodes, then the dense ones
-  int *coupling_begin = nullptr;  // [blocks + 1]
-  int *coupling_local = nullptr;  // [couplings]
+  int *coupling_begin = nullptr;  // [n - dense + 1], per place in order: a node's couplings are contiguous
   int *coupling_dense = nullptr;  // [couplings]
   int *inverse_begin = nullptr;   // [blocks + 1], into the reals after the couplings
   int *pivots = nullptr;          // [dense]: the Schur complement's Bunch-Kaufman pivots (dsytrf)
@@ -65,7 +64,7 @@ struct Layout {
                               // complement's LDL^T factor, dense x dense
 
   static int IntegersNeeded(int n, int blocks, int couplings, int dense) {
-    return kHeader + 3 * (blocks + 1) + n + 2 * couplings + dense;
+    return kHeader + 2 * (blocks + 1) + n + (n - dense + 1) + couplings + dense;
   }
   static long RealsNeeded(int nz, int couplings, long block_reals, int dense) {
     return nz + couplings + block_reals + static_cast<long>(dense) * dense;
@@ -81,8 +80,7 @@ struct Layout {
     block_begin = iw + kHeader;
     order = block_begin + blocks + 1;
     coupling_begin = order + n;
-    coupling_local = coupling_begin + blocks + 1;
-    coupling_dense = coupling_local + couplings;
+    coupling_dense = coupling_begin + (n - dense + 1);
     inverse_begin = coupling_dense + couplings;
     pivots = inverse_begin + blocks + 1;
     coupling_value = a + nz;
@@ -239,14 +237,11 @@ void Factorize(int *n_ptr, int *nz_ptr, const int *irn, const int *icn, double *
   std::fill(info, info + 20, 0);
   const int n = *n_ptr, nz = *nz_ptr;
   const Partition p = ReadPartition(n, ikeep);
-  std::vector<int> block_size(p.blocks, 0), coupling_count(p.blocks, 0);
+  std::vector<int> block_size(p.blocks, 0);
   for (int i = 0; i < n; ++i)
     if (!p.IsDense(i)) ++block_size[p.of[i]];
-  for (int k = 0; k < nz; ++k) {
-    const int r = irn[k] - 1, c = icn[k] - 1;
-    if (p.IsDense(r) != p.IsDense(c)) ++coupling_count[p.of[p.IsDense(r) ? c : r]];
-  }
-  const int couplings = std::accumulate(coupling_count.begin(), coupling_count.end(), 0);
+  int couplings = 0;
+  for (int k = 0; k < nz; ++k) couplings += p.IsDense(irn[k] - 1) != p.IsDense(icn[k] - 1);
   long block_reals = 0;
   for (const int b : block_size) block_reals += b * b;
   const int integers = Layout::IntegersNeeded(n, p.blocks, couplings, p.dense);
@@ -264,30 +259,40 @@ void Factorize(int *n_ptr, int *nz_ptr, const int *irn, const int *icn, double *
   l.n = iw[0] = n, l.blocks = iw[1] = p.blocks, l.dense = iw[2] = p.dense, l.couplings = iw[3] = couplings;
   l.nz = iw[4] = nz;
   l.Place(iw, a);
-  l.block_begin[0] = l.coupling_begin[0] = l.inverse_begin[0] = 0;
+  l.block_begin[0] = l.inverse_begin[0] = 0;
   int largest_block = 0;
   for (int b = 0; b < p.blocks; ++b) {
     l.block_begin[b + 1] = l.block_begin[b] + block_size[b];
-    l.coupling_begin[b + 1] = l.coupling_begin[b] + coupling_count[b];
     l.inverse_begin[b + 1] = l.inverse_begin[b] + block_size[b] * block_size[b];
     largest_block = std::max(largest_block, block_size[b]);
   }
   const int first_dense = l.block_begin[p.blocks];
-  for (int i = 0; i < n; ++i)
-    l.order[p.IsDense(i) ? first_dense + p.DensePlace(i) : l.block_begin[p.of[i]] + p.local[i]] = i;
+  const auto place = [&](int i) {
+    return p.IsDense(i) ? first_dense + p.DensePlace(i) : l.block_begin[p.of[i]] + p.local[i];
+  };
+  for (int i = 0; i < n; ++i) l.order[place(i)] = i;
+  std::fill(l.coupling_begin, l.coupling_begin + first_dense + 1, 0);
+  for (int k = 0; k < nz; ++k) {
+    const int r = irn[k] - 1, c = icn[k] - 1;
+    if (p.IsDense(r) != p.IsDense(c)) ++l.coupling_begin[place(p.IsDense(r) ? c : r) + 1];
+  }
+  std::partial_sum(l.coupling_begin, l.coupling_begin + first_dense + 1, l.coupling_begin);
 
   // The matrix into the blocks, the couplings and the dense part.
   const int d = p.dense;
   double *schur = l.SchurFactor();
+  // The Schur complement's lower triangle, all dsytrf reads.
+  const auto lower = [schur, d](int i, int j) -> double & {
+    return schur[static_cast<long>(std::min(i, j)) * d + std::max(i, j)];
+  };
   std::fill(l.inverse, schur + static_cast<long>(d) * d, 0.0);
-  std::vector<int> cursor(l.coupling_begin, l.coupling_begin + p.blocks);
+  std::vector<int> by_dense_begin(d + 1, 0), by_dense(couplings);  // the coupling triplets by dense place
   for (int k = 0; k < nz; ++k) {
     const int r = irn[k] - 1, c = icn[k] - 1;
     const double v = a[k];
     if (p.IsDense(r) && p.IsDense(c)) {
       const int i = p.DensePlace(r), j = p.DensePlace(c);
-      schur[static_cast<long>(i) * d + j] += v;
-      if (i != j) schur[static_cast<long>(j) * d + i] += v;
+      lower(i, j) += v;
     } else if (!p.IsDense(r) && !p.IsDense(c)) {
       if (p.of[r] != p.of[c]) {  // not the analysed structure
         info[0] = kRefused;
@@ -298,10 +303,21 @@ void Factorize(int *n_ptr, int *nz_ptr, const int *irn, const int *icn, double *
       block[i * m + j] += v;
       if (i != j) block[j * m + i] += v;
     } else {
-      const int s = p.IsDense(r) ? c : r, t = p.IsDense(r) ? r : c;
-      const int e = cursor[p.of[s]]++;
-      l.coupling_local[e] = p.local[s], l.coupling_dense[e] = p.DensePlace(t), l.coupling_value[e] = v;
+      ++by_dense_begin[p.DensePlace(p.IsDense(r) ? r : c) + 1];
     }
+  }
+  // Each node's couplings in its range by dense place: the rank-one terms
+  // below then fall in the lower triangle in order.
+  std::partial_sum(by_dense_begin.begin(), by_dense_begin.end(), by_dense_begin.begin());
+  for (int k = 0; k < nz; ++k) {
+    const int r = irn[k] - 1, c = icn[k] - 1;
+    if (p.IsDense(r) != p.IsDense(c)) by_dense[by_dense_begin[p.DensePlace(p.IsDense(r) ? r : c)]++] = k;
+  }
+  std::vector<int> cursor(l.coupling_begin, l.coupling_begin + first_dense);
+  for (const int k : by_dense) {
+    const int r = irn[k] - 1, c = icn[k] - 1;
+    const int e = cursor[place(p.IsDense(r) ? c : r)]++;
+    l.coupling_dense[e] = p.DensePlace(p.IsDense(r) ? r : c), l.coupling_value[e] = a[k];
   }
 
   // Each block inverted, its part of the Schur complement taken off:
@@ -314,15 +330,38 @@ void Factorize(int *n_ptr, int *nz_ptr, const int *irn, const int *icn, double *
     const int m = block_size[b];
     double *inverse = l.inverse + l.inverse_begin[b];
     negative += InvertBlock(m, inverse, singular);
-    const int e0 = l.coupling_begin[b], e1 = l.coupling_begin[b + 1];
+    const int *begin = l.coupling_begin + l.block_begin[b];
+    const int e0 = begin[0], e1 = begin[m];
+    // A slack's block: only the multiplier couples, a rank-one term.
+    int coupled = -1, coupled_nodes = 0;
+    for (int i = 0; i < m; ++i)
+      if (begin[i + 1] > begin[i]) coupled = i, ++coupled_nodes;
+    if (coupled_nodes <= 1) {
+      if (coupled < 0) continue;
+      // Its entries by dense place, so the pair (e, f <= e) is in the lower
+      // triangle at (d_e, d_f).
+      const int *dense_of = l.coupling_dense;
+      const double *value = l.coupling_value;
+      const double w = inverse[coupled * m + coupled];
+      for (int f = e0; f < e1; ++f) {
+        double *column = schur + static_cast<long>(dense_of[f]) * d;
+        const double wf = w * value[f];
+        column[dense_of[f]] -= wf * value[f];
+        // Two entries at one dense node are both (e, f) and (f, e) on its diagonal.
+        for (int e = f + 1; e < e1; ++e)
+          column[dense_of[e]] -= (dense_of[e] == dense_of[f] ? 2.0 : 1.0) * wf * value[e];
+      }
+      continue;
+    }
     columns.clear();
     for (int e = e0; e < e1; ++e)
       if (slot[l.coupling_dense[e]] < 0)
         slot[l.coupling_dense[e]] = static_cast<int>(columns.size()), columns.push_back(l.coupling_dense[e]);
     const int q = static_cast<int>(columns.size());
-    coupling.assign(static_cast<std::size_t>(m) * q,
-                    0.0);  // K_bD on its columns, column-major
-    for (int e = e0; e < e1; ++e) coupling[slot[l.coupling_dense[e]] * m + l.coupling_local[e]] += l.coupling_value[e];
+    coupling.assign(static_cast<std::size_t>(m) * q, 0.0);  // K_bD on its columns, column-major
+    for (int i = 0; i < m; ++i)
+      for (int e = l.coupling_begin[l.block_begin[b] + i]; e < l.coupling_begin[l.block_begin[b] + i + 1]; ++e)
+        coupling[slot[l.coupling_dense[e]] * m + i] += l.coupling_value[e];
     for (const int c : columns) slot[c] = -1;
     t.assign(static_cast<std::size_t>(m) * q, 0.0);  // K_bb^-1 K_bD
     for (int j = 0; j < q; ++j)
@@ -332,8 +371,7 @@ void Factorize(int *n_ptr, int *nz_ptr, const int *irn, const int *icn, double *
       for (int j = 0; j <= i; ++j) {
         double s = 0.0;
         for (int k = 0; k < m; ++k) s += coupling[i * m + k] * t[j * m + k];
-        schur[static_cast<long>(columns[i]) * d + columns[j]] -= s;
-        if (i != j) schur[static_cast<long>(columns[j]) * d + columns[i]] -= s;
+        lower(columns[i], columns[j]) -= s;
       }
   }
   // The Schur complement by Bunch-Kaufman (LAPACK dsytrf, lower triangle):
@@ -389,10 +427,10 @@ void Solve(int * /*n*/, double *a, int * /*la*/, int *iw, int * /*liw*/, double 
     for (int i = 0; i < m; ++i) rhs[nodes[i]] = block[m + i];
   }
   for (int j = 0; j < d; ++j) dense[j] = rhs[l.order[first_dense + j]];
-  for (int b = 0; b < l.blocks; ++b) {
-    const int *nodes = l.order + l.block_begin[b];
-    for (int e = l.coupling_begin[b]; e < l.coupling_begin[b + 1]; ++e)
-      dense[l.coupling_dense[e]] -= l.coupling_value[e] * rhs[nodes[l.coupling_local[e]]];
+  for (int i = 0; i < first_dense; ++i) {
+    const double wi = rhs[l.order[i]];
+    for (int e = l.coupling_begin[i]; e < l.coupling_begin[i + 1]; ++e)
+      dense[l.coupling_dense[e]] -= l.coupling_value[e] * wi;
   }
   if (d > 0) {
     char uplo = 'L';
@@ -403,9 +441,12 @@ void Solve(int * /*n*/, double *a, int * /*la*/, int *iw, int * /*liw*/, double 
   for (int b = 0; b < l.blocks; ++b) {
     const int m = l.BlockSize(b);
     const int *nodes = l.order + l.block_begin[b];
-    std::fill(block, block + m, 0.0);
-    for (int e = l.coupling_begin[b]; e < l.coupling_begin[b + 1]; ++e)
-      block[l.coupling_local[e]] += l.coupling_value[e] * dense[l.coupling_dense[e]];
+    for (int i = 0; i < m; ++i) {
+      double s = 0.0;
+      for (int e = l.coupling_begin[l.block_begin[b] + i]; e < l.coupling_begin[l.block_begin[b] + i + 1]; ++e)
+        s += l.coupling_value[e] * dense[l.coupling_dense[e]];
+      block[i] = s;
+    }
     apply(m, l.inverse + l.inverse_begin[b], block, block + m);
     for (int i = 0; i < m; ++i) rhs[nodes[i]] -= block[m + i];
   }

@@ -142,6 +142,12 @@ SwayProblem::SwayProblem(const runtime::GaitPlan& plan, SwayProblemOptions optio
            ++i)
         coef_lo_[i] = std::min(coef_lo_[i], m), coef_hi_[i] = std::max(coef_hi_[i], m);
     }
+    offset_grids_.resize(n_off_);
+    for (int m = 0; m < n_off_; ++m) {
+      if (support_hi_[m] < 0) continue;
+      const int a = std::max(0, support_lo_[m] - kOffsetWindow), b = std::min(n - 1, support_hi_[m] + kOffsetWindow);
+      offset_grids_[m] = runtime::NaturalSplineGrid(std::span<const double>(plan.t.data() + a, b - a + 1));
+    }
     effect_begin_.resize(n + 1);
     effect_begin_[0] = 0;
     for (int i = 0; i < n; ++i) effect_begin_[i + 1] = effect_begin_[i] + std::max(0, coef_hi_[i] - coef_lo_[i] + 1);
@@ -547,14 +553,13 @@ void SwayProblem::UpdateOffsetJacobian(std::span<const double> x) {
   using model::Side;
   constexpr int kJ = runtime::kJointCount;
   const int n = static_cast<int>(plan_->t.size());
-  std::vector<double> y, yd, ydd, work;
+  std::vector<double> y, yd, ydd;
   std::vector<std::array<double, 3 * kJ>> dstate;
   for (int m = 0; m < n_off_; ++m) {
     if (support_hi_[m] < 0) continue;
     const int a = std::max(0, support_lo_[m] - kOffsetWindow), b = std::min(n - 1, support_hi_[m] + kOffsetWindow);
     const int len = b - a + 1;
-    const std::span<const double> t(plan_->t.data() + a, len);
-    y.assign(len, 0.0), yd.resize(len), ydd.resize(len), work.resize(2 * len);
+    y.assign(len, 0.0), yd.resize(len), ydd.resize(len);
     dstate.assign(len, {});
     for (const Side side : {Side::kLeft, Side::kRight})
       for (const JointRole role : {JointRole::kHipYaw, JointRole::kHipRoll, JointRole::kHipPitch, JointRole::kKnee}) {
@@ -564,7 +569,7 @@ void SwayProblem::UpdateOffsetJacobian(std::span<const double> x) {
           const int e = m - B.first;
           y[i - a] = e >= 0 && e < 4 ? dq_db_[i](j, 0) * B.w[e] : 0.0;
         }
-        runtime::NaturalSplineRates(t, y, yd, ydd, work);
+        offset_grids_[m].Rates(y, yd, ydd);
         for (int i = 0; i < len; ++i) dstate[i][j] = y[i], dstate[i][kJ + j] = yd[i], dstate[i][2 * kJ + j] = ydd[i];
       }
     for (int i = 0; i < len; ++i)
@@ -575,13 +580,19 @@ void SwayProblem::UpdateOffsetJacobian(std::span<const double> x) {
               -d[runtime::JointIndex(side, JointRole::kHipPitch)] - d[runtime::JointIndex(side, JointRole::kKnee)];
           d[runtime::JointIndex(side, JointRole::kAnkleRoll)] = -d[runtime::JointIndex(side, JointRole::kHipRoll)];
         }
-    for (int i = a; i <= b; ++i) {
-      if (m < coef_lo_[i] || m > coef_hi_[i]) continue;
-      OffsetEffect& e = effect_[effect_begin_[i] + m - coef_lo_[i]];
-      e.d_state = dstate[i - a];
-      const Eigen::Map<const Eigen::Matrix<double, 3 * kJ, 1>> ds(e.d_state.data());
-      const Eigen::Matrix<double, 6, 1> dp = ws_.state_gradient[i] * ds;
-      for (int r = 0; r < 6; ++r) e.d_polygon[r] = dp[r];
+    for (int i = a; i <= b; ++i)
+      if (m >= coef_lo_[i] && m <= coef_hi_[i]) effect_[effect_begin_[i] + m - coef_lo_[i]].d_state = dstate[i - a];
+  }
+  // The polygon's change: the state gradient (6 x 36, column-major) times
+  // each effect's state change, column by column.
+  for (int i = 0; i < n; ++i) {
+    const double* g = ws_.state_gradient[i].data();
+    for (int e = effect_begin_[i]; e < effect_begin_[i + 1]; ++e) {
+      OffsetEffect& effect = effect_[e];
+      std::array<double, 6> dp{};
+      for (int k = 0; k < 3 * kJ; ++k)
+        for (int r = 0; r < 6; ++r) dp[r] += g[6 * k + r] * effect.d_state[k];
+      effect.d_polygon = dp;
     }
   }
 }

@@ -43,6 +43,7 @@
 #include <bipedgen/optimize/nlp.h>
 #include <bipedgen/runtime/analysis.h>
 #include <bipedgen/runtime/sensitivity.h>
+#include <bipedgen/runtime/smoothing_spline.h>
 #include <bipedgen/runtime/torque_sensitivity.h>
 
 namespace bipedgen::optimize {
@@ -206,6 +207,7 @@ class SwayProblem final : public Nlp {
   std::vector<std::array<double, 12>> pitch_state_;  // per sample: the pitch joints' q, then qd
   std::vector<int> support_lo_, support_hi_;          // per coefficient: the samples its basis reaches
   std::vector<int> coef_lo_, coef_hi_;                // per sample: the coefficients within kOffsetWindow
+  std::vector<runtime::NaturalSplineGrid> offset_grids_;  // per coefficient: the samples it reaches, for the joint rates
   std::vector<int> effect_begin_;                     // per sample: its first OffsetEffect
   // What c_(coef_lo + e) does to a sample: the ZMP and soles (StateGradient's
   // rows) and the whole state (the pitch rows read their joints' q and qd,

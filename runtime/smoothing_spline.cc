@@ -304,4 +304,30 @@ void NaturalSplineRates(std::span<const double> t, std::span<const double> y, st
   }
 }
 
+NaturalSplineGrid::NaturalSplineGrid(std::span<const double> t)
+    : h_(t.size() - 1), inv_h_(t.size() - 1), c_(t.size(), 0.0), inv_pivot_(t.size(), 0.0) {
+  const std::size_t n = t.size();
+  for (std::size_t i = 0; i + 1 < n; ++i) h_[i] = t[i + 1] - t[i], inv_h_[i] = 1.0 / h_[i];
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double below = i == 1 ? 0.0 : h_[i - 1];
+    const double pivot = 2.0 * (h_[i - 1] + h_[i]) - below * (i == 1 ? 0.0 : c_[i - 1]);
+    c_[i] = h_[i] / pivot, inv_pivot_[i] = 1.0 / pivot;
+  }
+}
+
+void NaturalSplineGrid::Rates(std::span<const double> y, std::span<double> yd, std::span<double> ydd) const noexcept {
+  const std::size_t n = size();
+  // ydd holds the eliminated right-hand side, then the back-substitution.
+  ydd[0] = ydd[n - 1] = 0.0;
+  double previous = 0.0;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double r = 6.0 * ((y[i + 1] - y[i]) * inv_h_[i] - (y[i] - y[i - 1]) * inv_h_[i - 1]);
+    previous = ydd[i] = (r - (i == 1 ? 0.0 : h_[i - 1]) * previous) * inv_pivot_[i];
+  }
+  for (std::size_t i = n - 1; i-- > 1;) ydd[i] -= c_[i] * ydd[i + 1];
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    yd[i] = (y[i + 1] - y[i]) * inv_h_[i] - h_[i] * (2.0 * ydd[i] + ydd[i + 1]) / 6.0;
+  yd[n - 1] = (y[n - 1] - y[n - 2]) * inv_h_[n - 2] + h_[n - 2] * (ydd[n - 2] + 2.0 * ydd[n - 1]) / 6.0;
+}
+
 }  // namespace bipedgen::runtime

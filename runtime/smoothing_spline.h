@@ -94,4 +94,21 @@ class SmoothingSpline {
 void NaturalSplineRates(std::span<const double> t, std::span<const double> y, std::span<double> yd,
                         std::span<double> ydd, std::span<double> work) noexcept;
 
+// NaturalSplineRates for many data on one grid of knots: the grid's part of
+// Thomas' algorithm (steps, pivots, the eliminated super-diagonal) done once,
+// so each data costs multiplications only. The same rates to rounding (it
+// multiplies by reciprocals where NaturalSplineRates divides).
+class NaturalSplineGrid {
+ public:
+  NaturalSplineGrid() = default;
+  explicit NaturalSplineGrid(std::span<const double> t);  // at least 2 knots
+  std::size_t size() const noexcept { return h_.size() + 1; }
+  // yd and ydd for y, each of size(). No allocation.
+  void Rates(std::span<const double> y, std::span<double> yd, std::span<double> ydd) const noexcept;
+
+ private:
+  std::vector<double> h_, inv_h_;         // per interval
+  std::vector<double> c_, inv_pivot_;     // per knot
+};
+
 }  // namespace bipedgen::runtime

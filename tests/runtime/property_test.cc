@@ -29,6 +29,7 @@
 #include <bipedgen/runtime/gait_io.h>
 #include <bipedgen/runtime/phases.h>
 #include <bipedgen/runtime/sensitivity.h>
+#include <bipedgen/runtime/smoothing_spline.h>
 #include <bipedgen/runtime/sway.h>
 
 namespace bipedgen::runtime {
@@ -563,6 +564,36 @@ double RectangleDistance(const Vec2& p, const Point3& c, double length, double w
   const double dx = std::abs(p.x - c.x) - length / 2, dy = std::abs(p.y - c.y) - width / 2;
   if (dx <= 0.0 && dy <= 0.0) return -std::max(dx, dy);
   return -std::hypot(std::max(dx, 0.0), std::max(dy, 0.0));
+}
+
+// The grid's factorization done once against NaturalSplineRates' own
+// elimination, on uneven grids of 2 to 60 knots; and a line's rates exact.
+TEST(RandomSplineGrids, RatesAgreeWithNaturalSplineRatesToRounding) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> step(0.005, 0.05), value(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + trial % 59;
+    std::vector<double> t(n), y(n), yd(n), ydd(n), work(2 * n), grid_yd(n), grid_ydd(n);
+    t[0] = value(rng);
+    for (int i = 1; i < n; ++i) t[i] = t[i - 1] + step(rng);
+    for (double& v : y) v = value(rng);
+    runtime::NaturalSplineRates(t, y, yd, ydd, work);
+    const runtime::NaturalSplineGrid grid(t);
+    ASSERT_EQ(grid.size(), static_cast<std::size_t>(n));
+    grid.Rates(y, grid_yd, grid_ydd);
+    double scale = 0.0;
+    for (int i = 0; i < n; ++i) scale = std::max({scale, std::abs(yd[i]), std::abs(ydd[i])});
+    for (int i = 0; i < n; ++i) {
+      EXPECT_NEAR(grid_yd[i], yd[i], 1e-12 * scale) << "trial " << trial << " knot " << i;
+      EXPECT_NEAR(grid_ydd[i], ydd[i], 1e-12 * scale) << "trial " << trial << " knot " << i;
+    }
+    for (int i = 0; i < n; ++i) y[i] = 0.3 - 2.0 * t[i];
+    grid.Rates(y, grid_yd, grid_ydd);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_NEAR(grid_yd[i], -2.0, 1e-9) << "trial " << trial << " knot " << i;
+      EXPECT_NEAR(grid_ydd[i], 0.0, 1e-8) << "trial " << trial << " knot " << i;
+    }
+  }
 }
 
 TEST(RandomSupportMargin, LiesBetweenTheSolesAndTheirBoundingBox) {
