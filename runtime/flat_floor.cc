@@ -468,10 +468,11 @@ FlatFloorWalk RealizeFlatFloor(const FlatFloorTargets& f, const BipedModel& p,
       }
       if (dq_doffset != nullptr) {
         // The foot held (F and orientation) while R moves by d: J dth = (-d, 0).
-        const Eigen::Matrix<double, 6, 6> J = EvaluateLegKinematics(p, s, r.th).jacobian;
-        Eigen::Matrix<double, 6, 3> rhs = Eigen::Matrix<double, 6, 3>::Zero();
-        rhs.topRows<3>() = -Eigen::Matrix3d::Identity();
-        (*dq_doffset)[i].middleRows<model::kJointsPerLeg>(leg * model::kJointsPerLeg) = J.partialPivLu().solve(rhs);
+        // Column by column: Eigen's fixed-size vector solves, not its generic matrix ones.
+        const Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(r.jacobian);
+        for (int c = 0; c < 3; ++c)
+          (*dq_doffset)[i].block<model::kJointsPerLeg, 1>(leg * model::kJointsPerLeg, c) =
+              -lu.solve(Eigen::Matrix<double, 6, 1>::Unit(c));
       }
     }
   }

@@ -98,7 +98,10 @@ LegIkResult SolveLegIk(const BipedModel& kernels, model::Side side, const LegTar
     r.position_error = e.head<3>().norm();
     r.orientation_error = std::abs(turn.angle());
     r.converged = r.position_error < kTolerance && r.orientation_error < kTolerance;
-    if (r.converged || r.iterations == max_iterations || !r.reachable) break;
+    if (r.converged || r.iterations == max_iterations || !r.reachable) {
+      r.jacobian = v.jacobian;
+      break;
+    }
     Eigen::Matrix<double, 6, 1> step = v.jacobian.fullPivLu().solve(e);
     if (guarded && step.norm() > kMaxStepWithoutClosedForm) step *= kMaxStepWithoutClosedForm / step.norm();
     for (int j = 0; j < model::kJointsPerLeg; ++j) r.th[j] += step[j];

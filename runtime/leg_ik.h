@@ -30,6 +30,7 @@ struct LegIkResult {
   double position_error = 0.0;   // |F(th) - target| [m]
   double orientation_error = 0.0;  // angle between the foot and the target orientation [rad]
   int iterations = 0;            // Newton steps taken
+  Eigen::Matrix<double, 6, 6> jacobian = Eigen::Matrix<double, 6, 6>::Zero();  // at th, as EvaluateLegKinematics
 };
 
 // The knee bent forward (th4 >= 0), the solution a walking leg takes. For

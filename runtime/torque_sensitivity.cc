@@ -1,7 +1,5 @@
 #include <bipedgen/runtime/torque_sensitivity.h>
 
-#include <algorithm>
-
 #include <bipedgen/generated/biped_kernels.h>
 
 namespace bipedgen::runtime {

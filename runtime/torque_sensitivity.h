@@ -27,7 +27,6 @@ class TorqueSensitivity {
   int Add(const State& state, model::Side support, bool double_support, const State* direction);
   // Evaluates every queued query. The buffers grow to the largest batch and are kept.
   void Evaluate();
-  int size() const noexcept { return static_cast<int>(queries_.size()); }
 
   // In q order [N m], and per unit of the direction.
   double Torque(int query, int joint) const noexcept { return result_[query][joint]; }
