@@ -112,6 +112,7 @@ struct Case {
   std::optional<int> mumps_pivot_order = std::nullopt;
   std::optional<bool> extended_low_rank = std::nullopt;
   std::optional<KktSolver> kkt_solver = std::nullopt;  // unset: SolveSway's (the Schur complement for 2-D)
+  std::optional<double> objective_scaling = std::nullopt;  // unset: SolveSway's (100 for 2-D max-margin)
   double knee_effort = 0.0;  // > 0: both knees' drives limited to this [N m] (the torque rows bind)
 };
 
@@ -143,6 +144,7 @@ void Run(benchmark::State& state, const Case& c) {
   solver.ipopt.mumps_pivot_order = c.mumps_pivot_order;
   solver.ipopt.extended_low_rank = c.extended_low_rank;
   solver.ipopt.kkt_solver = c.kkt_solver;
+  solver.ipopt.objective_scaling = c.objective_scaling;
   SwaySolution s;
   for (auto _ : state) {
     s = SolveSway(plan, problem, solver, 5, c.working_set, /*history=*/false);
@@ -188,28 +190,41 @@ void BM_AmplitudePhaseNloptFromPhaseZero(benchmark::State& state) {
 }
 void BM_TwoDIpoptSingleStart(benchmark::State& state) { Run(state, {.two_d = true, .multi_start = false}); }
 void BM_TwoDIpopt(benchmark::State& state) { Run(state, {.two_d = true}); }
-// The same with Ipopt's linear algebra as before issue 16 (AMF ordering,
+// The same with Ipopt's settings as before issue 16 (AMF ordering, the objective unscaled,
 // Sherman-Morrison low-rank solves), for the ratio in one session.
 void BM_TwoDIpoptBefore(benchmark::State& state) {
-  Run(state, {.two_d = true, .mumps_pivot_order = 2, .extended_low_rank = false, .kkt_solver = KktSolver::kMumps});
+  Run(state, {.two_d = true,
+              .mumps_pivot_order = 2,
+              .extended_low_rank = false,
+              .kkt_solver = KktSolver::kMumps,
+              .objective_scaling = 1.0});
 }
 // With MUMPS (SCOTCH, the extended low-rank system) instead of the Schur
 // complement (schur_kkt_solver.h).
 void BM_TwoDIpoptMumps(benchmark::State& state) { Run(state, {.two_d = true, .kkt_solver = KktSolver::kMumps}); }
+// With the max-margin objective unscaled (Ipopt's obj_scaling_factor 1).
+void BM_TwoDIpoptUnscaled(benchmark::State& state) { Run(state, {.two_d = true, .objective_scaling = 1.0}); }
 void BM_TwoDNlopt(benchmark::State& state) { Run(state, {.backend = Backend::kNlopt, .two_d = true}); }
 // The knees limited below the free optimum's 0.959 N m peak: the torque rows
 // enter the working set and their derivatives are evaluated.
 void BM_TwoDIpoptKneeEffort(benchmark::State& state) { Run(state, {.two_d = true, .knee_effort = 0.9}); }
-// Over 2, 4 and 8 cycles of the recording.
+// Over 2 to 32 cycles of the recording.
 void BM_CyclesTwoDIpopt(benchmark::State& state) {
   Run(state, {.times = static_cast<int>(state.range(0)) + 1, .two_d = true});
 }
 void BM_CyclesTwoDIpoptBefore(benchmark::State& state) {
-  Run(state, {.times = static_cast<int>(state.range(0)) + 1, .two_d = true, .mumps_pivot_order = 2,
-              .extended_low_rank = false, .kkt_solver = KktSolver::kMumps});
+  Run(state, {.times = static_cast<int>(state.range(0)) + 1,
+              .two_d = true,
+              .mumps_pivot_order = 2,
+              .extended_low_rank = false,
+              .kkt_solver = KktSolver::kMumps,
+              .objective_scaling = 1.0});
 }
 void BM_CyclesTwoDIpoptMumps(benchmark::State& state) {
   Run(state, {.times = static_cast<int>(state.range(0)) + 1, .two_d = true, .kkt_solver = KktSolver::kMumps});
+}
+void BM_CyclesTwoDIpoptUnscaled(benchmark::State& state) {
+  Run(state, {.times = static_cast<int>(state.range(0)) + 1, .two_d = true, .objective_scaling = 1.0});
 }
 void BM_RepeatedGaitIpoptAllRows(benchmark::State& state) {
   Run(state, {.times = static_cast<int>(state.range(0)), .working_set = false});
@@ -273,11 +288,13 @@ BENCHMARK(BM_TwoDIpoptSingleStart)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpoptBefore)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpoptMumps)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TwoDIpoptUnscaled)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDNlopt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoDIpoptKneeEffort)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CyclesTwoDIpopt)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_CyclesTwoDIpoptBefore)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_CyclesTwoDIpoptMumps)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_CyclesTwoDIpoptMumps)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_CyclesTwoDIpoptUnscaled)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_SensitivityPass)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IpoptOneVariable)->Unit(benchmark::kMillisecond);
 

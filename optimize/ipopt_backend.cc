@@ -208,8 +208,10 @@ SolveReport SolveWithIpopt(Nlp& nlp, const IpoptSettings& settings) {
   const bool fd = settings.hessian == IpoptHessian::kFiniteDifference;
   SolveReport r;
   r.solver = "ipopt";
-  r.algorithm = fd ? "interior point, Hessian by finite differences of the exact gradient (not exact)"
-                   : "interior point, limited-memory BFGS Hessian";
+  const bool schur = settings.kkt_solver.value_or(KktSolver::kMumps) == KktSolver::kSchurComplement;
+  r.algorithm = std::string(fd ? "interior point, Hessian by finite differences of the exact gradient (not exact)"
+                               : "interior point, limited-memory BFGS Hessian") +
+                (schur ? ", KKT systems by their Schur complement on the variables" : ", KKT systems by MUMPS");
   const auto start = std::chrono::steady_clock::now();
 
   Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(nlp, fd);
@@ -238,7 +240,8 @@ SolveReport SolveWithIpopt(Nlp& nlp, const IpoptSettings& settings) {
   // system, which SolveSway sets there (IpoptSettings; docs/benchmarks.md).
   o.SetIntegerValue("mumps_pivot_order", settings.mumps_pivot_order.value_or(2));
   if (settings.extended_low_rank.value_or(false)) o.SetStringValue("limited_memory_aug_solver", "extended");
-  if (settings.kkt_solver.value_or(KktSolver::kMumps) == KktSolver::kSchurComplement) {
+  o.SetNumericValue("obj_scaling_factor", settings.objective_scaling.value_or(1.0));
+  if (schur) {
     RegisterSchurKktSolver();  // as "ma27", through Ipopt's HSL loader
     o.SetStringValue("linear_solver", "ma27");
     o.SetStringValue("linear_system_scaling", "none");  // MC19 is HSL's, not here

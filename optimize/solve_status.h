@@ -86,6 +86,12 @@ struct IpoptSettings {
   // SolveSway chooses (the Schur complement for the 2-D balance); Solve on its
   // own takes MUMPS.
   std::optional<KktSolver> kkt_solver = std::nullopt;
+  // Ipopt's "obj_scaling_factor". Unset: SolveSway chooses (1, and 100 for
+  // the 2-D balance's max-margin objective, a margin in metres of about 0.01:
+  // at about 1 the barrier's terms and the objective are of one size, and the
+  // main job takes 36 iterations instead of 42, 32 cycles of it 43 instead of
+  // 204); Solve on its own takes 1.
+  std::optional<double> objective_scaling = std::nullopt;
 };
 
 enum class NloptAlgorithm { kSlsqp, kMma, kCobyla };

@@ -8,6 +8,7 @@
 #include <memory>
 #include <numbers>
 
+#include <bipedgen/optimize/schur_kkt_solver.h>
 #include <bipedgen/optimize/working_set.h>
 
 namespace bipedgen::optimize {
@@ -75,13 +76,23 @@ SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, cons
   // condensed onto the variables (schur_kkt_solver.h), with L-BFGS's
   // low-rank part inside the factorized system; with MUMPS, its SCOTCH
   // ordering. On the main job MUMPS with those took the job's CPU from 1.06 s
-  // to 0.52 s, and the Schur complement the solve a further 1.4 times faster,
-  // the same 42 iterations (docs/benchmarks.md). The sway alone keeps what it
-  // had, byte for byte.
+  // to 0.52 s, and the Schur complement the solve a further 1.5 times faster,
+  // the same 42 iterations (docs/benchmarks.md). The dense part is the
+  // variables and L-BFGS's 2 x 6 low-rank rows (Ipopt's default history): a
+  // longer walk than that holds goes to MUMPS. The sway alone keeps what it
+  // had, byte for byte. The max-margin objective scaled (IpoptSettings::
+  // objective_scaling): 100 per metre of margin.
+  constexpr int kLowRankRows = 12;
+  constexpr double kMarginObjectiveScaling = 100.0;
   const bool two_d = problem.num_offsets() > 0;
+  const bool condensable = problem.num_variables() + kLowRankRows <= kSchurMaxDense;
   if (!solver.ipopt.mumps_pivot_order) solver.ipopt.mumps_pivot_order = two_d ? 3 : 2;
   if (!solver.ipopt.extended_low_rank) solver.ipopt.extended_low_rank = two_d;
-  if (!solver.ipopt.kkt_solver) solver.ipopt.kkt_solver = two_d ? KktSolver::kSchurComplement : KktSolver::kMumps;
+  if (!solver.ipopt.kkt_solver)
+    solver.ipopt.kkt_solver = two_d && condensable ? KktSolver::kSchurComplement : KktSolver::kMumps;
+  if (!solver.ipopt.objective_scaling)
+    solver.ipopt.objective_scaling =
+        two_d && problem.options().objective == SwayObjective::kMaxMargin ? kMarginObjectiveScaling : 1.0;
   SolveReport report;
   if (working_set) {
     std::vector<double> x0(problem.num_variables());

@@ -173,6 +173,25 @@ TEST(SagittalBalance, TheDefaultWalkNeedsTheOffsetAndGetsFiveMillimetres) {
   RecordProperty("margin_2d_with_offset_mm", std::to_string(with * 1e3));
 }
 
+// SolveSway's choices for the 2-D balance (the KKT systems' Schur complement,
+// the margin scaled) against MUMPS on the unscaled problem: the same optimum.
+TEST(SagittalBalance, TheSchurComplementAndTheScaledMarginReachMumpssOptimum) {
+  const runtime::GaitPlan& plan = MainJobPlan();
+  const SwayProblemOptions o = TwoD();
+  const SwaySolution s = SolveSway(plan, o, {});
+  SolverSettings mumps;
+  mumps.ipopt.kkt_solver = KktSolver::kMumps;
+  mumps.ipopt.objective_scaling = 1.0;
+  const SwaySolution m = SolveSway(plan, o, mumps);
+  ASSERT_EQ(s.report.status, SolveStatus::kSolved) << s.report.note;
+  ASSERT_EQ(m.report.status, SolveStatus::kSolved) << m.report.note;
+  EXPECT_NE(s.report.algorithm.find("Schur complement"), std::string::npos) << s.report.algorithm;
+  EXPECT_NE(m.report.algorithm.find("MUMPS"), std::string::npos) << m.report.algorithm;
+  EXPECT_NEAR(s.margin, m.margin, 1e-9);
+  RecordProperty("iterations_schur_scaled", s.report.iterations);
+  RecordProperty("iterations_mumps_unscaled", m.report.iterations);
+}
+
 // Short steps keep the CG over the feet: the sway alone keeps the ZMP inside
 // the 2-D polygon, and the closest motion with half that margin hardly moves
 // the body (the sway does the work).
