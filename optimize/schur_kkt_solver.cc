@@ -403,12 +403,13 @@ void Factorize(int *n_ptr, int *nz_ptr, const int *irn, const int *icn, double *
 }
 
 // K z = r for r in rhs, blocks b and dense part D:
-//   w_b = K_bb^-1 r_b;  z_D = S^-1 (r_D - sum_b K_Db w_b);  z_b = w_b - K_bb^-1
-//   K_bD z_D.
+//   w_b = K_bb^-1 r_b;
+//   z_D = S^-1 (r_D - sum_b K_Db w_b);
+//   z_b = w_b - K_bb^-1 K_bD z_D.
 void Solve(int * /*n*/, double *a, int * /*la*/, int *iw, int * /*liw*/, double *w, int * /*maxfrt*/, double *rhs,
            int * /*iw1*/, int * /*nsteps*/, int * /*icntl*/, double * /*cntl*/) {
   const Layout l = Layout::In(iw, a);
-  int d = l.dense;
+  const int d = l.dense;
   const int first_dense = l.block_begin[l.blocks];
   double *dense = w;      // [d]
   double *block = w + d;  // [2 largest block]
@@ -433,8 +434,9 @@ void Solve(int * /*n*/, double *a, int * /*la*/, int *iw, int * /*liw*/, double 
       dense[l.coupling_dense[e]] -= l.coupling_value[e] * wi;
   }
   if (d > 0) {
-    char uplo = 'L';
-    int one = 1, status = 0;
+    const char uplo = 'L';
+    const int one = 1;
+    int status = 0;
     dsytrs_(&uplo, &d, &one, l.SchurFactor(), &d, l.pivots, dense, &d, &status);
   }
   for (int j = 0; j < d; ++j) rhs[l.order[first_dense + j]] = dense[j];
