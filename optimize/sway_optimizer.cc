@@ -72,16 +72,16 @@ SwaySolution SolveOnce(const runtime::GaitPlan& plan, SwayProblem& problem, cons
                        int worst_count, bool working_set, bool history) {
   SwaySolution s;
   SolverSettings solver = given;
-  // Unless the caller chose (IpoptSettings): the body offset's KKT system
-  // condensed onto the variables (schur_kkt_solver.h), with L-BFGS's
-  // low-rank part inside the factorized system; with MUMPS, its SCOTCH
-  // ordering. On the main job MUMPS with those took the job's CPU from 1.06 s
-  // to 0.52 s, and the Schur complement the solve a further 1.5 times faster,
-  // the same 42 iterations (docs/benchmarks.md). The dense part is the
-  // variables and L-BFGS's 2 x 6 low-rank rows (Ipopt's default history): a
-  // longer walk than that holds goes to MUMPS. The sway alone keeps what it
-  // had, byte for byte. The max-margin objective scaled (IpoptSettings::
-  // objective_scaling): 100 per metre of margin.
+  // Unless the caller chose (IpoptSettings), the 2-D balance takes:
+  // - its KKT systems condensed onto the variables (schur_kkt_solver.h), 1.4
+  //   times faster than MUMPS in the same iterations, while the variables and
+  //   L-BFGS's 2 x 6 low-rank rows (Ipopt's default history) fit its dense
+  //   part; past that MUMPS with SCOTCH's ordering;
+  // - L-BFGS's low-rank part inside the factorized system;
+  // - its max-margin objective scaled by 100 per metre of margin (42 -> 36
+  //   iterations on the main job).
+  // docs/benchmarks.md has the figures. The sway alone keeps what it had,
+  // byte for byte.
   constexpr int kLowRankRows = 12;
   constexpr double kMarginObjectiveScaling = 100.0;
   const bool two_d = problem.num_offsets() > 0;
